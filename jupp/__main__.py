@@ -1,0 +1,5 @@
+import sys
+
+from jupp.cli import main
+
+sys.exit(main())

@@ -1,0 +1,55 @@
+"""The ``jupp`` command line.
+
+Each subcommand lives in the module that owns the concept and exposes ``main(argv) -> int``;
+this file only dispatches, so ``jupp --help`` stays fast (nothing heavy is imported until a
+subcommand runs) and a newcomer finds each command next to the code it drives.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+# name -> (module, function, one-line help)
+COMMANDS: dict[str, tuple[str, str, str]] = {
+    "check": ("framework.check", "main", "validate composition or robot YAML files without running"),
+    "schema": ("framework.check", "schema_main", "print the JSON Schema of the composition format"),
+    "run": ("jupp.run", "main", "run a composition (demo) in simulation, optionally recording"),
+    "sim": ("sim.cli", "main", "step a robot file in MuJoCo headless (or --viewer) and summarise"),
+    "plot": ("behaviors.gait_plot", "main", "write figures: `jupp plot gait`"),
+}
+
+BENCHES: dict[str, tuple[str, str]] = {
+    "framework": ("benchmarks.framework", "scheduler and layers on a Jupp-shaped hierarchy"),
+    "sim": ("benchmarks.sim", "bare mj_step against the full servo and sensor models"),
+    "walk": ("benchmarks.walk", "the paper's walking speeds, envelope and transitions"),
+    "logging": ("benchmarks.logging", "simulation speed with no, default and full Rerun logging"),
+    "soccer": ("benchmarks.soccer", "soccer-skill pass rates over many seeds"),
+}
+
+
+def _usage() -> str:
+    lines = ["usage: jupp COMMAND [ARGS]", "", "commands:"]
+    lines += [f"  {name:<10} {help_}" for name, (_, _, help_) in COMMANDS.items()]
+    lines += ["  bench      benchmarks: jupp bench NAME [--json]"]
+    lines += [f"    {name:<10} {help_}" for name, (_, help_) in BENCHES.items()]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv or argv[0] in ("-h", "--help", "help"):
+        print(_usage())
+        return 0 if argv else 2
+    cmd, rest = argv[0], argv[1:]
+    if cmd == "bench":
+        if not rest or rest[0] not in BENCHES:
+            print(_usage(), file=sys.stderr)
+            return 2
+        module = importlib.import_module(BENCHES[rest[0]][0])
+        return int(module.main(rest[1:]) or 0)
+    if cmd not in COMMANDS:
+        print(f"jupp: unknown command {cmd!r}\n\n{_usage()}", file=sys.stderr)
+        return 2
+    module_name, func, _ = COMMANDS[cmd]
+    return int(getattr(importlib.import_module(module_name), func)(rest) or 0)
