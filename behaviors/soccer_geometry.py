@@ -1,0 +1,191 @@
+"""Plane geometry of the soccer skills, as plain functions that the behaviors in soccer.py call.
+
+Kept apart from the behaviors so that every decision the robot layer makes (where to stand for a
+kick, which foot kicks, how to walk around the ball while looking at it, when to turn back into the
+field) is a pure function of the percepts and can be unit-tested without a simulator.
+
+Conventions (used by perception.py and soccer.py too):
+- The egocentric frame has x forward, y to the left, angles counter-clockwise from x (rad).
+- The field frame has its origin at the centre spot, x toward the *target* goal's side as declared
+  in the composition, y to the left of that; the heading is the robot's x axis in that frame.
+- A walking command is (v_forward_mps, v_left_mps, v_turn_rps) in the egocentric frame. The paper's
+  v_Robot = (v^x lateral, v^y forward, v^theta) is the same vector with the first two swapped; the
+  adaptation happens once, where soccer.py writes the gait's actuator.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def wrap_angle(a_rad: float) -> float:
+    """Map an angle to [-pi, pi)."""
+    return (a_rad + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def polar_to_xy(angle_rad: float, distance_m: float) -> tuple[float, float]:
+    return distance_m * math.cos(angle_rad), distance_m * math.sin(angle_rad)
+
+
+def ego_to_world(pose: tuple[float, float, float], xy: tuple[float, float]) -> tuple[float, float]:
+    """Egocentric point -> field frame, for a robot at pose (x_m, y_m, heading_rad)."""
+    x, y, h = pose
+    c, s = math.cos(h), math.sin(h)
+    return x + c * xy[0] - s * xy[1], y + s * xy[0] + c * xy[1]
+
+
+def world_to_ego(pose: tuple[float, float, float], xy: tuple[float, float]) -> tuple[float, float]:
+    """Field-frame point -> egocentric, for a robot at pose (x_m, y_m, heading_rad)."""
+    x, y, h = pose
+    dx, dy = xy[0] - x, xy[1] - y
+    c, s = math.cos(h), math.sin(h)
+    return c * dx + s * dy, -s * dx + c * dy
+
+
+@dataclass(frozen=True)
+class WalkLimits:
+    """Speeds the soccer behaviors may command; the gait limits again to its own envelope."""
+
+    forward_mps: float = 0.14
+    backward_mps: float = 0.06
+    sideways_mps: float = 0.04
+    turn_rps: float = 0.40
+
+
+def clip_walk(v: tuple[float, float, float], lim: WalkLimits) -> tuple[float, float, float]:
+    """Limit a command to the envelope, scaling the translation jointly so its direction survives."""
+    vx, vy, vt = v
+    sx = (vx / lim.forward_mps) if vx >= 0 else (-vx / lim.backward_mps)
+    sy = abs(vy) / lim.sideways_mps
+    # the gait tolerates combined forward + sideways worse than either alone: use the L1 norm
+    s = max(1.0, sx + sy)
+    vt = max(-lim.turn_rps, min(lim.turn_rps, vt))
+    return vx / s, vy / s, vt
+
+
+def kick_side(ball_left_m: float) -> str:
+    """The foot that kicks: the one on the side where the ball lies (left if y >= 0)."""
+    return "left" if ball_left_m >= 0.0 else "right"
+
+
+def goal_alignment(ball_xy: tuple[float, float], goal_xy: tuple[float, float]) -> float:
+    """Angle (rad) between robot->ball and ball->goal, both egocentric; 0 = robot, ball, goal on a
+    line in this order, which is when a straight kick scores. Positive: the goal lies to the left of
+    the robot->ball line."""
+    bx, by = ball_xy
+    gx, gy = goal_xy[0] - bx, goal_xy[1] - by
+    return wrap_angle(math.atan2(gy, gx) - math.atan2(by, bx))
+
+
+def kick_pose(
+    ball_xy: tuple[float, float],
+    goal_xy: tuple[float, float],
+    behind_m: float,
+    foot_offset_m: float,
+    side: str,
+) -> tuple[float, float, float]:
+    """Egocentric pose (x_m, y_m, heading_rad) the robot should take to kick the ball at the goal.
+
+    The robot stands `behind_m` behind the ball on the goal->ball line, facing the goal, shifted
+    sideways so that the ball lies in front of the kicking foot (`foot_offset_m` from the robot's
+    centre line; the left foot kicks a ball on the left).
+    """
+    bx, by = ball_xy
+    ux, uy = goal_xy[0] - bx, goal_xy[1] - by
+    n = math.hypot(ux, uy)
+    if n < 1e-6:
+        ux, uy = 1.0, 0.0
+    else:
+        ux, uy = ux / n, uy / n
+    # left normal of the kick direction
+    lx, ly = -uy, ux
+    sign = -1.0 if side == "left" else 1.0  # left foot kicks: the robot stands right of the ball
+    px = bx - behind_m * ux + sign * foot_offset_m * lx
+    py = by - behind_m * uy + sign * foot_offset_m * ly
+    return px, py, math.atan2(uy, ux)
+
+
+def pose_command(
+    target: tuple[float, float, float],
+    lim: WalkLimits,
+    k_lin: float = 1.2,
+    k_turn: float = 1.5,
+) -> tuple[float, float, float]:
+    """Proportional omnidirectional walk to an egocentric target pose (x_m, y_m, heading_rad)."""
+    x, y, h = target
+    return clip_walk((k_lin * x, k_lin * y, k_turn * wrap_angle(h)), lim)
+
+
+def approach_command(
+    ball_angle_rad: float,
+    ball_distance_m: float,
+    lim: WalkLimits,
+    stop_m: float = 0.25,
+    slow_m: float = 0.6,
+    k_turn: float = 1.5,
+) -> tuple[float, float, float]:
+    """Walk to the ball while turning toward it: forward speed falls with the bearing error (no
+    fast walking sideways past the ball) and with the distance inside `slow_m`; stops at `stop_m`."""
+    turn = k_turn * ball_angle_rad
+    align = max(0.0, math.cos(ball_angle_rad)) ** 4
+    reach = np.clip((ball_distance_m - stop_m) / max(slow_m - stop_m, 1e-6), 0.0, 1.0)
+    forward = lim.forward_mps * align * float(reach)
+    return clip_walk((forward, 0.0, turn), lim)
+
+
+def circle_command(
+    ball_angle_rad: float,
+    ball_distance_m: float,
+    direction: float,
+    radius_m: float,
+    lim: WalkLimits,
+    k_radius: float = 1.0,
+    k_bearing: float = 1.5,
+) -> tuple[float, float, float]:
+    """Walk around the ball on a circle of `radius_m` while keeping it straight ahead.
+
+    `direction` > 0 walks to the left (counter-clockwise around the ball seen from above). The
+    sideways speed v_side on a circle of radius r needs a turn rate v_side / r toward the ball to
+    keep facing it; the bearing term corrects the residual, the radius term the distance.
+    """
+    side = math.copysign(lim.sideways_mps, direction) if direction != 0 else 0.0
+    turn = -side / max(radius_m, 0.05) + k_bearing * ball_angle_rad
+    forward = k_radius * (ball_distance_m - radius_m)
+    return clip_walk((forward, side, turn), lim)
+
+
+def field_return_command(
+    pose: tuple[float, float, float],
+    half_length_m: float,
+    half_width_m: float,
+    margin_m: float,
+    lim: WalkLimits,
+) -> tuple[float, float, float, float]:
+    """(v_forward, v_left, v_turn, urgency in [0, 1]) that walks back toward the field centre.
+
+    Urgency grows linearly from 0 at `margin_m` inside a side line to 1 on the line; the command
+    walks toward the centre spot in the egocentric frame, turning to face it.
+    """
+    x, y, _ = pose
+    depth = min(half_length_m - abs(x), half_width_m - abs(y))
+    urgency = float(np.clip(1.0 - depth / margin_m, 0.0, 1.0))
+    cx, cy = world_to_ego(pose, (0.0, 0.0))
+    bearing = math.atan2(cy, cx)
+    v = clip_walk((1.2 * cx * max(0.0, math.cos(bearing)), 0.6 * cy, 1.5 * bearing), lim)
+    return v[0], v[1], v[2], urgency
+
+
+def in_kick_box(
+    ball_xy: tuple[float, float],
+    side: str,
+    foot_offset_m: float,
+    x_range_m: tuple[float, float],
+    y_tolerance_m: float,
+) -> bool:
+    """True if the ball lies in front of the given foot, close enough for the kick to reach it."""
+    bx, by = ball_xy
+    foot_y = foot_offset_m if side == "left" else -foot_offset_m
+    return x_range_m[0] <= bx <= x_range_m[1] and abs(by - foot_y) <= y_tolerance_m

@@ -1,0 +1,91 @@
+"""Unit tests of the soccer skills' plane geometry (behaviors/soccer_geometry.py)."""
+
+import math
+
+import pytest
+
+from behaviors import soccer_geometry as g
+
+LIM = g.WalkLimits()
+
+
+def test_wrap_angle():
+    assert g.wrap_angle(3 * math.pi) == pytest.approx(-math.pi)
+    assert g.wrap_angle(-0.5) == pytest.approx(-0.5)
+    assert g.wrap_angle(2 * math.pi + 0.25) == pytest.approx(0.25)
+
+
+def test_ego_world_round_trip():
+    pose = (1.0, -2.0, 0.7)
+    p = (0.3, 0.4)
+    w = g.ego_to_world(pose, p)
+    assert g.world_to_ego(pose, w) == pytest.approx(p)
+    # facing +y, a point 1 m ahead lies at +y in the world
+    assert g.ego_to_world((0, 0, math.pi / 2), (1, 0)) == pytest.approx((0, 1))
+
+
+def test_kick_side_follows_ball():
+    assert g.kick_side(0.05) == "left"
+    assert g.kick_side(-0.05) == "right"
+
+
+def test_goal_alignment_zero_when_collinear():
+    assert g.goal_alignment((0.5, 0.0), (3.0, 0.0)) == pytest.approx(0.0)
+    # goal to the left of the robot->ball line
+    assert g.goal_alignment((0.5, 0.0), (3.0, 1.0)) > 0
+    assert g.goal_alignment((0.5, 0.0), (3.0, -1.0)) < 0
+
+
+def test_kick_pose_left_foot_stands_right_of_ball():
+    x, y, h = g.kick_pose((1.0, 0.0), (4.0, 0.0), behind_m=0.15, foot_offset_m=0.05, side="left")
+    assert (x, y, h) == pytest.approx((0.85, -0.05, 0.0))
+    x, y, h = g.kick_pose((1.0, 0.0), (4.0, 0.0), behind_m=0.15, foot_offset_m=0.05, side="right")
+    assert (x, y) == pytest.approx((0.85, 0.05))
+    # goal to the left: the pose faces it and lies on the goal->ball line behind the ball
+    x, y, h = g.kick_pose((0.0, 0.0), (0.0, 2.0), behind_m=0.2, foot_offset_m=0.0, side="left")
+    assert (x, y, h) == pytest.approx((0.0, -0.2, math.pi / 2))
+
+
+def test_clip_walk_keeps_direction_and_limits():
+    vx, vy, vt = g.clip_walk((1.0, 1.0, 5.0), LIM)
+    assert vt == LIM.turn_rps
+    assert vx / LIM.forward_mps + abs(vy) / LIM.sideways_mps == pytest.approx(1.0)
+    assert vy / vx == pytest.approx(1.0)
+    assert g.clip_walk((0.01, 0.0, 0.1), LIM) == (0.01, 0.0, 0.1)
+    bx, _, _ = g.clip_walk((-1.0, 0.0, 0.0), LIM)
+    assert bx == pytest.approx(-LIM.backward_mps)
+
+
+def test_approach_turns_first_then_walks():
+    vx, _, vt = g.approach_command(math.radians(90), 2.0, LIM)
+    assert vx == pytest.approx(0.0, abs=1e-9) and vt > 0
+    vx, _, vt = g.approach_command(0.0, 2.0, LIM)
+    assert vx == pytest.approx(LIM.forward_mps) and vt == 0
+    vx, _, _ = g.approach_command(0.0, 0.2, LIM)
+    assert vx == 0.0
+
+
+def test_circle_keeps_ball_ahead():
+    vx, vy, vt = g.circle_command(0.0, 0.4, +1.0, 0.4, LIM)
+    assert vx == pytest.approx(0.0)
+    assert vy > 0 and vt < 0  # walk left, turn right to keep facing the ball
+    assert vt == pytest.approx(-vy / 0.4)
+    vx, _, _ = g.circle_command(0.0, 0.8, +1.0, 0.4, LIM)
+    assert vx > 0  # too far: close in
+
+
+def test_field_return_urgency():
+    *_, u = g.field_return_command((0.0, 0.0, 0.0), 3.0, 2.0, 0.5, LIM)
+    assert u == 0.0
+    vx, vy, vt, u = g.field_return_command((2.9, 0.0, 0.0), 3.0, 2.0, 0.5, LIM)
+    assert u == pytest.approx(0.8)
+    assert abs(vt) > 0.1 or vx < 0  # faces or walks back toward the centre
+    *_, u = g.field_return_command((0.0, -2.2, 0.0), 3.0, 2.0, 0.5, LIM)
+    assert u == 1.0
+
+
+def test_in_kick_box():
+    assert g.in_kick_box((0.12, 0.05), "left", 0.05, (0.05, 0.2), 0.03)
+    assert not g.in_kick_box((0.12, -0.05), "left", 0.05, (0.05, 0.2), 0.03)
+    assert g.in_kick_box((0.12, -0.05), "right", 0.05, (0.05, 0.2), 0.03)
+    assert not g.in_kick_box((0.3, 0.05), "left", 0.05, (0.05, 0.2), 0.03)

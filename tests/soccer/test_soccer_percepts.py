@@ -1,0 +1,101 @@
+"""Unit tests of the perception filters (behaviors/percepts.py) on hand-made sample streams."""
+
+import math
+
+import pytest
+
+from behaviors.percepts import (
+    FACE_DOWN,
+    FACE_UP,
+    UPRIGHT,
+    BallFilter,
+    FallDetector,
+    Odometry,
+    SelfLocalizer,
+)
+
+G = 9.81
+
+
+def test_ball_filter_smooths_and_ages():
+    f = BallFilter(gain=0.5, seen_timeout_s=1.0)
+    assert not f.seen(0.0)
+    f.observe(0.0, 0.0, 1.0)
+    assert f.distance_m == pytest.approx(1.0)  # first sighting replaces the estimate
+    f.observe(0.1, 0.0, 1.2)
+    assert f.distance_m == pytest.approx(1.1)
+    assert f.seen(1.0) and not f.seen(1.2)
+    assert f.age_s(1.6) == pytest.approx(1.5)
+
+
+def test_ball_filter_predicts_with_odometry():
+    f = BallFilter()
+    f.observe(0.0, 0.0, 1.0)
+    f.predict(0.3, 0.0, 0.0)
+    assert (f.x_m, f.y_m) == pytest.approx((0.7, 0.0))
+    f.predict(0.0, 0.0, math.pi / 2)  # robot turned left: the ball is now on its right
+    assert (f.x_m, f.y_m) == pytest.approx((0.0, -0.7), abs=1e-12)
+    assert f.angle_rad == pytest.approx(-math.pi / 2)
+
+
+def test_ball_filter_gates_outliers_but_follows_a_kicked_ball():
+    f = BallFilter(gain=0.5)
+    f.observe(0.0, 0.0, 1.0)
+    f.observe(0.1, 0.0, 3.0)  # single outlier: rejected
+    assert f.distance_m == pytest.approx(1.0)
+    f.observe(0.2, 0.0, 3.0)
+    f.observe(0.3, 0.0, 3.0)  # the ball really is there: third sighting is accepted fully
+    assert f.distance_m == pytest.approx(3.0)
+
+
+def test_ball_filter_ignores_nan():
+    f = BallFilter()
+    f.observe(0.0, float("nan"), 1.0)
+    assert not f.seen(0.0)
+
+
+def test_self_localizer_fixes_position_from_one_goal():
+    loc = SelfLocalizer(goals={"goal_yellow": (3.0, 0.0), "goal_blue": (-3.0, 0.0)})
+    loc.set_heading(math.pi / 2)  # facing +y
+    # the yellow goal is seen to the right (-90 deg), 2 m away: robot at (1, 0)
+    loc.observe_goal("goal_yellow", -math.pi / 2, 2.0)
+    assert (loc.x_m, loc.y_m) == pytest.approx((1.0, 0.0), abs=1e-12)
+    loc.predict(0.5, 0.0)
+    assert (loc.x_m, loc.y_m) == pytest.approx((1.0, 0.5))
+    loc.observe_goal("unknown", 0.0, 1.0)
+    assert loc.fixes == 1
+
+
+def test_fall_detector_hysteresis_and_side():
+    fd = FallDetector(enter_rad=1.0, exit_rad=0.35, hold_s=0.25)
+    assert fd.update(0.0, 0.0, 0.0) == UPRIGHT
+    # lying face down: the trunk's x axis points at the ground, a_x = -g
+    assert fd.update(0.1, -G, 0.0) == UPRIGHT  # not yet held long enough
+    assert fd.update(0.4, -G, 0.0) == FACE_DOWN
+    # half-way up (40 deg): still fallen (hysteresis)
+    s = math.sin(math.radians(40))
+    assert fd.update(0.5, -G * s, 0.0) == FACE_DOWN
+    assert fd.update(0.6, -G * math.sin(0.2), 0.0) == UPRIGHT
+    # face up
+    fd.update(1.0, G, 0.0)
+    assert fd.update(1.3, G, 0.0) == FACE_UP
+    # a brief swing past the threshold does not count
+    fd2 = FallDetector()
+    fd2.update(0.0, -G, 0.0)
+    assert fd2.update(0.1, 0.0, 0.0) == UPRIGHT
+    assert fd2.update(0.5, -G, 0.0) == UPRIGHT
+
+
+def test_fall_detector_nan_keeps_state():
+    fd = FallDetector(hold_s=0.0)
+    fd.update(0.0, -G, 0.0)
+    assert fd.update(0.1, float("nan"), 0.0) == FACE_DOWN
+
+
+def test_odometry_integrates_circle():
+    od = Odometry()
+    v, w, dt = 0.1, 0.5, 0.01
+    for _ in range(int(round(2 * math.pi / w / dt))):
+        od.step(v, 0.0, w, dt)
+    assert math.hypot(od.x_m, od.y_m) < 1e-3  # one full circle returns to the start
+    assert od.step(float("nan"), 0, 0, dt) == (0.0, 0.0, 0.0)
