@@ -56,7 +56,7 @@ class WalkLimits:
 
 
 def clip_walk(v: tuple[float, float, float], lim: WalkLimits) -> tuple[float, float, float]:
-    """Limit a command to the envelope, scaling the translation jointly so its direction survives."""
+    """Limit a command to the envelope, scaling the translation jointly to keep its direction."""
     vx, vy, vt = v
     sx = (vx / lim.forward_mps) if vx >= 0 else (-vx / lim.backward_mps)
     sy = abs(vy) / lim.sideways_mps
@@ -128,7 +128,7 @@ def approach_command(
     k_turn: float = 1.5,
 ) -> tuple[float, float, float]:
     """Walk to the ball while turning toward it: forward speed falls with the bearing error (no
-    fast walking sideways past the ball) and with the distance inside `slow_m`; stops at `stop_m`."""
+    fast walking past the ball) and with the distance inside `slow_m`; stops at `stop_m`."""
     turn = k_turn * ball_angle_rad
     align = max(0.0, math.cos(ball_angle_rad)) ** 4
     reach = np.clip((ball_distance_m - stop_m) / max(slow_m - stop_m, 1e-6), 0.0, 1.0)

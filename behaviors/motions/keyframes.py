@@ -8,9 +8,9 @@ minimum-jerk profile (10 s^3 - 15 s^4 + 6 s^5): zero velocity and acceleration a
 smoothest profile for a given duration, which keeps the torque-limited servos from saturating on
 velocity steps.
 
-The motion is robot data, not code: the kick and get-up keyframes live in library.py per joint name,
-and `mirrored()` makes the right-foot kick from the left one (swap left/right names, negate the joints
-whose axis flips under the sagittal mirror: roll and yaw).
+The motion is robot data, not code: the kick and get-up keyframes live in library.py per joint
+name, and `mirrored()` makes the right-foot kick from the left one (swap left/right names, negate
+the joints whose axis flips under the sagittal mirror: roll and yaw).
 
 `MotionPlayer` is allocation-free per sample (preallocated numpy arrays), so it can run inside the
 body-part layer at 83.3 Hz.
@@ -51,7 +51,9 @@ class Motion:
             out.update(k.targets_rad)
         return out
 
-    def mirrored(self, name: str, swap: Callable[[str], str], negate: Callable[[str], bool]) -> Motion:
+    def mirrored(
+        self, name: str, swap: Callable[[str], str], negate: Callable[[str], bool]
+    ) -> Motion:
         """The mirror image in the sagittal plane: `swap` maps a left joint name to the right one
         and back; `negate(name)` says whether that joint's angle changes sign under the mirror."""
         frames = tuple(
@@ -73,9 +75,9 @@ def min_jerk(s: float) -> float:
 class MotionPlayer:
     """Samples a `Motion` over a fixed joint order.
 
-    `start(q0)` fixes the starting pose; `sample(t_rel)` returns the targets at `t_rel` seconds after
-    the start (a view into a preallocated array: copy it to keep it). Joints of `joint_names` that the
-    motion never names stay at their start value.
+    `start(q0)` fixes the starting pose; `sample(t_rel)` returns the targets at `t_rel` seconds
+    after the start (a view into a preallocated array: copy it to keep it). Joints of
+    `joint_names` that the motion never names stay at their start value.
     """
 
     def __init__(self, motion: Motion, joint_names: Sequence[str]) -> None:

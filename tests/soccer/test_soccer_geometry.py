@@ -77,7 +77,7 @@ def test_circle_keeps_ball_ahead():
 def test_field_return_urgency():
     *_, u = g.field_return_command((0.0, 0.0, 0.0), 3.0, 2.0, 0.5, LIM)
     assert u == 0.0
-    vx, vy, vt, u = g.field_return_command((2.9, 0.0, 0.0), 3.0, 2.0, 0.5, LIM)
+    vx, _vy, vt, u = g.field_return_command((2.9, 0.0, 0.0), 3.0, 2.0, 0.5, LIM)
     assert u == pytest.approx(0.8)
     assert abs(vt) > 0.1 or vx < 0  # faces or walks back toward the centre
     *_, u = g.field_return_command((0.0, -2.2, 0.0), 3.0, 2.0, 0.5, LIM)

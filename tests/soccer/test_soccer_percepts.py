@@ -95,7 +95,7 @@ def test_fall_detector_nan_keeps_state():
 def test_odometry_integrates_circle():
     od = Odometry()
     v, w, dt = 0.1, 0.5, 0.01
-    for _ in range(int(round(2 * math.pi / w / dt))):
+    for _ in range(round(2 * math.pi / w / dt)):
         od.step(v, 0.0, w, dt)
     assert math.hypot(od.x_m, od.y_m) < 1e-3  # one full circle returns to the start
     assert od.step(float("nan"), 0, 0, dt) == (0.0, 0.0, 0.0)
