@@ -1,0 +1,138 @@
+"""Column buffers: how values reach Rerun without one logging call per value per tick.
+
+Rerun's per-call cost (a Python->Rust crossing, an Arrow batch, a chunk) dwarfs copying a float,
+so the recorder never calls ``rr.log`` on the tick path. Instead each agent owns one
+``ScalarBlock``: a preallocated ``(capacity, width)`` float64 matrix whose columns are the agent's
+series laid side by side (sensor after sensor, then actuators, then activations), plus an int64
+time column. A tick writes one row in place (numpy slice assignment, no allocation); when the block
+is full, or the run ends, or a live viewer asks for freshness, ``flush`` sends every entity's
+columns with one ``rr.send_columns`` each, covering ``capacity`` ticks at once.
+
+Flush policy (why a fixed row capacity): a block covering ~1-2 s of simulated time yields chunks
+of a few hundred rows, big enough that the per-call overhead vanishes and small enough that a live
+viewer (``--serve``/``--viewer``) lags by at most that much; the recorder additionally flushes on
+a wall-clock interval when streaming live. The same block sizes are used for files and live
+streams so both produce the same recording.
+
+``EventColumns`` does the same for sparse data (text log lines, graph node states): rows are
+appended to Python lists (they happen on changes, not on every tick) and sent in one call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import rerun as rr
+
+from framework.recording.paths import TIMELINE
+
+
+def time_column(t_ns: np.ndarray) -> rr.TimeColumn:
+    """The ``sim_time`` index of a column batch (exact integer nanoseconds)."""
+    return rr.TimeColumn(TIMELINE, duration=t_ns.astype("timedelta64[ns]"))
+
+
+@dataclass(frozen=True)
+class Series:
+    """One entity of a block: its path, the series names (legend) and its column slice."""
+
+    path: str
+    names: tuple[str, ...]
+    start: int
+
+    @property
+    def width(self) -> int:
+        return len(self.names)
+
+    @property
+    def stop(self) -> int:
+        return self.start + len(self.names)
+
+
+class ScalarBlock:
+    """Time-indexed rows of several scalar entities that are sampled together.
+
+    ``add`` declares entities before the first row; ``row(t_ns)`` returns the next row (a view)
+    for the caller to fill in place; ``flush(rec)`` sends and empties the block.
+    """
+
+    def __init__(self, capacity: int) -> None:
+        if capacity < 1:
+            raise ValueError(f"ScalarBlock capacity must be >= 1, got {capacity}")
+        self.capacity = int(capacity)
+        self.series: list[Series] = []
+        self._width = 0
+        self._t_ns = np.empty(self.capacity, dtype=np.int64)
+        self._values = np.empty((self.capacity, 0))
+        self.n = 0
+        self.rows_sent = 0
+
+    def add(self, path: str, names: Sequence[str]) -> Series:
+        """Declare an entity with ``len(names)`` series; returns its column slice."""
+        if self.n:
+            raise RuntimeError("ScalarBlock.add after rows were written")
+        if not names:
+            raise ValueError(f"entity {path!r} needs at least one series")
+        s = Series(path, tuple(str(n) for n in names), self._width)
+        self.series.append(s)
+        self._width = s.stop
+        self._values = np.empty((self.capacity, self._width))
+        return s
+
+    @property
+    def width(self) -> int:
+        return self._width
+
+    @property
+    def full(self) -> bool:
+        return self.n == self.capacity
+
+    def row(self, t_ns: int) -> np.ndarray:
+        """The row for simulated time ``t_ns`` (a view into the block); the caller fills it."""
+        i = self.n
+        self._t_ns[i] = t_ns
+        self.n = i + 1
+        return self._values[i]
+
+    def log_static(self, rec: rr.RecordingStream) -> None:
+        """Series names once per entity, so the viewer's legend names every line."""
+        for s in self.series:
+            rec.log(s.path, rr.SeriesLines(names=list(s.names)), static=True)
+
+    def flush(self, rec: rr.RecordingStream) -> None:
+        """Send every entity's buffered columns (one ``send_columns`` each), then empty."""
+        n = self.n
+        if n == 0:
+            return
+        times = [time_column(self._t_ns[:n])]
+        for s in self.series:
+            rec.send_columns(
+                s.path,
+                indexes=times,
+                columns=rr.Scalars.columns(scalars=self._values[:n, s.start : s.stop]),
+            )
+        self.rows_sent += n
+        self.n = 0
+
+
+class EventColumns:
+    """Sparse rows for one entity (text log, graph states), sent as one column batch."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.t_ns: list[int] = []
+        self.rows: list[dict[str, object]] = []
+
+    def __len__(self) -> int:
+        return len(self.t_ns)
+
+    def append(self, t_ns: int, **row: object) -> None:
+        self.t_ns.append(t_ns)
+        self.rows.append(row)
+
+    def take(self) -> tuple[np.ndarray, list[dict[str, object]]]:
+        t, rows = np.asarray(self.t_ns, dtype=np.int64), self.rows
+        self.t_ns, self.rows = [], []
+        return t, rows

@@ -1,0 +1,96 @@
+"""3D world logging from a MuJoCo model (sim/rerun_world.py), checked by reading the .rrd back.
+
+The model is a small MjSpec built here (a capsule-legged trunk with a camera, a free ball, a
+goal post and a field plane), so the test needs nothing from the robot files.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+import rerun as rr
+from inspect_rrd import at, read_recording
+
+from framework.recording.paths import t_ns
+from sim.rerun_world import MujocoWorldLog
+
+
+def small_model() -> mujoco.MjModel:
+    spec = mujoco.MjSpec()
+    spec.compiler.degree = False
+    wb = spec.worldbody
+    wb.add_geom(name="field", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[3.0, 2.0, 0.1],
+                rgba=[0.1, 0.6, 0.1, 1])
+    wb.add_geom(name="goal_post", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.05, 0.4, 0],
+                pos=[3.0, 0.7, 0.4])
+    trunk = wb.add_body(name="trunk", pos=[0, 0, 0.5])
+    trunk.add_freejoint()
+    trunk.add_geom(name="torso", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.05, 0.08, 0.1],
+                   mass=1.0)
+    trunk.add_camera(name="eye", pos=[0.05, 0, 0.08], fovy=60.0)
+    leg = trunk.add_body(name="leg", pos=[0, 0.05, -0.1])
+    leg.add_joint(name="hip", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0])
+    leg.add_geom(name="shank", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[0.02, 0.1, 0],
+                 pos=[0, 0, -0.1], mass=0.2)
+    ball = wb.add_body(name="ball", pos=[0.5, 0.0, 0.3])
+    ball.add_freejoint()
+    ball.add_geom(name="ball", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.045, 0, 0], mass=0.06)
+    return spec.compile()
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    model = small_model()
+    data = mujoco.MjData(model)
+    path = tmp_path_factory.mktemp("world") / "world.rrd"
+    rec = rr.RecordingStream("jupp_test_world")
+    rec.save(str(path))
+    world = MujocoWorldLog(model, data, capacity=7)  # small capacity: several flushes
+    world.log_static(rec)
+    samples = {}
+    for k in range(20):
+        mujoco.mj_step(model, data)
+        t = k * 0.01
+        world.record(t_ns(t))
+        samples[t_ns(t)] = (data.xpos.copy(), data.xquat.copy())
+    world.flush()
+    rec.flush()
+    rec.disconnect()
+    return model, read_recording(path), samples
+
+
+def test_static_shapes_and_camera(recorded):
+    model, rec, _ = recorded
+    assert "world/static/field" in rec and "world/static/goal_post" in rec
+    assert rec["world/bodies/trunk/torso"]["Boxes3D:half_sizes"][1][0][0] == pytest.approx(
+        [0.05, 0.08, 0.1])
+    # capsule: MuJoCo centres it, Rerun starts it at the origin; length is the full 2*half
+    shank = rec["world/bodies/leg/shank"]
+    assert shank["Capsules3D:lengths"][1][0] == pytest.approx([0.2])
+    assert shank["Capsules3D:translations"][1][0][0] == pytest.approx([0, 0, -0.1])
+    assert shank["Transform3D:translation"][1][0][0] == pytest.approx([0, 0, -0.1], abs=1e-6)
+    assert rec["world/bodies/ball/ball"]["Ellipsoids3D:half_sizes"][1][0][0] == pytest.approx(
+        [0.045] * 3)
+    eye = rec["world/bodies/trunk/eye"]
+    focal = eye["Pinhole:image_from_camera"][1][0][0]
+    # fov_y 60 degrees on a 480 px high image: f = 240 / tan(30 deg)
+    assert focal[4] == pytest.approx(240 / math.tan(math.radians(30)), rel=1e-5)
+
+
+def test_body_poses_equal_mujoco_at_the_same_times(recorded):
+    model, rec, samples = recorded
+    trunk = rec["world/bodies/trunk"]
+    ball = rec["world/bodies/ball"]
+    assert len(trunk["Transform3D:translation"][0]) == len(samples)
+    for tn, (xpos, xquat) in samples.items():
+        # Rerun stores transforms as float32: compare to 1e-6 m / 1e-6
+        assert at(trunk["Transform3D:translation"], tn)[0] == pytest.approx(xpos[1], abs=1e-6)
+        w, x, y, z = xquat[1]
+        assert at(trunk["Transform3D:quaternion"], tn)[0] == pytest.approx([x, y, z, w], abs=1e-6)
+        assert at(ball["Transform3D:translation"], tn)[0] == pytest.approx(xpos[3], abs=1e-6)
+    # the ball falls under gravity, so the logged heights really change over time
+    zs = [v[0][2] for v in ball["Transform3D:translation"][1]]
+    assert zs[-1] < zs[0]
