@@ -8,7 +8,7 @@ lives here, the framework recorder (``framework/recording``) calls this through 
 
 Entity layout (all under ``world/``, the 3D view's origin):
 
-- ``world/bodies/<body>``            time-varying ``Transform3D`` (world pose from ``xpos``/``xquat``)
+- ``world/bodies/<body>``            time-varying ``Transform3D``: world pose (``xpos``, ``xquat``)
 - ``world/bodies/<body>/<geom>``     static shape, with a static transform from body to geom frame
 - ``world/bodies/<body>/<camera>``   static transform and ``Pinhole``: the camera's field of view
   (a frustum drawn by the viewer; MuJoCo cameras look along -Z with +Y up, Rerun's ``RUB``)
@@ -49,7 +49,7 @@ def _name(model: mujoco.MjModel, obj: mujoco.mjtObj, i: int, prefix: str) -> str
 
 
 def _rgba_u8(rgba: np.ndarray) -> list[int]:
-    return [int(round(float(c) * 255)) for c in np.clip(rgba, 0.0, 1.0)]
+    return [round(float(c) * 255) for c in np.clip(rgba, 0.0, 1.0)]
 
 
 def _xyzw(wxyz: np.ndarray) -> list[float]:

@@ -23,11 +23,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 from fractions import Fraction
 
 
-class Detail(str, Enum):
+class Detail(StrEnum):
     DEFAULT = "default"
     FULL = "full"
 

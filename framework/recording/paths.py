@@ -2,15 +2,15 @@
 
 One scheme, used by the recorder, the blueprint and the tests, so a path is spelled once:
 
-    agents/<root>/<child>/...                 one entity subtree per agent, nested like the hierarchy
-        .../sensors/<name>                    the agent's aggregated sensors (vector: one series each)
-        .../actuators/<name>                  the agent's actuators after arbitration
-        .../activation                        every behavior's activation after inhibition
-        .../activation_raw                    every behavior's activation before inhibition (clamped)
-    hierarchy                                 GraphNodes/GraphEdges: agents and behaviors
-    log                                       TextLog: activation changes, falls, kicks, errors
-    cost/<layer>                              wall time of one tick of the layer's agents, ms
-    world/...                                 the 3D world (see sim/rerun_world.py)
+    agents/<root>/<child>/...     one entity subtree per agent, nested like the hierarchy
+        .../sensors/<name>        the agent's aggregated sensors (vector: one series each)
+        .../actuators/<name>      the agent's actuators after arbitration
+        .../activation            every behavior's activation after inhibition
+        .../activation_raw        every behavior's activation before inhibition (clamped)
+    hierarchy                     GraphNodes/GraphEdges: agents and behaviors
+    log                           TextLog: activation changes, falls, kicks, errors
+    cost/<layer>                  wall time of one tick of the layer's agents, ms
+    world/...                     the 3D world (see sim/rerun_world.py)
 
 Why agents nest: the viewer's entity tree then reads like the agent hierarchy, and a series view
 with origin ``agents/robot/left_leg`` shows exactly that leg. Why activations are one entity per

@@ -35,7 +35,7 @@ def read_recording(path: str | Path) -> dict[str, dict[str, tuple[np.ndarray | N
         for f in rb.schema:
             if f.name in (TIMELINE, "rerun.controls.RowId") or pa.types.is_timestamp(f.type):
                 continue
-            if pa.types.is_duration(f.type) or pa.types.is_integer(f.type) and ":" not in f.name:
+            if pa.types.is_duration(f.type) or (pa.types.is_integer(f.type) and ":" not in f.name):
                 continue  # other timelines (log_tick, ...)
             parts[ent][f.name].append((t, rb.column(f.name).to_pylist()))
     out: dict[str, dict[str, tuple[np.ndarray | None, list[Any]]]] = {}

@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 
 import mujoco
-import numpy as np
 import pytest
 import rerun as rr
 from inspect_rrd import at, read_recording
@@ -63,7 +62,7 @@ def recorded(tmp_path_factory):
 
 
 def test_static_shapes_and_camera(recorded):
-    model, rec, _ = recorded
+    _model, rec, _ = recorded
     assert "world/static/field" in rec and "world/static/goal_post" in rec
     assert rec["world/bodies/trunk/torso"]["Boxes3D:half_sizes"][1][0][0] == pytest.approx(
         [0.05, 0.08, 0.1])
@@ -81,7 +80,7 @@ def test_static_shapes_and_camera(recorded):
 
 
 def test_body_poses_equal_mujoco_at_the_same_times(recorded):
-    model, rec, samples = recorded
+    _model, rec, samples = recorded
     trunk = rec["world/bodies/trunk"]
     ball = rec["world/bodies/ball"]
     assert len(trunk["Transform3D:translation"][0]) == len(samples)
