@@ -15,7 +15,7 @@ The leg interface is the body-part layer's abstract actuator space for a leg:
 
 The joint angles use the paper's joint conventions, which robots/jupp.yaml adopts joint by joint
 (mirrored per leg, so that a positive roll is outward on both sides):
-``thigh`` (yaw), ``hip_roll``, ``hip_pitch``, ``knee`` (< 0 bends the leg), ``ankle_pitch``,
+``thigh_yaw``, ``hip_roll``, ``hip_pitch``, ``knee`` (< 0 bends the leg), ``ankle_pitch``,
 ``ankle_roll``. The column order of the arrays is ``LEG_JOINTS``.
 
 Eqs (1)-(2) as printed, with R = [[cos, sin], [-sin, cos]] of theta_Thigh = theta_Leg^y::
@@ -36,7 +36,7 @@ import numpy as np
 
 #: Column order of joint-angle arrays returned by :func:`leg_interface_to_joints`.
 LEG_JOINTS: tuple[str, ...] = (
-    "thigh", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll",
+    "thigh_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll",
 )
 THIGH, HIP_ROLL, HIP_PITCH, KNEE, ANKLE_PITCH, ANKLE_ROLL = range(6)
 

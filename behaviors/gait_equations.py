@@ -256,3 +256,22 @@ def leg_trajectories(
     foot[..., 1] = foot_swing_p + foot_short + foot_bal_p
     gamma = np.broadcast_to(gamma_short + gamma_load, shape).copy()
     return leg, foot, gamma
+
+
+def arm_trajectories(phi_legs: np.ndarray, a: np.ndarray, c: GaitConstants) -> np.ndarray:
+    """Arm interface targets (left, right) x (roll, pitch, extension) from the legs' phases.
+
+    Section V-C: "an arm moves synchronously with its contralateral leg": the left arm's pitch
+    follows the right leg's sagittal swing theta_LegSwing^p and vice versa, scaled by
+    ``arm_swing``; roll and extension hold the ``arm_roll_0`` / ``arm_extension_0`` posture.
+    (The paper gives no arm equations; these are the minimal reading of that sentence.)
+    """
+    phi = np.asarray(phi_legs, dtype=float)
+    contra = phi[..., ::-1]
+    phi_swing = c.v_swing * _wrap_from(contra + math.pi / 2 + c.o_swing,
+                                       -math.pi / (2 * c.v_swing))
+    out = np.empty((*phi.shape, 3))
+    out[..., 0] = c.arm_roll_0
+    out[..., 1] = c.arm_swing * float(a[1]) * swing(phi_swing, c.v_swing)
+    out[..., 2] = c.arm_extension_0
+    return out

@@ -1,0 +1,64 @@
+"""The ``arm`` agent kind: arm interface in, shoulder and elbow targets out.
+
+The arm interface mirrors the leg's (section V-A) for a two-segment arm of equal upper arm and
+forearm: ``arm_angle`` (roll > 0 outward, pitch > 0 forward) is the angle of the line shoulder ->
+wrist, ``arm_extension`` gamma in [-1, 0] bends the elbow so that the wrist comes to
+eta = 1 + (1 - eta_min) gamma of the arm's length, keeping the line's direction: the elbow
+flexes by 2 acos(eta) and the shoulder pitch gives back half of it (as the hip does for the knee).
+``elbow_flex_sign`` says which sign of the elbow joint flexes the forearm forward in the robot
+file. Joint order: ``ARM_JOINTS``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar, Literal
+
+import numpy as np
+
+from agents.limb import JOINT_TARGET, match_children
+from framework import Actuator, Agent, AgentParams, register_agent_kind
+
+ARM_JOINTS: tuple[str, ...] = ("shoulder_pitch", "shoulder_roll", "elbow")
+
+
+class ArmParams(AgentParams):
+    side: Literal["left", "right"]
+    eta_min: float = 0.5              # chosen: gamma = -1 bends the elbow by 120 deg
+    elbow_flex_sign: float = 1.0
+
+
+def arm_interface_to_joints(arm_angle: np.ndarray, arm_extension: float, eta_min: float,
+                            elbow_flex_sign: float, out: np.ndarray) -> np.ndarray:
+    """(roll, pitch), gamma -> (shoulder_pitch, shoulder_roll, elbow), rad."""
+    g = min(max(float(arm_extension), -1.0), 0.0)
+    half = math.acos(1.0 + (1.0 - eta_min) * g)
+    out[0] = arm_angle[1] - half
+    out[1] = arm_angle[0]
+    out[2] = elbow_flex_sign * 2.0 * half
+    return out
+
+
+@register_agent_kind("arm")
+class Arm(Agent):
+    """An arm: arm interface in, three joint targets out."""
+
+    Params = ArmParams
+    actuators_spec: ClassVar[dict] = {
+        "arm_angle": Actuator(shape=(2,), unit="rad", doc="arm roll (out), pitch (fwd)"),
+        "arm_extension": Actuator(unit="1", doc="gamma: 0 straight, -1 = eta_min of the length"),
+        JOINT_TARGET: Actuator(per_child=True, unit="rad", doc="joint targets"),
+    }
+
+    def setup(self) -> None:
+        """Once before t = 0: map children to ARM_JOINTS."""
+        self.side_index = 0 if self.params.side == "left" else 1
+        self._rows = match_children(self, ARM_JOINTS)
+        self._q = np.zeros(3)
+
+    def actuate(self) -> None:
+        """Act phase, after arbitration: arm interface -> the children's joint targets."""
+        a = self.actuators
+        arm_interface_to_joints(a["arm_angle"], a["arm_extension"], self.params.eta_min,
+                                self.params.elbow_flex_sign, self._q)
+        a[JOINT_TARGET][self._rows] = self._q

@@ -1,0 +1,37 @@
+"""The ``robot`` agent kind: the whole robot, top of the body hierarchy.
+
+Its layer holds the robot-level behaviors (soccer skills, behaviors/) and their abstract
+sensors; its actuators configure the body-part layer below:
+
+* ``walk`` (3,) = v_Robot = (v_x m/s to the right, v_y m/s forward, v_theta rad/s to the left),
+  the paper's walking-direction actuator (section V-C). Arbitration: activation-weighted mean,
+  so two skills blending their walking directions blend smoothly. The gait engine in the trunk
+  (behaviors/gait.py) turns it into swing amplitudes by eqs (3)-(4), limits and ramps it.
+* ``gait_enable`` bool: True = step (walking, possibly with zero speed, as the paper's gait does
+  at v = 0); False = the trunk's ``stand`` behavior takes over and the gait is inhibited.
+
+Robot-level perception (attitude, ball, goals, odometry) is added by sensors and aggregators in
+the composition (behaviors/ registers them); the kind itself declares none.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from framework import Actuator, Agent, AgentParams, register_agent_kind
+
+
+class RobotParams(AgentParams):
+    pass
+
+
+@register_agent_kind("robot")
+class Robot(Agent):
+    """The whole robot: owns the walking-direction actuator."""
+
+    Params = RobotParams
+    actuators_spec: ClassVar[dict] = {
+        "walk": Actuator(shape=(3,), unit="m/s|m/s|rad/s",
+                         doc="v_Robot = (v_x right, v_y forward, v_theta left)"),
+        "gait_enable": Actuator(dtype="bool", initial=True, doc="True: step; False: stand"),
+    }

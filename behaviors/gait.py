@@ -1,0 +1,166 @@
+"""The gait as behaviors: the engine in the trunk's layer, followers in the limbs' layers.
+
+How the paper's central clock fits an architecture where siblings never read each other
+(agents/trunk.py explains the hierarchy robot -> trunk -> legs, arms):
+
+* ``gait`` (trunk layer) owns one :class:`behaviors.gait_engine.GaitEngine`. Every trunk tick it
+  reads the robot's ``walk`` actuator (held value), ramps and limits it, evaluates the clock and
+  eqs (5)-(28) for both legs and both arms once, and writes the trunk's ``leg_targets``,
+  ``arm_targets``, ``trunk_pitch``, ``phi_trunk`` and ``gait_velocity``. All gait constants are
+  this behavior's params, under the paper's names (robots/jupp.yaml).
+* ``leg_gait`` / ``arm_gait`` (limb layers) copy their row of the trunk's targets into the
+  limb's own interface actuators. They are what a limb-level motion (a kick in the leg layer)
+  inhibits; on release they blend from wherever the motion left the limb back into the running
+  gait over ``fade_s``.
+
+Inhibition and resumption: the clock is a function of simulated time and keeps running while the
+gait is inhibited. When ``gait`` itself is re-activated (after ``stand`` or a whole-body motion
+in the trunk layer released it) the engine restarts with a_Robot = 0 and fades in from the
+trunk's current targets, so the robot starts with steps in place and ramps up to the command.
+"""
+
+from __future__ import annotations
+
+from dataclasses import fields
+from typing import ClassVar
+
+import numpy as np
+from pydantic import create_model
+
+from behaviors.gait_engine import GaitEngine, RampLimits
+from behaviors.gait_equations import GaitConstants
+from framework import Behavior, BehaviorParams, register_behavior
+
+
+def _params_model() -> type[BehaviorParams]:
+    spec = {f.name: (float, f.default) for f in fields(GaitConstants)}
+    spec.update({f.name: (float, f.default) for f in fields(RampLimits)})
+    model = create_model("GaitParams", __base__=BehaviorParams, **spec)  # type: ignore[call-overload]
+    model.__doc__ = ("Gait constants (behaviors/gait_equations.GaitConstants, paper names) and "
+                     "ramp limits (behaviors/gait_engine.RampLimits).")
+    return model
+
+
+GaitParams = _params_model()
+
+
+def split_params(p: BehaviorParams) -> tuple[GaitConstants, RampLimits]:
+    d = p.model_dump()
+    return (GaitConstants(**{f.name: d[f.name] for f in fields(GaitConstants)}),
+            RampLimits(**{f.name: d[f.name] for f in fields(RampLimits)}))
+
+
+@register_behavior("gait")
+class Gait(Behavior):
+    """The omnidirectional gait engine of the trunk layer.
+
+    Activation: 1 while the robot's ``gait_enable`` actuator is True, else 0 (a ``stand`` or a
+    motion behavior in the same layer inhibits it in addition). Writes the trunk's limb targets.
+    """
+
+    Params = GaitParams
+    writes: ClassVar[tuple[str, ...]] = (
+        "leg_targets", "arm_targets", "trunk_pitch", "phi_trunk", "gait_velocity",
+    )
+
+    def setup(self) -> None:
+        """Once before t = 0: build the engine from the params."""
+        c, ramp = split_params(self.params)
+        self.engine = GaitEngine(c, ramp)
+        self._walk_key = "walk" if "walk" in self.config else None
+
+    def activation(self) -> float:
+        """Every trunk tick: 1 while the robot layer asks to step (``gait_enable``)."""
+        return 1.0 if self.config.get("gait_enable", True) else 0.0
+
+    def on_activate(self) -> None:
+        """The tick the gait takes over: restart with a = 0 from the current targets."""
+        a = self.actuators
+        self.engine.start(a["leg_targets"], a["arm_targets"], a["trunk_pitch"])
+        self.log("info", "gait starts (fade-in from the current pose)")
+
+    def execute(self) -> None:
+        """Every trunk tick while active: clock, ramp, eqs (5)-(28) -> limb targets."""
+        e = self.engine
+        v = self.config[self._walk_key] if self._walk_key else _ZERO3
+        try:
+            e.step(self.t, self.dt, v)
+        except ValueError as exc:  # a NaN command: keep stepping in place, say so
+            self.log("error", f"{exc}; walking command ignored this tick")
+            e.step(self.t, self.dt, _ZERO3)
+        self.write("leg_targets", e.legs)
+        self.write("arm_targets", e.arms)
+        self.write("trunk_pitch", e.trunk_pitch)
+        self.write("phi_trunk", e.phi_trunk)
+        self.write("gait_velocity", e.velocity)
+
+    def on_deactivate(self) -> None:
+        """The tick the gait is released or inhibited (its clock keeps running)."""
+        self.log("info", "gait stops")
+
+
+_ZERO3 = np.zeros(3)
+_ZERO3.flags.writeable = False
+
+
+class _FollowParams(BehaviorParams):
+    fade_s: float = 0.5  # s, blend from the limb's pose into the trunk's targets on activation
+
+
+class _Follow(Behavior):
+    """Copy this limb's row of a trunk actuator into the limb's interface actuators."""
+
+    Params = _FollowParams
+    source: ClassVar[str] = ""
+    slices: ClassVar[tuple[tuple[str, slice], ...]] = ()
+
+    def setup(self) -> None:
+        """Once before t = 0: which row of the trunk's targets is this limb's."""
+        self.row = self.agent.side_index if hasattr(self.agent, "side_index") else (
+            0 if self.agent.params.side == "left" else 1)
+        n = sum(s.stop - s.start for _, s in self.slices)
+        self._start = np.zeros(n)
+        self._out = np.zeros(n)
+        self._t = 0.0
+
+    def on_activate(self) -> None:
+        """The tick the limb follows the gait again: remember where it is."""
+        for name, s in self.slices:
+            self._start[s] = self.actuators[name]
+        self._t = 0.0
+
+    def execute(self) -> None:
+        """Every limb tick while active: fade from the start pose into the trunk's row."""
+        target = self.config[self.source][self.row]
+        self._t += self.dt
+        fade_s = self.params.fade_s
+        if self._t >= fade_s:
+            self._out[...] = target
+        else:
+            f = 0.5 - 0.5 * np.cos(np.pi * self._t / fade_s)
+            np.multiply(target, f, out=self._out)
+            self._out += (1.0 - f) * self._start
+        for name, s in self.slices:
+            if s.stop - s.start == 1:
+                self.write(name, float(self._out[s.start]))
+            else:
+                self.write(name, self._out[s])
+
+
+@register_behavior("leg_gait")
+class LegGait(_Follow):
+    """Leg layer: apply the trunk gait's targets for this leg (inhibit it to kick)."""
+
+    writes: ClassVar[tuple[str, ...]] = ("leg_angle", "foot_angle", "leg_extension")
+    source = "leg_targets"
+    slices = (("leg_angle", slice(0, 3)), ("foot_angle", slice(3, 5)),
+              ("leg_extension", slice(5, 6)))
+
+
+@register_behavior("arm_gait")
+class ArmGait(_Follow):
+    """Arm layer: apply the trunk gait's targets for this arm (synchronous with the other leg)."""
+
+    writes: ClassVar[tuple[str, ...]] = ("arm_angle", "arm_extension")
+    source = "arm_targets"
+    slices = (("arm_angle", slice(0, 2)), ("arm_extension", slice(2, 3)))

@@ -1,0 +1,131 @@
+"""The gait engine's state: central clock, command ramp, fade-in; pure numpy, no framework.
+
+One :class:`GaitEngine` per robot computes, once per body-part instant, everything the limbs
+need: the trunk phase, the ramped and limited swing amplitudes a_Robot and the leg, arm and trunk
+targets of eqs (5)-(28). The gait behavior (behaviors/gait.py) wraps it in the trunk's layer;
+the walk benchmark's direct mode and the tests drive it without the framework.
+
+Design decisions:
+
+* **The clock is a function of simulated time**, phi_Trunk(t) = piCut(phi_0 + pi psi t). It runs
+  whether or not the gait is active (a clock in the trunk does not stop while the robot kicks),
+  so every consumer that evaluates it at the same instant agrees bit for bit and no phase has to
+  be handed around or re-synchronised after an inhibition.
+* **Command ramp in amplitude space.** The walking command v_Robot is turned into a target
+  a_Robot by eqs (3)-(4) (limited to the envelope), and the engine's a_Robot moves toward it by
+  at most ``ramp_*`` per second on each axis, then is limited to the envelope again (the ramp
+  path between two feasible commands may leave the diamond). Starting, stopping and reversing
+  therefore never need a stop.
+* **Fade-in from any pose.** On (re)activation the engine remembers the targets the limbs held
+  (the standing pose, or the end of a kick) and blends from them to the gait's output with a
+  weight that rises smoothly (a raised cosine) from 0 to 1 over ``fade_s``; a_Robot restarts at
+  0 so the first steps are steps in place. Nothing jumps when the gait takes over.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from behaviors.gait_equations import (
+    LEG_SIGN,
+    GaitConstants,
+    arm_trajectories,
+    leg_phases,
+    leg_trajectories,
+    limit_amplitudes,
+    swing_amplitudes,
+    trunk_phase,
+    velocity_of,
+)
+
+
+@dataclass(frozen=True)
+class RampLimits:
+    """How fast the swing amplitudes may change, rad (of a_Robot) per second, and the fade."""
+
+    ramp_r: float = 0.1
+    ramp_p: float = 0.25
+    ramp_y: float = 0.4
+    fade_s: float = 1.0
+    phi0: float = 0.0  # trunk phase at t = 0, rad
+
+
+class GaitEngine:
+    """Clock + ramp + fade + eqs (5)-(28) for two legs, two arms and the trunk joint.
+
+    Outputs (preallocated, updated in place by :meth:`step`):
+    ``legs[2, 6]`` = (leg roll, pitch, yaw, foot roll, pitch, gamma) for (left, right),
+    ``arms[2, 3]`` = (arm roll, pitch, extension), ``trunk_pitch`` (rad), ``phi_trunk`` (rad),
+    ``a`` (ramped a_Robot), ``velocity`` (the walking velocity a commands, times the fade).
+    """
+
+    def __init__(self, c: GaitConstants, ramp: RampLimits | None = None):
+        self.c = c
+        self.ramp = ramp or RampLimits()
+        self._rate = np.array([self.ramp.ramp_r, self.ramp.ramp_p, self.ramp.ramp_y])
+        self.legs = np.zeros((2, 6))
+        self.arms = np.zeros((2, 3))
+        self.trunk_pitch = 0.0
+        self.phi_trunk = 0.0
+        self.a = np.zeros(3)
+        self.a_target = np.zeros(3)
+        self.velocity = np.zeros(3)
+        self.fade = 0.0
+        self._fade_t = 0.0
+        self._start_legs = np.zeros((2, 6))
+        self._start_arms = np.zeros((2, 3))
+        self._start_trunk = 0.0
+        self._step = np.zeros(3)
+
+    def start(self, legs: np.ndarray | None = None, arms: np.ndarray | None = None,
+              trunk_pitch: float = 0.0) -> None:
+        """(Re)start from the given pose (default: straight limbs) with a = 0 and fade = 0."""
+        self._start_legs[...] = 0.0 if legs is None else legs
+        self._start_arms[...] = 0.0 if arms is None else arms
+        self._start_trunk = float(trunk_pitch)
+        self.a[...] = 0.0
+        self.fade = 0.0
+        self._fade_t = 0.0
+
+    def step(self, t_s: float, dt_s: float, v_robot: np.ndarray) -> None:
+        """Advance by one body-part tick at time ``t_s`` toward the command ``v_robot``.
+
+        ``v_robot`` = (v_x m/s to the right, v_y m/s forward, v_theta rad/s to the left).
+        Non-finite commands raise ``ValueError`` (from :func:`limit_amplitudes`).
+        """
+        c = self.c
+        swing_amplitudes(v_robot, c, out=self.a_target)
+        np.subtract(self.a_target, self.a, out=self._step)
+        lim = self._rate * dt_s
+        np.clip(self._step, -lim, lim, out=self._step)
+        self.a += self._step
+        limit_amplitudes(self.a, c, out=self.a)
+
+        # weight 0 at the first tick after start(), 1 after fade_s: a raised cosine
+        x = self._fade_t / self.ramp.fade_s if self.ramp.fade_s > 0 else 1.0
+        f = 0.5 - 0.5 * math.cos(math.pi * x)
+        self.fade = f
+        self._fade_t = min(self._fade_t + dt_s, self.ramp.fade_s)
+
+        phi = float(trunk_phase(t_s, c.psi, self.ramp.phi0))
+        self.phi_trunk = phi
+        phis = leg_phases(phi)
+        leg, foot, gamma = leg_trajectories(phis, self.a, c, LEG_SIGN)
+        legs = self.legs
+        legs[:, 0:3] = leg
+        legs[:, 3:5] = foot
+        legs[:, 5] = gamma
+        self.arms[...] = arm_trajectories(phis, self.a, c)
+        trunk = c.trunk_pitch_0
+        if f < 1.0:
+            legs *= f
+            legs += (1.0 - f) * self._start_legs
+            self.arms *= f
+            self.arms += (1.0 - f) * self._start_arms
+            trunk = f * trunk + (1.0 - f) * self._start_trunk
+        self.trunk_pitch = trunk
+        self.velocity[...] = velocity_of(self.a, c)
+        self.velocity *= f
