@@ -1,0 +1,261 @@
+# Jupp, the 60 cm KidSize humanoid of S. Behnke, "Online Trajectory Generation for Omnidirectional
+# Biped Walking", ICRA 2006 ("paper" below). Every physical value has a unit and a source:
+#   paper      - stated in the paper (section III/IV)
+#   datasheet  - manufacturer's figure for the named part (as recalled where marked; not in the paper)
+#   chosen     - our choice, with the reason
+# The simulator (sim/) builds the MuJoCo model from this file with MjSpec; there is no robot XML.
+#
+# Frame and conventions (joint zero pose = straight legs and arms hanging, the paper's zero of
+# eqs (1)-(2)): x forward, y left, z up. Axes are given for the left side; `mirror: true` makes the
+# right twin by reflecting in the sagittal plane (an axis (x, y, z) becomes (-x, y, -z)), so on both
+# sides: leg/hip roll > 0 moves the leg outward, hip pitch > 0 moves the leg in front of the trunk,
+# thigh yaw > 0 turns the toe outward, knee < 0 bends the knee (theta_Knee = -2 acos(eta)), ankle
+# pitch > 0 lifts the toe, ankle roll > 0 lifts the outer edge of the foot; the hip roll, hip pitch
+# and thigh yaw axes meet in one point, and the ankle pitch and roll axes in another.
+
+robot:
+  name: jupp
+  kind: humanoid
+  height: 60 cm             # paper
+  mass: 2.3 kg              # paper (the segment masses below sum to it)
+  # hip-to-ankle length l of eq (3), thigh = shank (paper). chosen: reproduces eq (3) with the
+  # measured step: 9.14 cm at a_p = 0.25 gives l = 0.0914 / sin(0.25) = 0.369 m; 2.41 cm at
+  # a_r = 0.0625 gives 0.386 m.
+  leg_length: 37 cm
+  color: [0.22, 0.22, 0.26, 1.0]
+
+  servo_types:
+    S9152:                  # Futaba S9152: hip roll and pitch, knees, ankles, trunk
+      stall_torque: 200 Ncm   # paper
+      mass: 85 g              # paper
+      no_load_speed: 0.20 s/60deg  # datasheet (Futaba S9152 at 6 V), as recalled
+      control_rate: 300 Hz    # paper: "about 300 Hz for the digital servos"
+      full_duty_error: 3 deg  # chosen: digital servos drive full duty a few degrees off target
+      derivative_time: 2 ms   # chosen: a little D on the potentiometer rate
+      deadband: 0.1 deg       # chosen: ~1 us of pulse width, typical digital servo dead band
+      backlash: 0.3 deg       # chosen: small; the paper's extra ball bearings stiffen the hinges
+      armature: 2.0e-3 kgm2   # chosen: rotor ~5e-8 kgm2 reflected through a ~200:1 gearbox
+      friction: 3 Ncm         # chosen: gear friction, 1.5 % of stall torque
+    DS8811:                 # Graupner DS 8811: hip yaw (thigh) joints
+      stall_torque: 190 Ncm   # paper
+      mass: 66 g              # paper
+      no_load_speed: 0.12 s/60deg  # datasheet (DS 8811), as recalled
+      control_rate: 300 Hz    # chosen: a digital servo like the S9152
+      full_duty_error: 3 deg  # chosen: as S9152
+      derivative_time: 2 ms   # chosen: as S9152
+      deadband: 0.1 deg       # chosen: as S9152
+      backlash: 0.3 deg       # chosen: as S9152
+      armature: 1.5e-3 kgm2   # chosen: smaller, faster gearbox than the S9152
+      friction: 3 Ncm         # chosen: as S9152
+    SES640:                 # arms: shoulders and elbows
+      stall_torque: 64 Ncm    # paper
+      mass: 28 g              # paper
+      no_load_speed: 0.14 s/60deg  # chosen: typical for this class; no datasheet at hand
+      control_rate: 300 Hz    # chosen: treated as digital, one control rate for all servos
+      full_duty_error: 4 deg  # chosen: a softer small servo
+      derivative_time: 2 ms   # chosen: as S9152
+      deadband: 0.2 deg       # chosen: a cheaper servo's wider dead band
+      backlash: 0.5 deg       # chosen: small servo gears have more play
+      armature: 4.0e-4 kgm2   # chosen: small motor, ~150:1 gearbox
+      friction: 1 Ncm         # chosen: 1.5 % of stall torque
+
+  # Segments: one shape each (box: x y z extents; capsule/cylinder: radius, length along z),
+  # `pos` = the segment's origin (its joint) in the parent's frame at the zero pose, `geom_pos` =
+  # the shape's centre in the segment frame; the mass sits at the shape's centre. Masses are
+  # chosen so that servo masses (paper) sit where the servos are and the total is 2.3 kg; the upper
+  # body is kept low and light (chosen: walking stability, see paper-notes).
+  segments:
+    pelvis:                 # root; its origin is the hip point height, between the hips
+      parent: null
+      pos: 0 0 0 m
+      shape: box
+      size: 7 14 5 cm       # chosen
+      geom_pos: 0 0 2 cm
+      mass: 250 g           # chosen: two hip roll servos (2 x 85 g, paper) + pelvis plate
+    left_hip_block:         # between hip roll and hip pitch: the hip pitch servo
+      parent: pelvis
+      pos: 0 5 0 cm         # chosen: hip spacing 10 cm, fits a leg-roll sway of 0.12-0.2 rad
+      shape: box
+      size: 5 4 5 cm
+      geom_pos: 0 0 -1 cm
+      mass: 100 g           # paper: S9152 85 g, + bracket (chosen)
+      mirror: true
+    left_upper_thigh:       # between hip pitch and thigh yaw: the thigh yaw servo
+      parent: left_hip_block
+      pos: 0 0 0 m          # the three hip axes meet in one point
+      shape: box
+      size: 4 4.5 4 cm
+      geom_pos: 0 0 -4 cm
+      mass: 80 g            # paper: DS 8811 66 g, + bracket (chosen)
+      mirror: true
+    left_thigh:             # below the thigh yaw joint, down to the knee
+      parent: left_upper_thigh
+      pos: 0 0 0 m
+      shape: capsule
+      size: 2 8 cm          # radius, length
+      geom_pos: 0 0 -11 cm
+      mass: 120 g           # paper: knee S9152 85 g, + carbon (chosen)
+      mirror: true
+    left_shank:             # knee to ankle
+      parent: left_thigh
+      pos: 0 0 -18.5 cm     # thigh = shank = leg_length / 2 (paper: equal lengths)
+      shape: capsule
+      size: 2 12 cm
+      geom_pos: 0 0 -9 cm
+      mass: 170 g           # paper: ankle pitch S9152 85 g + microcontroller board in the shank
+      mirror: true
+    left_ankle_block:       # between ankle pitch and ankle roll: the ankle roll servo
+      parent: left_shank
+      pos: 0 0 -18.5 cm
+      shape: box
+      size: 4 4 3 cm
+      geom_pos: 0 0 0 m
+      mass: 90 g            # paper: S9152 85 g, + bracket (chosen)
+      mirror: true
+    left_foot:              # carbon composite foot plate (paper)
+      parent: left_ankle_block
+      pos: 0 0 0 m
+      shape: box
+      size: 14 7.5 1.2 cm   # chosen: long enough for 9 cm steps, narrow enough for a 3.5 cm gap
+      geom_pos: 2 0.5 -2.9 cm   # sole 3.5 cm below the ankle axis, 2 cm more toe than heel
+      mass: 60 g            # chosen
+      mirror: true
+    trunk:                  # chest above the trunk joint: Pocket PC 170 g (paper), battery, boards
+      parent: pelvis
+      pos: 0 0 4.5 cm
+      shape: box
+      size: 8 15 10 cm
+      geom_pos: 0 0 5 cm
+      mass: 470 g           # chosen: makes 2.3 kg in total; kept low (walking stability)
+    head:                   # lightweight foam (paper), with the compass module
+      parent: trunk
+      pos: 0 0 10 cm
+      shape: box
+      size: 5 5 5 cm        # chosen: head top at 60 cm (paper height)
+      geom_pos: 0 0 2.5 cm
+      mass: 60 g            # chosen
+    left_shoulder:          # between shoulder pitch and roll: the shoulder roll servo
+      parent: trunk
+      pos: 0 9 8.5 cm
+      shape: box
+      size: 3 2 3 cm
+      geom_pos: 0 1 0 cm
+      mass: 30 g            # paper: SES640 28 g
+      mirror: true
+    left_upper_arm:
+      parent: left_shoulder
+      pos: 0 1 0 cm
+      shape: capsule
+      size: 1.5 7 cm
+      geom_pos: 0 0 -5.5 cm
+      mass: 70 g            # paper: elbow SES640 28 g, + tube (chosen)
+      mirror: true
+    left_forearm:           # carbon composite sheet (paper)
+      parent: left_upper_arm
+      pos: 0 0 -11 cm
+      shape: capsule
+      size: 1.2 8 cm
+      geom_pos: 0 0 -5.5 cm
+      mass: 40 g            # chosen
+      mirror: true
+
+  # 19 joints (paper: 6 per leg, 3 per arm, 1 in the trunk). Ranges chosen: wide enough for
+  # walking, kicking and getting up (knee to -150 deg), within what the brackets allow.
+  joints:
+    left_thigh_yaw:   {segment: left_thigh,       axis: [0, 0, 1],  range: -30 45 deg,  servo: DS8811, mirror: true}
+    left_hip_roll:    {segment: left_hip_block,   axis: [1, 0, 0],  range: -25 60 deg,  servo: S9152,  mirror: true}
+    left_hip_pitch:   {segment: left_upper_thigh, axis: [0, -1, 0], range: -45 110 deg, servo: S9152,  mirror: true}
+    left_knee:        {segment: left_shank,       axis: [0, -1, 0], range: -150 2 deg,  servo: S9152,  mirror: true}
+    left_ankle_pitch: {segment: left_ankle_block, axis: [0, -1, 0], range: -70 70 deg,  servo: S9152,  mirror: true}
+    left_ankle_roll:  {segment: left_foot,        axis: [1, 0, 0],  range: -35 35 deg,  servo: S9152,  mirror: true}
+    # arms: shoulder pitch > 0 = arm in front of the trunk, roll > 0 = outward, elbow > 0 = forearm forward
+    left_shoulder_pitch: {segment: left_shoulder,  axis: [0, -1, 0], range: -180 180 deg, servo: SES640, mirror: true}
+    left_shoulder_roll:  {segment: left_upper_arm, axis: [1, 0, 0],  range: -10 150 deg,  servo: SES640, mirror: true}
+    left_elbow:          {segment: left_forearm,   axis: [0, -1, 0], range: -5 150 deg,   servo: SES640, mirror: true}
+    # trunk pitch > 0 = the chest leans forward
+    trunk_pitch:         {segment: trunk,          axis: [0, 1, 0],  range: -30 90 deg,   servo: S9152}
+
+  stand_pose: {}            # all zero: straight legs, arms hanging (the gait's gamma = 0 pose)
+
+  sensors:
+    joints:                 # potentiometers read by the HCS12 boards (paper)
+      rate: 180 Hz          # paper: the boards' 180 Hz cycle
+      latency: 6 ms         # chosen: one board cycle (rounded to 5 physics steps)
+      noise: 0.2 deg        # chosen
+      resolution: 0.3 deg   # chosen: 10-bit A/D over the potentiometer's travel
+      duty_noise: 0.05      # chosen: duty estimated from the signal's fine structure (paper)
+    accelerometer:          # ADXL203, dual axis, +-1.5 g (paper)
+      segment: trunk
+      pos: 0 0 4 cm
+      axes: [x, y]
+      range: 1.5 g0         # paper
+      noise: 0.02 m/s2      # chosen: datasheet noise density over ~50 Hz bandwidth, rounded up
+      rate: 180 Hz          # chosen: sampled in the board cycle
+      latency: 6 ms         # chosen
+    gyro:                   # ADXRS150 (+-150 deg/s) and ADXRS300 (+-300 deg/s) (paper)
+      segment: trunk
+      pos: 0 0 4 cm
+      axes: [x, y]          # chosen: roll rate on the 150, pitch rate (falls) on the 300
+      range: 150 300 300 deg/s
+      noise: 0.005 rad/s    # chosen: datasheet-like rate noise
+      rate: 180 Hz          # chosen
+      latency: 6 ms         # chosen
+    compass:                # compass module in the head, PWM output (paper)
+      segment: head
+      rate: 15 Hz           # chosen: PWM frame of a hobby compass module, ~65 ms
+      latency: 70 ms        # chosen: one PWM frame plus decoding
+      noise: 2 deg          # chosen
+    camera:                 # Fly-CAM CF 1.3M with ultra-wide-angle lens at the larynx (paper)
+      segment: trunk
+      pos: 4.5 0 9 cm       # paper: at the position of the larynx (front of the chest, top)
+      pitch: -15 deg        # chosen: tilted down so feet and horizon are both in view
+      # paper: about 112 x 150 deg. chosen: 112 horizontal, 150 vertical (portrait), which is what
+      # lets it see its own feet and objects above the horizon at the same time
+      fov: 112 150 deg
+      rate: 25 Hz           # chosen: frame rate of vision on the 520 MHz Pocket PC
+      latency: 80 ms        # chosen: capture plus vision
+      angle_noise: 2 deg    # chosen
+      distance_noise: 10 %  # chosen: distance from the image position of a wide-angle lens
+      max_distance: 5 m     # chosen: the ball is a few pixels beyond that
+      detection_probability: 0.95  # chosen
+
+world:
+  field:
+    # RoboCup Humanoid League KidSize field, rules of 2008-2009 (6 m x 4 m carpet area inside the
+    # lines, coloured goals 1.5 m wide, 0.9 m crossbar, 0.5 m deep, orange tennis ball); figures of
+    # the 2009 goals and ball as summarised in IEEE Xplore document 5420187, field size as recalled
+    # from the 2008/2009 rules. Jupp itself played the smaller 2005 field; see sim/world.py.
+    source: RoboCup Humanoid League rules 2009, KidSize
+    length: 6 m
+    width: 4 m
+    border: 0.7 m           # chosen: carpet beyond the lines
+    line_width: 5 cm
+    center_circle_diameter: 1.2 m
+    carpet:
+      friction: 1.0                  # chosen: felt-like carpet against a carbon sole
+      contact_time_constant: 20 ms   # chosen: compliant carpet (a few mm of sink)
+      contact_damping_ratio: 1.0     # chosen: critically damped, no bounce
+  goals:
+    width: 1.5 m
+    height: 0.9 m
+    depth: 0.5 m
+    post_diameter: 10 cm
+    wall_height: 0.4 m
+  ball:
+    radius: 3.3 cm          # rules: standard orange tennis ball (6.5-6.9 cm)
+    mass: 57 g              # ITF tennis ball 56-59.4 g
+    pos: 0.5 0 m            # chosen: half a metre in front of the robot
+    rolling_friction: 1.5 mm   # chosen: a ball rolled at 1 m/s stops within about 2 m on carpet
+    sliding_friction: 0.8   # chosen
+  robots:
+    - name: jupp
+      pos: 0 0 m
+      yaw: 0 deg
+
+run:
+  duration_s: 10
+  seed: 0
+  physics:
+    rate: 900 Hz            # chosen: 3 steps per 300 Hz servo tick, 5 per 180 Hz board cycle
+    integrator: implicitfast
+    solver_iterations: 50

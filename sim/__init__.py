@@ -1,0 +1,35 @@
+"""The simulated robot and world: MuJoCo model from robot files, servo and sensor models, field.
+
+Importing ``sim`` (the framework does, through the ``jupp.plugins`` entry point) only registers
+the schemas of the sections this package owns, ``robot``, ``world`` and ``run.physics``, so that
+``jupp check`` validates robot files without loading MuJoCo. The simulator itself is imported
+on first use: :func:`sim.loader.load_sim` builds a :class:`sim.backend.MujocoWorld` and one
+:class:`sim.backend.MujocoBackend` per robot from a composition file.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from framework.registry import SECTIONS, register_section
+from sim.schema import RobotSection
+from sim.world_schema import PhysicsSection, WorldSection
+
+_SECTIONS = (("robot", RobotSection), ("world", WorldSection), ("run.physics", PhysicsSection))
+for _name, _model in _SECTIONS:
+    if _name not in SECTIONS:
+        register_section(_name, _model)
+
+__all__ = ["MujocoBackend", "MujocoWorld", "load_sim"]
+
+
+def __getattr__(name: str) -> Any:  # lazy: keep `import sim` free of mujoco
+    if name in ("MujocoBackend", "MujocoWorld"):
+        from sim import backend
+
+        return getattr(backend, name)
+    if name == "load_sim":
+        from sim.loader import load_sim
+
+        return load_sim
+    raise AttributeError(name)

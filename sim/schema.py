@@ -1,0 +1,351 @@
+"""Schema of a robot file's ``robot:`` section (pydantic), registered with the framework.
+
+The robot section describes the machine, not its control: segments (rigid bodies with one shape
+and a mass each), joints (hinges between a segment and its parent, with axis, limits and the
+servo type that drives them), servo types (datasheet figures), sensors (what the real robot
+measures, with range, noise, rate and latency) and the standing pose. Control lives in the
+composition's ``agents:`` section; the world (field, ball, goals, other robots) in ``world:``
+(:mod:`sim.world_schema`).
+
+Design choices:
+
+- Every physical value is a string with a unit (:mod:`sim.units`), converted to SI here, so the
+  builder and the servo model work in SI only.
+- Segments form a tree through ``parent``; a segment moves relative to its parent through at
+  most one joint (``joints.<name>.segment``), or is welded to it. Hip roll, pitch and thigh yaw
+  are three joints whose axes meet at the hip point: three segments, the two inner ones small.
+- ``mirror: true`` on a ``left_*`` segment or joint creates the ``right_*`` twin by reflecting
+  the geometry in the sagittal (x-z) plane. A rotation axis is a pseudo-vector, so its mirror
+  image is (-x, y, -z): this is exactly what makes "leg roll > 0 = outward" and "leg yaw > 0 =
+  foot points outward" hold on both sides with the same formulas (eqs (1)-(2)).
+- Cross references (a joint's segment, a segment's parent, a servo type, the humanoid's
+  required joints, the totals of mass and height) are checked in :func:`semantic_issues`, which
+  returns key paths so the framework can point at the line.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    model_validator,
+)
+from pydantic_core import InitErrorDetails, PydanticCustomError
+
+from sim.units import parse_quantity, parse_vector
+
+
+def _q(dim: str) -> Any:
+    return BeforeValidator(lambda v: parse_quantity(v, dim))
+
+
+def _v(dim: str, n: int | None = None) -> Any:
+    return BeforeValidator(lambda v: parse_vector(v, dim, n))
+
+
+Length = Annotated[float, _q("length")]
+Mass = Annotated[float, _q("mass")]
+Angle = Annotated[float, _q("angle")]
+Torque = Annotated[float, _q("torque")]
+AngVel = Annotated[float, _q("angular_velocity")]
+Time = Annotated[float, _q("time")]
+Freq = Annotated[float, _q("frequency")]
+Accel = Annotated[float, _q("acceleration")]
+Inertia = Annotated[float, _q("inertia")]
+Ratio = Annotated[float, _q("ratio")]
+Vec3Length = Annotated[list[float], _v("length", 3)]
+Vec3Angle = Annotated[list[float], _v("angle", 3)]
+SizeLength = Annotated[list[float], _v("length")]
+RangeAngle = Annotated[list[float], _v("angle", 2)]
+Fov = Annotated[list[float], _v("angle", 2)]
+Vec3AngVel = Annotated[list[float], _v("angular_velocity", 3)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=False)
+
+
+class ServoType(Strict):
+    """A servo model's datasheet figures and its position controller (see :mod:`sim.servo`)."""
+
+    stall_torque: Torque = Field(gt=0)
+    no_load_speed: AngVel = Field(gt=0)
+    mass: Mass = Field(gt=0)
+    control_rate: Freq = Field(gt=0)
+    full_duty_error: Angle = Field(gt=0)
+    derivative_time: Time = Field(default=0.0, ge=0)
+    deadband: Angle = Field(default=0.0, ge=0)
+    backlash: Angle = Field(default=0.0, ge=0)
+    armature: Inertia = Field(ge=0)
+    friction: Torque = Field(default=0.0, ge=0)
+    source: str = ""
+
+
+class Segment(Strict):
+    """A rigid body with one collision/visual shape and a mass at the shape's centre."""
+
+    parent: str | None
+    pos: Vec3Length
+    shape: Literal["box", "capsule", "cylinder", "sphere"]
+    size: SizeLength
+    geom_pos: Vec3Length = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    mass: Mass = Field(gt=0)
+    color: list[float] = Field(default_factory=lambda: [0.6, 0.6, 0.65, 1.0])
+    mirror: bool = False
+
+    @model_validator(mode="after")
+    def _check_size(self) -> Segment:
+        need = {"box": 3, "capsule": 2, "cylinder": 2, "sphere": 1}[self.shape]
+        if len(self.size) != need:
+            raise ValueError(
+                f"a {self.shape} needs {need} size value(s) "
+                f"({'x y z extents' if need == 3 else 'radius length' if need == 2 else 'radius'}),"
+                f" found {len(self.size)}"
+            )
+        if any(s <= 0 for s in self.size):
+            raise ValueError(f"shape sizes must be positive, found {self.size}")
+        if len(self.color) != 4:
+            raise ValueError(f"color needs 4 values (r g b a), found {len(self.color)}")
+        return self
+
+
+class JointSpec(Strict):
+    """A hinge between ``segment`` and its parent, at the segment's origin, driven by a servo."""
+
+    segment: str
+    axis: list[float] = Field(min_length=3, max_length=3)
+    range: RangeAngle
+    servo: str
+    mirror: bool = False
+
+    @model_validator(mode="after")
+    def _check(self) -> JointSpec:
+        lo, hi = self.range
+        if not lo < hi:
+            raise ValueError(
+                f"range must be 'min max' with min < max, found {lo:.4g} >= {hi:.4g} rad"
+            )
+        if math.sqrt(sum(a * a for a in self.axis)) < 1e-9:
+            raise ValueError("axis must be a non-zero vector")
+        return self
+
+
+class NoisySensor(Strict):
+    """Common sensor timing: sampled at ``rate``, delivered ``latency`` later."""
+
+    rate: Freq = Field(gt=0)
+    latency: Time = Field(default=0.0, ge=0)
+
+
+class JointSensors(NoisySensor):
+    """Potentiometer readings and the duty estimate of Jupp's microcontrollers."""
+
+    noise: Angle = Field(ge=0)
+    resolution: Angle = Field(default=0.0, ge=0)
+    duty_noise: float = Field(default=0.0, ge=0)
+
+
+class Accelerometer(NoisySensor):
+    segment: str
+    pos: Vec3Length
+    axes: list[Literal["x", "y", "z"]]
+    range: Accel = Field(gt=0)
+    noise: Accel = Field(ge=0)
+
+
+class Gyro(NoisySensor):
+    segment: str
+    pos: Vec3Length
+    range: Vec3AngVel
+    noise: AngVel = Field(ge=0)
+    axes: list[Literal["x", "y", "z"]]
+
+
+class Compass(NoisySensor):
+    segment: str
+    noise: Angle = Field(ge=0)
+
+
+class CameraSpec(NoisySensor):
+    """Perception of field objects: which lie inside the field of view, at what angle/distance."""
+
+    segment: str
+    pos: Vec3Length
+    pitch: Angle
+    fov: Fov  # horizontal, vertical
+    angle_noise: Angle = Field(ge=0)
+    distance_noise: Ratio = Field(ge=0)
+    max_distance: Length = Field(gt=0)
+    detection_probability: float = Field(default=1.0, ge=0, le=1)
+
+
+class Sensors(Strict):
+    joints: JointSensors
+    accelerometer: Accelerometer
+    gyro: Gyro
+    compass: Compass
+    camera: CameraSpec
+
+
+class RobotSection(Strict):
+    """The ``robot:`` section of a robot file."""
+
+    name: str
+    kind: Literal["humanoid"] = "humanoid"
+    height: Length = Field(gt=0)
+    mass: Mass = Field(gt=0)
+    leg_length: Length = Field(gt=0)
+    servo_types: dict[str, ServoType] = Field(min_length=1)
+    segments: dict[str, Segment] = Field(min_length=1)
+    joints: dict[str, JointSpec] = Field(min_length=1)
+    sensors: Sensors
+    stand_pose: dict[str, Angle] = Field(default_factory=dict)
+    color: list[float] = Field(default_factory=lambda: [0.25, 0.25, 0.3, 1.0])
+
+    @model_validator(mode="after")
+    def _semantics(self) -> RobotSection:
+        issues = semantic_issues(self)
+        if issues:
+            raise ValidationError.from_exception_data("robot", [
+                InitErrorDetails(
+                    type=PydanticCustomError("robot_semantics", expected), loc=path, input=found
+                )
+                for path, expected, found in issues
+            ])
+        return self
+
+
+# The joints every humanoid robot file must define (the agents and the leg interface use them).
+# leg order = agents.leg_interface.LEG_JOINTS (thigh yaw first), the issue's listing order
+LEG_JOINTS = ("thigh_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "elbow")
+HUMANOID_JOINTS: tuple[str, ...] = (
+    *(f"left_{j}" for j in LEG_JOINTS),
+    *(f"right_{j}" for j in LEG_JOINTS),
+    *(f"left_{j}" for j in ARM_JOINTS),
+    *(f"right_{j}" for j in ARM_JOINTS),
+    "trunk_pitch",
+)
+
+
+def mirror_name(name: str) -> str:
+    return "right_" + name[len("left_"):]
+
+
+def expand_mirrors(section: RobotSection) -> tuple[dict[str, Segment], dict[str, JointSpec]]:
+    """Segments and joints with every ``mirror: true`` twin added (right side from left side)."""
+    segs: dict[str, Segment] = {}
+    for name, s in section.segments.items():
+        segs[name] = s
+        if s.mirror:
+            parent = s.parent
+            if parent is not None and parent.startswith("left_"):
+                parent = mirror_name(parent)
+            segs[mirror_name(name)] = s.model_copy(update={
+                "parent": parent,
+                "pos": [s.pos[0], -s.pos[1], s.pos[2]],
+                "geom_pos": [s.geom_pos[0], -s.geom_pos[1], s.geom_pos[2]],
+                "mirror": False,
+            })
+    joints: dict[str, JointSpec] = {}
+    for name, j in section.joints.items():
+        joints[name] = j
+        if j.mirror:
+            seg = mirror_name(j.segment) if j.segment.startswith("left_") else j.segment
+            joints[mirror_name(name)] = j.model_copy(update={
+                "segment": seg, "axis": [-j.axis[0], j.axis[1], -j.axis[2]], "mirror": False,
+            })
+    return segs, joints
+
+
+Problem = tuple[tuple[str | int, ...], str, object]
+
+
+def semantic_issues(section: RobotSection) -> list[Problem]:
+    """Cross-reference problems as (key path inside ``robot``, expected, found); empty = valid."""
+    from framework.errors import closest
+
+    out: list[Problem] = []
+
+    def hint(name: str, names: object) -> str:
+        best = closest(name, names)  # type: ignore[arg-type]
+        return f" (did you mean {best!r}?)" if best else ""
+
+    for table, items in (("segments", section.segments), ("joints", section.joints)):
+        for name, item in items.items():
+            if item.mirror and not name.startswith("left_"):
+                out.append(((table, name, "mirror"),
+                            "mirror: true only on a name starting 'left_'", name))
+    segs, joints = expand_mirrors(section)
+    roots = [n for n, s in segs.items() if s.parent is None]
+    if len(roots) != 1:
+        out.append((("segments",), "exactly one root segment (parent: null)", f"roots {roots}"))
+    for name, s in segs.items():
+        if s.parent is not None and s.parent not in segs:
+            out.append(((*_origin(section, "segments", name), "parent"),
+                        "the name of a segment in robot.segments" + hint(s.parent, segs), s.parent))
+    for name in segs:  # cycles: walk up from every segment
+        seen = {name}
+        p = segs[name].parent
+        while p is not None and p in segs:
+            if p in seen:
+                out.append((("segments", name, "parent"), "a parent chain that ends at the root",
+                            f"a cycle through {name!r}"))
+                break
+            seen.add(p)
+            p = segs[p].parent
+    moved: dict[str, str] = {}
+    for name, j in joints.items():
+        path = _origin(section, "joints", name)
+        if j.segment not in segs:
+            out.append(((*path, "segment"), "the segment the joint moves, a name in "
+                        "robot.segments" + hint(j.segment, segs), j.segment))
+        elif segs[j.segment].parent is None:
+            out.append(((*path, "segment"), "a segment with a parent (the root cannot carry a "
+                        "joint)", j.segment))
+        elif j.segment in moved:
+            out.append(((*path, "segment"), f"a segment no other joint moves (joint "
+                        f"{moved[j.segment]!r} already moves it)", j.segment))
+        else:
+            moved[j.segment] = name
+        if j.servo not in section.servo_types:
+            known = ", ".join(sorted(section.servo_types))
+            out.append(((*path, "servo"), f"a servo type of robot.servo_types ({known})"
+                        + hint(j.servo, section.servo_types), j.servo))
+    if section.kind == "humanoid":
+        missing = [n for n in HUMANOID_JOINTS if n not in joints]
+        if missing:
+            out.append((("joints",), f"the 19 joints of a humanoid ({', '.join(HUMANOID_JOINTS)})",
+                        f"missing {', '.join(missing)}"))
+    for jname, q in section.stand_pose.items():
+        if jname not in joints:
+            out.append((("stand_pose", jname), "a joint name" + hint(jname, joints), jname))
+        else:
+            lo, hi = joints[jname].range
+            if not lo <= q <= hi:
+                out.append((("stand_pose", jname), f"an angle inside the joint range "
+                            f"[{lo:.3f}, {hi:.3f}] rad", f"{q:.3f} rad"))
+    for key in ("accelerometer", "gyro", "compass", "camera"):
+        seg = getattr(section.sensors, key).segment
+        if seg not in segs:
+            out.append((("sensors", key, "segment"), "a segment name" + hint(seg, segs), seg))
+    total = sum(s.mass for s in segs.values())
+    if abs(total - section.mass) > 0.02 * section.mass:
+        out.append((("mass",), f"the sum of the segment masses ({total:.3f} kg) within 2 %",
+                    f"{section.mass:.3f} kg"))
+    return out
+
+
+def _origin(section: RobotSection, table: str, name: str) -> tuple[str, str]:
+    """The key path a (possibly mirrored) entry was written under."""
+    items = section.segments if table == "segments" else section.joints
+    if name in items:
+        return (table, name)
+    left = "left_" + name[len("right_"):] if name.startswith("right_") else name
+    return (table, left)

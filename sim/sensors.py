@@ -1,0 +1,148 @@
+"""Sensor models: what Jupp measures, with range, noise, rate and latency from the robot file.
+
+Every sensor is sampled on its own period, a whole number of physics steps (the file's rate is
+rounded to the nearest divisor of the physics rate; the effective rate is reported), noise is
+added and the range saturated at sampling time, and the sample is delivered ``latency`` later:
+:meth:`SampledSignal.latest` returns the newest sample taken at or before ``now - latency``. All
+randomness comes from one seeded ``numpy.random.Generator`` per sensor (spawned from the run's
+seed), so adding a sensor never changes another sensor's noise, and a run repeats bit for bit.
+
+The models (``robot.sensors`` in the robot file):
+
+- **joints**: potentiometer position (noise, ADC resolution) and the motor duty estimate.
+- **accelerometer** (ADXL203, dual axis): specific force in the trunk frame, from MuJoCo's
+  accelerometer at the IMU site, so it reads +g upward when standing. Axes not in ``axes`` hold
+  the model value but are flagged unavailable (``SensorFrame.accel_available``).
+- **gyro** (ADXRS150/300): angular rate in the trunk frame; per-axis range.
+- **compass**: heading of its segment's forward axis in the horizontal plane, measured from
+  magnetic north (``world.magnetic_north`` is north's direction in field coordinates).
+- **camera**: perception of the field objects (ball, both goals, other robots) whose centre
+  lies inside the wide-angle field of view (horizontal x vertical about the optical axis,
+  pitched by ``pitch``) and within ``max_distance``; each becomes a
+  :class:`framework.backend.Detection` with egocentric bearing (counter-clockwise from the
+  trunk's heading) and ground distance from the camera, with angle noise (std) and relative
+  distance noise, detected with ``detection_probability``. Occlusion is not modelled.
+
+MuJoCo computes sensor values in the forward pass at the start of a step, so a value read
+after ``mj_step`` describes the state one physics step (1.1 ms at 900 Hz) earlier; that step is
+part of the configured latency, not added to it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from framework.backend import Detection
+
+
+class SampledSignal:
+    """A vector sampled every ``period_steps`` and delivered ``latency_steps`` later."""
+
+    def __init__(self, dim: int, period_steps: int, latency_steps: int):
+        self.period = max(1, int(period_steps))
+        self.latency = max(0, int(latency_steps))
+        self.size = self.latency // self.period + 2
+        self.buf = np.zeros((self.size, dim))
+        self.step = np.full(self.size, -1, np.int64)
+        self.count = 0
+
+    def reset(self) -> None:
+        self.buf[:] = 0.0
+        self.step[:] = -1
+        self.count = 0
+
+    def due(self, step: int) -> bool:
+        return step % self.period == 0
+
+    def slot(self, step: int) -> np.ndarray:
+        """The buffer row to fill with the sample taken at ``step``."""
+        i = (step // self.period) % self.size
+        self.step[i] = step
+        self.count += 1
+        return self.buf[i]
+
+    def latest(self, step_now: int) -> np.ndarray | None:
+        """The newest sample taken at or before ``step_now - latency`` (None before the first)."""
+        s = step_now - self.latency
+        if s < 0:
+            return None
+        i = (s // self.period) % self.size
+        return self.buf[i] if self.step[i] >= 0 else None
+
+    def latest_step(self, step_now: int) -> int:
+        s = step_now - self.latency
+        if s < 0:
+            return -1
+        return int(self.step[(s // self.period) % self.size])
+
+
+def steps_for(rate_hz: float, physics_rate_hz: float) -> int:
+    """A sensor period in whole physics steps (at least one)."""
+    return max(1, round(physics_rate_hz / rate_hz))
+
+
+def wrap_angle(a: float) -> float:
+    """An angle in (-pi, pi]."""
+    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+
+
+class Camera:
+    """Field-object perception of one robot's camera (see module docstring)."""
+
+    def __init__(self, spec, physics_rate: float, rng: np.random.Generator):
+        self.spec = spec
+        self.rng = rng
+        self.period = steps_for(spec.rate, physics_rate)
+        self.latency = round(spec.latency * physics_rate)
+        self.half_h = spec.fov[0] / 2
+        self.half_v = spec.fov[1] / 2
+        cp, sp = math.cos(spec.pitch), math.sin(spec.pitch)
+        # optical axis and the camera's "up", in the camera segment's frame
+        self.axis = np.array([cp, 0.0, sp])
+        self.up = np.array([-sp, 0.0, cp])
+        # frames in flight: (capture step, detections) oldest first; bounded by latency/period
+        self._frames: list[tuple[int, list[Detection]]] = []
+        self.delivered: list[Detection] = []
+        self._d = np.zeros(3)
+        self._ds = np.zeros(3)
+
+    def reset(self) -> None:
+        self._frames.clear()
+        self.delivered = []
+
+    def capture(self, step: int, dt: float, cam_pos: np.ndarray, cam_mat: np.ndarray,
+                heading: float, objects: list[tuple[str, np.ndarray]]) -> None:
+        """Take one image at ``step``: which objects are in view, with noise."""
+        sp = self.spec
+        dets: list[Detection] = []
+        t = step * dt
+        R = cam_mat.reshape(3, 3)
+        for kind, pos in objects:
+            np.subtract(pos, cam_pos, out=self._d)
+            ground = math.hypot(self._d[0], self._d[1])
+            if ground > sp.max_distance:
+                continue
+            np.dot(R.T, self._d, out=self._ds)
+            fwd = float(self.axis @ self._ds)
+            if fwd <= 0.0:
+                continue
+            h = math.atan2(self._ds[1], fwd)
+            v = math.atan2(float(self.up @ self._ds), fwd)
+            if abs(h) > self.half_h or abs(v) > self.half_v:
+                continue
+            # draw noise for every visible object in a fixed order (determinism)
+            u, na, nd = self.rng.random(), self.rng.standard_normal(), self.rng.standard_normal()
+            if u >= sp.detection_probability:
+                continue
+            bearing = wrap_angle(math.atan2(self._d[1], self._d[0]) - heading + sp.angle_noise * na)
+            dist = max(0.0, ground * (1.0 + sp.distance_noise * nd))
+            dets.append(Detection(kind=kind, angle_rad=bearing, distance_m=dist, t_s=t))
+        self._frames.append((step, dets))
+
+    def deliver(self, step_now: int) -> list[Detection]:
+        """Detections of the newest image whose latency has elapsed (kept until a newer one)."""
+        while self._frames and self._frames[0][0] + self.latency <= step_now:
+            self.delivered = self._frames.pop(0)[1]
+        return self.delivered

@@ -1,0 +1,156 @@
+"""Digital position servos (Futaba S9152, DS 8811, SES640) as a batched, discrete-time model.
+
+What a hobby digital servo does, and how each part is modelled:
+
+- **Position controller at ~300 Hz** (the servo's own microcontroller; paper, section V). Every
+  control period the servo reads its potentiometer and sets the motor duty
+  ``u = clip(Kp * e - Kd * qdot, -1, 1)``, ``e = target - position`` minus a dead band.
+  ``Kp = 1 / full_duty_error``: the error at which the servo drives full duty (a few degrees on
+  digital servos, which is what makes them stiff). ``Kd = Kp * derivative_time``. The duty is
+  held (zero-order hold) until the next control tick; MuJoCo steps ``nstep`` times in between.
+- **Torque limit**: motor torque ``u * stall_torque`` (datasheet stall torque), clamped again by
+  the actuator's force range.
+- **Speed limit from back-EMF**: a DC motor's torque falls linearly with speed,
+  ``tau = stall * (u - qdot / no_load_speed)``. The ``- stall / no_load_speed * qdot`` part is a
+  viscous term that exists continuously (it is electrical, not part of the digital loop), so it
+  is the joint's damping in the MuJoCo model, integrated implicitly and stable at any stiffness.
+  At full duty the joint therefore saturates at the datasheet no-load speed; under load slower.
+  When a servo is relaxed the H-bridge is open: no drive torque and no back-EMF braking, so the
+  damping of relaxed joints is set to zero (only gear friction remains).
+- **Backlash** (optional, per servo type): the gear play is a play operator between the output
+  shaft and the controller's position: within +-backlash/2 the output moves without the
+  controller noticing, so the output can wobble freely by the play.
+- **Duty reported** as Jupp's microcontrollers estimate it from the potentiometer signal: the
+  held duty ``u`` in -1..1 (noise is added by the sensor model).
+
+All servos of all robots in a world are one :class:`ServoBank`: one numpy expression per control
+tick, no Python loop over joints, no allocation per tick (buffers preallocated, ``out=``).
+Servo types with different control rates form groups, each updated on its own period.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from sim.model import BuiltWorld
+
+
+@dataclass
+class _Group:
+    """Servos sharing one control period (in physics steps)."""
+
+    period_steps: int
+    idx: np.ndarray  # indices into the bank's arrays
+
+
+class ServoBank:
+    """Every servo of a built world, in the order robot 0's joints, robot 1's joints, ...
+
+    ``offsets[r]`` is where robot r's joints start; :class:`sim.backend.MujocoBackend` views its
+    slice of ``target``, ``relaxed`` and ``duty``.
+    """
+
+    def __init__(self, built: BuiltWorld):
+        model = built.model
+        self.model = model
+        rate = built.physics.rate
+        qadr, dadr, act, stall, kp, kd, dead, play, emf, period = ([] for _ in range(10))
+        self.offsets: list[int] = []
+        for lay in built.robots:
+            self.offsets.append(len(qadr))
+            for i, jname in enumerate(lay.joint_names):
+                st = lay.section.servo_types[lay.servo_types[i]]
+                qadr.append(lay.qpos_adr[i])
+                dadr.append(lay.dof_adr[i])
+                act.append(lay.actuator_ids[i])
+                stall.append(st.stall_torque)
+                kp.append(1.0 / st.full_duty_error)
+                kd.append(st.derivative_time / st.full_duty_error)
+                dead.append(st.deadband)
+                play.append(st.backlash / 2)
+                emf.append(st.stall_torque / st.no_load_speed)
+                steps = rate / st.control_rate
+                if abs(steps - round(steps)) > 1e-6 or round(steps) < 1:
+                    raise ValueError(
+                        f"servo type {lay.servo_types[i]!r} of joint {jname!r}: control rate "
+                        f"{st.control_rate:g} Hz must divide the physics rate {rate:g} Hz "
+                        "(run.physics.rate) into whole steps"
+                    )
+                period.append(round(steps))
+        self.n = len(qadr)
+        self.qpos_adr = np.array(qadr, np.int64)
+        self.dof_adr = np.array(dadr, np.int64)
+        self.act_id = np.array(act, np.int64)
+        self.stall = np.array(stall)
+        self.kp = np.array(kp)
+        self.kd = np.array(kd)
+        self.deadband = np.array(dead)
+        self.half_play = np.array(play)
+        self.back_emf = np.array(emf)
+        self.has_play = bool(np.any(self.half_play > 0))
+        period_a = np.array(period, np.int64)
+        self.groups = [_Group(int(p), np.flatnonzero(period_a == p)) for p in np.unique(period_a)]
+        self.single_group = len(self.groups) == 1
+        self.target = np.zeros(self.n)
+        self.relaxed = np.zeros(self.n, dtype=bool)
+        self.duty = np.zeros(self.n)
+        self.motor_pos = np.zeros(self.n)  # controller-side position (differs by the play)
+        self.updates = 0
+        self._q = np.zeros(self.n)
+        self._v = np.zeros(self.n)
+        self._e = np.zeros(self.n)
+        self._tmp = np.zeros(self.n)
+
+    def reset(self, data: mujoco.MjData, targets: np.ndarray) -> None:
+        """Targets = given pose, duty 0, all servos powered; back-EMF damping restored."""
+        self.target[:] = targets
+        self.relaxed[:] = False
+        self.duty[:] = 0.0
+        np.take(data.qpos, self.qpos_adr, out=self.motor_pos)
+        self.model.dof_damping[self.dof_adr] = self.back_emf
+        self.updates = 0
+
+    def apply_relaxed(self) -> None:
+        """Propagate ``relaxed`` to the model: no back-EMF braking on an open H-bridge."""
+        self.model.dof_damping[self.dof_adr] = np.where(self.relaxed, 0.0, self.back_emf)
+
+    def next_update(self, step: int) -> int:
+        """The first physics step >= ``step`` at which some servo group runs its controller."""
+        return min(-(-step // g.period_steps) * g.period_steps for g in self.groups)
+
+    def update(self, data: mujoco.MjData, step: int) -> None:
+        """Run the controllers due at physics step ``step`` and write the held torques."""
+        q, v, e, tmp = self._q, self._v, self._e, self._tmp
+        np.take(data.qpos, self.qpos_adr, out=q)
+        np.take(data.qvel, self.dof_adr, out=v)
+        if self.has_play:
+            # play operator: the controller's position follows the output only beyond the play
+            np.subtract(q, self.half_play, out=tmp)
+            np.maximum(self.motor_pos, tmp, out=self.motor_pos)
+            np.add(q, self.half_play, out=tmp)
+            np.minimum(self.motor_pos, tmp, out=self.motor_pos)
+            np.subtract(self.target, self.motor_pos, out=e)
+        else:
+            np.subtract(self.target, q, out=e)
+        # dead band: no reaction to errors smaller than the band
+        np.abs(e, out=tmp)
+        np.subtract(tmp, self.deadband, out=tmp)
+        np.maximum(tmp, 0.0, out=tmp)
+        np.copysign(tmp, e, out=e)
+        np.multiply(self.kp, e, out=tmp)
+        np.multiply(self.kd, v, out=e)
+        np.subtract(tmp, e, out=tmp)
+        np.clip(tmp, -1.0, 1.0, out=tmp)
+        tmp[self.relaxed] = 0.0
+        if self.single_group:
+            self.duty[:] = tmp
+        else:
+            for g in self.groups:
+                if step % g.period_steps == 0:
+                    self.duty[g.idx] = tmp[g.idx]
+        np.multiply(self.duty, self.stall, out=tmp)
+        data.ctrl[self.act_id] = tmp
+        self.updates += 1

@@ -1,0 +1,101 @@
+"""Schema of the ``world:`` section (field, goals, ball, robots) and of ``run.physics``.
+
+Field dimensions default to the RoboCup Humanoid League KidSize field of the rules editions that
+Jupp's successors played under with coloured goals (see robots/jupp.yaml, ``world.field.source``
+for the exact edition and figures); a composition may override any of them. Several robots share
+one world: ``world.robots`` lists instances, each with a name, a robot file (default: the robot of
+this composition), a pose on the field and a posture to start in.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+from sim.units import parse_quantity, parse_vector
+
+
+def _q(dim: str) -> Any:
+    return BeforeValidator(lambda v: parse_quantity(v, dim))
+
+
+def _v(dim: str, n: int | None = None) -> Any:
+    return BeforeValidator(lambda v: parse_vector(v, dim, n))
+
+
+Length = Annotated[float, _q("length")]
+Mass = Annotated[float, _q("mass")]
+Angle = Annotated[float, _q("angle")]
+Time = Annotated[float, _q("time")]
+Freq = Annotated[float, _q("frequency")]
+Vec2Length = Annotated[list[float], _v("length", 2)]
+Vec3Length = Annotated[list[float], _v("length", 3)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Carpet(Strict):
+    """Carpet contact: friction and a soft, damped contact (MuJoCo solref/solimp)."""
+
+    friction: float = Field(default=1.0, gt=0)
+    contact_time_constant: Time = Field(default=0.02, gt=0)
+    contact_damping_ratio: float = Field(default=1.0, gt=0)
+    color: list[float] = Field(default_factory=lambda: [0.1, 0.45, 0.15, 1.0])
+
+
+class FieldSpec(Strict):
+    length: Length = Field(default=6.0, gt=0)
+    width: Length = Field(default=4.0, gt=0)
+    border: Length = Field(default=0.7, ge=0)
+    line_width: Length = Field(default=0.05, gt=0)
+    center_circle_diameter: Length = Field(default=1.2, gt=0)
+    source: str = ""
+    carpet: Carpet = Field(default_factory=Carpet)
+
+
+class GoalSpec(Strict):
+    width: Length = Field(default=1.5, gt=0)
+    height: Length = Field(default=0.9, gt=0)
+    depth: Length = Field(default=0.5, gt=0)
+    post_diameter: Length = Field(default=0.1, gt=0)
+    wall_height: Length = Field(default=0.4, gt=0)
+    colors: dict[Literal["yellow", "blue"], list[float]] = Field(
+        default_factory=lambda: {"yellow": [0.95, 0.85, 0.1, 1.0], "blue": [0.1, 0.3, 0.9, 1.0]}
+    )
+
+
+class BallSpec(Strict):
+    radius: Length = Field(default=0.0325, gt=0)
+    mass: Mass = Field(default=0.057, gt=0)
+    pos: Vec2Length = Field(default_factory=lambda: [0.5, 0.0])
+    rolling_friction: Length = Field(default=0.0015, ge=0)
+    sliding_friction: float = Field(default=0.8, gt=0)
+    color: list[float] = Field(default_factory=lambda: [1.0, 0.45, 0.0, 1.0])
+
+
+class RobotInstance(Strict):
+    name: str
+    file: str | None = None
+    pos: Vec2Length = Field(default_factory=lambda: [0.0, 0.0])
+    yaw: Angle = 0.0
+    posture: Literal["standing", "face_down", "face_up"] = "standing"
+
+
+class WorldSection(Strict):
+    field: FieldSpec = Field(default_factory=FieldSpec)
+    goals: GoalSpec = Field(default_factory=GoalSpec)
+    ball: BallSpec | None = Field(default_factory=BallSpec)
+    robots: list[RobotInstance] = Field(default_factory=list)
+    magnetic_north: Angle = 0.0
+
+
+class PhysicsSection(Strict):
+    """``run.physics``: the physics step and solver (the servo loop must be a whole multiple)."""
+
+    rate: Freq = Field(default=900.0, gt=0)
+    integrator: Literal["implicitfast", "implicit", "euler", "rk4"] = "implicitfast"
+    solver_iterations: int = Field(default=50, gt=0)
+    cone: Literal["pyramidal", "elliptic"] = "pyramidal"
