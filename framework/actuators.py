@@ -1,0 +1,131 @@
+"""Actuator ports: collect a tick's writes and arbitrate them.
+
+Each actuator of a layer that at least one behavior may write gets a port. ``write(value,
+activation, priority)`` is called from ``Behavior.write`` during ``execute``; after all executes
+the layer calls ``resolve()``, which stores the arbitrated value into the layer's actuator dict
+and clears the port. A port nobody wrote leaves the value unchanged (an actuator keeps its last
+value).
+
+Exactness: a single write is stored as written (no ``a * v / a`` rounding), so a layer with one
+writer per actuator passes values through bit for bit. The hot path allocates nothing: scalars
+are accumulated as Python floats, arrays in preallocated buffers.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from framework.values import ActuatorSpec
+
+
+class WeightedScalarPort:
+    """Activation-weighted mean of scalar writes."""
+
+    __slots__ = ("first", "n", "name", "sw", "swv", "values")
+
+    def __init__(self, values: dict[str, Any], name: str):
+        self.values, self.name = values, name
+        self.n, self.sw, self.swv, self.first = 0, 0.0, 0.0, 0.0
+
+    def write(self, value: Any, a: float, priority: int) -> None:
+        v = float(value)
+        if self.n == 0:
+            self.first, self.sw, self.swv = v, a, a * v
+        else:
+            self.sw += a
+            self.swv += a * v
+        self.n += 1
+
+    def resolve(self) -> None:
+        n = self.n
+        if n:
+            self.values[self.name] = self.first if n == 1 else self.swv / self.sw
+            self.n = 0
+
+
+class WeightedArrayPort:
+    """Activation-weighted mean of array writes (preallocated buffers)."""
+
+    __slots__ = ("a0", "acc", "first", "n", "sw", "target", "tmp")
+
+    def __init__(self, target: np.ndarray):
+        self.target = target
+        self.first = np.zeros_like(target)
+        self.acc = np.zeros_like(target)
+        self.tmp = np.zeros_like(target)
+        self.n, self.sw, self.a0 = 0, 0.0, 0.0
+
+    def write(self, value: Any, a: float, priority: int) -> None:
+        if self.n == 0:
+            self.first[...] = value
+            self.a0 = self.sw = a
+        else:
+            if self.n == 1:
+                np.multiply(self.first, self.a0, out=self.acc)
+            np.multiply(value, a, out=self.tmp)
+            self.acc += self.tmp
+            self.sw += a
+        self.n += 1
+
+    def resolve(self) -> None:
+        n = self.n
+        if n:
+            if n == 1:
+                self.target[...] = self.first
+            else:
+                np.divide(self.acc, self.sw, out=self.target)
+            self.n = 0
+
+
+class PriorityScalarPort:
+    """Highest activation wins; ties by higher declared priority, then earlier writer."""
+
+    __slots__ = ("best", "best_a", "best_p", "kind", "n", "name", "values")
+
+    def __init__(self, values: dict[str, Any], name: str):
+        self.values, self.name = values, name
+        self.kind = type(values[name])
+        self.n, self.best, self.best_a, self.best_p = 0, None, -1.0, 0
+
+    def write(self, value: Any, a: float, priority: int) -> None:
+        if self.n == 0 or a > self.best_a or (a == self.best_a and priority > self.best_p):
+            self.best, self.best_a, self.best_p = value, a, priority
+        self.n += 1
+
+    def resolve(self) -> None:
+        if self.n:
+            self.values[self.name] = self.kind(self.best)
+            self.n = 0
+
+
+class PriorityArrayPort:
+    """Priority arbitration for array actuators (the winning write is copied)."""
+
+    __slots__ = ("best", "best_a", "best_p", "n", "target")
+
+    def __init__(self, target: np.ndarray):
+        self.target = target
+        self.best = np.zeros_like(target)
+        self.n, self.best_a, self.best_p = 0, -1.0, 0
+
+    def write(self, value: Any, a: float, priority: int) -> None:
+        if self.n == 0 or a > self.best_a or (a == self.best_a and priority > self.best_p):
+            self.best[...] = value
+            self.best_a, self.best_p = a, priority
+        self.n += 1
+
+    def resolve(self) -> None:
+        if self.n:
+            self.target[...] = self.best
+            self.n = 0
+
+
+def make_port(values: dict[str, Any], name: str, spec: ActuatorSpec) -> Any:
+    """The port for one actuator of a layer (storage ``values[name]`` already allocated)."""
+    cur = values[name]
+    weighted = spec.resolved_arbitration() == "weighted"
+    if isinstance(cur, np.ndarray):
+        return WeightedArrayPort(cur) if weighted else PriorityArrayPort(cur)
+    return WeightedScalarPort(values, name) if weighted else PriorityScalarPort(values, name)

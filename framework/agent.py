@@ -1,0 +1,176 @@
+"""Agents: the nodes of the control hierarchy, each owning one layer.
+
+An agent kind is a class registered with ``@register_agent_kind(name)``. It declares default
+sensors and actuators (``sensors``/``actuators`` class dicts of :class:`ValueSpec`), typed
+``Params`` validated from YAML, and two optional hooks around its layer:
+
+``sense()``
+    sense phase, first thing of every tick: fill the kind's own sensors, e.g. from
+    ``self.frame`` (the backend's :class:`SensorFrame`) or from children's values.
+``actuate()``
+    act phase, last thing of every tick, after arbitration: the kinematic interface, e.g. a leg
+    turns its leg-interface actuators into its joints' per-child targets, a joint group writes
+    ``self.backend.write_joint_targets``.
+``setup()``
+    once, after the composition is built and the backend reset, before t = 0.
+
+A YAML composition adds sensors, actuators and behaviors to any agent; kinds provide defaults.
+
+Batching. A kind that subclasses :class:`AgentGroup` is written for many members at once: every
+value of the group is stacked over its members (shape ``(n, *spec.shape)``), and ``sense`` /
+``actuate`` / behaviors run once per group tick on whole arrays (e.g. all 19 joints in one numpy
+call). All YAML agents of such a kind with equal period and depth form one group, members in
+depth-first YAML order. Each member stays addressable as an agent (:class:`Member`: name,
+parent, params, row views of the group's values) so the architecture stays visible; the
+group's ``config`` gathers, per member, the parent's actuators named in ``config_spec``
+(zero-copy when a parent's per-child actuator maps onto contiguous members).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from framework.values import ActuatorSpec, ValueSpec
+
+if TYPE_CHECKING:
+    from framework.backend import Backend, SensorFrame
+    from framework.layer import Layer
+    from framework.runtime import Runtime
+
+
+class AgentParams(BaseModel):
+    """Base of an agent kind's ``Params``: unknown keys are errors."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class Agent:
+    """One agent of the hierarchy (non-batched). Subclass and register to define a kind."""
+
+    Params: ClassVar[type[BaseModel]] = AgentParams
+    #: default sensors every agent of this kind has (filled by ``sense()``)
+    sensors_spec: ClassVar[dict[str, ValueSpec]] = {}
+    #: default actuators every agent of this kind has
+    actuators_spec: ClassVar[dict[str, ActuatorSpec]] = {}
+    kind_name: ClassVar[str] = ""
+
+    # ---- set by the framework at build (read-only for subclasses) ----
+    name: str
+    parent: Agent | None
+    children: list[Agent]
+    params: Any
+    period_s: Fraction
+    dt: float
+    t: float
+    sensors: dict[str, Any]
+    actuators: dict[str, Any]
+    config: Mapping[str, Any]
+    layer: Layer
+    runtime: Runtime
+    backend: Backend
+    frame: SensorFrame
+    depth: int
+
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    # ---- hooks ----
+    def setup(self) -> None:
+        """Once after build and backend reset, before t = 0."""
+
+    def sense(self) -> None:
+        """Sense phase, first step of every tick: fill the kind's own sensors."""
+
+    def actuate(self) -> None:
+        """Act phase, last step of every tick (after arbitration): kinematic interface."""
+
+    # ---- services ----
+    def log(self, level: str, text: str, source: str | None = None) -> None:
+        """Append to the runtime's text event log at the current simulated time."""
+        self.runtime.events.add(self.t, level, source or self.name, text)
+
+    @property
+    def path(self) -> str:
+        """``robot/leg_left/l_knee``: the agent's place in the tree."""
+        parts = []
+        a: Agent | None = self
+        while a is not None:
+            parts.append(a.name)
+            a = a.parent
+        return "/".join(reversed(parts))
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.name!r} kind={self.kind_name}>"
+
+
+class RowValues(Mapping[str, Any]):
+    """A member's view of its group's stacked values: row ``i`` of each array."""
+
+    __slots__ = ("_i", "_scalar", "_stack")
+
+    def __init__(self, stack: dict[str, np.ndarray], i: int, specs: Mapping[str, ValueSpec]):
+        self._stack, self._i = stack, i
+        self._scalar = {k: not specs[k].shape for k in stack if k in specs}
+
+    def __getitem__(self, key: str) -> Any:
+        row = self._stack[key][self._i]
+        return row.item() if self._scalar.get(key, False) else row
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._stack)
+
+    def __len__(self) -> int:
+        return len(self._stack)
+
+
+class Member(Agent):
+    """One member of an :class:`AgentGroup`: an agent in the tree whose layer is the group's.
+
+    ``sensors``/``actuators``/``config`` are row views of the group's stacked values.
+    """
+
+    def __init__(self, group: AgentGroup, index: int):
+        super().__init__()
+        self.group = group
+        self.index = index
+
+    @property
+    def t(self) -> float:  # type: ignore[override]
+        return self.group.t
+
+    @t.setter
+    def t(self, value: float) -> None:  # members share the group's clock
+        pass
+
+    @property
+    def kind_name(self) -> str:  # type: ignore[override]
+        return self.group.kind_name
+
+    def __repr__(self) -> str:
+        return f"<Member {self.name!r} of group {self.group.name!r}[{self.index}]>"
+
+
+class AgentGroup(Agent):
+    """A batched agent kind: one instance ticks all members in one call.
+
+    Subclass like :class:`Agent`; ``Params`` validates each member's YAML ``params`` and
+    ``member_params`` holds them in member order. ``config_spec`` names the parent actuators
+    the group reads, per member: ``self.config[name]`` is stacked ``(n, *shape)``; a parent
+    actuator declared ``per_child`` gives each member its own row, any other is broadcast.
+    """
+
+    #: parent actuators each member reads (stacked into ``self.config``)
+    config_spec: ClassVar[dict[str, ValueSpec]] = {}
+
+    members: list[Member]
+    member_names: tuple[str, ...]
+    member_params: list[Any]
+    n: int
+
+    def index_of(self, member_name: str) -> int:
+        return self.member_names.index(member_name)

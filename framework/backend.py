@@ -1,0 +1,140 @@
+"""The boundary between the control hierarchy and a robot (simulated or real).
+
+The framework never imports a simulator. A :class:`Backend` is all it knows of the robot:
+advance time, read what the robot measures into a preallocated :class:`SensorFrame`, write joint
+targets, relax joints. ``sim.MujocoBackend`` implements it for MuJoCo; a serial backend for the
+real robot would implement the same five methods (``advance_to`` then waits for the wall clock
+instead of stepping physics).
+
+The runner calls, for every scheduler instant ``t``: ``advance_to(t)``, ``read()``, then the
+sense and act phases of the agents due at ``t``; joint agents call ``write_joint_targets`` /
+``set_relaxed`` during the act phase, and the backend applies them from ``t`` on.
+
+:class:`KinematicBackend` is a complete backend without physics (ideal position servos: the
+measured joint position is the last target); tests and ``jupp bench framework`` use it.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+DETECTION_KINDS = ("ball", "goal_yellow", "goal_blue", "robot")
+
+
+@dataclass
+class Detection:
+    """One camera detection: what, where (egocentric, robot frame) and when it was seen."""
+
+    kind: str  # one of DETECTION_KINDS
+    angle_rad: float  # bearing, counter-clockwise from straight ahead
+    distance_m: float
+    t_s: float  # time of the image the detection comes from
+
+
+@dataclass
+class SensorFrame:
+    """What the robot measures at one instant (SI units). Filled in place by ``Backend.read``.
+
+    ``accel_available`` flags which accelerometer axes exist (Jupp's ADXL203 is dual-axis: x, y);
+    unavailable axes still hold finite model values. ``truth`` is ground truth for analysis and
+    tests only (base pose, foot contact forces, ball pose); controllers must not read it.
+    """
+
+    n_joints: int
+    t_s: float = 0.0
+    joint_pos_rad: np.ndarray = field(init=False)
+    joint_duty: np.ndarray = field(init=False)  # -1..1, motor duty as the servo reports it
+    accel_mps2: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    accel_available: np.ndarray = field(default_factory=lambda: np.ones(3, dtype=bool))
+    gyro_rps: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    compass_rad: float = 0.0
+    detections: list[Detection] = field(default_factory=list)
+    truth: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.joint_pos_rad = np.zeros(self.n_joints)
+        self.joint_duty = np.zeros(self.n_joints)
+
+
+class Backend(ABC):
+    """A robot the hierarchy controls. Subclasses set ``joint_names`` and ``frame`` in __init__."""
+
+    joint_names: tuple[str, ...]
+    frame: SensorFrame
+
+    @abstractmethod
+    def reset(self, seed: int) -> None:
+        """Put the robot in its initial state; all randomness derives from ``seed``.
+
+        Runs once in ``Runtime.reset`` before t = 0 (and before agents' ``setup``)."""
+
+    @abstractmethod
+    def advance_to(self, t_s: float) -> None:
+        """Advance the robot's clock to ``t_s`` (simulation: physics steps; hardware: wait).
+
+        Called before every scheduler instant; ``t_s`` never decreases."""
+
+    @abstractmethod
+    def read(self) -> SensorFrame:
+        """Fill ``self.frame`` with the current measurements and return it (no allocation).
+
+        Called once per instant, after ``advance_to`` and before the sense phase."""
+
+    @abstractmethod
+    def write_joint_targets(self, q_rad: np.ndarray) -> None:
+        """Set position targets, in the order of ``joint_names``; used from the act phase."""
+
+    @abstractmethod
+    def set_relaxed(self, mask: np.ndarray) -> None:
+        """``mask[i]`` True switches joint i's torque off (relaxed), False on again."""
+
+    def close(self) -> None:  # noqa: B027 - optional hook, default does nothing
+        """Release resources (viewer, serial port). Called by ``Runtime.close``."""
+
+
+class KinematicBackend(Backend):
+    """Ideal position servos and a motionless trunk: no physics, fully deterministic.
+
+    The measured joint position follows the last target at once (relaxed joints keep their
+    position); the accelerometer reads gravity in the trunk frame, the gyro zero. Useful to test
+    and benchmark hierarchies without a simulator.
+    """
+
+    def __init__(self, joint_names: tuple[str, ...] | list[str], gravity_mps2: float = 9.81):
+        self.joint_names = tuple(joint_names)
+        self.frame = SensorFrame(len(self.joint_names))
+        self._target = np.zeros(len(self.joint_names))
+        self._relaxed = np.zeros(len(self.joint_names), dtype=bool)
+        self._g = gravity_mps2
+        self.writes = 0  # number of write_joint_targets calls, for tests
+
+    def reset(self, seed: int) -> None:
+        self._target[:] = 0.0
+        self._relaxed[:] = False
+        f = self.frame
+        f.t_s = 0.0
+        f.joint_pos_rad[:] = 0.0
+        f.joint_duty[:] = 0.0
+        f.accel_mps2[:] = (0.0, 0.0, self._g)
+        f.gyro_rps[:] = 0.0
+        f.detections.clear()
+        self.writes = 0
+
+    def advance_to(self, t_s: float) -> None:
+        f = self.frame
+        f.t_s = t_s
+        np.copyto(f.joint_pos_rad, self._target, where=~self._relaxed)
+
+    def read(self) -> SensorFrame:
+        return self.frame
+
+    def write_joint_targets(self, q_rad: np.ndarray) -> None:
+        self._target[:] = q_rad
+        self.writes += 1
+
+    def set_relaxed(self, mask: np.ndarray) -> None:
+        self._relaxed[:] = mask

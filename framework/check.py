@@ -1,0 +1,58 @@
+"""``jupp check FILE...`` and ``jupp schema``: validate compositions, publish the JSON Schema.
+
+``check`` loads each file exactly as ``jupp run`` would (plugins, ``extends``, every section)
+without building or running anything, and prints every issue as
+``file:line: key.path: expected ..., found ... (did you mean ...?)``. Exit status 0 when every
+file is valid, 1 otherwise.
+
+``schema`` prints the JSON Schema of the composition format (framework keys plus every
+registered section and, per behavior type and agent kind, its ``params``), for editors; the
+committed copy ``framework/composition.schema.json`` is kept equal to it by a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from framework.errors import ConfigError
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="jupp check", description=__doc__.splitlines()[0])
+    ap.add_argument("files", nargs="+", help="composition or robot YAML files")
+    ap.add_argument("--no-entry-points", action="store_true",
+                    help="do not import the jupp.plugins entry points")
+    args = ap.parse_args(argv)
+    from framework.composition import load_composition
+
+    bad = 0
+    for f in args.files:
+        try:
+            comp = load_composition(f, entry_points=not args.no_entry_points)
+        except ConfigError as exc:
+            bad += 1
+            for issue in exc.issues:
+                print(issue)
+            print(f"{f}: {len(exc.issues)} error(s)")
+            continue
+        n_agents = _count(comp.agents)
+        print(f"{f}: ok ({n_agents} agents)")
+    return 1 if bad else 0
+
+
+def _count(agents: dict) -> int:
+    return sum(1 + _count(a.children) for a in agents.values() if a.enabled)
+
+
+def schema_main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="jupp schema", description="print the composition JSON Schema")
+    ap.add_argument("--no-entry-points", action="store_true")
+    args = ap.parse_args(argv)
+    from framework.jsonschema import composition_schema
+
+    json.dump(composition_schema(entry_points=not args.no_entry_points), sys.stdout, indent=2,
+              sort_keys=True)
+    print()
+    return 0

@@ -1,0 +1,175 @@
+"""Loading a composition: YAML -> merged dict -> validated :class:`Composition`.
+
+``load_composition(path)`` runs, in order:
+
+1. :func:`framework.yamlio.load_yaml`: safe parse with line marks, ``!include``, ``extends``;
+2. plugins: the ``jupp.plugins`` entry points, then the file's ``plugins:`` modules, so every
+   name the file uses is registered before it is checked;
+3. the top-level keys: framework keys (:mod:`framework.schema`) or registered sections;
+   anything else is an error with the closest known key;
+4. pydantic validation of the framework part and of every registered section;
+5. semantic validation (:mod:`framework.validate`): registered names with suggestions, typed
+   parameters, sensor sources, inhibition DAG, actuator writes.
+
+All issues of steps 3-5 are collected and raised together as one :class:`ConfigError`.
+"""
+
+from __future__ import annotations
+
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from framework import registry
+from framework.errors import ConfigError, Issue, KeyPath, SourceMap, closest, describe
+from framework.schema import FRAMEWORK_KEYS, CompositionDecl
+from framework.yamlio import load_yaml
+
+
+@dataclass
+class Composition:
+    """A loaded, validated composition. ``section(name)`` gives a registered section's model."""
+
+    path: str
+    data: dict[str, Any]
+    source: SourceMap
+    decl: CompositionDecl
+    sections: dict[str, BaseModel] = field(default_factory=dict)
+
+    @property
+    def agents(self) -> dict[str, Any]:
+        return self.decl.agents
+
+    @property
+    def run(self) -> Any:
+        return self.decl.run
+
+    def section(self, name: str) -> Any:
+        """The validated model of a registered section (``robot``, ``world``, ``run.physics``),
+        or None when the file does not have it."""
+        return self.sections.get(name)
+
+
+def pydantic_issues(exc: ValidationError, prefix: KeyPath, smap: SourceMap,
+                    model: type[BaseModel] | None = None) -> list[Issue]:
+    """Turn pydantic errors into issues with marks, expected/found and key suggestions."""
+    out = []
+    for err in exc.errors():
+        loc = tuple(err["loc"])
+        path = (*prefix, *loc)
+        etype = err["type"]
+        found = "nothing" if etype == "missing" else describe(err.get("input"))
+        suggestion = None
+        if etype == "extra_forbidden":
+            allowed = _fields_at(model, loc[:-1]) if model is not None else []
+            expected = "one of the keys " + ", ".join(allowed) if allowed else "no such key"
+            found = f"unknown key {loc[-1]!r}"
+            suggestion = closest(str(loc[-1]), allowed)
+        elif etype == "missing":
+            expected = f"the required key {loc[-1]!r}" if loc else "a value"
+        else:
+            msg = err["msg"]
+            for lead in ("Input should be ", "Value error, ", "Assertion failed, "):
+                if msg.startswith(lead):
+                    msg = msg[len(lead):]
+            expected = msg
+        out.append(smap.issue(path, expected, found, suggestion))
+    return out
+
+
+def _fields_at(model: type[BaseModel] | None, loc: tuple[Any, ...]) -> list[str]:
+    """Field names of the model reached by walking ``loc`` through a model's annotations."""
+    tp: Any = model
+    i = 0
+    while i <= len(loc):
+        origin = typing.get_origin(tp)
+        if origin is typing.Union or str(origin) == "<class 'types.UnionType'>":
+            args = [a for a in typing.get_args(tp) if a is not type(None)]
+            tp = args[0] if args else None
+            continue
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            if i == len(loc):
+                return sorted(tp.model_fields)
+            f = tp.model_fields.get(str(loc[i]))
+            if f is None:
+                return []
+            tp = f.annotation
+            i += 1
+            continue
+        if origin in (dict, list, tuple):
+            args = typing.get_args(tp)
+            tp = args[-1] if args else None
+            if i == len(loc):
+                return []
+            i += 1
+            continue
+        return []
+    return []
+
+
+def load_composition(path: str | Path, *, entry_points: bool = True) -> Composition:
+    """Load and validate a composition (or robot) file; raises :class:`ConfigError`."""
+    data, smap = load_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError([smap.issue((), "a mapping of top-level keys", describe(data))])
+    issues: list[Issue] = []
+    if entry_points:
+        try:
+            registry.load_entry_point_plugins()
+        except registry.PluginError as exc:
+            issues.append(smap.issue((), "importable jupp.plugins entry points", str(exc)))
+    plugins = data.get("plugins", [])
+    if isinstance(plugins, list):
+        for i, mod in enumerate(plugins):
+            if not isinstance(mod, str):
+                continue  # the schema reports it
+            try:
+                registry.load_module(mod)
+            except registry.PluginError as exc:
+                issues.append(smap.issue(("plugins", i), "an importable module", str(exc.__cause__ or exc)))
+
+    top_sections = {n.split(".")[0] for n in registry.SECTIONS.names()}
+    known = sorted(set(FRAMEWORK_KEYS) | top_sections)
+    fw_part: dict[str, Any] = {}
+    section_parts: dict[str, Any] = {}
+    for key, value in data.items():
+        if key in FRAMEWORK_KEYS:
+            fw_part[key] = value
+        elif key in top_sections:
+            section_parts[key] = value
+        else:
+            issues.append(smap.issue((key,), "one of the top-level keys " + ", ".join(known),
+                                     f"unknown key {key!r}", closest(str(key), known)))
+
+    decl = None
+    try:
+        decl = CompositionDecl.model_validate(fw_part)
+    except ValidationError as exc:
+        issues += pydantic_issues(exc, (), smap, CompositionDecl)
+
+    sections: dict[str, BaseModel] = {}
+    for name, model in registry.SECTIONS.items():
+        parts = name.split(".")
+        value: Any = section_parts if parts[0] in section_parts else fw_part
+        for p in parts:
+            value = value.get(p) if isinstance(value, dict) else None
+        if value is None:
+            continue
+        try:
+            sections[name] = model.model_validate(value)
+        except ValidationError as exc:
+            issues += pydantic_issues(exc, tuple(parts), smap, model)
+    if decl is not None and decl.run.physics and "run.physics" not in registry.SECTIONS:
+        issues.append(smap.issue(("run", "physics"), "no physics options (no plugin registered "
+                                 "a run.physics schema)", describe(decl.run.physics)))
+    if decl is not None:
+        from framework.validate import validate_agents
+
+        issues += validate_agents(decl, smap)
+    if issues:
+        raise ConfigError(issues)
+    assert decl is not None
+    return Composition(path=str(path), data=data, source=smap, decl=decl, sections=sections)

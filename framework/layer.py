@@ -1,0 +1,164 @@
+"""One agent's layer tick: sense phase and act phase.
+
+Sense phase (``Layer.sense``), run bottom-up over the agents due at an instant:
+
+1. the agent's ``sense()`` hook (only if the kind overrides it),
+2. aggregated sensors: each stores its window's result (:mod:`framework.sensors`),
+3. sensor functions, in dependency order,
+4. feeds: push this layer's fresh values into the aggregators of slower layers above.
+
+Act phase (``Layer.act``), run top-down:
+
+1. for each behavior in topological order of the inhibition DAG (inhibitors first):
+   non-interruptible and running -> ask ``done()``; ``activation()`` clamped to [0, 1]
+   (NaN -> 0, logged), hysteresis; ``a = a_raw * prod(1 - a_inhibitor)`` over its inhibitors
+   (already final, so chains are transitive); a latched non-interruptible behavior keeps at
+   least the activation it had when it started (``max(a, a_latched)``),
+2. edges and execution, in the same order: ``on_activate`` when ``a`` becomes > 0, then
+   ``execute()`` while ``a > 0``; ``on_deactivate`` when ``a`` becomes 0,
+3. arbitration: every port resolves its writes (nobody wrote: value kept),
+4. the agent's ``actuate()`` hook (kinematic interface),
+5. copies into children's gathered configs (group members whose parent's actuator could not be
+   shared zero-copy).
+
+Everything a tick touches is precomputed at build time (lists of behaviors, ports, feeds,
+bound methods); the tick itself allocates nothing beyond what behaviors do.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from framework.behavior import Behavior
+
+if TYPE_CHECKING:
+    from framework.agent import Agent
+    from framework.snapshot import LayerView
+
+
+class Layer:
+    """The layer of one agent (or of one batched group)."""
+
+    def __init__(self, agent: Agent):
+        self.agent = agent
+        self.name = agent.name
+        self.behaviors: list[Behavior] = []  # topological order (inhibitors first)
+        self.inhibitors: list[tuple[Behavior, ...]] = []  # parallel to behaviors
+        self.ports: list[Any] = []
+        self.aggregated: list[Any] = []
+        self.functions: list[Any] = []
+        self.feeds: list[Callable[[], None]] = []
+        self.post_act: list[Callable[[], None]] = []
+        self.sense_hook: Callable[[], None] | None = None
+        self.actuate_hook: Callable[[], None] | None = None
+        self.on_error = "raise"
+        self.cost_s = 0.0  # wall time of the last tick (sense + act), when timing is on
+        self.view: LayerView | None = None
+        self._hyst: list[tuple[float, float] | None] = []
+        self._latch: list[float] = []
+        self._plan: list[tuple[Behavior, tuple[Behavior, ...], tuple[float, float] | None, bool]] = []
+        self.disabled: set[str] = set()
+
+    def finalize(self) -> None:
+        """Freeze the per-tick plan (call after behaviors, ports and feeds are all added)."""
+        self._plan = [
+            (b, inh, hyst, not type(b).interruptible)
+            for b, inh, hyst in zip(self.behaviors, self.inhibitors, self._hyst, strict=True)
+        ]
+
+    # ------------------------------------------------------------------ sense
+    def sense(self, t_s: float) -> None:
+        agent = self.agent
+        agent.t = t_s
+        if self.sense_hook is not None:
+            self.sense_hook()
+        for s in self.aggregated:
+            s.update()
+        for f in self.functions:
+            f.update()
+        for push in self.feeds:
+            push()
+
+    # ------------------------------------------------------------------ act
+    def act(self, t_s: float) -> None:
+        for b, inhibitors, hyst, nonint in self._plan:
+            # try is free in CPython 3.11 until something raises
+            try:
+                latched = False
+                if nonint and b.running:
+                    latched = not b.done()
+                a = b.activation()
+                if not a > 0.0:  # also catches NaN
+                    if a != a:
+                        b.log("warning", "activation() returned NaN; treated as 0")
+                    a = 0.0
+                elif a > 1.0:
+                    a = 1.0
+                if hyst is not None:
+                    on, off = hyst
+                    if b.activation_raw > 0.0:
+                        if a <= off:
+                            a = 0.0
+                    elif a < on:
+                        a = 0.0
+                b.activation_raw = a
+                for inh in inhibitors:
+                    a *= 1.0 - inh.a
+                if latched and a < b._latched_a:
+                    a = b._latched_a
+                b.a = a
+                if a > 0.0:
+                    if not b.running:
+                        b.running = True
+                        b._latched_a = a
+                        b.log("info", f"activated (a={a:.3g})")
+                        b.on_activate()
+                    b.execute()
+                    b.executed = True
+                else:
+                    b.executed = False
+                    if b.running:
+                        b.running = False
+                        b.log("info", "deactivated")
+                        b.on_deactivate()
+            except Exception as exc:
+                if self.on_error == "raise":
+                    raise
+                self._disable(b, exc)
+        for p in self.ports:
+            p.resolve()
+        if self.actuate_hook is not None:
+            self.actuate_hook()
+        for copy in self.post_act:
+            copy()
+
+    def _disable(self, b: Behavior, exc: Exception) -> None:
+        """on_error=log: a raising behavior is logged and disabled; the run goes on.
+
+        Its writes of this tick are dropped only if it raised before writing; writes already
+        made stay (they were made with a valid activation). It counts as inactive from now on,
+        so what it inhibited is released."""
+        tb = traceback.extract_tb(exc.__traceback__)
+        where = f"{tb[-1].filename}:{tb[-1].lineno}" if tb else "?"
+        self.disabled.add(b.name)
+        b.activation = _zero  # type: ignore[method-assign]
+        b.a = b.activation_raw = 0.0
+        b.running = b.executed = False
+        b.log("error", f"{type(exc).__name__}: {exc} (at {where}); behavior disabled")
+
+    def tick_timed(self, t_s: float, phase: str) -> None:
+        """Sense or act with wall-time accounting into ``cost_s`` (introspection)."""
+        t0 = time.perf_counter()
+        if phase == "sense":
+            self.sense(t_s)
+            self.cost_s = time.perf_counter() - t0
+        else:
+            self.act(t_s)
+            self.cost_s += time.perf_counter() - t0
+
+
+def _zero() -> float:
+    return 0.0

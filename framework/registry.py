@@ -1,0 +1,179 @@
+"""Name registries: how YAML names become Python classes and functions.
+
+Every package that provides behaviors, agent kinds, aggregators or sensor functions registers
+them at import time with the decorators below; a composition then refers to them by name.
+Plugins (user modules) register the same way: :func:`load_plugins` imports every module named
+under the entry-point group ``jupp.plugins`` and every dotted module listed in a composition's
+``plugins:`` key, so user code never has to edit the framework.
+
+Registering a second object under a taken name is an error unless it is the same object (a
+module imported twice, e.g. under pytest), because silently replacing a behavior would make
+the meaning of a composition depend on import order.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.metadata
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+from pydantic import BaseModel
+
+T = TypeVar("T")
+
+
+class Registry:
+    """One namespace of registered names (``what`` names it in error messages)."""
+
+    def __init__(self, what: str):
+        self.what = what
+        self._items: dict[str, Any] = {}
+
+    def add(self, name: str, obj: Any) -> None:
+        old = self._items.get(name)
+        if old is not None and old is not obj and _qualname(old) != _qualname(obj):
+            raise ValueError(f"{self.what} {name!r} is already registered by {_qualname(old)}")
+        self._items[name] = obj
+
+    def get(self, name: str) -> Any:
+        return self._items[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._items
+
+    def names(self) -> list[str]:
+        return sorted(self._items)
+
+    def items(self) -> list[tuple[str, Any]]:
+        return sorted(self._items.items())
+
+    def remove(self, name: str) -> None:
+        """Unregister (tests use this to clean up local registrations)."""
+        self._items.pop(name, None)
+
+
+def _qualname(obj: Any) -> str:
+    return f"{getattr(obj, '__module__', '?')}.{getattr(obj, '__qualname__', repr(obj))}"
+
+
+BEHAVIORS = Registry("behavior")
+AGENT_KINDS = Registry("agent kind")
+AGGREGATORS = Registry("aggregator")
+SENSOR_FUNCTIONS = Registry("sensor function")
+SECTIONS = Registry("composition section")
+
+
+def register_behavior(name: str) -> Callable[[type[T]], type[T]]:
+    """Class decorator: make a :class:`framework.behavior.Behavior` usable as ``type: name``."""
+
+    def deco(cls: type[T]) -> type[T]:
+        from framework.behavior import Behavior
+
+        if not (isinstance(cls, type) and issubclass(cls, Behavior)):
+            raise TypeError(f"@register_behavior({name!r}) needs a Behavior subclass, got {cls!r}")
+        cls.type_name = name  # type: ignore[attr-defined]
+        BEHAVIORS.add(name, cls)
+        return cls
+
+    return deco
+
+
+def register_agent_kind(name: str) -> Callable[[type[T]], type[T]]:
+    """Class decorator: make an :class:`framework.agent.Agent` subclass usable as ``kind: name``.
+
+    Subclasses of :class:`framework.agent.AgentGroup` are batched: all YAML agents of that kind
+    with the same period and depth become members of one group that ticks in one call.
+    """
+
+    def deco(cls: type[T]) -> type[T]:
+        from framework.agent import Agent
+
+        if not (isinstance(cls, type) and issubclass(cls, Agent)):
+            raise TypeError(f"@register_agent_kind({name!r}) needs an Agent subclass, got {cls!r}")
+        cls.kind_name = name  # type: ignore[attr-defined]
+        AGENT_KINDS.add(name, cls)
+        return cls
+
+    return deco
+
+
+def register_aggregator(name: str) -> Callable[[type[T]], type[T]]:
+    """Class decorator: an :class:`framework.sensors.Aggregator` usable as ``aggregate: name``."""
+
+    def deco(cls: type[T]) -> type[T]:
+        from framework.sensors import Aggregator
+
+        if not (isinstance(cls, type) and issubclass(cls, Aggregator)):
+            raise TypeError(f"@register_aggregator({name!r}) needs an Aggregator subclass")
+        AGGREGATORS.add(name, cls)
+        return cls
+
+    return deco
+
+
+def register_sensor_function(
+    name: str, params: type[BaseModel] | None = None
+) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Function decorator: ``function: name`` computes a sensor from other sensors of its layer.
+
+    The function is called as ``fn(*inputs)``, or ``fn(*inputs, params=p)`` when a pydantic
+    ``params`` model is given (the YAML ``params:`` are validated against it at load time).
+    """
+
+    def deco(fn: Callable[..., Any]) -> Callable[..., Any]:
+        fn.params_model = params  # type: ignore[attr-defined]
+        SENSOR_FUNCTIONS.add(name, fn)
+        return fn
+
+    return deco
+
+
+def register_section(name: str, model: type[BaseModel]) -> None:
+    """Let a package own the schema of a top-level composition key (sim/ owns robot, world).
+
+    ``name`` may be dotted (``run.physics``) for a key nested in a framework-owned section.
+    Unknown top-level keys stay errors: a key is accepted only if the framework or a registered
+    section defines it.
+    """
+    SECTIONS.add(name, model)
+
+
+_loaded_plugins: set[str] = set()
+PLUGIN_GROUP = "jupp.plugins"
+
+
+class PluginError(ImportError):
+    """A plugin module could not be imported (the message names it and the cause)."""
+
+
+def load_module(dotted: str) -> None:
+    """Import one plugin module by dotted name (idempotent)."""
+    if dotted in _loaded_plugins:
+        return
+    try:
+        importlib.import_module(dotted)
+    except Exception as exc:
+        raise PluginError(f"plugin {dotted!r} failed to import: {type(exc).__name__}: {exc}") from exc
+    _loaded_plugins.add(dotted)
+
+
+def load_entry_point_plugins() -> list[str]:
+    """Import every module registered under the ``jupp.plugins`` entry-point group.
+
+    Returns the names loaded. A plugin whose import fails raises :class:`PluginError`.
+    """
+    loaded = []
+    for ep in sorted(importlib.metadata.entry_points(group=PLUGIN_GROUP), key=lambda e: e.name):
+        if ep.value in _loaded_plugins:
+            continue
+        try:
+            ep.load()
+        except Exception as exc:
+            raise PluginError(
+                f"plugin {ep.name!r} ({ep.value}) from entry-point group {PLUGIN_GROUP!r} "
+                f"failed to import: {type(exc).__name__}: {exc}"
+            ) from exc
+        _loaded_plugins.add(ep.value)
+        loaded.append(ep.value)
+    return loaded

@@ -1,0 +1,154 @@
+"""The runtime: a built hierarchy driven by the scheduler against a backend.
+
+``Runtime(composition, backend)`` builds the agents, groups and layers
+(:mod:`framework.build`), resets the backend with the seed, runs every agent's and behavior's
+``setup()`` (agents children-first, then behaviors in the same layer order) and is then ready
+at t = 0. ``run(duration_s)`` fires every instant in ``[t, t + duration)`` and leaves the
+backend at ``t + duration``; ``step()`` fires exactly one instant. Per instant:
+``backend.advance_to(t)``, ``backend.read()``, sense bottom-up, act top-down, observers.
+
+``reset(seed)`` rebuilds everything from the composition, so a reset run is bit-for-bit the
+same as a fresh one (same composition, robot and seed). Observers and event subscribers stay
+attached across resets.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from fractions import Fraction
+from typing import Any
+
+from framework.agent import Agent, AgentGroup
+from framework.backend import Backend
+from framework.build import Builder
+from framework.composition import Composition
+from framework.events import EventLog
+from framework.layer import Layer
+from framework.scheduler import Scheduler
+from framework.snapshot import Instant, LayerView
+
+Observer = Callable[[Instant], None]
+
+
+class Runtime:
+    """A composition running on a backend. See the module docstring for the cycle."""
+
+    def __init__(self, composition: Composition, backend: Backend, *, seed: int | None = None,
+                 on_error: str | None = None, timing: bool = False):
+        self.composition = composition
+        self.backend = backend
+        self.on_error = on_error or composition.run.on_error
+        self.timing = timing
+        self.events = EventLog()
+        self._observers: list[Observer] = []
+        self.reset(composition.run.seed if seed is None else seed)
+
+    # ------------------------------------------------------------------ lifecycle
+    def reset(self, seed: int) -> None:
+        """Rebuild the hierarchy, reset the backend with ``seed``, run all ``setup()`` hooks."""
+        self.seed = seed
+        self.events.events.clear()
+        builder = Builder(self.composition, self)
+        order, agents, groups = builder.build()
+        self.layers: list[Layer] = order  # sense order: children first
+        self.agents: dict[str, Agent] = agents
+        self.groups: dict[str, AgentGroup] = groups
+        self.scheduler = Scheduler(order, [ly.agent.period_s for ly in order])
+        self.views: dict[str, LayerView] = {}
+        for ly in order:
+            a = ly.agent
+            members = tuple(a.member_names) if isinstance(a, AgentGroup) else ()
+            path = a.name if isinstance(a, AgentGroup) else a.path
+            ly.view = LayerView(ly, path, members)
+            self.views[a.name] = ly.view
+        self._views_of: dict[int, tuple[LayerView, ...]] = {}
+        self._end_units = 0
+        self.t_s = 0.0
+        self.backend.reset(seed)
+        for ly in order:
+            ly.agent.setup()
+        for ly in order:
+            for b in ly.behaviors:
+                b.setup()
+
+    def close(self) -> None:
+        self.backend.close()
+
+    def add_observer(self, fn: Observer) -> None:
+        """Call ``fn(instant)`` after the act phase of every instant (see framework.snapshot)."""
+        self._observers.append(fn)
+
+    def remove_observer(self, fn: Observer) -> None:
+        self._observers.remove(fn)
+
+    def agent(self, name: str) -> Agent:
+        """An agent by name (group members included)."""
+        return self.agents[name]
+
+    # ------------------------------------------------------------------ running
+    def step(self) -> float:
+        """Fire the next instant; returns its time in s."""
+        units, sense, act = self.scheduler.pop()
+        t_s = units / self.scheduler.units_per_s
+        backend = self.backend
+        backend.advance_to(t_s)
+        backend.read()
+        if self.timing:
+            for ly in sense:
+                ly.tick_timed(t_s, "sense")
+            for ly in act:
+                ly.tick_timed(t_s, "act")
+        else:
+            for ly in sense:
+                ly.sense(t_s)
+            for ly in act:
+                ly.act(t_s)
+        self.t_s = t_s
+        if self._observers:
+            views = self._views_of.get(id(sense))
+            if views is None:
+                views = self._views_of[id(sense)] = tuple(ly.view for ly in sense)  # type: ignore[misc]
+            inst = Instant(t_s, units, views)
+            for fn in self._observers:
+                fn(inst)
+        return t_s
+
+    def run(self, duration_s: float) -> None:
+        """Fire every instant in [t, t + duration_s), then advance the backend to the end."""
+        sched = self.scheduler
+        end = self._end_units + Fraction(repr(float(duration_s))) * sched.units_per_s
+        end_units = math.ceil(end)
+        step = self.step
+        while sched.peek() < end_units:
+            step()
+        self._end_units = end
+        self.backend.advance_to(float(end / sched.units_per_s))
+
+    @property
+    def time_exact(self) -> Fraction:
+        """Exact time of the last fired instant (s)."""
+        return self.scheduler.exact(max(self.scheduler.tick, 0))
+
+    def describe(self) -> str:
+        """The hierarchy as indented text: agent, kind, rate, behaviors."""
+        lines = []
+        for a in self.agents.values():
+            if a.parent is None:
+                self._describe(a, 0, lines)
+        return "\n".join(lines)
+
+    def _describe(self, a: Agent, depth: int, lines: list[str]) -> None:
+        layer = a.group.layer if hasattr(a, "group") else a.layer  # type: ignore[attr-defined]
+        beh = ", ".join(f"{b.name}:{b.type_name}" for b in layer.behaviors)
+        lines.append(f"{'  ' * depth}{a.name} [{a.kind_name}, {float(1 / a.period_s):.4g} Hz]"
+                     + (f" behaviors: {beh}" if beh and not hasattr(a, "group") else ""))
+        for c in a.children:
+            self._describe(c, depth + 1, lines)
+
+
+def tick_counts(runtime: Runtime) -> dict[str, Any]:
+    """Per layer: period and count of ticks so far (bench and tests)."""
+    s = runtime.scheduler
+    upto = s.tick + 1 if s.tick >= 0 else 0
+    return {ly.agent.name: s.due_count(0, upto, i) for i, ly in enumerate(s.layers)}

@@ -1,0 +1,199 @@
+"""Semantic validation of the agent tree, with the context to suggest the right name.
+
+Runs after the structural (pydantic) pass. Checks, for every enabled agent (path
+``agents.<root>.children.<name>...``):
+
+* ``kind`` is a registered agent kind; ``params`` validate against the kind's ``Params``;
+* agent names are unique across the composition (agents are addressed by name);
+* each sensor: ``aggregate`` is built in or registered (its ``params`` validated), every
+  ``source`` names an existing child and one of its sensors (``*.x``: at least one child has x);
+  ``function`` is registered, its ``inputs`` are sensors of the same layer, no cycle among
+  function sensors;
+* actuators: ``weighted`` arbitration only for float values;
+* each behavior: ``type`` registered, ``params`` valid, every name in ``inhibits`` is an enabled
+  behavior of the same layer, the inhibition graph is acyclic, every actuator in the type's
+  ``writes`` exists in the layer.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import ValidationError
+
+from framework import registry
+from framework.errors import Issue, KeyPath, SourceMap, closest, describe
+from framework.schema import BUILTIN_AGGREGATES, AgentDecl
+
+
+def layer_names(decl: AgentDecl) -> tuple[set[str], set[str]]:
+    """(sensor names, actuator names) of an agent: kind defaults plus YAML declarations."""
+    sensors: set[str] = set(decl.sensors)
+    actuators: set[str] = set(decl.actuators)
+    if decl.kind in registry.AGENT_KINDS:
+        cls = registry.AGENT_KINDS.get(decl.kind)
+        sensors |= set(cls.sensors_spec)
+        actuators |= set(cls.actuators_spec)
+    return sensors, actuators
+
+
+def find_cycle(graph: dict[str, list[str]]) -> list[str] | None:
+    """A cycle in a directed graph as a node list (first == last), or None."""
+    color: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(n: str) -> list[str] | None:
+        color[n] = 1
+        stack.append(n)
+        for m in graph.get(n, ()):
+            if color.get(m) == 1:
+                return [*stack[stack.index(m):], m]
+            if color.get(m) is None:
+                found = visit(m)
+                if found:
+                    return found
+        stack.pop()
+        color[n] = 2
+        return None
+
+    for n in sorted(graph):
+        if color.get(n) is None:
+            found = visit(n)
+            if found:
+                return found
+    return None
+
+
+def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
+    issues: list[Issue] = []
+    seen: dict[str, KeyPath] = {}
+
+    def params_issues(model: Any, params: dict[str, Any], path: KeyPath) -> None:
+        from framework.composition import pydantic_issues
+
+        try:
+            model.model_validate(params)
+        except ValidationError as exc:
+            issues.extend(pydantic_issues(exc, path, smap, model))
+
+    def walk(name: str, a: AgentDecl, path: KeyPath) -> None:
+        if not a.enabled:
+            return
+        if name in seen:
+            issues.append(smap.issue(path, "a unique agent name",
+                                     f"{name!r} again (first at {'.'.join(map(str, seen[name]))})"))
+        seen[name] = path
+        kinds = registry.AGENT_KINDS.names()
+        if a.kind not in registry.AGENT_KINDS:
+            issues.append(smap.issue((*path, "kind"), "a registered agent kind (" + ", ".join(kinds) + ")",
+                                     repr(a.kind), closest(a.kind, kinds)))
+        else:
+            params_issues(registry.AGENT_KINDS.get(a.kind).Params, a.params, (*path, "params"))
+        sensors, actuators = layer_names(a)
+        children = {c: d for c, d in a.children.items() if d.enabled}
+
+        for sname, s in a.sensors.items():
+            sp = (*path, "sensors", sname)
+            if s.aggregate is not None:
+                aggs = [*BUILTIN_AGGREGATES, *registry.AGGREGATORS.names()]
+                if s.aggregate not in aggs:
+                    issues.append(smap.issue((*sp, "aggregate"), "one of " + ", ".join(aggs),
+                                             repr(s.aggregate), closest(s.aggregate, aggs)))
+                elif s.aggregate in registry.AGGREGATORS:
+                    params_issues(registry.AGGREGATORS.get(s.aggregate).Params, s.params, (*sp, "params"))
+                elif s.params:
+                    issues.append(smap.issue((*sp, "params"), f"no params for {s.aggregate!r}",
+                                             describe(s.params)))
+                srcs = [s.source] if isinstance(s.source, str) else list(s.source or [])
+                for i, ref in enumerate(srcs):
+                    rp = (*sp, "source") if isinstance(s.source, str) else (*sp, "source", i)
+                    check_source(ref, children, rp)
+                if isinstance(s.source, list) and s.aggregate in BUILTIN_AGGREGATES and len(srcs) != 1:
+                    issues.append(smap.issue((*sp, "source"), f"one source for {s.aggregate!r}",
+                                             f"{len(srcs)} sources"))
+            else:
+                fns = registry.SENSOR_FUNCTIONS.names()
+                if s.function not in registry.SENSOR_FUNCTIONS:
+                    issues.append(smap.issue((*sp, "function"), "a registered sensor function (" +
+                                             ", ".join(fns) + ")", repr(s.function),
+                                             closest(str(s.function), fns)))
+                else:
+                    model = registry.SENSOR_FUNCTIONS.get(s.function).params_model
+                    if model is not None:
+                        params_issues(model, s.params, (*sp, "params"))
+                    elif s.params:
+                        issues.append(smap.issue((*sp, "params"), f"no params for {s.function!r}",
+                                                 describe(s.params)))
+                for i, inp in enumerate(s.inputs):
+                    if inp not in sensors:
+                        issues.append(smap.issue((*sp, "inputs", i), f"a sensor of agent {name!r}",
+                                                 repr(inp), closest(inp, sensors)))
+        fgraph = {n: [i for i in s.inputs if i in a.sensors and a.sensors[i].function]
+                  for n, s in a.sensors.items() if s.function}
+        cyc = find_cycle(fgraph)
+        if cyc:
+            issues.append(smap.issue((*path, "sensors", cyc[0]), "sensor functions without a cycle",
+                                     "the cycle " + " -> ".join(cyc)))
+
+        for aname, act in a.actuators.items():
+            if act.resolved_arbitration() == "weighted" and act.dtype != "float":
+                issues.append(smap.issue((*path, "actuators", aname, "arbitration"),
+                                         "priority for a non-float actuator", "weighted"))
+
+        enabled = {b: d for b, d in a.behaviors.items() if d.enabled}
+        graph: dict[str, list[str]] = {}
+        types = registry.BEHAVIORS.names()
+        for bname, b in enabled.items():
+            bp = (*path, "behaviors", bname)
+            graph[bname] = []
+            if b.type not in registry.BEHAVIORS:
+                issues.append(smap.issue((*bp, "type"), "a registered behavior (" + ", ".join(types) + ")",
+                                         repr(b.type), closest(b.type, types)))
+            else:
+                cls = registry.BEHAVIORS.get(b.type)
+                params_issues(cls.Params, b.params, (*bp, "params"))
+                for w in cls.writes:
+                    if w not in actuators:
+                        issues.append(smap.issue((*bp, "type"), f"agent {name!r} to have the actuator "
+                                                 f"{w!r} that {b.type!r} writes",
+                                                 "actuators " + ", ".join(sorted(actuators)) if actuators
+                                                 else "no actuators", closest(w, actuators)))
+            for i, target in enumerate(b.inhibits):
+                if target not in enabled:
+                    issues.append(smap.issue((*bp, "inhibits", i), f"a behavior of agent {name!r}",
+                                             repr(target), closest(target, enabled)))
+                elif target == bname:
+                    issues.append(smap.issue((*bp, "inhibits", i), "another behavior", "itself"))
+                else:
+                    graph[bname].append(target)
+        cyc = find_cycle(graph)
+        if cyc:
+            issues.append(smap.issue((*path, "behaviors", cyc[0], "inhibits"),
+                                     "inhibitions forming a DAG", "the cycle " + " -> ".join(cyc)))
+
+        for cname, c in a.children.items():
+            walk(cname, c, (*path, "children", cname))
+
+    def check_source(ref: str, children: dict[str, AgentDecl], rp: KeyPath) -> None:
+        if "." not in ref:
+            issues.append(smap.issue(rp, "child.sensor or *.sensor", repr(ref)))
+            return
+        child, sensor = ref.split(".", 1)
+        if child == "*":
+            have = set().union(*(layer_names(c)[0] for c in children.values())) if children else set()
+            if sensor not in have:
+                issues.append(smap.issue(rp, "a sensor some child has", repr(sensor),
+                                         closest(sensor, have)))
+            return
+        if child not in children:
+            issues.append(smap.issue(rp, "a child agent (" + ", ".join(children) + ")" if children
+                                     else "a child agent (this agent has none)", repr(child),
+                                     closest(child, children)))
+            return
+        have = layer_names(children[child])[0]
+        if sensor not in have:
+            issues.append(smap.issue(rp, f"a sensor of {child!r}", repr(sensor), closest(sensor, have)))
+
+    for root, a in comp.agents.items():
+        walk(root, a, ("agents", root))
+    return issues

@@ -1,0 +1,225 @@
+"""Safe YAML loading with line tracking, ``!include`` and ``extends:`` deep merging.
+
+Parsing uses ``yaml.SafeLoader`` only (no Python object tags). While constructing, every
+mapping key and sequence item records a :class:`Mark` under its key path, so later validation
+can name the file and line of any value. Two composition mechanisms:
+
+``extends: base.yaml`` (or a list)
+    the named files (relative to this file) are loaded first, merged left to right, and this
+    file is deep-merged over them: mappings merge key by key, any other value (scalars, lists)
+    replaces. ``!delete`` as a value removes the key inherited from a base. The merged marks
+    keep, for each key, the file that last set it.
+``!include other.yaml``
+    the value is the whole content of another file (its own ``extends`` resolved), e.g. a
+    shared leg subtree.
+
+Cycles through ``extends``/``!include`` are errors. Duplicate keys in one mapping are errors
+(YAML would silently keep the last).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from framework.errors import ConfigError, Issue, KeyPath, Mark, SourceMap
+
+
+class Delete:
+    """Value of a ``!delete`` tag: remove the inherited key when merging."""
+
+    _inst: Delete | None = None
+
+    def __new__(cls) -> Delete:
+        if cls._inst is None:
+            cls._inst = super().__new__(cls)
+        return cls._inst
+
+    def __repr__(self) -> str:
+        return "!delete"
+
+
+class _Include:
+    def __init__(self, target: str, mark: Mark):
+        self.target, self.mark = target, mark
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that records marks per key path and rejects duplicate keys."""
+
+    def __init__(self, stream: str, filename: str):
+        super().__init__(stream)
+        self.filename = filename
+        self.key_marks: dict[KeyPath, Mark] = {}
+        self.issues: list[Issue] = []
+
+    def _mark(self, node: yaml.Node) -> Mark:
+        return Mark(self.filename, node.start_mark.line + 1, node.start_mark.column + 1)
+
+    def build(self, node: yaml.Node, path: KeyPath) -> Any:
+        if isinstance(node, yaml.MappingNode):
+            if node.tag == "!delete":
+                return Delete()
+            self.flatten_mapping(node)  # YAML merge keys (<<: *anchor)
+            out: dict[Any, Any] = {}
+            for knode, vnode in node.value:
+                key = self.construct_object(knode, deep=True)
+                if not isinstance(key, str | int | float | bool):
+                    self.issues.append(Issue(path, "a scalar key", type(key).__name__,
+                                             self.filename, knode.start_mark.line + 1))
+                    continue
+                kp = (*path, key)
+                if key in out:
+                    self.issues.append(Issue(kp, "each key once per mapping", "a duplicate key",
+                                             self.filename, knode.start_mark.line + 1))
+                self.key_marks[kp] = self._mark(knode)
+                out[key] = self.build(vnode, kp)
+            return out
+        if isinstance(node, yaml.SequenceNode):
+            items = []
+            for i, item in enumerate(node.value):
+                self.key_marks[(*path, i)] = self._mark(item)
+                items.append(self.build(item, (*path, i)))
+            return items
+        if node.tag == "!include":
+            return _Include(str(node.value), self._mark(node))
+        if node.tag == "!delete":
+            return Delete()
+        return self.construct_object(node, deep=True)
+
+
+def _parse(path: Path) -> tuple[Any, dict[KeyPath, Mark]]:
+    name = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError([Issue((), "a readable YAML file", f"{type(exc).__name__}: {exc}", name)]) from None
+    loader = _Loader(text, name)
+    try:
+        node = loader.get_single_node()
+        data = {} if node is None else loader.build(node, ())
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark else 0
+        raise ConfigError([Issue((), "valid YAML", f"{exc.problem or exc}", name, line)]) from None
+    except yaml.YAMLError as exc:
+        raise ConfigError([Issue((), "valid YAML", str(exc), name)]) from None
+    finally:
+        loader.dispose()
+    if loader.issues:
+        raise ConfigError(loader.issues)
+    return data, loader.key_marks
+
+
+def deep_merge(base: Any, over: Any, path: KeyPath, marks: dict[KeyPath, Mark],
+               over_marks: dict[KeyPath, Mark]) -> Any:
+    """Merge ``over`` onto ``base`` (mappings recursively, anything else replaces)."""
+    if isinstance(base, dict) and isinstance(over, dict):
+        out = dict(base)
+        for k, v in over.items():
+            kp = (*path, k)
+            if isinstance(v, Delete):
+                out.pop(k, None)
+                for p in [p for p in marks if p[: len(kp)] == kp]:
+                    del marks[p]
+                continue
+            if k in out:
+                out[k] = deep_merge(out[k], v, kp, marks, over_marks)
+            else:
+                out[k] = _strip_deletes(v)
+                _copy_marks(kp, over_marks, marks)
+            if kp in over_marks:
+                marks[kp] = over_marks[kp]
+        return out
+    # replacement: marks of the replaced subtree go, the overriding subtree's come in
+    for p in [p for p in marks if p[: len(path)] == path and len(p) > len(path)]:
+        del marks[p]
+    _copy_marks(path, over_marks, marks)
+    return _strip_deletes(over)
+
+
+def _strip_deletes(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _strip_deletes(x) for k, x in v.items() if not isinstance(x, Delete)}
+    return v
+
+
+def _copy_marks(prefix: KeyPath, src: dict[KeyPath, Mark], dst: dict[KeyPath, Mark]) -> None:
+    n = len(prefix)
+    for p, m in src.items():
+        if p[:n] == prefix:
+            dst[p] = m
+
+
+def load_yaml(path: str | Path, _stack: tuple[Path, ...] = ()) -> tuple[Any, SourceMap]:
+    """Load a file with ``extends``/``!include`` resolved; returns (data, source map).
+
+    The returned data no longer contains ``extends``. Raises :class:`ConfigError`.
+    """
+    p = Path(path).resolve()
+    shown = str(path)
+    if p in _stack:
+        chain = " -> ".join(str(s.name) for s in (*_stack, p))
+        raise ConfigError([Issue(("extends",), "no cycle of extends/!include", chain, shown)])
+    data, marks = _parse(Path(path))
+    for m in list(marks):
+        marks[m] = Mark(shown, marks[m].line, marks[m].column)
+    issues: list[Issue] = []
+    data = _resolve_includes(data, (), marks, p, (*_stack, p), issues)
+    if issues:
+        raise ConfigError(issues)
+
+    bases: list[str] = []
+    if isinstance(data, dict) and "extends" in data:
+        ext = data.pop("extends")
+        if isinstance(ext, str):
+            bases = [ext]
+        elif isinstance(ext, list) and all(isinstance(e, str) for e in ext):
+            bases = list(ext)
+        else:
+            m = marks.get(("extends",))
+            raise ConfigError([Issue(("extends",), "a file name or a list of file names",
+                                     repr(ext), shown, m.line if m else 0)])
+    merged: Any = {}
+    merged_marks: dict[KeyPath, Mark] = {}
+    for b in bases:
+        bpath = (p.parent / b) if not Path(b).is_absolute() else Path(b)
+        if not bpath.exists():
+            m = marks.get(("extends",))
+            raise ConfigError([Issue(("extends",), "an existing file", str(bpath), shown,
+                                     m.line if m else 0)])
+        bdata, bmap = load_yaml(_rel(bpath), (*_stack, p))
+        merged = deep_merge(merged, bdata, (), merged_marks, bmap.marks)
+    if bases:
+        merged = deep_merge(merged, data, (), merged_marks, marks)
+        marks = merged_marks
+        data = merged
+    return data, SourceMap(marks=marks, default_file=shown)
+
+
+def _rel(p: Path) -> Path:
+    try:
+        return p.relative_to(Path.cwd())
+    except ValueError:
+        return p
+
+
+def _resolve_includes(v: Any, path: KeyPath, marks: dict[KeyPath, Mark], here: Path,
+                      stack: tuple[Path, ...], issues: list[Issue]) -> Any:
+    if isinstance(v, _Include):
+        target = here.parent / v.target
+        if not target.exists():
+            issues.append(Issue(path, "an existing file for !include", str(target), v.mark.file,
+                                v.mark.line))
+            return None
+        sub, smap = load_yaml(_rel(target), stack)
+        for sp, m in smap.marks.items():
+            marks[(*path, *sp)] = m
+        return sub
+    if isinstance(v, dict):
+        return {k: _resolve_includes(x, (*path, k), marks, here, stack, issues) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_resolve_includes(x, (*path, i), marks, here, stack, issues) for i, x in enumerate(v)]
+    return v
