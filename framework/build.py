@@ -132,8 +132,9 @@ class Builder:
         if self.issues:
             raise ConfigError(self.issues)
 
-    def _collect(self, name: str, decl: AgentDecl, path: KeyPath, parent: Node | None,
-                 depth: int) -> None:
+    def _collect(
+        self, name: str, decl: AgentDecl, path: KeyPath, parent: Node | None, depth: int
+    ) -> None:
         if not decl.enabled:
             return
         node = Node(name, decl, path, parent, depth)
@@ -167,13 +168,23 @@ class Builder:
             for other in nodes[1:]:
                 for part in ("sensors", "actuators", "behaviors"):
                     if getattr(other.decl, part) != getattr(first.decl, part):
-                        self.fail((*other.path, part), f"the same {part} as {first.name!r} (members of "
-                                  f"one batched {kind!r} group share one layer)", "different ones")
+                        self.fail(
+                            (*other.path, part),
+                            f"the same {part} as {first.name!r} (members of "
+                            f"one batched {kind!r} group share one layer)",
+                            "different ones",
+                        )
                 if other.decl.sensors and any(s.aggregate for s in other.decl.sensors.values()):
-                    self.fail((*other.path, "sensors"), "no aggregated sensors in a batched group",
-                              "an aggregate")
-            group.name = f"{kind}_group" if names_per_kind[kind] == 1 else \
-                f"{kind}_group_{float(1 / period):g}hz_d{depth}"
+                    self.fail(
+                        (*other.path, "sensors"),
+                        "no aggregated sensors in a batched group",
+                        "an aggregate",
+                    )
+            group.name = (
+                f"{kind}_group"
+                if names_per_kind[kind] == 1
+                else f"{kind}_group_{float(1 / period):g}hz_d{depth}"
+            )
             group.parent = None
             group.children = []
             group.period_s = period
@@ -254,8 +265,11 @@ class Builder:
         for k, s in aspecs.items():
             if s.per_child:
                 if nchild == 0:
-                    self.fail((*node.path, "actuators", k), "an agent with children for a per_child "
-                              "actuator", "no children")
+                    self.fail(
+                        (*node.path, "actuators", k),
+                        "an agent with children for a per_child actuator",
+                        "no children",
+                    )
                 acts[k] = s.allocate(max(nchild, 1))
             else:
                 acts[k] = s.allocate()
@@ -267,8 +281,11 @@ class Builder:
             have = [c for c in node.children if sname in c.sensor_specs]
             specs = {c.sensor_specs[sname] for c in have}
             if len({(s.shape, s.dtype) for s in specs}) > 1:
-                self.fail(path, f"children whose {sname!r} have one shape and dtype",
-                          ", ".join(f"{c.name}: {c.sensor_specs[sname].shape}" for c in have))
+                self.fail(
+                    path,
+                    f"children whose {sname!r} have one shape and dtype",
+                    ", ".join(f"{c.name}: {c.sensor_specs[sname].shape}" for c in have),
+                )
                 return None
             s = have[0].sensor_specs[sname]
             return ValueSpec(shape=(len(have), *s.shape), dtype=s.dtype, unit=s.unit)
@@ -285,10 +302,14 @@ class Builder:
             return base
         dtype = "float" if s.aggregate == "mean" else sp.dtype
         if "shape" in s.model_fields_set and tuple(s.shape) != sp.shape:
-            self.fail((*node.path, "sensors", sname, "shape"), f"the source's shape {list(sp.shape)}",
-                      str(list(s.shape)))
-        return ValueSpec(shape=sp.shape, dtype=dtype, initial=s.initial,
-                         unit=s.unit or sp.unit, doc=s.doc)
+            self.fail(
+                (*node.path, "sensors", sname, "shape"),
+                f"the source's shape {list(sp.shape)}",
+                str(list(s.shape)),
+            )
+        return ValueSpec(
+            shape=sp.shape, dtype=dtype, initial=s.initial, unit=s.unit or sp.unit, doc=s.doc
+        )
 
     # ------------------------------------------------------------------ configs
     def _configs(self) -> None:
@@ -330,26 +351,35 @@ class Builder:
             pnode = self.by_name[pname]
             pa = pnode.agent
             if isinstance(pa, Member):
-                self.fail(pnode.path, "a non-batched parent for batched members", "a batched parent")
+                self.fail(
+                    pnode.path, "a non-batched parent for batched members", "a batched parent"
+                )
                 continue
             for cname in cls.config_spec:
                 if cname not in pa.actuators:  # type: ignore[union-attr]
-                    self.fail((*pnode.path, "actuators"), f"an actuator {cname!r} (the "
-                              f"{cls.kind_name!r} children read it as config)",
-                              "actuators " + ", ".join(sorted(pa.actuators)))  # type: ignore[union-attr]
+                    self.fail(
+                        (*pnode.path, "actuators"),
+                        f"an actuator {cname!r} (the {cls.kind_name!r} children read it as config)",
+                        "actuators " + ", ".join(sorted(pa.actuators)),
+                    )  # type: ignore[union-attr]
                     continue
                 spec = pnode.actuator_specs[cname]
                 dst = group.config[cname]
-                child_idx = [pnode.children.index(self.by_name[group.members[r].name]) for r in rows]
+                child_idx = [
+                    pnode.children.index(self.by_name[group.members[r].name]) for r in rows
+                ]
                 src = pa.actuators[cname]  # type: ignore[union-attr]
                 if spec.per_child:
                     if src.shape[1:] != dst.shape[1:]:
-                        self.fail((*pnode.path, "actuators", cname), f"per-child shape "
-                                  f"{list(dst.shape[1:])}", str(list(src.shape[1:])))
+                        self.fail(
+                            (*pnode.path, "actuators", cname),
+                            f"per-child shape {list(dst.shape[1:])}",
+                            str(list(src.shape[1:])),
+                        )
                         continue
                     contiguous = rows == list(range(rows[0], rows[0] + len(rows)))
                     if contiguous and child_idx == list(range(len(pnode.children))):
-                        view = dst[rows[0]:rows[0] + len(rows)]
+                        view = dst[rows[0] : rows[0] + len(rows)]
                         view[...] = src
                         pa.actuators[cname] = view  # type: ignore[union-attr]  # zero-copy share
                         continue
@@ -409,7 +439,9 @@ class Builder:
         layer.ports = list(ports.values())
         self._sensors(node, agent, layer)
 
-    def _behaviors(self, node: Node, agent: Agent, layer: Layer, ports: dict[str, Any]) -> list[Any]:
+    def _behaviors(
+        self, node: Node, agent: Agent, layer: Layer, ports: dict[str, Any]
+    ) -> list[Any]:
         decls = {n: d for n, d in node.decl.behaviors.items() if d.enabled}
         inhibitors: dict[str, list[str]] = {n: [] for n in decls}
         for n, d in decls.items():
@@ -464,7 +496,11 @@ class Builder:
             src_agent = src_layers[0].agent
             source = f"{agent.name}.{sname}"
             sensor = AggregatedSensor(
-                agent.sensors, sname, s.aggregate, get, agg,  # type: ignore[arg-type]
+                agent.sensors,
+                sname,
+                s.aggregate,
+                get,
+                agg,  # type: ignore[arg-type]
                 lambda text, src=source, ag=agent: ag.log("warning", text, source=src),
                 lambda a=src_agent: a.t,
             )
@@ -472,8 +508,11 @@ class Builder:
             if push is not None:
                 src_layers[0].feeds.append(push)
             layer.aggregated.append(sensor)
-        for sname in _toposort(list(fn_decls), {n: [i for i in s.inputs if i in fn_decls]
-                                                for n, s in fn_decls.items()}, reverse=True):
+        for sname in _toposort(
+            list(fn_decls),
+            {n: [i for i in s.inputs if i in fn_decls] for n, s in fn_decls.items()},
+            reverse=True,
+        ):
             s = fn_decls[sname]
             fn = registry.SENSOR_FUNCTIONS.get(s.function)
             model = fn.params_model
@@ -494,7 +533,7 @@ class Builder:
             rows = [a.index for a in agents]  # type: ignore[union-attr]
             arr = g.sensors[sname]
             if rows == list(range(rows[0], rows[0] + len(rows))):
-                view = arr[rows[0]:rows[0] + len(rows)]
+                view = arr[rows[0] : rows[0] + len(rows)]
                 return (lambda v=view: v), first_layer  # type: ignore[return-value]
             idx = np.array(rows)
             buf = arr[idx].copy()
@@ -543,9 +582,12 @@ class Builder:
                 if indeg[p] == 0:
                     heapq.heappush(heap, rank[p])
         if len(out) != len(self.layers):
-            self.fail(("agents",), "a hierarchy whose batched groups can be ordered children-first",
-                      "a cycle between groups (batched agents at one depth under different branches "
-                      "that depend on each other)")
+            self.fail(
+                ("agents",),
+                "a hierarchy whose batched groups can be ordered children-first",
+                "a cycle between groups (batched agents at one depth under different branches "
+                "that depend on each other)",
+            )
         return out
 
     def _depth(self, layer: Layer) -> list[int]:
@@ -594,12 +636,20 @@ def _tuple_getter(getters: list[Callable[[], Any]]) -> Callable[[], tuple[Any, .
     return lambda gs=getters: tuple(g() for g in gs)  # type: ignore[misc]
 
 
-def _copier(dst: np.ndarray, rows: np.ndarray, src_vals: dict[str, Any], name: str,
-            child_idx: np.ndarray | None) -> Callable[[], None]:
+def _copier(
+    dst: np.ndarray,
+    rows: np.ndarray,
+    src_vals: dict[str, Any],
+    name: str,
+    child_idx: np.ndarray | None,
+) -> Callable[[], None]:
     if child_idx is None:
+
         def copy() -> None:
             dst[rows] = src_vals[name]
     else:
+
         def copy() -> None:
             dst[rows] = src_vals[name][child_idx]
+
     return copy

@@ -22,8 +22,9 @@ from framework.errors import ConfigError
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="jupp check", description=__doc__.splitlines()[0])
     ap.add_argument("files", nargs="+", help="composition or robot YAML files")
-    ap.add_argument("--no-entry-points", action="store_true",
-                    help="do not import the jupp.plugins entry points")
+    ap.add_argument(
+        "--no-entry-points", action="store_true", help="do not import the jupp.plugins entry points"
+    )
     args = ap.parse_args(argv)
     from framework.composition import load_composition
 
@@ -47,12 +48,18 @@ def _count(agents: dict) -> int:
 
 
 def schema_main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="jupp schema", description="print the composition JSON Schema")
+    ap = argparse.ArgumentParser(
+        prog="jupp schema", description="print the composition JSON Schema"
+    )
     ap.add_argument("--no-entry-points", action="store_true")
     args = ap.parse_args(argv)
     from framework.jsonschema import composition_schema
 
-    json.dump(composition_schema(entry_points=not args.no_entry_points), sys.stdout, indent=2,
-              sort_keys=True)
+    json.dump(
+        composition_schema(entry_points=not args.no_entry_points),
+        sys.stdout,
+        indent=2,
+        sort_keys=True,
+    )
     print()
     return 0

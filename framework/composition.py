@@ -53,8 +53,9 @@ class Composition:
         return self.sections.get(name)
 
 
-def pydantic_issues(exc: ValidationError, prefix: KeyPath, smap: SourceMap,
-                    model: type[BaseModel] | None = None) -> list[Issue]:
+def pydantic_issues(
+    exc: ValidationError, prefix: KeyPath, smap: SourceMap, model: type[BaseModel] | None = None
+) -> list[Issue]:
     """Turn pydantic errors into issues with marks, expected/found and key suggestions."""
     out = []
     for err in exc.errors():
@@ -74,7 +75,7 @@ def pydantic_issues(exc: ValidationError, prefix: KeyPath, smap: SourceMap,
             msg = err["msg"]
             for lead in ("Input should be ", "Value error, ", "Assertion failed, "):
                 if msg.startswith(lead):
-                    msg = msg[len(lead):]
+                    msg = msg[len(lead) :]
             expected = msg
         out.append(smap.issue(path, expected, found, suggestion))
     return out
@@ -129,7 +130,9 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
             try:
                 registry.load_module(mod)
             except registry.PluginError as exc:
-                issues.append(smap.issue(("plugins", i), "an importable module", str(exc.__cause__ or exc)))
+                issues.append(
+                    smap.issue(("plugins", i), "an importable module", str(exc.__cause__ or exc))
+                )
 
     top_sections = {n.split(".")[0] for n in registry.SECTIONS.names()}
     known = sorted(set(FRAMEWORK_KEYS) | top_sections)
@@ -141,8 +144,14 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
         elif key in top_sections:
             section_parts[key] = value
         else:
-            issues.append(smap.issue((key,), "one of the top-level keys " + ", ".join(known),
-                                     f"unknown key {key!r}", closest(str(key), known)))
+            issues.append(
+                smap.issue(
+                    (key,),
+                    "one of the top-level keys " + ", ".join(known),
+                    f"unknown key {key!r}",
+                    closest(str(key), known),
+                )
+            )
 
     decl = None
     try:
@@ -163,8 +172,13 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
         except ValidationError as exc:
             issues += pydantic_issues(exc, tuple(parts), smap, model)
     if decl is not None and decl.run.physics and "run.physics" not in registry.SECTIONS:
-        issues.append(smap.issue(("run", "physics"), "no physics options (no plugin registered "
-                                 "a run.physics schema)", describe(decl.run.physics)))
+        issues.append(
+            smap.issue(
+                ("run", "physics"),
+                "no physics options (no plugin registered a run.physics schema)",
+                describe(decl.run.physics),
+            )
+        )
     if decl is not None:
         from framework.validate import validate_agents
 

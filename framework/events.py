@@ -46,8 +46,11 @@ class EventLog:
         self._subs.append(fn)
 
     def of(self, level: str | None = None, source: str | None = None) -> list[Event]:
-        return [e for e in self.events
-                if (level is None or e.level == level) and (source is None or e.source == source)]
+        return [
+            e
+            for e in self.events
+            if (level is None or e.level == level) and (source is None or e.source == source)
+        ]
 
     def __iter__(self):
         return iter(self.events)

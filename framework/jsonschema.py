@@ -41,8 +41,12 @@ def composition_schema(entry_points: bool = True) -> dict[str, Any]:
     for name, cls in registry.BEHAVIORS.items():
         sub = cls.Params.model_json_schema(ref_template="#/$defs/{model}")
         defs.update(sub.pop("$defs", {}))
-        beh_rules.append({"if": {"properties": {"type": {"const": name}}, "required": ["type"]},
-                          "then": {"properties": {"params": sub}}})
+        beh_rules.append(
+            {
+                "if": {"properties": {"type": {"const": name}}, "required": ["type"]},
+                "then": {"properties": {"params": sub}},
+            }
+        )
     if beh_rules:
         defs["BehaviorDecl"]["allOf"] = beh_rules
         defs["BehaviorDecl"]["properties"]["type"]["enum"] = registry.BEHAVIORS.names()
@@ -50,8 +54,12 @@ def composition_schema(entry_points: bool = True) -> dict[str, Any]:
     for name, cls in registry.AGENT_KINDS.items():
         sub = cls.Params.model_json_schema(ref_template="#/$defs/{model}")
         defs.update(sub.pop("$defs", {}))
-        kind_rules.append({"if": {"properties": {"kind": {"const": name}}, "required": ["kind"]},
-                           "then": {"properties": {"params": sub}}})
+        kind_rules.append(
+            {
+                "if": {"properties": {"kind": {"const": name}}, "required": ["kind"]},
+                "then": {"properties": {"params": sub}},
+            }
+        )
     if kind_rules:
         defs["AgentDecl"]["allOf"] = kind_rules
         defs["AgentDecl"]["properties"]["kind"]["enum"] = registry.AGENT_KINDS.names()

@@ -59,7 +59,9 @@ class Layer:
         self.view: LayerView | None = None
         self._hyst: list[tuple[float, float] | None] = []
         self._latch: list[float] = []
-        self._plan: list[tuple[Behavior, tuple[Behavior, ...], tuple[float, float] | None, bool]] = []
+        self._plan: list[
+            tuple[Behavior, tuple[Behavior, ...], tuple[float, float] | None, bool]
+        ] = []
         self.disabled: set[str] = set()
 
     def finalize(self) -> None:

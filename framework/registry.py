@@ -154,7 +154,9 @@ def load_module(dotted: str) -> None:
     try:
         importlib.import_module(dotted)
     except Exception as exc:
-        raise PluginError(f"plugin {dotted!r} failed to import: {type(exc).__name__}: {exc}") from exc
+        raise PluginError(
+            f"plugin {dotted!r} failed to import: {type(exc).__name__}: {exc}"
+        ) from exc
     _loaded_plugins.add(dotted)
 
 

@@ -34,8 +34,15 @@ Observer = Callable[[Instant], None]
 class Runtime:
     """A composition running on a backend. See the module docstring for the cycle."""
 
-    def __init__(self, composition: Composition, backend: Backend, *, seed: int | None = None,
-                 on_error: str | None = None, timing: bool = False):
+    def __init__(
+        self,
+        composition: Composition,
+        backend: Backend,
+        *,
+        seed: int | None = None,
+        on_error: str | None = None,
+        timing: bool = False,
+    ):
         self.composition = composition
         self.backend = backend
         self.on_error = on_error or composition.run.on_error
@@ -141,8 +148,10 @@ class Runtime:
     def _describe(self, a: Agent, depth: int, lines: list[str]) -> None:
         layer = a.group.layer if hasattr(a, "group") else a.layer  # type: ignore[attr-defined]
         beh = ", ".join(f"{b.name}:{b.type_name}" for b in layer.behaviors)
-        lines.append(f"{'  ' * depth}{a.name} [{a.kind_name}, {float(1 / a.period_s):.4g} Hz]"
-                     + (f" behaviors: {beh}" if beh and not hasattr(a, "group") else ""))
+        lines.append(
+            f"{'  ' * depth}{a.name} [{a.kind_name}, {float(1 / a.period_s):.4g} Hz]"
+            + (f" behaviors: {beh}" if beh and not hasattr(a, "group") else "")
+        )
         for c in a.children:
             self._describe(c, depth + 1, lines)
 

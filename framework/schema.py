@@ -51,7 +51,9 @@ class SensorDecl(ValueSpec):
     @model_validator(mode="after")
     def _one_kind(self) -> SensorDecl:
         if (self.aggregate is None) == (self.function is None):
-            raise ValueError("a sensor needs exactly one of `aggregate` (with `source`) or `function`")
+            raise ValueError(
+                "a sensor needs exactly one of `aggregate` (with `source`) or `function`"
+            )
         if self.aggregate is not None and self.source is None:
             raise ValueError("`aggregate` needs a `source` (child.sensor or *.sensor)")
         if self.function is not None and self.source is not None:
@@ -80,7 +82,9 @@ class BehaviorDecl(_Strict):
     """A behavior instance in a layer."""
 
     type: str = Field(description="registered behavior name")
-    params: dict[str, Any] = Field(default_factory=dict, description="validated by the type's Params")
+    params: dict[str, Any] = Field(
+        default_factory=dict, description="validated by the type's Params"
+    )
     priority: int = Field(default=0, description="tie-break for priority arbitration (higher wins)")
     inhibits: list[str] = Field(default_factory=list, description="behaviors of this layer")
     hysteresis: Hysteresis | None = None
@@ -93,7 +97,9 @@ class AgentDecl(_Strict):
     kind: str = Field(description="registered agent kind")
     rate_hz: float | None = Field(default=None, gt=0, description="tick rate (exact decimal)")
     period_s: float | None = Field(default=None, gt=0, description="tick period (exact decimal)")
-    params: dict[str, Any] = Field(default_factory=dict, description="validated by the kind's Params")
+    params: dict[str, Any] = Field(
+        default_factory=dict, description="validated by the kind's Params"
+    )
     sensors: dict[str, SensorDecl] = Field(default_factory=dict)
     actuators: dict[str, ActuatorDecl] = Field(default_factory=dict)
     behaviors: dict[str, BehaviorDecl] = Field(default_factory=dict)

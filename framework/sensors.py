@@ -83,8 +83,16 @@ class AggregatedSensor:
         "values",
     )
 
-    def __init__(self, values: dict[str, Any], name: str, kind: str, get: Callable[[], Any],
-                 agg: Aggregator | None, log: Callable[[str], None], clock: Callable[[], float]):
+    def __init__(
+        self,
+        values: dict[str, Any],
+        name: str,
+        kind: str,
+        get: Callable[[], Any],
+        agg: Aggregator | None,
+        log: Callable[[str], None],
+        clock: Callable[[], float],
+    ):
         self.values, self.name, self.kind, self.get, self.agg = values, name, kind, get, agg
         self.log, self.clock = log, clock
         self.n = 0
@@ -189,7 +197,10 @@ class AggregatedSensor:
     def _nonfinite(self, v: Any) -> None:
         if not self._bad:
             self._bad = True
-            self.log(f"sensor {self.name!r} got a non-finite value {v!r}; holding {self.values[self.name]!r}")
+            self.log(
+                f"sensor {self.name!r} got a non-finite value {v!r}; "
+                f"holding {self.values[self.name]!r}"
+            )
 
 
 class FunctionSensor:
@@ -197,8 +208,14 @@ class FunctionSensor:
 
     __slots__ = ("args", "fn", "inputs", "kwargs", "name", "values")
 
-    def __init__(self, values: dict[str, Any], name: str, fn: Callable[..., Any],
-                 inputs: list[str], params: Any):
+    def __init__(
+        self,
+        values: dict[str, Any],
+        name: str,
+        fn: Callable[..., Any],
+        inputs: list[str],
+        params: Any,
+    ):
         self.values, self.name, self.fn, self.inputs = values, name, fn, inputs
         self.kwargs = {} if params is None else {"params": params}
 

@@ -53,8 +53,10 @@ class BehaviorView:
         return type(self._b).interruptible
 
     def __repr__(self) -> str:
-        return (f"<{self.name} ({self.type}) raw={self.activation_raw:.3f} "
-                f"a={self.activation:.3f} executed={self.executed}>")
+        return (
+            f"<{self.name} ({self.type}) raw={self.activation_raw:.3f} "
+            f"a={self.activation:.3f} executed={self.executed}>"
+        )
 
 
 class LayerView:
@@ -64,8 +66,17 @@ class LayerView:
     (row i belongs to ``members[i]``).
     """
 
-    __slots__ = ("_layer", "actuators", "agent", "behaviors", "kind", "members", "path",
-                 "period_s", "sensors")
+    __slots__ = (
+        "_layer",
+        "actuators",
+        "agent",
+        "behaviors",
+        "kind",
+        "members",
+        "path",
+        "period_s",
+        "sensors",
+    )
 
     def __init__(self, layer: Layer, path: str, members: tuple[str, ...] = ()):
         self._layer = layer

@@ -47,7 +47,7 @@ def find_cycle(graph: dict[str, list[str]]) -> list[str] | None:
         stack.append(n)
         for m in graph.get(n, ()):
             if color.get(m) == 1:
-                return [*stack[stack.index(m):], m]
+                return [*stack[stack.index(m) :], m]
             if color.get(m) is None:
                 found = visit(m)
                 if found:
@@ -80,13 +80,24 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
         if not a.enabled:
             return
         if name in seen:
-            issues.append(smap.issue(path, "a unique agent name",
-                                     f"{name!r} again (first at {'.'.join(map(str, seen[name]))})"))
+            issues.append(
+                smap.issue(
+                    path,
+                    "a unique agent name",
+                    f"{name!r} again (first at {'.'.join(map(str, seen[name]))})",
+                )
+            )
         seen[name] = path
         kinds = registry.AGENT_KINDS.names()
         if a.kind not in registry.AGENT_KINDS:
-            issues.append(smap.issue((*path, "kind"), "a registered agent kind (" + ", ".join(kinds) + ")",
-                                     repr(a.kind), closest(a.kind, kinds)))
+            issues.append(
+                smap.issue(
+                    (*path, "kind"),
+                    "a registered agent kind (" + ", ".join(kinds) + ")",
+                    repr(a.kind),
+                    closest(a.kind, kinds),
+                )
+            )
         else:
             params_issues(registry.AGENT_KINDS.get(a.kind).Params, a.params, (*path, "params"))
         sensors, actuators = layer_names(a)
@@ -97,48 +108,95 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             if s.aggregate is not None:
                 aggs = [*BUILTIN_AGGREGATES, *registry.AGGREGATORS.names()]
                 if s.aggregate not in aggs:
-                    issues.append(smap.issue((*sp, "aggregate"), "one of " + ", ".join(aggs),
-                                             repr(s.aggregate), closest(s.aggregate, aggs)))
+                    issues.append(
+                        smap.issue(
+                            (*sp, "aggregate"),
+                            "one of " + ", ".join(aggs),
+                            repr(s.aggregate),
+                            closest(s.aggregate, aggs),
+                        )
+                    )
                 elif s.aggregate in registry.AGGREGATORS:
-                    params_issues(registry.AGGREGATORS.get(s.aggregate).Params, s.params, (*sp, "params"))
+                    params_issues(
+                        registry.AGGREGATORS.get(s.aggregate).Params, s.params, (*sp, "params")
+                    )
                 elif s.params:
-                    issues.append(smap.issue((*sp, "params"), f"no params for {s.aggregate!r}",
-                                             describe(s.params)))
+                    issues.append(
+                        smap.issue(
+                            (*sp, "params"), f"no params for {s.aggregate!r}", describe(s.params)
+                        )
+                    )
                 srcs = [s.source] if isinstance(s.source, str) else list(s.source or [])
                 for i, ref in enumerate(srcs):
                     rp = (*sp, "source") if isinstance(s.source, str) else (*sp, "source", i)
                     check_source(ref, children, rp)
-                if isinstance(s.source, list) and s.aggregate in BUILTIN_AGGREGATES and len(srcs) != 1:
-                    issues.append(smap.issue((*sp, "source"), f"one source for {s.aggregate!r}",
-                                             f"{len(srcs)} sources"))
+                if (
+                    isinstance(s.source, list)
+                    and s.aggregate in BUILTIN_AGGREGATES
+                    and len(srcs) != 1
+                ):
+                    issues.append(
+                        smap.issue(
+                            (*sp, "source"),
+                            f"one source for {s.aggregate!r}",
+                            f"{len(srcs)} sources",
+                        )
+                    )
             else:
                 fns = registry.SENSOR_FUNCTIONS.names()
                 if s.function not in registry.SENSOR_FUNCTIONS:
-                    issues.append(smap.issue((*sp, "function"), "a registered sensor function (" +
-                                             ", ".join(fns) + ")", repr(s.function),
-                                             closest(str(s.function), fns)))
+                    issues.append(
+                        smap.issue(
+                            (*sp, "function"),
+                            "a registered sensor function (" + ", ".join(fns) + ")",
+                            repr(s.function),
+                            closest(str(s.function), fns),
+                        )
+                    )
                 else:
                     model = registry.SENSOR_FUNCTIONS.get(s.function).params_model
                     if model is not None:
                         params_issues(model, s.params, (*sp, "params"))
                     elif s.params:
-                        issues.append(smap.issue((*sp, "params"), f"no params for {s.function!r}",
-                                                 describe(s.params)))
+                        issues.append(
+                            smap.issue(
+                                (*sp, "params"), f"no params for {s.function!r}", describe(s.params)
+                            )
+                        )
                 for i, inp in enumerate(s.inputs):
                     if inp not in sensors:
-                        issues.append(smap.issue((*sp, "inputs", i), f"a sensor of agent {name!r}",
-                                                 repr(inp), closest(inp, sensors)))
-        fgraph = {n: [i for i in s.inputs if i in a.sensors and a.sensors[i].function]
-                  for n, s in a.sensors.items() if s.function}
+                        issues.append(
+                            smap.issue(
+                                (*sp, "inputs", i),
+                                f"a sensor of agent {name!r}",
+                                repr(inp),
+                                closest(inp, sensors),
+                            )
+                        )
+        fgraph = {
+            n: [i for i in s.inputs if i in a.sensors and a.sensors[i].function]
+            for n, s in a.sensors.items()
+            if s.function
+        }
         cyc = find_cycle(fgraph)
         if cyc:
-            issues.append(smap.issue((*path, "sensors", cyc[0]), "sensor functions without a cycle",
-                                     "the cycle " + " -> ".join(cyc)))
+            issues.append(
+                smap.issue(
+                    (*path, "sensors", cyc[0]),
+                    "sensor functions without a cycle",
+                    "the cycle " + " -> ".join(cyc),
+                )
+            )
 
         for aname, act in a.actuators.items():
             if act.resolved_arbitration() == "weighted" and act.dtype != "float":
-                issues.append(smap.issue((*path, "actuators", aname, "arbitration"),
-                                         "priority for a non-float actuator", "weighted"))
+                issues.append(
+                    smap.issue(
+                        (*path, "actuators", aname, "arbitration"),
+                        "priority for a non-float actuator",
+                        "weighted",
+                    )
+                )
 
         enabled = {b: d for b, d in a.behaviors.items() if d.enabled}
         graph: dict[str, list[str]] = {}
@@ -147,29 +205,52 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             bp = (*path, "behaviors", bname)
             graph[bname] = []
             if b.type not in registry.BEHAVIORS:
-                issues.append(smap.issue((*bp, "type"), "a registered behavior (" + ", ".join(types) + ")",
-                                         repr(b.type), closest(b.type, types)))
+                issues.append(
+                    smap.issue(
+                        (*bp, "type"),
+                        "a registered behavior (" + ", ".join(types) + ")",
+                        repr(b.type),
+                        closest(b.type, types),
+                    )
+                )
             else:
                 cls = registry.BEHAVIORS.get(b.type)
                 params_issues(cls.Params, b.params, (*bp, "params"))
                 for w in cls.writes:
                     if w not in actuators:
-                        issues.append(smap.issue((*bp, "type"), f"agent {name!r} to have the actuator "
-                                                 f"{w!r} that {b.type!r} writes",
-                                                 "actuators " + ", ".join(sorted(actuators)) if actuators
-                                                 else "no actuators", closest(w, actuators)))
+                        issues.append(
+                            smap.issue(
+                                (*bp, "type"),
+                                f"agent {name!r} to have the actuator {w!r} that {b.type!r} writes",
+                                "actuators " + ", ".join(sorted(actuators))
+                                if actuators
+                                else "no actuators",
+                                closest(w, actuators),
+                            )
+                        )
             for i, target in enumerate(b.inhibits):
                 if target not in enabled:
-                    issues.append(smap.issue((*bp, "inhibits", i), f"a behavior of agent {name!r}",
-                                             repr(target), closest(target, enabled)))
+                    issues.append(
+                        smap.issue(
+                            (*bp, "inhibits", i),
+                            f"a behavior of agent {name!r}",
+                            repr(target),
+                            closest(target, enabled),
+                        )
+                    )
                 elif target == bname:
                     issues.append(smap.issue((*bp, "inhibits", i), "another behavior", "itself"))
                 else:
                     graph[bname].append(target)
         cyc = find_cycle(graph)
         if cyc:
-            issues.append(smap.issue((*path, "behaviors", cyc[0], "inhibits"),
-                                     "inhibitions forming a DAG", "the cycle " + " -> ".join(cyc)))
+            issues.append(
+                smap.issue(
+                    (*path, "behaviors", cyc[0], "inhibits"),
+                    "inhibitions forming a DAG",
+                    "the cycle " + " -> ".join(cyc),
+                )
+            )
 
         for cname, c in a.children.items():
             walk(cname, c, (*path, "children", cname))
@@ -180,19 +261,31 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             return
         child, sensor = ref.split(".", 1)
         if child == "*":
-            have = set().union(*(layer_names(c)[0] for c in children.values())) if children else set()
+            have = (
+                set().union(*(layer_names(c)[0] for c in children.values())) if children else set()
+            )
             if sensor not in have:
-                issues.append(smap.issue(rp, "a sensor some child has", repr(sensor),
-                                         closest(sensor, have)))
+                issues.append(
+                    smap.issue(rp, "a sensor some child has", repr(sensor), closest(sensor, have))
+                )
             return
         if child not in children:
-            issues.append(smap.issue(rp, "a child agent (" + ", ".join(children) + ")" if children
-                                     else "a child agent (this agent has none)", repr(child),
-                                     closest(child, children)))
+            issues.append(
+                smap.issue(
+                    rp,
+                    "a child agent (" + ", ".join(children) + ")"
+                    if children
+                    else "a child agent (this agent has none)",
+                    repr(child),
+                    closest(child, children),
+                )
+            )
             return
         have = layer_names(children[child])[0]
         if sensor not in have:
-            issues.append(smap.issue(rp, f"a sensor of {child!r}", repr(sensor), closest(sensor, have)))
+            issues.append(
+                smap.issue(rp, f"a sensor of {child!r}", repr(sensor), closest(sensor, have))
+            )
 
     for root, a in comp.agents.items():
         walk(root, a, ("agents", root))

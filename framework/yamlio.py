@@ -67,13 +67,27 @@ class _Loader(yaml.SafeLoader):
             for knode, vnode in node.value:
                 key = self.construct_object(knode, deep=True)
                 if not isinstance(key, str | int | float | bool):
-                    self.issues.append(Issue(path, "a scalar key", type(key).__name__,
-                                             self.filename, knode.start_mark.line + 1))
+                    self.issues.append(
+                        Issue(
+                            path,
+                            "a scalar key",
+                            type(key).__name__,
+                            self.filename,
+                            knode.start_mark.line + 1,
+                        )
+                    )
                     continue
                 kp = (*path, key)
                 if key in out:
-                    self.issues.append(Issue(kp, "each key once per mapping", "a duplicate key",
-                                             self.filename, knode.start_mark.line + 1))
+                    self.issues.append(
+                        Issue(
+                            kp,
+                            "each key once per mapping",
+                            "a duplicate key",
+                            self.filename,
+                            knode.start_mark.line + 1,
+                        )
+                    )
                 self.key_marks[kp] = self._mark(knode)
                 out[key] = self.build(vnode, kp)
             return out
@@ -95,7 +109,9 @@ def _parse(path: Path) -> tuple[Any, dict[KeyPath, Mark]]:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise ConfigError([Issue((), "a readable YAML file", f"{type(exc).__name__}: {exc}", name)]) from None
+        raise ConfigError(
+            [Issue((), "a readable YAML file", f"{type(exc).__name__}: {exc}", name)]
+        ) from None
     loader = _Loader(text, name)
     try:
         node = loader.get_single_node()
@@ -113,8 +129,9 @@ def _parse(path: Path) -> tuple[Any, dict[KeyPath, Mark]]:
     return data, loader.key_marks
 
 
-def deep_merge(base: Any, over: Any, path: KeyPath, marks: dict[KeyPath, Mark],
-               over_marks: dict[KeyPath, Mark]) -> Any:
+def deep_merge(
+    base: Any, over: Any, path: KeyPath, marks: dict[KeyPath, Mark], over_marks: dict[KeyPath, Mark]
+) -> Any:
     """Merge ``over`` onto ``base`` (mappings recursively, anything else replaces)."""
     if isinstance(base, dict) and isinstance(over, dict):
         out = dict(base)
@@ -180,16 +197,26 @@ def load_yaml(path: str | Path, _stack: tuple[Path, ...] = ()) -> tuple[Any, Sou
             bases = list(ext)
         else:
             m = marks.get(("extends",))
-            raise ConfigError([Issue(("extends",), "a file name or a list of file names",
-                                     repr(ext), shown, m.line if m else 0)])
+            raise ConfigError(
+                [
+                    Issue(
+                        ("extends",),
+                        "a file name or a list of file names",
+                        repr(ext),
+                        shown,
+                        m.line if m else 0,
+                    )
+                ]
+            )
     merged: Any = {}
     merged_marks: dict[KeyPath, Mark] = {}
     for b in bases:
         bpath = (p.parent / b) if not Path(b).is_absolute() else Path(b)
         if not bpath.exists():
             m = marks.get(("extends",))
-            raise ConfigError([Issue(("extends",), "an existing file", str(bpath), shown,
-                                     m.line if m else 0)])
+            raise ConfigError(
+                [Issue(("extends",), "an existing file", str(bpath), shown, m.line if m else 0)]
+            )
         bdata, bmap = load_yaml(_rel(bpath), (*_stack, p))
         merged = deep_merge(merged, bdata, (), merged_marks, bmap.marks)
     if bases:
@@ -206,20 +233,31 @@ def _rel(p: Path) -> Path:
         return p
 
 
-def _resolve_includes(v: Any, path: KeyPath, marks: dict[KeyPath, Mark], here: Path,
-                      stack: tuple[Path, ...], issues: list[Issue]) -> Any:
+def _resolve_includes(
+    v: Any,
+    path: KeyPath,
+    marks: dict[KeyPath, Mark],
+    here: Path,
+    stack: tuple[Path, ...],
+    issues: list[Issue],
+) -> Any:
     if isinstance(v, _Include):
         target = here.parent / v.target
         if not target.exists():
-            issues.append(Issue(path, "an existing file for !include", str(target), v.mark.file,
-                                v.mark.line))
+            issues.append(
+                Issue(path, "an existing file for !include", str(target), v.mark.file, v.mark.line)
+            )
             return None
         sub, smap = load_yaml(_rel(target), stack)
         for sp, m in smap.marks.items():
             marks[(*path, *sp)] = m
         return sub
     if isinstance(v, dict):
-        return {k: _resolve_includes(x, (*path, k), marks, here, stack, issues) for k, x in v.items()}
+        return {
+            k: _resolve_includes(x, (*path, k), marks, here, stack, issues) for k, x in v.items()
+        }
     if isinstance(v, list):
-        return [_resolve_includes(x, (*path, i), marks, here, stack, issues) for i, x in enumerate(v)]
+        return [
+            _resolve_includes(x, (*path, i), marks, here, stack, issues) for i, x in enumerate(v)
+        ]
     return v

@@ -1,0 +1,1 @@
+"""Benchmarks: ``jupp bench NAME [--json]``; each module has ``main(argv) -> int``."""
