@@ -4,4 +4,4 @@ Body parts: ``robot`` (robot.py), ``trunk`` (trunk.py), ``leg`` (leg.py, leg int
 (1)-(2) in leg_interface.py), ``arm`` (arm.py). Joint and sensor agents live beside them.
 """
 
-from agents import arm, leg, robot, trunk  # noqa: F401  (registration side effects)
+from agents import arm, joint, leg, robot, sensors, trunk  # noqa: F401  (registration side effects)

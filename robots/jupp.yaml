@@ -219,6 +219,64 @@ robot:
       max_distance: 5 m     # chosen: the ball is a few pixels beyond that
       detection_probability: 0.95  # chosen
 
+
+# The default agent hierarchy (framework/, issue 2): robot (41.7 Hz) -> trunk (83.3 Hz, the
+# central clock of the gait) -> legs, arms (83.3 Hz) -> joint agents (180 Hz, the HCS12 boards'
+# cycle, paper IV), plus the sensor agents. Rates: paper ("every 12 ms", "180 Hz"); the robot
+# layer at half the body-part rate is chosen. Joint agents take their limits from the robot
+# section above (ranges, servo no-load speeds).
+agents:
+  jupp:
+    kind: robot
+    period_s: 0.024               # chosen: 41.7 Hz, every second body-part tick
+    children:
+      compass: {kind: compass, rate_hz: 15}     # the compass module's rate (robot.sensors)
+      camera: {kind: camera, rate_hz: 25}       # the camera's frame rate (robot.sensors)
+      trunk:
+        kind: trunk
+        period_s: 0.012           # paper: targets every 12 ms
+        children:
+          imu: {kind: imu, rate_hz: 180, params: {tau_s: 0.5}}
+          trunk_pitch: {kind: joint, rate_hz: 180, params: {joint: trunk_pitch}}
+          left_leg:
+            kind: leg
+            period_s: 0.012
+            params: {side: left, knee_min_rad: -2.6}     # knee range -150 deg (robot.joints)
+            children:
+              left_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: left_thigh_yaw}}
+              left_hip_roll:    {kind: joint, rate_hz: 180, params: {joint: left_hip_roll}}
+              left_hip_pitch:   {kind: joint, rate_hz: 180, params: {joint: left_hip_pitch}}
+              left_knee:        {kind: joint, rate_hz: 180, params: {joint: left_knee}}
+              left_ankle_pitch: {kind: joint, rate_hz: 180, params: {joint: left_ankle_pitch}}
+              left_ankle_roll:  {kind: joint, rate_hz: 180, params: {joint: left_ankle_roll}}
+          right_leg:
+            kind: leg
+            period_s: 0.012
+            params: {side: right, knee_min_rad: -2.6}
+            children:
+              right_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: right_thigh_yaw}}
+              right_hip_roll:    {kind: joint, rate_hz: 180, params: {joint: right_hip_roll}}
+              right_hip_pitch:   {kind: joint, rate_hz: 180, params: {joint: right_hip_pitch}}
+              right_knee:        {kind: joint, rate_hz: 180, params: {joint: right_knee}}
+              right_ankle_pitch: {kind: joint, rate_hz: 180, params: {joint: right_ankle_pitch}}
+              right_ankle_roll:  {kind: joint, rate_hz: 180, params: {joint: right_ankle_roll}}
+          left_arm:
+            kind: arm
+            period_s: 0.012
+            params: {side: left}
+            children:
+              left_shoulder_pitch: {kind: joint, rate_hz: 180, params: {joint: left_shoulder_pitch}}
+              left_shoulder_roll:  {kind: joint, rate_hz: 180, params: {joint: left_shoulder_roll}}
+              left_elbow:          {kind: joint, rate_hz: 180, params: {joint: left_elbow}}
+          right_arm:
+            kind: arm
+            period_s: 0.012
+            params: {side: right}
+            children:
+              right_shoulder_pitch: {kind: joint, rate_hz: 180, params: {joint: right_shoulder_pitch}}
+              right_shoulder_roll:  {kind: joint, rate_hz: 180, params: {joint: right_shoulder_roll}}
+              right_elbow:          {kind: joint, rate_hz: 180, params: {joint: right_elbow}}
+
 world:
   field:
     # RoboCup Humanoid League KidSize field, rules of 2008-2009 (6 m x 4 m carpet area inside the

@@ -255,6 +255,9 @@ class MujocoBackend(Backend):
         lo = world.model.jnt_range[[world.model.dof_jntid[a] for a in self.layout.dof_adr]]
         self.joint_min = lo[:, 0].copy()
         self.joint_max = lo[:, 1].copy()
+        sec = self.layout.section
+        self.joint_speed = np.array(
+            [sec.servo_types[st].no_load_speed for st in self.layout.servo_types])
         t = self.frame.truth
         for key, size in (("base_pos", 3), ("base_quat", 4), ("base_rpy", 3), ("base_vel", 3),
                           ("com", 3), ("foot_force", 2), ("ball_pos", 3), ("ball_vel", 3)):
@@ -314,6 +317,11 @@ class MujocoBackend(Backend):
             sv.apply_relaxed()
 
     # -- extras (scenarios, tests) -------------------------------------------------------------
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(min rad, max rad, max speed rad/s) per joint: the robot file's ranges and the
+        servos' no-load speeds; joint agents limit their targets with them."""
+        return self.joint_min, self.joint_max, self.joint_speed
+
     @property
     def targets(self) -> np.ndarray:
         return self.world.servos.target[self._sl]

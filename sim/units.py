@@ -89,7 +89,9 @@ def _convert(value: float, dimension: str, unit: str) -> float:
 def _describe(dimension: str) -> str:
     units = ", ".join(UNITS[dimension])
     example = EXAMPLES.get(dimension, "")
-    return f"a {dimension.replace('_', ' ')} with a unit ({units}), e.g. {example!r}"
+    what = dimension.replace("_", " ")
+    article = "an" if what[0] in "aeiou" else "a"
+    return f"{article} {what} with a unit ({units}), e.g. {example!r}"
 
 
 def parse_quantity(raw: object, dimension: str) -> float:

@@ -1,0 +1,230 @@
+"""The ``joint`` agent kind: Jupp's joint layer, all joints of a robot in one batched group.
+
+On Jupp, the main computer sends servo targets every 12 ms; the HCS12 microcontrollers
+"generate intermediate targets at 180 Hz. This yields smooth joint movements" (paper, IV). The
+joint agents are those microcontrollers' part of the hierarchy: one agent per joint, ticking
+at 180 Hz, batched into one :class:`framework.AgentGroup` so that all joints of the robot tick in
+one numpy call.
+
+Per tick (act phase, :meth:`Joints.actuate`):
+
+1. **New target segment.** The body-part parent writes ``joint_target`` (per-child actuator, see
+   agents/limb.py) on its own ticks ``t_k = k * P`` (P = 12 ms). When the parent has ticked since
+   our last tick, a new interpolation segment starts from the joint's current output.
+2. **Interpolation.** The output moves linearly from the segment start to the new target so that
+   it arrives one joint tick before the next parent target is due:
+   ``alpha = min(1, (t - t_k + dt) / P)`` -- the first 180 Hz tick after a new target already makes
+   one step, as the microcontroller does when a target arrives between its ticks.
+3. **Limits.** Speed: the step per tick is clipped to ``max_speed * dt`` (default: the servo's
+   no-load speed from the robot file, via the backend's ``joint_limits()``). Range: clipped to the
+   joint's limits.
+4. **Relax.** A joint is relaxed (servo torque off) when the parent's optional per-child
+   actuator ``joint_relax`` (bool) or this layer's ``relax`` actuator says so; the backend is only
+   told when the mask changes.
+5. **Write** all targets to the backend in its joint order (``write_joint_targets``).
+
+Monitoring (sense phase, :meth:`Joints.sense`): per joint the measured position, velocity (finite
+difference of the measurement), the target sent, the tracking error (target - position), the
+measured motor duty, and a ``saturated`` flag (|duty| >= ``saturation_duty`` for longer than
+``monitor_time_s``). A saturated servo, a tracking error above ``max_error_rad`` for longer than
+``monitor_time_s`` and a non-finite measurement are logged as warning events once per episode,
+never propagated: a non-finite reading holds the previous value.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+
+from agents.limb import JOINT_TARGET
+from framework import Actuator, AgentGroup, AgentParams, Sensor, ValueSpec, register_agent_kind
+
+RELAX = "joint_relax"  # optional per-child bool actuator of the body-part parent
+
+
+class JointParams(AgentParams):
+    """Per joint: the backend joint it drives, optional overrides of the limits."""
+
+    joint: str                       # backend joint name, e.g. left_knee
+    min_rad: float | None = None     # default: the robot file's joint range (backend)
+    max_rad: float | None = None
+    max_speed_rad_s: float | None = None  # default: the servo's no-load speed (backend)
+    max_error_rad: float = 0.25      # chosen: tracking error that is logged as a fault
+    saturation_duty: float = 0.95    # chosen: |duty| counted as saturated
+    monitor_time_s: float = 0.25     # chosen: how long a fault must last before it is logged
+
+
+@register_agent_kind("joint")
+class Joints(AgentGroup):
+    """All joint agents of one rate and depth: interpolation, limits, relax, monitoring."""
+
+    Params = JointParams
+    sensors_spec: ClassVar[dict] = {
+        "pos_rad": Sensor(unit="rad", doc="measured joint position (potentiometer)"),
+        "vel_rad_s": Sensor(unit="rad/s", doc="finite difference of the measured position"),
+        "target_rad": Sensor(unit="rad", doc="servo target sent at this tick"),
+        "error_rad": Sensor(unit="rad", doc="target - measured position"),
+        "duty": Sensor(unit="1", doc="measured motor duty, -1..1"),
+        "saturated": Sensor(dtype="bool", doc="|duty| above saturation_duty for monitor_time_s"),
+    }
+    actuators_spec: ClassVar[dict] = {
+        "relax": Actuator(dtype="bool", doc="True: this joint's servo is unpowered"),
+    }
+    config_spec: ClassVar[dict] = {JOINT_TARGET: ValueSpec(unit="rad")}
+
+    def setup(self) -> None:
+        """Once before t = 0: backend indices, limits, parent timing, initial output."""
+        names = self.backend.joint_names
+        missing = [p.joint for p in self.member_params if p.joint not in names]
+        if missing:
+            raise ValueError(f"joint agents name joints the robot does not have: {missing}; "
+                             f"the robot's joints are {list(names)}")
+        n = self.n
+        self.idx = np.array([names.index(p.joint) for p in self.member_params], np.int64)
+        lim = getattr(self.backend, "joint_limits", None)
+        lo, hi, vmax = (lim() if callable(lim) else
+                        (np.full(len(names), -np.inf), np.full(len(names), np.inf),
+                         np.full(len(names), np.inf)))
+        self.q_min = np.array([p.min_rad if p.min_rad is not None else lo[i]
+                               for p, i in zip(self.member_params, self.idx, strict=True)])
+        self.q_max = np.array([p.max_rad if p.max_rad is not None else hi[i]
+                               for p, i in zip(self.member_params, self.idx, strict=True)])
+        self.v_max = np.array([p.max_speed_rad_s if p.max_speed_rad_s is not None else vmax[i]
+                               for p, i in zip(self.member_params, self.idx, strict=True)])
+        self.step_max = self.v_max * self.dt
+        self.max_error = np.array([p.max_error_rad for p in self.member_params])
+        self.sat_duty = np.array([p.saturation_duty for p in self.member_params])
+        self.monitor_ticks = np.array(
+            [max(1, math.ceil(p.monitor_time_s / self.dt)) for p in self.member_params])
+        # parents: their periods (exact) and optional relax actuators
+        self._parents: list[tuple[object, np.ndarray, np.ndarray]] = []
+        by_parent: dict[int, list[int]] = {}
+        for i, m in enumerate(self.members):
+            by_parent.setdefault(id(m.parent), []).append(i)
+        self._parent_period = np.zeros(n)
+        for rows in by_parent.values():
+            parent = self.members[rows[0]].parent
+            self._parent_period[rows] = float(parent.period_s)
+            relax = parent.actuators.get(RELAX) if hasattr(parent, "actuators") else None
+            if relax is not None:
+                child_rows = np.array([parent.children.index(self.members[i]) for i in rows])
+                self._parents.append((relax, np.array(rows), child_rows))
+        self._periods = np.unique(self._parent_period)
+        self._seg_index = np.full(n, -1, np.int64)  # parent tick index of the current segment
+        self._seg_t = np.zeros(n)
+        self._start = np.zeros(n)
+        self._out = np.zeros(n)
+        self._goal = np.zeros(n)
+        self._tmp = np.zeros(n)
+        self._k = np.zeros(n, np.int64)
+        self._relax = np.zeros(n, dtype=bool)
+        self._relax_full = np.zeros(len(names), dtype=bool)
+        self._full = np.zeros(len(names))
+        cur = getattr(self.backend, "targets", None)
+        if cur is not None:
+            self._full[:] = cur
+        np.take(self.frame.joint_pos_rad, self.idx, out=self._out)
+        if cur is not None:
+            np.take(self._full, self.idx, out=self._out)
+        self._prev_pos = self._out.copy()
+        self._sat_count = np.zeros(n, np.int64)
+        self._err_count = np.zeros(n, np.int64)
+        self._logged_sat = np.zeros(n, dtype=bool)
+        self._logged_err = np.zeros(n, dtype=bool)
+        self._logged_nan = False
+        self._first = True
+
+    # -- sense: monitoring ---------------------------------------------------------------------
+    def sense(self) -> None:
+        """Sense phase of every 180 Hz tick: measured state and fault monitoring."""
+        s = self.sensors
+        pos = s["pos_rad"]
+        np.take(self.frame.joint_pos_rad, self.idx, out=self._tmp)
+        finite = np.isfinite(self._tmp)
+        if not finite.all():
+            if not self._logged_nan:
+                bad = [self.member_names[i] for i in np.flatnonzero(~finite)]
+                self.log("warning", f"non-finite joint measurement held: {bad}")
+                self._logged_nan = True
+            np.copyto(pos, self._tmp, where=finite)
+        else:
+            pos[:] = self._tmp
+            self._logged_nan = False
+        if self._first:
+            self._prev_pos[:] = pos
+            self._first = False
+        np.subtract(pos, self._prev_pos, out=s["vel_rad_s"])
+        s["vel_rad_s"] /= self.dt
+        self._prev_pos[:] = pos
+        np.take(self.frame.joint_duty, self.idx, out=s["duty"])
+        np.subtract(s["target_rad"], pos, out=s["error_rad"])
+        self._monitor(s)
+
+    def _monitor(self, s: dict) -> None:
+        active = ~self._relax
+        sat = (np.abs(s["duty"]) >= self.sat_duty) & active
+        self._sat_count = np.where(sat, self._sat_count + 1, 0)
+        s["saturated"][:] = self._sat_count >= self.monitor_ticks
+        big = (np.abs(s["error_rad"]) > self.max_error) & active
+        self._err_count = np.where(big, self._err_count + 1, 0)
+        err_fault = self._err_count >= self.monitor_ticks
+        new_sat = s["saturated"] & ~self._logged_sat
+        new_err = err_fault & ~self._logged_err
+        if new_sat.any():
+            for i in np.flatnonzero(new_sat):
+                self.log("warning", f"servo saturated: {self.member_names[i]} duty "
+                         f"{s['duty'][i]:+.2f} for {self.monitor_ticks[i] * self.dt:.2f} s")
+        if new_err.any():
+            for i in np.flatnonzero(new_err):
+                self.log("warning", f"tracking error: {self.member_names[i]} target "
+                         f"{s['target_rad'][i]:+.3f} rad, measured {s['pos_rad'][i]:+.3f} rad")
+        self._logged_sat[:] = s["saturated"]
+        self._logged_err[:] = err_fault
+
+    # -- act: interpolation, limits, relax, write ---------------------------------------------
+    def actuate(self) -> None:
+        """Act phase of every 180 Hz tick: interpolate the 12 ms targets, limit, write."""
+        t = self.t
+        goal = self._goal
+        goal[:] = self.config[JOINT_TARGET]
+        if not np.isfinite(goal).all():
+            bad = ~np.isfinite(goal)
+            self.log("warning", "non-finite joint target ignored: "
+                     f"{[self.member_names[i] for i in np.flatnonzero(bad)]}")
+            goal[bad] = self._out[bad]
+        # index of the parents' latest tick (1e-9 guards float rounding of t = k * dt)
+        np.floor_divide(t + 1e-9, self._parent_period, out=self._tmp)
+        k = self._k
+        k[:] = self._tmp
+        new = k != self._seg_index
+        if new.any():
+            self._seg_index[new] = k[new]
+            self._seg_t[new] = k[new] * self._parent_period[new]
+            self._start[new] = self._out[new]
+        # alpha = min(1, (t - t_k + dt) / P); out_des = start + alpha (goal - start)
+        alpha = self._tmp
+        np.subtract(t + self.dt, self._seg_t, out=alpha)
+        alpha /= self._parent_period
+        np.minimum(alpha, 1.0, out=alpha)
+        np.subtract(goal, self._start, out=goal)
+        goal *= alpha
+        goal += self._start
+        # speed limit per tick, then range
+        np.subtract(goal, self._out, out=goal)
+        np.clip(goal, -self.step_max, self.step_max, out=goal)
+        self._out += goal
+        np.clip(self._out, self.q_min, self.q_max, out=self._out)
+        # relaxed joints follow their measured position (no jump when powered again)
+        relax = self._relax
+        relax[:] = self.actuators["relax"]
+        for arr, rows, child_rows in self._parents:
+            relax[rows] |= arr[child_rows]
+        if relax.any():
+            np.copyto(self._out, self.sensors["pos_rad"], where=relax)
+        self.sensors["target_rad"][:] = self._out
+        self._full[self.idx] = self._out
+        self.backend.write_joint_targets(self._full)
+        self._relax_full[self.idx] = relax
+        self.backend.set_relaxed(self._relax_full)

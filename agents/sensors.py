@@ -1,0 +1,135 @@
+"""Sensor agent kinds: ``imu``, ``compass``, ``camera`` -- the robot's own sensors as agents.
+
+Each reads the backend's :class:`framework.backend.SensorFrame` in its sense phase at its own
+rate and offers the reading as sensors of its layer, so that body-part and robot layers
+aggregate them like any other child sensor (``source: imu.attitude_rad``). They have no
+actuators; they never read ``frame.truth``.
+
+- ``imu`` (in the trunk, 180 Hz on Jupp's board cycle): ``accel_mps2`` (3), ``gyro_rps`` (3) and
+  ``attitude_rad`` = (roll, pitch), a complementary filter of the gyro rates with the tilt that
+  the dual-axis accelerometer measures (roll = asin(a_y / g), pitch = asin(-a_x / g); x forward,
+  y left, z up: roll > 0 = left side up, pitch > 0 = nose down), time constant ``tau_s``. The
+  accelerometer's magnitude is clipped to g so that asin stays defined under shocks.
+- ``compass`` (in the head): ``heading_rad`` from magnetic north, counter-clockwise.
+- ``camera`` (at the larynx): for each object kind (ball, goal_yellow, goal_blue, robot) a
+  ``<kind>_seen`` flag, ``<kind>_angle_rad`` (bearing, counter-clockwise from straight ahead),
+  ``<kind>_distance_m`` and ``<kind>_t_s`` (time of the image); for several robots the nearest.
+  Values of an object not in the latest image are held (``_seen`` False), so a robot-layer
+  filter can decide how long to trust them.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+
+from framework import Agent, AgentParams, Sensor, register_agent_kind
+from framework.backend import DETECTION_KINDS
+
+G = 9.80665
+
+
+class ImuParams(AgentParams):
+    tau_s: float = 0.5  # chosen: gyro trusted below ~0.3 Hz, accelerometer above
+
+
+@register_agent_kind("imu")
+class Imu(Agent):
+    """Accelerometer and gyros of the attitude sensor, with a fused attitude estimate."""
+
+    Params = ImuParams
+    sensors_spec: ClassVar[dict] = {
+        "accel_mps2": Sensor(shape=(3,), unit="m/s2", doc="specific force, trunk frame"),
+        "gyro_rps": Sensor(shape=(3,), unit="rad/s", doc="angular rate, trunk frame"),
+        "attitude_rad": Sensor(shape=(2,), unit="rad", doc="roll (left up), pitch (nose down)"),
+    }
+
+    def setup(self) -> None:
+        """Once before t = 0: start the filter at the accelerometer's tilt."""
+        self._alpha = self.params.tau_s / (self.params.tau_s + self.dt)
+        self._acc_tilt = np.zeros(2)
+        self._started = False
+
+    def _tilt(self, a: np.ndarray) -> None:
+        self._acc_tilt[0] = math.asin(max(-1.0, min(1.0, a[1] / G)))
+        self._acc_tilt[1] = math.asin(max(-1.0, min(1.0, -a[0] / G)))
+
+    def sense(self) -> None:
+        """Sense phase of every tick: copy the readings, update the attitude filter."""
+        f, s = self.frame, self.sensors
+        acc, gyro, att = s["accel_mps2"], s["gyro_rps"], s["attitude_rad"]
+        if np.isfinite(f.accel_mps2).all():
+            acc[:] = f.accel_mps2
+        if np.isfinite(f.gyro_rps).all():
+            gyro[:] = f.gyro_rps
+        self._tilt(acc)
+        if not self._started:
+            att[:] = self._acc_tilt
+            self._started = True
+            return
+        a = self._alpha
+        att[0] = a * (att[0] + gyro[0] * self.dt) + (1 - a) * self._acc_tilt[0]
+        att[1] = a * (att[1] + gyro[1] * self.dt) + (1 - a) * self._acc_tilt[1]
+
+
+@register_agent_kind("compass")
+class Compass(Agent):
+    """The compass module: heading from magnetic north (rad, counter-clockwise)."""
+
+    sensors_spec: ClassVar[dict] = {
+        "heading_rad": Sensor(unit="rad", doc="heading from magnetic north, ccw"),
+    }
+
+    def sense(self) -> None:
+        """Sense phase: the latest delivered compass reading (non-finite readings are held)."""
+        h = self.frame.compass_rad
+        if math.isfinite(h):
+            self.sensors["heading_rad"] = float(h)
+
+
+def _camera_sensors() -> dict:
+    out = {}
+    for k in DETECTION_KINDS:
+        out[f"{k}_seen"] = Sensor(dtype="bool", doc=f"{k} in the latest image")
+        out[f"{k}_angle_rad"] = Sensor(unit="rad", doc=f"bearing of the {k}, ccw from ahead")
+        out[f"{k}_distance_m"] = Sensor(unit="m", doc=f"ground distance to the {k}")
+        out[f"{k}_t_s"] = Sensor(unit="s", initial=-1.0, doc=f"time of the image that saw the {k}")
+    return out
+
+
+@register_agent_kind("camera")
+class Camera(Agent):
+    """Field-object perception from the wide-angle camera (latest image's detections)."""
+
+    sensors_spec: ClassVar[dict] = _camera_sensors()
+
+    def setup(self) -> None:
+        """Once before t = 0: name tables (no string formatting per tick)."""
+        self._keys = {k: (f"{k}_seen", f"{k}_angle_rad", f"{k}_distance_m", f"{k}_t_s")
+                      for k in DETECTION_KINDS}
+        self._last_image = -1.0
+
+    def sense(self) -> None:
+        """Sense phase: turn the latest image's detections into per-kind sensors."""
+        dets = self.frame.detections
+        image_t = dets[0].t_s if dets else self._last_image
+        s = self.sensors
+        if dets and image_t == self._last_image:
+            return  # same image as last tick
+        for k in DETECTION_KINDS:
+            s[self._keys[k][0]] = False
+        best: dict[str, float] = {}
+        for d in dets:
+            if not (math.isfinite(d.angle_rad) and math.isfinite(d.distance_m)):
+                continue
+            if d.kind in best and best[d.kind] <= d.distance_m:
+                continue  # keep the nearest of several robots
+            best[d.kind] = d.distance_m
+            seen, ang, dist, ts = self._keys[d.kind]
+            s[seen] = True
+            s[ang] = float(d.angle_rad)
+            s[dist] = float(d.distance_m)
+            s[ts] = float(d.t_s)
+        self._last_image = image_t
