@@ -101,6 +101,8 @@ class Builder:
         self.groups: dict[tuple[str, Any, int], AgentGroup] = {}
         self.layers: list[Layer] = []
         self.issues: list[Issue] = []
+        self.aggregated: list[AggregatedSensor] = []
+        self.pending_feeds: list[tuple[Any, list[Layer], list[Layer]]] = []
 
     def fail(self, path: KeyPath, expected: str, found: str) -> None:
         self.issues.append(self.smap.issue(path, expected, found))
@@ -124,6 +126,14 @@ class Builder:
         self._check()
         order = self._sense_order()
         self._check()
+        # a sample is taken after the source layer that senses last at an instant, so a stack
+        # over siblings (``*.x``) or a list of sources sees every source's fresh value
+        pos = {id(ly): i for i, ly in enumerate(order)}
+        for push, src_layers, feed_at in self.pending_feeds:
+            last = max(src_layers, key=lambda ly: pos[id(ly)])
+            feed_at.append(last)
+            if push is not None:
+                last.feeds.append(push)
         agents = {n.name: n.agent for n in self.nodes}  # type: ignore[misc]
         groups = {g.name: g for g in self.groups.values()}
         return order, agents, groups  # type: ignore[return-value]
@@ -444,10 +454,11 @@ class Builder:
     ) -> list[Any]:
         decls = {n: d for n, d in node.decl.behaviors.items() if d.enabled}
         inhibitors: dict[str, list[str]] = {n: [] for n in decls}
-        for n, d in decls.items():
-            for target in d.inhibits:
+        edges = {n: [t for t in d.inhibits if t in decls] for n, d in decls.items()}
+        for n, targets in edges.items():  # inhibiting a disabled behavior is a no-op
+            for target in targets:
                 inhibitors[target].append(n)
-        order = _toposort(list(decls), {n: d.inhibits for n, d in decls.items()})
+        order = _toposort(list(decls), edges)
         made: dict[str, Any] = {}
         for n in order:
             d = decls[n]
@@ -484,17 +495,17 @@ class Builder:
             refs = [s.source] if isinstance(s.source, str) else list(s.source)  # type: ignore[arg-type]
             getters, src_layers = [], []
             for ref in refs:
-                g, ly = self._getter(node, ref)
+                g, lys = self._getter(node, ref)
                 getters.append(g)
-                src_layers.append(ly)
+                src_layers.extend(lys)
             get = getters[0] if len(getters) == 1 else _tuple_getter(getters)
             agg = None
             if s.aggregate not in BUILTIN_AGGREGATES:
                 acls = registry.AGGREGATORS.get(s.aggregate)
                 agg = acls(acls.Params.model_validate(s.params), node.sensor_specs[sname], agent.dt)
                 agg.reset()
-            src_agent = src_layers[0].agent
             source = f"{agent.name}.{sname}"
+            feed_at: list[Layer] = []  # filled in build() once the sense order is known
             sensor = AggregatedSensor(
                 agent.sensors,
                 sname,
@@ -502,12 +513,11 @@ class Builder:
                 get,
                 agg,  # type: ignore[arg-type]
                 lambda text, src=source, ag=agent: ag.log("warning", text, source=src),
-                lambda a=src_agent: a.t,
+                lambda f=feed_at: f[0].agent.t,
             )
-            push = sensor.bind_push()
-            if push is not None:
-                src_layers[0].feeds.append(push)
-            layer.aggregated.append(sensor)
+            self.pending_feeds.append((sensor.bind_push(), src_layers, feed_at))
+            layer.aggregated.append(sensor.bind_update())
+            self.aggregated.append(sensor)
         for sname in _toposort(
             list(fn_decls),
             {n: [i for i in s.inputs if i in fn_decls] for n, s in fn_decls.items()},
@@ -517,17 +527,16 @@ class Builder:
             fn = registry.SENSOR_FUNCTIONS.get(s.function)
             model = fn.params_model
             params = model.model_validate(s.params) if model is not None else None
-            layer.functions.append(FunctionSensor(agent.sensors, sname, fn, list(s.inputs), params))
+            layer.functions.append(FunctionSensor(agent.sensors, sname, fn, list(s.inputs), params).update)
 
-    def _getter(self, node: Node, ref: str) -> tuple[Callable[[], Any], Layer]:
+    def _getter(self, node: Node, ref: str) -> tuple[Callable[[], Any], list[Layer]]:
         child, sname = ref.split(".", 1)
         if child != "*":
             c = self.by_name[child]
-            return _member_getter(c.agent, sname, c.sensor_specs[sname]), c.layer  # type: ignore[arg-type,return-value]
+            return _member_getter(c.agent, sname, c.sensor_specs[sname]), [c.layer]  # type: ignore[arg-type,list-item]
         have = [c for c in node.children if sname in c.sensor_specs]
         agents = [c.agent for c in have]
-        layers = {id(c.layer): c.layer for c in have}
-        first_layer = have[0].layer
+        first_layer = [c.layer for c in have]
         if all(isinstance(a, Member) for a in agents) and len({id(a.group) for a in agents}) == 1:  # type: ignore[union-attr]
             g = agents[0].group  # type: ignore[union-attr]
             rows = [a.index for a in agents]  # type: ignore[union-attr]
@@ -538,10 +547,6 @@ class Builder:
             idx = np.array(rows)
             buf = arr[idx].copy()
             return (lambda a=arr, i=idx, b=buf: np.take(a, i, axis=0, out=b)), first_layer  # type: ignore[return-value]
-        if len(layers) > 1:
-            # samples are taken when the first source ticks; stacking children of different
-            # layers is allowed but their values are sampled at that layer's ticks
-            pass
         spec = have[0].sensor_specs[sname]
         buf = np.zeros((len(have), *spec.shape), dtype=spec.np_dtype)
         parts = [_member_getter(a, sname, spec) for a in agents]
@@ -653,3 +658,15 @@ def _copier(
             dst[rows] = src_vals[name][child_idx]
 
     return copy
+
+
+def check_build(comp: Composition) -> None:
+    """Build the hierarchy without a robot (no setup, no run) to surface build-time errors:
+    shapes of stacked sources, per-child actuators, group configs. Raises ConfigError."""
+    from types import SimpleNamespace
+
+    from framework.backend import KinematicBackend
+    from framework.events import EventLog
+
+    stub = SimpleNamespace(backend=KinematicBackend(()), on_error="raise", events=EventLog())
+    Builder(comp, stub).build()  # type: ignore[arg-type]

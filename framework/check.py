@@ -1,7 +1,7 @@
 """``jupp check FILE...`` and ``jupp schema``: validate compositions, publish the JSON Schema.
 
 ``check`` loads each file exactly as ``jupp run`` would (plugins, ``extends``, every section)
-without building or running anything, and prints every issue as
+and builds the hierarchy without a robot (no ``setup()``, nothing runs), and prints every issue as
 ``file:line: key.path: expected ..., found ... (did you mean ...?)``. Exit status 0 when every
 file is valid, 1 otherwise.
 
@@ -26,12 +26,14 @@ def main(argv: list[str]) -> int:
         "--no-entry-points", action="store_true", help="do not import the jupp.plugins entry points"
     )
     args = ap.parse_args(argv)
+    from framework.build import check_build
     from framework.composition import load_composition
 
     bad = 0
     for f in args.files:
         try:
             comp = load_composition(f, entry_points=not args.no_entry_points)
+            check_build(comp)
         except ConfigError as exc:
             bad += 1
             for issue in exc.issues:

@@ -77,10 +77,10 @@ class Layer:
         agent.t = t_s
         if self.sense_hook is not None:
             self.sense_hook()
-        for s in self.aggregated:
-            s.update()
-        for f in self.functions:
-            f.update()
+        for update in self.aggregated:
+            update()
+        for update in self.functions:
+            update()
         for push in self.feeds:
             push()
 

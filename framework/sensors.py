@@ -14,7 +14,8 @@ If the window holds no sample (the source is slower than the consumer), the valu
 Built-ins: ``last`` (the latest sample), ``mean``, ``min``, ``max`` (elementwise for arrays).
 Anything else is a registered :class:`Aggregator` subclass, e.g. a complementary filter that
 fuses accelerometer and gyro samples into an attitude; with a list of sources it receives a
-tuple of samples (all sources are sampled at the ticks of the first source's agent).
+tuple of samples. A sample is taken right after the source layer that senses last at an
+instant (for a stack ``*.x`` over siblings of one rate: after all of them), at its ticks.
 
 Non-finite results (a NaN from a broken sensor) never propagate silently: the previous value is
 held and a warning is logged once per episode (again after the value recovers).
@@ -67,21 +68,14 @@ class Aggregator:
 
 
 class AggregatedSensor:
-    """Consumer-side binding: one sensor of a layer fed by a source over time."""
+    """Consumer-side binding: one sensor of a layer fed by a source over time.
 
-    __slots__ = (
-        "_bad",
-        "acc",
-        "agg",
-        "clock",
-        "get",
-        "kind",
-        "log",
-        "n",
-        "name",
-        "tmp",
-        "values",
-    )
+    ``bind_push()`` and ``bind_update()`` return the one method matching the aggregate kind and
+    the storage (Python scalar or array), chosen at build time so the tick runs no dispatch.
+    """
+
+    __slots__ = ("_bad", "acc", "agg", "clock", "cur", "get", "kind", "log", "n", "name",
+                 "values")
 
     def __init__(
         self,
@@ -98,10 +92,10 @@ class AggregatedSensor:
         self.n = 0
         self._bad = False
         cur = values[name]
-        self.acc: Any = cur.copy() if isinstance(cur, np.ndarray) else 0.0
-        self.tmp: Any = cur.copy() if isinstance(cur, np.ndarray) else 0.0
+        self.cur = cur if isinstance(cur, np.ndarray) else None  # array storage, else scalar
+        self.acc: Any = np.zeros(cur.shape) if self.cur is not None else 0.0
 
-    # push is bound at build time to the method matching kind and storage (see bind_push)
+    # ---- per source sample (bound by bind_push) ----
     def push_mean_s(self) -> None:
         self.acc += self.get()
         self.n += 1
@@ -148,51 +142,74 @@ class AggregatedSensor:
             return None
         if self.agg is not None:
             return self.push_custom
-        arr = isinstance(self.acc, np.ndarray)
-        return getattr(self, f"push_{self.kind}_{'a' if arr else 's'}")
+        return getattr(self, f"push_{self.kind}_{'a' if self.cur is not None else 's'}")
 
-    # consumer tick
-    def update(self) -> None:
-        kind = self.kind
-        values, name = self.values, self.name
-        if kind == "last":
-            self._store(self.get())
-            return
+    # ---- per consumer tick (bound by bind_update) ----
+    def update_last_s(self) -> None:
+        self._store_s(self.get())
+
+    def update_last_a(self) -> None:
+        self._store_a(self.get())
+
+    def update_custom(self) -> None:
+        v = self.agg.value()  # type: ignore[union-attr]
+        if self.cur is not None:
+            self._store_a(v)
+        else:
+            self._store_s(v)
+
+    def update_mean_s(self) -> None:
+        if self.n:
+            v = self.acc / self.n
+            self.n, self.acc = 0, 0.0
+            self._store_s(v)
+
+    def update_minmax_s(self) -> None:
+        if self.n:
+            self.n = 0
+            self._store_s(self.acc)
+
+    def update_mean_a(self) -> None:
+        if self.n:
+            np.divide(self.acc, self.n, out=self.acc)
+            self.n = 0
+            self._store_a(self.acc)
+
+    def update_minmax_a(self) -> None:
+        if self.n:
+            self.n = 0
+            self._store_a(self.acc)
+
+    def bind_update(self) -> Callable[[], None]:
         if self.agg is not None:
-            self._store(self.agg.value())
-            return
-        n = self.n
-        if n == 0:
-            return  # no sample in the window: hold
-        self.n = 0
-        if kind == "mean":
-            if isinstance(self.acc, np.ndarray):
-                np.divide(self.acc, n, out=self.tmp)
-                self._store(self.tmp)
-            else:
-                self._store(self.acc / n)
-                self.acc = 0.0
-        else:
-            self._store(self.acc)
-            if not isinstance(self.acc, np.ndarray):
-                self.acc = 0.0
-        del values, name
+            return self.update_custom
+        kind = "minmax" if self.kind in ("min", "max") else self.kind
+        return getattr(self, f"update_{kind}_{'a' if self.cur is not None else 's'}")
 
-    def _store(self, v: Any) -> None:
+    def _store_s(self, v: Any) -> None:
+        # v != v is the NaN test; inf - inf is NaN too, so one comparison catches both
+        if isinstance(v, float) and (v - v) != 0.0:
+            self._nonfinite(v)
+            return
         cur = self.values[self.name]
-        if isinstance(cur, np.ndarray):
-            if not np.isfinite(np.sum(v)) and cur.dtype.kind == "f":
-                self._nonfinite(v)
-                return
-            cur[...] = v
-        else:
-            if isinstance(v, float) and not math.isfinite(v):
-                self._nonfinite(v)
-                return
-            self.values[self.name] = type(cur)(v)
+        self.values[self.name] = v if type(v) is type(cur) else type(cur)(v)
         if self._bad:
-            self._bad = False
-            self.log(f"sensor {self.name!r} finite again")
+            self._recovered()
+
+    def _store_a(self, v: Any) -> None:
+        cur = self.cur
+        if cur.dtype.kind == "f":  # type: ignore[union-attr]
+            total = v.sum() if isinstance(v, np.ndarray) else v
+            if total - total != 0.0:
+                self._nonfinite(v)
+                return
+        cur[...] = v  # type: ignore[index]
+        if self._bad:
+            self._recovered()
+
+    def _recovered(self) -> None:
+        self._bad = False
+        self.log(f"sensor {self.name!r} finite again")
 
     def _nonfinite(self, v: Any) -> None:
         if not self._bad:

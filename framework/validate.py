@@ -229,6 +229,8 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
                             )
                         )
             for i, target in enumerate(b.inhibits):
+                if target in a.behaviors and target not in enabled:
+                    continue  # inhibiting a behavior an override disabled is a no-op
                 if target not in enabled:
                     issues.append(
                         smap.issue(
