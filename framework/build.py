@@ -483,7 +483,7 @@ class Builder:
             made[n] = b
             layer.behaviors.append(b)
             layer.inhibitors.append(tuple(made[i] for i in inhibitors[n]))
-            layer._hyst.append((d.hysteresis.on, d.hysteresis.off) if d.hysteresis else None)
+            layer._hyst.append((d.hysteresis.on_at, d.hysteresis.off_at) if d.hysteresis else None)
         layer.finalize()
         return list(made.values())
 

@@ -66,15 +66,17 @@ class ActuatorDecl(ActuatorSpec):
 
 
 class Hysteresis(_Strict):
-    """Schmitt trigger on the clamped activation: switch on at >= ``on``, off at <= ``off``."""
+    """Schmitt trigger on the clamped activation: an inactive behavior switches on when its
+    activation reaches ``on_at``, an active one switches off when it falls to ``off_at``
+    (not ``on``/``off``: YAML 1.1 reads those words as booleans)."""
 
-    on: float = Field(ge=0.0, le=1.0)
-    off: float = Field(ge=0.0, le=1.0)
+    on_at: float = Field(ge=0.0, le=1.0)
+    off_at: float = Field(ge=0.0, le=1.0)
 
     @model_validator(mode="after")
     def _order(self) -> Hysteresis:
-        if not self.off < self.on:
-            raise ValueError("hysteresis needs off < on")
+        if not self.off_at < self.on_at:
+            raise ValueError("hysteresis needs off_at < on_at")
         return self
 
 

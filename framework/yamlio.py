@@ -66,6 +66,12 @@ class _Loader(yaml.SafeLoader):
             out: dict[Any, Any] = {}
             for knode, vnode in node.value:
                 key = self.construct_object(knode, deep=True)
+                if isinstance(key, bool) and str(knode.value).lower() not in ("true", "false"):
+                    self.issues.append(Issue(
+                        (*path, str(knode.value)), "a string key (YAML 1.1 reads on/off/yes/no "
+                        "as booleans: quote it)", f"the boolean {key}", self.filename,
+                        knode.start_mark.line + 1))
+                    continue
                 if not isinstance(key, str | int | float | bool):
                     self.issues.append(
                         Issue(

@@ -1,0 +1,217 @@
+"""The layer tick: arbitration, inhibition DAG, lifecycle, non-interruptible, hysteresis."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fw_helpers import Const, compose, runtime
+
+from framework import Behavior, register_behavior
+
+
+def one_layer(tmp_path, behaviors: str, period: str = "0.01"):
+    text = f"""
+        agents:
+          a:
+            kind: t_node
+            period_s: {period}
+            behaviors:
+{behaviors}
+    """
+    return runtime(compose(tmp_path, text))
+
+
+def test_weighted_arbitration_is_activation_weighted_mean(tmp_path):
+    rt = one_layer(tmp_path, """
+              p: {type: t_const, params: {a: 0.25, value: 1.0}}
+              q: {type: t_const, params: {a: 0.75, value: 3.0}}
+    """)
+    rt.step()
+    assert rt.agents["a"].actuators["out"] == pytest.approx((0.25 * 1 + 0.75 * 3) / 1.0)
+
+
+def test_single_writer_passes_value_bit_exact(tmp_path):
+    rt = one_layer(tmp_path, "              p: {type: t_const, params: {a: 0.3, value: 0.1}}")
+    rt.step()
+    assert rt.agents["a"].actuators["out"] == 0.1
+
+
+def test_priority_arbitration_highest_activation_then_declared_priority(tmp_path):
+    rt = one_layer(tmp_path, """
+              p: {type: t_const, params: {a: 0.5, mode: 1}, priority: 0}
+              q: {type: t_const, params: {a: 0.9, mode: 2}, priority: 0}
+              r: {type: t_const, params: {a: 0.9, mode: 3}, priority: 5}
+              s: {type: t_const, params: {a: 0.9, mode: 4}, priority: 5}
+    """)
+    rt.step()
+    # q and r, s tie at 0.9; r and s tie on priority 5 too: the earlier (r) wins
+    assert rt.agents["a"].actuators["mode"] == 3
+
+
+def test_weighted_arrays_and_kept_value_when_nobody_writes(tmp_path):
+    rt = one_layer(tmp_path, """
+              p: {type: t_sched, params: {schedule: [[0, 1.0], [0.02, 0.0]], value: 2.0}}
+              q: {type: t_sched, params: {schedule: [[0, 0.5], [0.02, 0.0]], value: 5.0}}
+    """)
+    rt.step()
+    np.testing.assert_allclose(rt.agents["a"].actuators["vec"], np.full(3, (2 + 2.5) / 1.5))
+    rt.run(0.05)  # nobody writes from t = 0.02: values kept
+    np.testing.assert_allclose(rt.agents["a"].actuators["vec"], np.full(3, (2 + 2.5) / 1.5))
+    assert rt.agents["a"].actuators["out"] == pytest.approx(3.0)
+
+
+def test_inhibition_chain_is_transitive(tmp_path):
+    """a -| b -| c with a = 0.5: b = 1 * (1 - 0.5) = 0.5, c = 1 * (1 - 0.5) = 0.5."""
+    rt = one_layer(tmp_path, """
+              c: {type: t_const, params: {a: 1.0}}
+              b: {type: t_const, params: {a: 1.0}, inhibits: [c]}
+              a: {type: t_const, params: {a: 0.5}, inhibits: [b]}
+              d: {type: t_const, params: {a: 0.8}, inhibits: [c]}
+    """)
+    rt.step()
+    view = {b.name: b for b in rt.views["a"].behaviors}
+    assert view["a"].activation == 0.5
+    assert view["b"].activation_raw == 1.0 and view["b"].activation == 0.5
+    assert view["c"].activation_raw == 1.0
+    assert view["c"].activation == pytest.approx((1 - 0.5) * (1 - 0.8))
+    # topological order: inhibitors before the inhibited, YAML order otherwise
+    order = [b.name for b in rt.agents["a"].layer.behaviors]
+    assert order.index("a") < order.index("b") < order.index("c")
+    assert order.index("d") < order.index("c")
+
+
+def test_full_inhibition_deactivates(tmp_path):
+    Const.calls.clear()
+    rt = one_layer(tmp_path, """
+              walk: {type: t_const, params: {a: 1.0, value: 1.0}}
+              kick: {type: t_sched, params: {schedule: [[0.0, 0.0], [0.02, 1.0], [0.04, 0.0]],
+                                            value: 9.0}, inhibits: [walk]}
+    """)
+    rt.run(0.06)
+    calls = [(c, round(t, 3)) for c, n, t in Const.calls if n == "walk"]
+    assert ("on_activate", 0.0) in calls
+    assert ("on_deactivate", 0.02) in calls
+    assert ("execute", 0.02) not in calls and ("execute", 0.03) not in calls
+    assert ("on_activate", 0.04) in calls and ("execute", 0.04) in calls
+    assert [e.text for e in rt.events.of(source="a/walk")][:2] == ["activated (a=1)", "deactivated"]
+
+
+def test_lifecycle_order(tmp_path):
+    Const.calls.clear()
+    rt = one_layer(tmp_path, "              p: {type: t_const, params: {a: 1.0}}")
+    rt.run(0.025)
+    assert [(c, round(t, 3)) for c, _, t in Const.calls] == [
+        ("on_activate", 0.0), ("execute", 0.0), ("execute", 0.01), ("execute", 0.02)]
+
+
+def test_non_interruptible_keeps_activation_until_done(tmp_path):
+    """The kick drops its own activation at 0.02 but runs until done (0.05)."""
+    rt = one_layer(tmp_path, """
+              walk: {type: t_const, params: {a: 1.0, value: 1.0}}
+              kick:
+                type: t_motion
+                params: {schedule: [[0.01, 0.8], [0.02, 0.0]], value: 7.0, duration_s: 0.04}
+                inhibits: [walk]
+    """)
+    trace = []
+    rt.add_observer(lambda i: trace.append(
+        (round(i.t_s, 3), {b.name: (b.activation_raw, b.activation, b.executed)
+                           for b in i.layers[0].behaviors})))
+    rt.run(0.08)
+    by_t = dict(trace)
+    assert by_t[0.0]["kick"] == (0.0, 0.0, False)
+    assert by_t[0.01]["kick"] == (0.8, 0.8, True)
+    for t in (0.02, 0.03, 0.04):  # own activation 0, kept at 0.8 while running
+        assert by_t[t]["kick"] == (0.0, 0.8, True)
+        assert by_t[t]["walk"][1] == pytest.approx(0.2)
+    assert by_t[0.05]["kick"] == (0.0, 0.0, False)  # done() at 0.05 releases it
+    assert by_t[0.05]["walk"] == (1.0, 1.0, True)
+
+
+def test_interruptible_variant_stops_at_once(tmp_path):
+    rt = one_layer(tmp_path, """
+              kick: {type: t_sched, params: {schedule: [[0.01, 0.8], [0.02, 0.0]]}}
+    """)
+    rt.run(0.03)
+    assert rt.views["a"].behaviors[0].activation == 0.0
+
+
+def test_hysteresis_switches_on_at_on_and_off_at_off(tmp_path):
+    sched = [[0.00, 0.5], [0.01, 0.7], [0.02, 0.5], [0.03, 0.35], [0.04, 0.3], [0.05, 0.5]]
+    rt = one_layer(tmp_path, f"""
+              h: {{type: t_sched, params: {{schedule: {sched}}}, hysteresis: {{on_at: 0.6, off_at: 0.3}}}}
+    """)
+    acts = []
+    rt.add_observer(lambda i: acts.append(i.layers[0].behaviors[0].activation))
+    rt.run(0.065)
+    # 0.5 (off, below on) -> 0.7 on -> 0.5 stays on -> 0.35 on -> 0.3 off -> 0.5 stays off
+    assert acts == [0.0, 0.7, 0.5, 0.35, 0.0, 0.0, 0.0]
+
+
+def test_activation_is_clamped_and_nan_is_zero(tmp_path):
+    rt = one_layer(tmp_path, """
+              big: {type: t_const, params: {a: 3.0}}
+              neg: {type: t_const, params: {a: -1.0}}
+              nan: {type: t_nan}
+    """)
+    rt.step()
+    acts = {b.name: b.activation for b in rt.views["a"].behaviors}
+    assert acts == {"big": 1.0, "neg": 0.0, "nan": 0.0}
+    assert any("NaN" in e.text for e in rt.events.of(level="warning"))
+
+
+@register_behavior("t_nan")
+class NanBehavior(Behavior):
+    def activation(self) -> float:
+        return float("nan")
+
+
+@register_behavior("t_boom")
+class Boom(Behavior):
+    writes = ("out",)
+
+    def execute(self) -> None:
+        if self.t >= 0.02:
+            raise RuntimeError("servo table missing")
+        self.write("out", 1.0)
+
+
+def test_raising_behavior_is_logged_and_disabled_with_on_error_log(tmp_path):
+    comp = compose(tmp_path, """
+        run: {on_error: log}
+        agents:
+          a:
+            kind: t_node
+            period_s: 0.01
+            behaviors:
+              boom: {type: t_boom, inhibits: [other]}
+              other: {type: t_const, params: {a: 1.0, value: 5.0}}
+    """)
+    rt = runtime(comp, on_error="log")
+    rt.run(0.05)
+    errors = rt.events.of(level="error")
+    assert len(errors) == 1 and "servo table missing" in errors[0].text
+    assert errors[0].t_s == pytest.approx(0.02) and errors[0].source == "a/boom"
+    acts = {b.name: b.activation for b in rt.views["a"].behaviors}
+    assert acts == {"boom": 0.0, "other": 1.0}  # released what it inhibited
+    assert rt.agents["a"].actuators["out"] == 5.0
+
+
+def test_raising_behavior_stops_the_run_with_on_error_raise(tmp_path):
+    rt = one_layer(tmp_path, "              boom: {type: t_boom}")
+    with pytest.raises(RuntimeError, match="servo table"):
+        rt.run(0.05)
+
+
+def test_write_of_undeclared_actuator_names_the_behavior(tmp_path):
+    rt = one_layer(tmp_path, "              w: {type: t_bad_write}")
+    with pytest.raises(KeyError, match="t_bad_write.*writes 'nope'"):
+        rt.step()
+
+
+@register_behavior("t_bad_write")
+class BadWrite(Behavior):
+    writes = ("out",)
+
+    def execute(self) -> None:
+        self.write("nope", 1.0)
