@@ -44,6 +44,9 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 LEFT, RIGHT = 0, 1
+#: Sign of eq (5): -1 is this implementation (item 7), +1 the print. Only the evidence runs of
+#: benchmarks/walk.py (``--printed-shift``) set it to +1, to show that the print falls.
+SHIFT_SIGN = -1.0
 #: ls per leg index (LEFT, RIGHT), as printed below eq (18).
 LEG_SIGN = np.array([-1.0, 1.0])
 #: Phase offset of each leg against the trunk clock (paper-notes item 2).
@@ -210,7 +213,7 @@ def leg_trajectories(
 
     # Shifting, eqs (5)-(7); sign departs from the print (module docstring, item 7).
     a_shift = c.a_shift_0 + c.a_shift_speed * speed + c.a_shift_lateral * abs(a_r)
-    shift = -a_shift * np.sin(phi)
+    shift = SHIFT_SIGN * a_shift * np.sin(phi)
     leg_shift = shift
     foot_shift = c.foot_shift * shift
 

@@ -18,10 +18,12 @@ robot:
   kind: humanoid
   height: 60 cm             # paper
   mass: 2.3 kg              # paper (the segment masses below sum to it)
-  # hip-to-ankle length l of eq (3), thigh = shank (paper). chosen: reproduces eq (3) with the
-  # measured step: 9.14 cm at a_p = 0.25 gives l = 0.0914 / sin(0.25) = 0.369 m; 2.41 cm at
-  # a_r = 0.0625 gives 0.386 m.
-  leg_length: 37 cm
+  # hip-to-ankle length l of eq (3), thigh = shank (paper). chosen (H3, walking): the gait's
+  # stance leg sweeps 2 a_p in 1.5 steps, so one step covers (4/3) l sin(a_p); the measured
+  # 9.14 cm at a_p = 0.25 then gives l = 0.277 m, and 2.41 cm at a_r = 0.0625 gives 0.29 m.
+  # 28 cm also gives human-like proportions (hip at 53 % of the height). Was 37 cm (from eq (3)
+  # alone), which walked 30 % too fast. See /work/notes/robot-changes.md.
+  leg_length: 28 cm
   color: [0.22, 0.22, 0.26, 1.0]
 
   servo_types:
@@ -69,12 +71,14 @@ robot:
       parent: null
       pos: 0 0 0 m
       shape: box
-      size: 7 14 5 cm       # chosen
+      size: 7 18 5 cm       # chosen: spans the 14 cm hip spacing
       geom_pos: 0 0 2 cm
       mass: 250 g           # chosen: two hip roll servos (2 x 85 g, paper) + pelvis plate
     left_hip_block:         # between hip roll and hip pitch: the hip pitch servo
       parent: pelvis
-      pos: 0 5 0 cm         # chosen: hip spacing 10 cm, fits a leg-roll sway of 0.12-0.2 rad
+      pos: 0 7 0 cm         # chosen (H3, walking): hip spacing 14 cm; with a_Shift = 0.12 rad on
+                            # a 28 cm leg the trunk then sways over the stance foot's centre
+                            # (10 cm spacing fell sideways within 2 s)
       shape: box
       size: 5 4 5 cm
       geom_pos: 0 0 -1 cm
@@ -92,21 +96,21 @@ robot:
       parent: left_upper_thigh
       pos: 0 0 0 m
       shape: capsule
-      size: 2 8 cm          # radius, length
-      geom_pos: 0 0 -11 cm
+      size: 2 4 cm          # radius, length
+      geom_pos: 0 0 -10 cm
       mass: 120 g           # paper: knee S9152 85 g, + carbon (chosen)
       mirror: true
     left_shank:             # knee to ankle
       parent: left_thigh
-      pos: 0 0 -18.5 cm     # thigh = shank = leg_length / 2 (paper: equal lengths)
+      pos: 0 0 -14 cm       # thigh = shank = leg_length / 2 (paper: equal lengths)
       shape: capsule
-      size: 2 12 cm
-      geom_pos: 0 0 -9 cm
+      size: 2 8 cm
+      geom_pos: 0 0 -7 cm
       mass: 170 g           # paper: ankle pitch S9152 85 g + microcontroller board in the shank
       mirror: true
     left_ankle_block:       # between ankle pitch and ankle roll: the ankle roll servo
       parent: left_shank
-      pos: 0 0 -18.5 cm
+      pos: 0 0 -14 cm
       shape: box
       size: 4 4 3 cm
       geom_pos: 0 0 0 m
@@ -116,7 +120,8 @@ robot:
       parent: left_ankle_block
       pos: 0 0 0 m
       shape: box
-      size: 14 7.5 1.2 cm   # chosen: long enough for 9 cm steps, narrow enough for a 3.5 cm gap
+      size: 14 9 1.2 cm     # chosen: long enough for 9 cm steps; 9 cm wide (H3, walking: 7.5 cm
+                            # tipped over the outer edge at the end of the sway), gap 4 cm
       geom_pos: 2 0.5 -2.9 cm   # sole 3.5 cm below the ankle axis, 2 cm more toe than heel
       mass: 60 g            # chosen
       mirror: true
@@ -124,19 +129,19 @@ robot:
       parent: pelvis
       pos: 0 0 4.5 cm
       shape: box
-      size: 8 15 10 cm
-      geom_pos: 0 0 5 cm
-      mass: 470 g           # chosen: makes 2.3 kg in total; kept low (walking stability)
+      size: 8 15 17 cm      # chosen (H3): taller chest keeps the 60 cm with the 28 cm legs
+      geom_pos: 0 0 8.5 cm
+      mass: 470 g           # chosen: makes 2.3 kg in total
     head:                   # lightweight foam (paper), with the compass module
       parent: trunk
-      pos: 0 0 10 cm
+      pos: 0 0 17 cm
       shape: box
-      size: 5 5 5 cm        # chosen: head top at 60 cm (paper height)
-      geom_pos: 0 0 2.5 cm
+      size: 7 7 7 cm        # chosen: head top at 60 cm (paper height)
+      geom_pos: 0 0 3.5 cm
       mass: 60 g            # chosen
     left_shoulder:          # between shoulder pitch and roll: the shoulder roll servo
       parent: trunk
-      pos: 0 9 8.5 cm
+      pos: 0 9 15.5 cm      # chosen: shoulders 1.5 cm below the top of the chest
       shape: box
       size: 3 2 3 cm
       geom_pos: 0 1 0 cm
@@ -207,7 +212,7 @@ robot:
       noise: 2 deg          # chosen
     camera:                 # Fly-CAM CF 1.3M with ultra-wide-angle lens at the larynx (paper)
       segment: trunk
-      pos: 4.5 0 9 cm       # paper: at the position of the larynx (front of the chest, top)
+      pos: 4.5 0 15 cm      # paper: at the position of the larynx (front of the chest, top)
       pitch: -15 deg        # chosen: tilted down so feet and horizon are both in view
       # paper: about 112 x 150 deg. chosen: 112 horizontal, 150 vertical (portrait), which is what
       # lets it see its own feet and objects above the horizon at the same time

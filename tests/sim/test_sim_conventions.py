@@ -21,7 +21,7 @@ from sim.model import build_world
 from sim.schema import LEG_JOINTS
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
 
-L = 0.37
+L = robot_section().leg_length  # hip-to-ankle, from robots/jupp.yaml
 
 
 @pytest.fixture(scope="module")
