@@ -9,6 +9,7 @@ A composition file has these top-level keys (unknown keys are errors):
 ``plugins``  dotted module names imported before validation (they register names).
 ``extends``  base file(s) this one deep-merges over (consumed by the loader).
 ``description`` free text.
+``templates`` a home for YAML anchors (``&joint``) reused with ``*joint`` / ``<<: *joint``.
 plus every section a package registered (``register_section``): sim/ owns ``robot``, ``world``.
 
 Models here check structure and types; names (kinds, behavior types, aggregators, sensor
@@ -130,9 +131,13 @@ class CompositionDecl(_Strict):
     """The framework-owned top-level keys (registered sections are validated beside it)."""
 
     description: str = ""
+    templates: dict[str, Any] = Field(
+        default_factory=dict,
+        description="a home for YAML anchors (&name) reused with *name or <<: *name; not read",
+    )
     plugins: list[str] = Field(default_factory=list, description="dotted modules to import")
     agents: dict[str, AgentDecl] = Field(default_factory=dict)
     run: RunDecl = Field(default_factory=RunDecl)
 
 
-FRAMEWORK_KEYS = ("description", "plugins", "agents", "run", "extends")
+FRAMEWORK_KEYS = ("description", "templates", "plugins", "agents", "run", "extends")
