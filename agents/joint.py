@@ -94,6 +94,7 @@ class Joints(AgentGroup):
         self.v_max = np.array([p.max_speed_rad_s if p.max_speed_rad_s is not None else vmax[i]
                                for p, i in zip(self.member_params, self.idx, strict=True)])
         self.step_max = self.v_max * self.dt
+        self._neg_step_max = -self.step_max
         self.max_error = np.array([p.max_error_rad for p in self.member_params])
         self.sat_duty = np.array([p.saturation_duty for p in self.member_params])
         self.monitor_ticks = np.array(
@@ -125,9 +126,9 @@ class Joints(AgentGroup):
         cur = getattr(self.backend, "targets", None)
         if cur is not None:
             self._full[:] = cur
-        np.take(self.frame.joint_pos_rad, self.idx, out=self._out)
+        self.frame.joint_pos_rad.take(self.idx, out=self._out)
         if cur is not None:
-            np.take(self._full, self.idx, out=self._out)
+            self._full.take(self.idx, out=self._out)
         self._prev_pos = self._out.copy()
         self._sat_count = np.zeros(n, np.int64)
         self._err_count = np.zeros(n, np.int64)
@@ -135,13 +136,16 @@ class Joints(AgentGroup):
         self._logged_err = np.zeros(n, dtype=bool)
         self._logged_nan = False
         self._first = True
+        self._flag = np.zeros(n, dtype=bool)
+        self._active = np.ones(n, dtype=bool)
+        self._relax_prev = np.zeros(n, dtype=bool)
 
     # -- sense: monitoring ---------------------------------------------------------------------
     def sense(self) -> None:
         """Sense phase of every 180 Hz tick: measured state and fault monitoring."""
         s = self.sensors
         pos = s["pos_rad"]
-        np.take(self.frame.joint_pos_rad, self.idx, out=self._tmp)
+        self.frame.joint_pos_rad.take(self.idx, out=self._tmp)
         finite = np.isfinite(self._tmp)
         if not finite.all():
             if not self._logged_nan:
@@ -158,30 +162,38 @@ class Joints(AgentGroup):
         np.subtract(pos, self._prev_pos, out=s["vel_rad_s"])
         s["vel_rad_s"] /= self.dt
         self._prev_pos[:] = pos
-        np.take(self.frame.joint_duty, self.idx, out=s["duty"])
+        self.frame.joint_duty.take(self.idx, out=s["duty"])
         np.subtract(s["target_rad"], pos, out=s["error_rad"])
         self._monitor(s)
 
     def _monitor(self, s: dict) -> None:
-        active = ~self._relax
-        sat = (np.abs(s["duty"]) >= self.sat_duty) & active
-        self._sat_count = np.where(sat, self._sat_count + 1, 0)
-        s["saturated"][:] = self._sat_count >= self.monitor_ticks
-        big = (np.abs(s["error_rad"]) > self.max_error) & active
-        self._err_count = np.where(big, self._err_count + 1, 0)
-        err_fault = self._err_count >= self.monitor_ticks
-        new_sat = s["saturated"] & ~self._logged_sat
-        new_err = err_fault & ~self._logged_err
-        if new_sat.any():
-            for i in np.flatnonzero(new_sat):
+        # consecutive-tick counters of each fault (reset to 0 when the fault is absent)
+        flag, tmp = self._flag, self._tmp
+        np.abs(s["duty"], out=tmp)
+        np.greater_equal(tmp, self.sat_duty, out=flag)
+        flag &= self._active
+        c = self._sat_count
+        c += 1
+        c *= flag
+        sat = s["saturated"]
+        np.greater_equal(c, self.monitor_ticks, out=sat)
+        np.abs(s["error_rad"], out=tmp)
+        np.greater(tmp, self.max_error, out=flag)
+        flag &= self._active
+        c = self._err_count
+        c += 1
+        c *= flag
+        np.greater_equal(c, self.monitor_ticks, out=flag)  # flag = tracking fault now
+        if (sat > self._logged_sat).any():
+            for i in np.flatnonzero(sat > self._logged_sat):
                 self.log("warning", f"servo saturated: {self.member_names[i]} duty "
                          f"{s['duty'][i]:+.2f} for {self.monitor_ticks[i] * self.dt:.2f} s")
-        if new_err.any():
-            for i in np.flatnonzero(new_err):
+        if (flag > self._logged_err).any():
+            for i in np.flatnonzero(flag > self._logged_err):
                 self.log("warning", f"tracking error: {self.member_names[i]} target "
                          f"{s['target_rad'][i]:+.3f} rad, measured {s['pos_rad'][i]:+.3f} rad")
-        self._logged_sat[:] = s["saturated"]
-        self._logged_err[:] = err_fault
+        self._logged_sat[:] = sat
+        self._logged_err[:] = flag
 
     # -- act: interpolation, limits, relax, write ---------------------------------------------
     def actuate(self) -> None:
@@ -213,9 +225,11 @@ class Joints(AgentGroup):
         goal += self._start
         # speed limit per tick, then range
         np.subtract(goal, self._out, out=goal)
-        np.clip(goal, -self.step_max, self.step_max, out=goal)
+        np.minimum(goal, self.step_max, out=goal)
+        np.maximum(goal, self._neg_step_max, out=goal)
         self._out += goal
-        np.clip(self._out, self.q_min, self.q_max, out=self._out)
+        np.minimum(self._out, self.q_max, out=self._out)
+        np.maximum(self._out, self.q_min, out=self._out)
         # relaxed joints follow their measured position (no jump when powered again)
         relax = self._relax
         relax[:] = self.actuators["relax"]
@@ -226,5 +240,8 @@ class Joints(AgentGroup):
         self.sensors["target_rad"][:] = self._out
         self._full[self.idx] = self._out
         self.backend.write_joint_targets(self._full)
-        self._relax_full[self.idx] = relax
-        self.backend.set_relaxed(self._relax_full)
+        if (relax != self._relax_prev).any():
+            self._relax_full[self.idx] = relax
+            self.backend.set_relaxed(self._relax_full)
+            self._relax_prev[:] = relax
+            np.logical_not(relax, out=self._active)

@@ -44,6 +44,37 @@ def quat_to_rpy(q: np.ndarray, out: np.ndarray) -> np.ndarray:
     return out
 
 
+class Truth(dict):
+    """Ground truth of one robot, computed when a key is read (``frame.truth``).
+
+    A dict of preallocated arrays; reading a key (``truth["base_pos"]``, ``.get``) refreshes that
+    array from the physics state first, so a controller that never looks at the truth pays
+    nothing for it, while tests and the recorder always see the current values. The arrays are
+    updated in place: a kept reference shows the value of its last refresh.
+    """
+
+    def __init__(self, refresh: dict[str, object]):
+        super().__init__()
+        self._refresh = refresh
+
+    def __getitem__(self, key: str):
+        fn = self._refresh.get(key)
+        if fn is not None:
+            fn()  # type: ignore[operator]
+        return super().__getitem__(key)
+
+    def get(self, key: str, default=None):
+        if key not in self:
+            return default
+        return self[key]
+
+    def values(self):  # type: ignore[override]
+        return [self[k] for k in self]
+
+    def items(self):  # type: ignore[override]
+        return [(k, self[k]) for k in self]
+
+
 class _RobotSensors:
     """The sampled sensors of one robot (buffers, noise generators, camera)."""
 
@@ -65,6 +96,14 @@ class _RobotSensors:
         self.gyro_range = np.array(s.gyro.range)
         self.periods = [self.joints.period, self.acc.period, self.gyro.period,
                         self.compass.period, self.camera.period]
+        # steps (mod the periods' lcm) at which any of this robot's sensors samples
+        self.lcm = math.lcm(*self.periods)
+        self.due_table = np.zeros(min(self.lcm, 1 << 20), dtype=bool)
+        for p in self.periods:
+            self.due_table[::p] = True
+        if self.lcm > len(self.due_table):  # huge lcm: no table, check every step
+            self.due_table[:] = True
+            self.lcm = len(self.due_table)
         self.n = n
 
     def reset(self) -> None:
@@ -159,12 +198,14 @@ class MujocoWorld:
     def _sample(self, step: int) -> None:
         d = self.data
         for r, (lay, s) in enumerate(zip(self.built.robots, self.sensors, strict=True)):
+            if not s.due_table[step % s.lcm]:
+                continue
             spec = s.spec
             if s.joints.due(step):
                 row = s.joints.slot(step)
                 n = s.n
                 pos = row[:n]
-                np.take(d.qpos, lay.qpos_adr, out=pos)
+                d.qpos.take(lay.qpos_adr, out=pos)
                 js = spec.joints
                 if js.noise > 0:
                     pos += js.noise * s.rng_joint.standard_normal(n)
@@ -251,6 +292,7 @@ class MujocoBackend(Backend):
         self.frame = SensorFrame(n)
         self._off = world.servos.offsets[robot]
         self._sl = slice(self._off, self._off + n)
+        self._target_view = world.servos.target[self._sl]
         self.truth_contacts = truth_contacts
         lo = world.model.jnt_range[[world.model.dof_jntid[a] for a in self.layout.dof_adr]]
         self.joint_min = lo[:, 0].copy()
@@ -258,12 +300,17 @@ class MujocoBackend(Backend):
         sec = self.layout.section
         self.joint_speed = np.array(
             [sec.servo_types[st].no_load_speed for st in self.layout.servo_types])
-        t = self.frame.truth
+        self._force6 = np.zeros(6)
+        refresh = {
+            "base_pos": self._t_base, "base_quat": self._t_base, "base_rpy": self._t_base,
+            "base_vel": self._t_base, "com": self._t_com, "joint_pos": self._t_joints,
+            "ball_pos": self._t_ball, "ball_vel": self._t_ball, "foot_force": self._t_feet,
+        }
+        t = self.frame.truth = Truth(refresh)
         for key, size in (("base_pos", 3), ("base_quat", 4), ("base_rpy", 3), ("base_vel", 3),
                           ("com", 3), ("foot_force", 2), ("ball_pos", 3), ("ball_vel", 3)):
-            t[key] = np.zeros(size)
-        t["joint_pos"] = np.zeros(n)
-        self._force6 = np.zeros(6)
+            dict.__setitem__(t, key, np.zeros(size))
+        dict.__setitem__(t, "joint_pos", np.zeros(n))
         self.frame.accel_available[:] = world.sensors[robot].acc_available
 
     # -- Backend interface -------------------------------------------------------------------
@@ -300,14 +347,15 @@ class MujocoBackend(Backend):
         dets = s.camera.deliver(step)
         if f.detections is not dets:
             f.detections = dets
-        self._read_truth()
         return f
 
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
         """Servo targets (rad, joint order), clipped to the joint range.
 
         They act from the next servo control tick on."""
-        np.clip(q_rad, self.joint_min, self.joint_max, out=self.world.servos.target[self._sl])
+        out = self._target_view
+        np.minimum(q_rad, self.joint_max, out=out)
+        np.maximum(out, self.joint_min, out=out)
 
     def set_relaxed(self, mask: np.ndarray) -> None:
         """True = servo unpowered: no torque and no back-EMF braking."""
@@ -335,31 +383,45 @@ class MujocoBackend(Backend):
         body = f"{self.layout.instance}/{segment}" if segment else self.layout.root_body
         self.world.push(body, force_n, duration_s)
 
-    def _read_truth(self) -> None:
-        w, d, lay = self.world, self.world.data, self.layout
+    # -- ground truth, refreshed on access (see Truth) ----------------------------------------
+    def _t_base(self) -> None:
+        d, lay = self.world.data, self.layout
         t = self.frame.truth
         a = lay.root_qpos_adr
-        t["base_pos"][:] = d.qpos[a:a + 3]
-        t["base_quat"][:] = d.qpos[a + 3:a + 7]
-        quat_to_rpy(t["base_quat"], t["base_rpy"])
-        t["base_vel"][:] = d.qvel[lay.root_dof_adr:lay.root_dof_adr + 3]
-        t["com"][:] = d.subtree_com[lay.root_body_id]
-        np.take(d.qpos, lay.qpos_adr, out=t["joint_pos"])
-        b = w.built
+        get = dict.__getitem__
+        get(t, "base_pos")[:] = d.qpos[a:a + 3]
+        q = get(t, "base_quat")
+        q[:] = d.qpos[a + 3:a + 7]
+        quat_to_rpy(q, get(t, "base_rpy"))
+        get(t, "base_vel")[:] = d.qvel[lay.root_dof_adr:lay.root_dof_adr + 3]
+
+    def _t_com(self) -> None:
+        dict.__getitem__(self.frame.truth, "com")[:] = self.world.data.subtree_com[
+            self.layout.root_body_id]
+
+    def _t_joints(self) -> None:
+        np.take(self.world.data.qpos, self.layout.qpos_adr,
+                out=dict.__getitem__(self.frame.truth, "joint_pos"))
+
+    def _t_ball(self) -> None:
+        b, d, t = self.world.built, self.world.data, self.frame.truth
         if b.ball_body_id >= 0:
-            t["ball_pos"][:] = d.qpos[b.ball_qpos_adr:b.ball_qpos_adr + 3]
-            t["ball_vel"][:] = d.qvel[b.ball_dof_adr:b.ball_dof_adr + 3]
-        if self.truth_contacts:
-            ff = t["foot_force"]
-            ff[:] = 0.0
-            ncon = d.ncon
-            if ncon:
-                g1 = d.contact.geom1[:ncon]
-                g2 = d.contact.geom2[:ncon]
-                for k, side in enumerate(("left", "right")):
-                    gid = lay.foot_geom_ids.get(side, -1)
-                    if gid < 0:
-                        continue
-                    for c in np.flatnonzero((g1 == gid) | (g2 == gid)):
-                        mujoco.mj_contactForce(w.model, d, int(c), self._force6)
-                        ff[k] += self._force6[0]
+            dict.__getitem__(t, "ball_pos")[:] = d.qpos[b.ball_qpos_adr:b.ball_qpos_adr + 3]
+            dict.__getitem__(t, "ball_vel")[:] = d.qvel[b.ball_dof_adr:b.ball_dof_adr + 3]
+
+    def _t_feet(self) -> None:
+        w, d, lay = self.world, self.world.data, self.layout
+        ff = dict.__getitem__(self.frame.truth, "foot_force")
+        ff[:] = 0.0
+        ncon = d.ncon
+        if not ncon or not self.truth_contacts:
+            return
+        g1 = d.contact.geom1[:ncon]
+        g2 = d.contact.geom2[:ncon]
+        for k, side in enumerate(("left", "right")):
+            gid = lay.foot_geom_ids.get(side, -1)
+            if gid < 0:
+                continue
+            for c in np.flatnonzero((g1 == gid) | (g2 == gid)):
+                mujoco.mj_contactForce(w.model, d, int(c), self._force6)
+                ff[k] += self._force6[0]

@@ -91,6 +91,13 @@ class ServoBank:
         self.half_play = np.array(play)
         self.back_emf = np.array(emf)
         self.has_play = bool(np.any(self.half_play > 0))
+        self.has_deadband = bool(np.any(self.deadband > 0))
+        self.any_relaxed = False
+        # actuators of one world are usually 0..n-1 in order: write ctrl through a slice view
+        first = int(self.act_id[0]) if len(act) else 0
+        contiguous = len(act) > 0 and np.array_equal(
+            self.act_id, np.arange(first, first + len(act)))
+        self._ctrl_slice = slice(first, first + len(act)) if contiguous else None
         period_a = np.array(period, np.int64)
         self.groups = [_Group(int(p), np.flatnonzero(period_a == p)) for p in np.unique(period_a)]
         self.single_group = len(self.groups) == 1
@@ -109,13 +116,15 @@ class ServoBank:
         self.target[:] = targets
         self.relaxed[:] = False
         self.duty[:] = 0.0
-        np.take(data.qpos, self.qpos_adr, out=self.motor_pos)
+        data.qpos.take(self.qpos_adr, out=self.motor_pos)
         self.model.dof_damping[self.dof_adr] = self.back_emf
+        self.any_relaxed = False
         self.updates = 0
 
     def apply_relaxed(self) -> None:
         """Propagate ``relaxed`` to the model: no back-EMF braking on an open H-bridge."""
         self.model.dof_damping[self.dof_adr] = np.where(self.relaxed, 0.0, self.back_emf)
+        self.any_relaxed = bool(self.relaxed.any())
 
     def next_update(self, step: int) -> int:
         """The first physics step >= ``step`` at which some servo group runs its controller."""
@@ -124,8 +133,8 @@ class ServoBank:
     def update(self, data: mujoco.MjData, step: int) -> None:
         """Run the controllers due at physics step ``step`` and write the held torques."""
         q, v, e, tmp = self._q, self._v, self._e, self._tmp
-        np.take(data.qpos, self.qpos_adr, out=q)
-        np.take(data.qvel, self.dof_adr, out=v)
+        data.qpos.take(self.qpos_adr, out=q)
+        data.qvel.take(self.dof_adr, out=v)
         if self.has_play:
             # play operator: the controller's position follows the output only beyond the play
             np.subtract(q, self.half_play, out=tmp)
@@ -135,22 +144,26 @@ class ServoBank:
             np.subtract(self.target, self.motor_pos, out=e)
         else:
             np.subtract(self.target, q, out=e)
-        # dead band: no reaction to errors smaller than the band
-        np.abs(e, out=tmp)
-        np.subtract(tmp, self.deadband, out=tmp)
-        np.maximum(tmp, 0.0, out=tmp)
-        np.copysign(tmp, e, out=e)
+        if self.has_deadband:  # no reaction to errors smaller than the band
+            np.abs(e, out=tmp)
+            np.subtract(tmp, self.deadband, out=tmp)
+            np.maximum(tmp, 0.0, out=tmp)
+            np.copysign(tmp, e, out=e)
         np.multiply(self.kp, e, out=tmp)
         np.multiply(self.kd, v, out=e)
         np.subtract(tmp, e, out=tmp)
         np.clip(tmp, -1.0, 1.0, out=tmp)
-        tmp[self.relaxed] = 0.0
+        if self.any_relaxed:
+            tmp[self.relaxed] = 0.0
         if self.single_group:
             self.duty[:] = tmp
         else:
             for g in self.groups:
                 if step % g.period_steps == 0:
                     self.duty[g.idx] = tmp[g.idx]
-        np.multiply(self.duty, self.stall, out=tmp)
-        data.ctrl[self.act_id] = tmp
+        if self._ctrl_slice is not None:
+            np.multiply(self.duty, self.stall, out=data.ctrl[self._ctrl_slice])
+        else:
+            np.multiply(self.duty, self.stall, out=tmp)
+            data.ctrl[self.act_id] = tmp
         self.updates += 1

@@ -1,0 +1,128 @@
+"""``jupp sim ROBOT [--duration S] [--seed N] [--no-agents] [--viewer] [--json]``.
+
+Steps a robot file (or any composition with a ``robot:``/``world:``) in MuJoCo and prints a
+summary: simulated and wall time, real-time factor, and per robot the largest trunk tilt, the
+lowest base height, whether and when it fell, where it ended up, the mean foot forces and the
+number of warning events (servo saturation, tracking errors). By default every robot runs the
+agent hierarchy of its file (:class:`sim.session.Session`); ``--no-agents`` holds the stand pose
+with the servos alone. ``--viewer`` opens MuJoCo's interactive viewer and paces the run in real
+time; without a display (no ``DISPLAY``/``WAYLAND_DISPLAY``) it says so and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+from framework.errors import ConfigError
+
+
+def _has_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) or (
+        sys.platform in ("darwin", "win32")
+    )
+
+
+def summary(session, wall_s: float, duration_s: float) -> dict:
+    """The figures ``jupp sim`` prints, as a JSON-able dict."""
+    world = session.world
+    out = {
+        "sim_s": round(world.time_s, 6),
+        "wall_s": round(wall_s, 3),
+        "realtime_factor": round(duration_s / wall_s, 2) if wall_s > 0 else None,
+        "physics_steps": world.step,
+        "physics_rate_hz": world.rate,
+        "robots": [],
+    }
+    for st in session.stats:
+        n = max(st.samples, 1)
+        out["robots"].append({
+            "name": st.name,
+            "max_tilt_deg": round(st.max_tilt_deg, 3),
+            "min_base_height_m": round(st.min_height_m, 4),
+            "fallen_at_s": st.fallen_at_s,
+            "start_xy_m": [round(float(v), 4) for v in st.start_xy],
+            "end_xy_m": [round(float(v), 4) for v in st.end_xy],
+            "end_yaw_deg": round(math.degrees(st.end_yaw_rad), 2),
+            "mean_foot_force_n": [round(float(v) / n, 2) for v in st.mean_foot_force_n],
+            "warnings": st.warnings,
+        })
+    b = session.sim.built
+    if b.ball_body_id >= 0:
+        pos = world.data.xpos[b.ball_body_id]
+        out["ball_xy_m"] = [round(float(pos[0]), 4), round(float(pos[1]), 4)]
+    return out
+
+
+def _print(s: dict) -> None:
+    print(f"simulated {s['sim_s']:.3f} s in {s['wall_s']:.3f} s wall "
+          f"({s['realtime_factor']}x real time, {s['physics_steps']} steps at "
+          f"{s['physics_rate_hz']:g} Hz)")
+    for r in s["robots"]:
+        fell = f"FELL at {r['fallen_at_s']:.2f} s" if r["fallen_at_s"] is not None else "upright"
+        print(f"  {r['name']}: {fell}; max trunk tilt {r['max_tilt_deg']:.2f} deg, "
+              f"min base height {r['min_base_height_m']:.3f} m, "
+              f"moved {r['start_xy_m']} -> {r['end_xy_m']} m, yaw {r['end_yaw_deg']:.1f} deg, "
+              f"mean foot force L/R {r['mean_foot_force_n']} N, warnings {r['warnings']}")
+    if "ball_xy_m" in s:
+        print(f"  ball at {s['ball_xy_m']} m")
+
+
+def _run_viewer(session, duration_s: float) -> None:
+    import mujoco.viewer
+
+    world = session.world
+    with mujoco.viewer.launch_passive(world.model, world.data) as viewer:
+        t0 = time.perf_counter()
+        while viewer.is_running() and world.time_s < duration_s:
+            session.run(min(1 / 60, duration_s - world.time_s))
+            viewer.sync()
+            lag = world.time_s - (time.perf_counter() - t0)
+            if lag > 0:
+                time.sleep(lag)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="jupp sim", description=__doc__.split("\n\n")[0])
+    ap.add_argument("robot", help="robot file or composition (e.g. robots/jupp.yaml)")
+    ap.add_argument("--duration", type=float, default=None,
+                    help="simulated seconds (default run.duration_s)")
+    ap.add_argument("--seed", type=int, default=None, help="random seed (default run.seed)")
+    ap.add_argument("--no-agents", action="store_true",
+                    help="servos hold the stand pose, no agents")
+    ap.add_argument("--viewer", action="store_true", help="open MuJoCo's interactive viewer")
+    ap.add_argument("--json", action="store_true", help="print the summary as JSON")
+    args = ap.parse_args(argv)
+    if args.viewer and not _has_display():
+        print("jupp sim: --viewer needs a display, and this machine has none (DISPLAY and "
+              "WAYLAND_DISPLAY are unset). Run without --viewer for a headless run, or record "
+              "with `jupp run ... --rrd FILE` and open it in Rerun elsewhere.", file=sys.stderr)
+        return 2
+    from sim.session import Session
+
+    try:
+        session = Session(args.robot, seed=args.seed, agents=not args.no_agents)
+    except ConfigError as exc:
+        print(f"jupp sim: {args.robot} is invalid:\n{exc}", file=sys.stderr)
+        return 1
+    except FileNotFoundError as exc:
+        print(f"jupp sim: {exc}", file=sys.stderr)
+        return 1
+    duration = args.duration
+    if duration is None:
+        duration = session.sim.composition.run.duration_s
+    t0 = time.perf_counter()
+    if args.viewer:
+        _run_viewer(session, duration)
+    else:
+        session.run(duration)
+    s = summary(session, time.perf_counter() - t0, duration)
+    if args.json:
+        print(json.dumps(s, indent=2))
+    else:
+        _print(s)
+    return 0

@@ -1,0 +1,150 @@
+"""A simulated world with its control hierarchies: one Runtime per robot, stepped in lockstep.
+
+``Session(path, seed)`` loads the composition, builds the world (:func:`sim.loader.load_sim`) and
+gives every robot instance the agent hierarchy of its robot file (the composition's own
+``agents:`` for instances without ``file:``). Robots whose file has no agents hold their stand
+pose (the servos keep the targets set at reset).
+
+Several runtimes share one physics clock. ``run(duration)`` always fires the earliest pending
+instant of all runtimes next, so every robot's ``advance_to(t)`` reaches the world exactly at its
+own instants (the world's ``advance_to`` is idempotent) and no robot sees sensor values from a
+later time than its instant. Resetting one runtime resets the shared world; use
+:meth:`Session.reset`, which resets all of them in order.
+
+The per-run statistics that ``jupp sim`` prints (:class:`RobotStats`) come from ground truth,
+sampled every ``sample_s`` of simulated time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from framework.composition import Composition, load_composition
+from framework.runtime import Runtime
+from sim.backend import MujocoBackend
+from sim.loader import Sim, load_sim
+
+
+@dataclass
+class RobotStats:
+    """Ground-truth summary of one robot over a run."""
+
+    name: str
+    max_tilt_deg: float = 0.0
+    min_height_m: float = math.inf
+    fallen_at_s: float | None = None
+    start_xy: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    end_xy: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    end_yaw_rad: float = 0.0
+    mean_foot_force_n: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    samples: int = 0
+    warnings: int = 0
+
+
+def tilt_rad(quat_wxyz: np.ndarray) -> float:
+    """Angle between the body's z axis and the vertical (rad), from a (w, x, y, z) quaternion."""
+    x, y = quat_wxyz[1], quat_wxyz[2]
+    cos_t = 1.0 - 2.0 * (x * x + y * y)
+    return math.acos(max(-1.0, min(1.0, cos_t)))
+
+
+class Session:
+    """Robots, world and runtimes of one composition (see module docstring)."""
+
+    def __init__(self, path: str | Path, seed: int | None = None, agents: bool = True,
+                 on_error: str | None = None):
+        self.sim: Sim = load_sim(path, seed=seed)
+        comp = self.sim.composition
+        self.seed = comp.run.seed if seed is None else seed
+        self.runtimes: list[Runtime] = []
+        self.controlled: list[MujocoBackend] = []
+        if agents:
+            cache: dict[Path, Composition] = {}
+            for inst, backend in zip(self.sim.built.world.robots or [None], self.sim.backends,
+                                     strict=False):
+                c = comp
+                if inst is not None and inst.file is not None:
+                    p = (Path(comp.path).parent / inst.file).resolve()
+                    c = cache.setdefault(p, load_composition(p))
+                if not c.agents:
+                    continue
+                self.runtimes.append(Runtime(c, backend, seed=self.seed, on_error=on_error))
+                self.controlled.append(backend)
+        self.stats = [RobotStats(b.layout.instance) for b in self.sim.backends]
+        self._init_stats()
+
+    @property
+    def world(self):
+        return self.sim.world
+
+    def reset(self, seed: int) -> None:
+        """Reset the world and every runtime (bit-identical rerun for the same seed)."""
+        self.seed = seed
+        self.sim.world.reset(seed)
+        for rt in self.runtimes:
+            rt.reset(seed)
+        if not self.runtimes:
+            for b in self.sim.backends:
+                b.read()
+        self.stats = [RobotStats(b.layout.instance) for b in self.sim.backends]
+        self._init_stats()
+
+    def _init_stats(self) -> None:
+        for st, b in zip(self.stats, self.sim.backends, strict=True):
+            b.read()
+            st.start_xy[:] = b.frame.truth["base_pos"][:2]
+        self._h0 = [float(b.frame.truth["base_pos"][2]) for b in self.sim.backends]
+
+    def run(self, duration_s: float, sample_s: float = 0.012) -> None:
+        """Advance everything by ``duration_s`` of simulated time, sampling statistics."""
+        world = self.sim.world
+        end = world.time_s + duration_s
+        next_sample = world.time_s + sample_s
+        rts = self.runtimes
+        while True:
+            if rts:
+                best, t_best = None, math.inf
+                for rt in rts:
+                    t = rt.scheduler.peek() / rt.scheduler.units_per_s
+                    if t < t_best:
+                        best, t_best = rt, t
+                if t_best >= end - 1e-12:
+                    break
+                while next_sample <= t_best:
+                    world.advance_to(next_sample)
+                    self._sample(next_sample)
+                    next_sample += sample_s
+                best.step()  # type: ignore[union-attr]
+            else:
+                if next_sample > end + 1e-12:
+                    break
+                world.advance_to(next_sample)
+                self._sample(next_sample)
+                next_sample += sample_s
+        world.advance_to(end)
+        self._finish()
+
+    def _sample(self, t: float) -> None:
+        for i, (b, st) in enumerate(zip(self.sim.backends, self.stats, strict=True)):
+            tr = b.frame.truth
+            tilt = math.degrees(tilt_rad(tr["base_quat"]))
+            h = float(tr["base_pos"][2])
+            st.max_tilt_deg = max(st.max_tilt_deg, tilt)
+            st.min_height_m = min(st.min_height_m, h)
+            if st.fallen_at_s is None and (tilt > 60.0 or h < 0.5 * self._h0[i]):
+                st.fallen_at_s = t
+            st.mean_foot_force_n += tr["foot_force"]
+            st.samples += 1
+
+    def _finish(self) -> None:
+        for b, st in zip(self.sim.backends, self.stats, strict=True):
+            tr = b.frame.truth
+            st.end_xy[:] = tr["base_pos"][:2]
+            st.end_yaw_rad = float(tr["base_rpy"][2])
+        for rt, b in zip(self.runtimes, self.controlled, strict=True):
+            st = self.stats[self.sim.backends.index(b)]
+            st.warnings = len(rt.events.of(level="warning"))
