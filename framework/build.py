@@ -527,7 +527,8 @@ class Builder:
             fn = registry.SENSOR_FUNCTIONS.get(s.function)
             model = fn.params_model
             params = model.model_validate(s.params) if model is not None else None
-            layer.functions.append(FunctionSensor(agent.sensors, sname, fn, list(s.inputs), params).update)
+            fs = FunctionSensor(agent.sensors, sname, fn, list(s.inputs), params)
+            layer.functions.append(fs.update)
 
     def _getter(self, node: Node, ref: str) -> tuple[Callable[[], Any], list[Layer]]:
         child, sname = ref.split(".", 1)

@@ -26,7 +26,6 @@ layer after aggregation, in dependency order.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any, ClassVar
 

@@ -216,18 +216,19 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             else:
                 cls = registry.BEHAVIORS.get(b.type)
                 params_issues(cls.Params, b.params, (*bp, "params"))
-                for w in cls.writes:
-                    if w not in actuators:
-                        issues.append(
-                            smap.issue(
-                                (*bp, "type"),
-                                f"agent {name!r} to have the actuator {w!r} that {b.type!r} writes",
-                                "actuators " + ", ".join(sorted(actuators))
-                                if actuators
-                                else "no actuators",
-                                closest(w, actuators),
-                            )
+                missing = [w for w in cls.writes if w not in actuators]
+                if missing:
+                    issues.append(
+                        smap.issue(
+                            (*bp, "type"),
+                            f"agent {name!r} to have the actuator(s) "
+                            f"{', '.join(map(repr, missing))} that {b.type!r} writes",
+                            "actuators " + ", ".join(sorted(actuators))
+                            if actuators
+                            else "no actuators",
+                            closest(missing[0], actuators),
                         )
+                    )
             for i, target in enumerate(b.inhibits):
                 if target in a.behaviors and target not in enabled:
                     continue  # inhibiting a behavior an override disabled is a no-op

@@ -41,6 +41,9 @@ class Delete:
         return "!delete"
 
 
+_PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
+
+
 class _Include:
     def __init__(self, target: str, mark: Mark):
         self.target, self.mark = target, mark
@@ -59,9 +62,14 @@ class _Loader(yaml.SafeLoader):
         return Mark(self.filename, node.start_mark.line + 1, node.start_mark.column + 1)
 
     def build(self, node: yaml.Node, path: KeyPath) -> Any:
-        if isinstance(node, yaml.MappingNode):
+        if isinstance(node, yaml.MappingNode | yaml.SequenceNode) and node.tag not in _PLAIN_TAGS:
             if node.tag == "!delete":
                 return Delete()
+            self.issues.append(Issue(path, "a plain mapping or list (safe YAML: no tags but "
+                                     "!include and !delete)", f"the tag {node.tag}",
+                                     self.filename, node.start_mark.line + 1))
+            return None
+        if isinstance(node, yaml.MappingNode):
             self.flatten_mapping(node)  # YAML merge keys (<<: *anchor)
             out: dict[Any, Any] = {}
             for knode, vnode in node.value:

@@ -148,3 +148,8 @@ class Motion(Sched):
 
     def done(self) -> bool:
         return self.t - self.t_on >= self.params.duration_s - 1e-12
+
+
+@register_agent_kind("t_bare")
+class Bare(Agent):
+    """An agent kind with no default sensors or actuators."""

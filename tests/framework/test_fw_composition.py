@@ -255,5 +255,5 @@ def test_registered_sections_are_validated_and_unknown_keys_rejected(tmp_path):
     finally:
         registry.SECTIONS.remove("t_world")
         registry.SECTIONS.remove("run.physics")
-    with pytest.raises(ConfigError, match="run.physics: expected no physics options"):
+    with pytest.raises(ConfigError, match=r"run\.physics: expected no physics options"):
         load_composition(c, entry_points=False)

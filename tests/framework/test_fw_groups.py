@@ -74,6 +74,8 @@ class TPose(Behavior):
 
 
 TREE = """
+templates:
+  follow: &f {f: {type: t_follow}}
 agents:
   robot:
     kind: t_limb
@@ -87,16 +89,16 @@ agents:
           pos_max: {aggregate: max, source: "*.pos"}
           knee_vel: {aggregate: last, source: knee.vel}
         children:
-          hip: {kind: t_joint, rate_hz: 180, params: {joint: hip}, behaviors: {f: {type: t_follow}}}
-          knee: {kind: t_joint, rate_hz: 180, params: {joint: knee}, behaviors: {f: {type: t_follow}}}
+          hip: {kind: t_joint, rate_hz: 180, params: {joint: hip}, behaviors: *f}
+          knee: {kind: t_joint, rate_hz: 180, params: {joint: knee}, behaviors: *f}
       arm:
         kind: t_limb
         period_s: 0.012
         behaviors: {pose: {type: t_pose}}
         children:
-          elbow: {kind: t_joint, rate_hz: 180, params: {joint: elbow}, behaviors: {f: {type: t_follow}}}
+          elbow: {kind: t_joint, rate_hz: 180, params: {joint: elbow}, behaviors: *f}
           hand: {kind: t_node, rate_hz: 180}
-          wrist: {kind: t_joint, rate_hz: 180, params: {joint: wrist}, behaviors: {f: {type: t_follow}}}
+          wrist: {kind: t_joint, rate_hz: 180, params: {joint: wrist}, behaviors: *f}
 """
 JOINTS = ("elbow", "hip", "knee", "wrist")
 
@@ -164,8 +166,7 @@ def test_group_view_lists_members(tmp_path):
 
 
 def test_members_must_share_layer_content(tmp_path):
-    bad = TREE.replace("params: {joint: knee}, behaviors: {f: {type: t_follow}}",
-                       "params: {joint: knee}")
+    bad = TREE.replace("params: {joint: knee}, behaviors: *f", "params: {joint: knee}")
     with pytest.raises(ConfigError, match=r"knee\.behaviors: expected the same behaviors as 'hip'"):
         runtime(compose(tmp_path, bad), JOINTS)
 

@@ -139,7 +139,10 @@ def test_interruptible_variant_stops_at_once(tmp_path):
 def test_hysteresis_switches_on_at_on_and_off_at_off(tmp_path):
     sched = [[0.00, 0.5], [0.01, 0.7], [0.02, 0.5], [0.03, 0.35], [0.04, 0.3], [0.05, 0.5]]
     rt = one_layer(tmp_path, f"""
-              h: {{type: t_sched, params: {{schedule: {sched}}}, hysteresis: {{on_at: 0.6, off_at: 0.3}}}}
+              h:
+                type: t_sched
+                params: {{schedule: {sched}}}
+                hysteresis: {{on_at: 0.6, off_at: 0.3}}
     """)
     acts = []
     rt.add_observer(lambda i: acts.append(i.layers[0].behaviors[0].activation))
@@ -205,7 +208,7 @@ def test_raising_behavior_stops_the_run_with_on_error_raise(tmp_path):
 
 def test_write_of_undeclared_actuator_names_the_behavior(tmp_path):
     rt = one_layer(tmp_path, "              w: {type: t_bad_write}")
-    with pytest.raises(KeyError, match="t_bad_write.*writes 'nope'"):
+    with pytest.raises(KeyError, match=r"t_bad_write.*writes 'nope'"):
         rt.step()
 
 

@@ -53,8 +53,11 @@ def test_instants_are_the_union_of_tick_times(tmp_path):
     rt.add_observer(lambda inst: seen.append((inst.tick, tuple(v.agent for v in inst.layers))))
     rt.run(0.05)
     L = rt.scheduler.units_per_s
-    expected = sorted({Fraction(k, 180) for k in range(10)} | {Fraction(10 * k, 833) for k in range(5)}
-                      | {Fraction(24 * k, 1000) for k in range(3)})
+    expected = sorted(
+        {Fraction(k, 180) for k in range(10)}
+        | {Fraction(10 * k, 833) for k in range(5)}
+        | {Fraction(24 * k, 1000) for k in range(3)}
+    )
     expected = [t for t in expected if t < Fraction(1, 20)]
     assert [Fraction(u, L) for u, _ in seen] == expected
     for u, layers in seen:

@@ -1,0 +1,177 @@
+"""Table-driven: malformed compositions, each with the exact error it must give.
+
+Every row is a YAML text (plus any extra files), and the one issue it must produce: the line,
+the key path, a fragment of what was expected, a fragment of what was found and, for a typo,
+the suggested name. The check runs what ``jupp check`` runs: load (parse, plugins, schema,
+semantics) and a build without a robot.
+"""
+
+from __future__ import annotations
+
+import textwrap
+
+import fw_helpers  # noqa: F401  (registers the t_* kinds and behaviors)
+import pytest
+
+from framework import ConfigError
+from framework.build import check_build
+from framework.composition import load_composition
+
+HEAD = "agents:\n  r:\n    kind: t_node\n    period_s: 0.01\n"  # lines 1-4
+
+
+def agent(extra: str) -> str:
+    return HEAD + textwrap.indent(textwrap.dedent(extra).strip("\n"), "    ") + "\n"
+
+
+BEH = "behaviors:\n"
+
+CASES = [
+    # id, yaml, extra files, line, key path, expected fragment, found fragment, suggestion
+    ("yaml_syntax", "agents: {r: [1, 2\n", {}, 2, "<document>", "valid YAML", "", None),
+    ("tab_indent", "agents:\n\tr: 1\n", {}, 2, "<document>", "valid YAML", "", None),
+    ("unsafe_tag", "agents: !!python/object:os.system {}\n", {}, 1, "agents",
+     "safe YAML", "tag:yaml.org,2002:python/object:os.system", None),
+    ("unsafe_scalar_tag", "description: !!python/name:os.system x\n", {}, 1, "<document>",
+     "valid YAML", "", None),
+    ("not_a_mapping", "- 1\n- 2\n", {}, 0, "<document>", "a mapping of top-level keys", "list",
+     None),
+    ("duplicate_key", HEAD + "    period_s: 0.02\n", {}, 5, "agents.r.period_s",
+     "each key once", "duplicate", None),
+    ("boolean_key", agent("behaviors:\n  x: {type: t_const, hysteresis: {on: 0.6}}"), {}, 6,
+     "agents.r.behaviors.x.hysteresis.on", "string key", "boolean True", None),
+    ("unknown_top_level", "agent: {}\n", {}, 1, "agent", "one of the top-level keys",
+     "unknown key 'agent'", "agents"),
+    ("unknown_agent_key", agent("rate: 100"), {}, 5, "agents.r.rate", "one of the keys",
+     "unknown key 'rate'", "rate_hz"),
+    ("missing_kind", "agents:\n  r: {period_s: 0.01}\n", {}, 2, "agents.r.kind",
+     "required key 'kind'", "nothing", None),
+    ("two_rates", agent("rate_hz: 100"), {}, 2, "agents.r", "exactly one of `rate_hz` or",
+     "", None),
+    ("no_rate", "agents:\n  r: {kind: t_node}\n", {}, 2, "agents.r",
+     "exactly one of `rate_hz` or", "", None),
+    ("negative_rate", "agents:\n  r: {kind: t_node, rate_hz: -5}\n", {}, 2, "agents.r.rate_hz",
+     "greater than 0", "-5", None),
+    ("unknown_kind", "agents:\n  r: {kind: t_nod, rate_hz: 5}\n", {}, 2, "agents.r.kind",
+     "a registered agent kind", "'t_nod'", "t_node"),
+    ("kind_params_typo", agent("params: {signl: ramp}"), {}, 5, "agents.r.params.signl",
+     "one of the keys", "unknown key 'signl'", "signal"),
+    ("unknown_behavior", agent(BEH + "  x: {type: t_cnst}"), {}, 6, "agents.r.behaviors.x.type",
+     "a registered behavior", "'t_cnst'", "t_const"),
+    ("behavior_params_typo", agent(BEH + "  x: {type: t_const, params: {valeu: 1}}"), {}, 6,
+     "agents.r.behaviors.x.params.valeu", "one of the keys", "unknown key 'valeu'", "value"),
+    ("behavior_params_type", agent(BEH + "  x: {type: t_const, params: {value: fast}}"), {}, 6,
+     "agents.r.behaviors.x.params.value", "a valid number", "'fast'", None),
+    ("behavior_key_typo", agent(BEH + "  x: {type: t_const, inhibit: [y]}"), {}, 6,
+     "agents.r.behaviors.x.inhibit", "one of the keys", "unknown key 'inhibit'", "inhibits"),
+    ("inhibits_unknown", agent(BEH + "  walk: {type: t_const}\n  kick: {type: t_const, "
+                               "inhibits: [wlak]}"), {}, 7, "agents.r.behaviors.kick.inhibits[0]",
+     "a behavior of agent 'r'", "'wlak'", "walk"),
+    ("inhibition_cycle", agent(BEH + "  a: {type: t_const, inhibits: [b]}\n  b: {type: t_const, "
+                               "inhibits: [c]}\n  c: {type: t_const, inhibits: [a]}"), {}, 6,
+     "agents.r.behaviors.a.inhibits", "a DAG", "the cycle a -> b -> c -> a", None),
+    ("self_inhibition", agent(BEH + "  a: {type: t_const, inhibits: [a]}"), {}, 6,
+     "agents.r.behaviors.a.inhibits[0]", "another behavior", "itself", None),
+    ("hysteresis_order", agent(BEH + "  a: {type: t_const, hysteresis: {on_at: 0.3, off_at: "
+                               "0.6}}"), {}, 6, "agents.r.behaviors.a.hysteresis",
+     "off_at < on_at", "", None),
+    ("hysteresis_range", agent(BEH + "  a: {type: t_const, hysteresis: {on_at: 1.5, off_at: "
+                               "0.1}}"), {}, 6, "agents.r.behaviors.a.hysteresis.on_at",
+     "less than or equal to 1", "1.5", None),
+    ("writes_missing_actuator", "agents:\n  r:\n    kind: t_bare\n    period_s: 0.01\n"
+     "    behaviors: {x: {type: t_const}}\n", {}, 5, "agents.r.behaviors.x.type",
+     "to have the actuator(s) 'out', 'mode', 'vec'", "no actuators", None),
+    ("sensor_both_kinds", agent("sensors:\n  s: {aggregate: max, source: c.x, function: f}"),
+     {}, 6, "agents.r.sensors.s", "exactly one of `aggregate` (with `source`) or `function`",
+     "", None),
+    ("aggregate_typo", agent("sensors:\n  s: {aggregate: maxx, source: c.x}\nchildren:\n"
+                             "  c: {kind: t_node, rate_hz: 100}"), {}, 6,
+     "agents.r.sensors.s.aggregate", "one of last, mean, min, max", "'maxx'", "max"),
+    ("source_child_typo", agent("sensors:\n  s: {aggregate: max, source: kne.x}\nchildren:\n"
+                                "  knee: {kind: t_node, rate_hz: 100}"), {}, 6,
+     "agents.r.sensors.s.source", "a child agent (knee)", "'kne'", "knee"),
+    ("source_sensor_typo", agent("sensors:\n  s: {aggregate: max, source: knee.xx}\nchildren:\n"
+                                 "  knee: {kind: t_node, rate_hz: 100}"), {}, 6,
+     "agents.r.sensors.s.source", "a sensor of 'knee'", "'xx'", "x"),
+    ("source_without_dot", agent("sensors:\n  s: {aggregate: max, source: knee}\nchildren:\n"
+                                 "  knee: {kind: t_node, rate_hz: 100}"), {}, 6,
+     "agents.r.sensors.s.source", "child.sensor or *.sensor", "'knee'", None),
+    ("stack_missing_sensor", agent("sensors:\n  s: {aggregate: mean, source: '*.vv'}\n"
+                                   "children:\n  knee: {kind: t_node, rate_hz: 100}"), {}, 6,
+     "agents.r.sensors.s.source", "a sensor some child has", "'vv'", "v"),
+    ("function_unknown", agent("sensors:\n  s: {function: qqq_zzz, inputs: [x]}"), {}, 6,
+     "agents.r.sensors.s.function", "a registered sensor function", "'qqq_zzz'", None),
+    ("function_input_typo", agent("sensors:\n  s: {function: norm_h1, inputs: [xx]}"), {}, 6,
+     "agents.r.sensors.s.inputs[0]", "a sensor of agent 'r'", "'xx'", "x"),
+    ("function_cycle", agent("sensors:\n  s: {function: norm_h1, inputs: [u]}\n"
+                             "  u: {function: norm_h1, inputs: [s]}"), {}, 6,
+     "agents.r.sensors.s", "without a cycle", "s -> u -> s", None),
+    ("weighted_int", agent("actuators:\n  m: {dtype: int, arbitration: weighted}"), {}, 6,
+     "agents.r.actuators.m.arbitration", "priority for a non-float actuator", "weighted", None),
+    ("bad_dtype", agent("actuators:\n  m: {dtype: double}"), {}, 6,
+     "agents.r.actuators.m.dtype", "'float', 'int' or 'bool'", "'double'", None),
+    ("bad_shape", agent("sensors:\n  s: {function: norm_h1, inputs: [x], shape: [0]}"), {}, 6,
+     "agents.r.sensors.s.shape", "every dimension must be >= 1", "", None),
+    ("bad_arbitration", agent("actuators:\n  m: {arbitration: average}"), {}, 6,
+     "agents.r.actuators.m.arbitration", "'weighted' or 'priority'", "'average'", None),
+    ("duplicate_agent_name", agent("children:\n  r: {kind: t_node, rate_hz: 100}"), {}, 6,
+     "agents.r.children.r", "a unique agent name", "'r' again", None),
+    ("extends_missing", "extends: nothere.yaml\n", {}, 1, "extends", "an existing file",
+     "nothere.yaml", None),
+    ("extends_cycle", "extends: b.yaml\n", {"b.yaml": "extends: comp.yaml\n"}, 0, "extends",
+     "no cycle of extends", "comp.yaml -> b.yaml -> comp.yaml", None),
+    ("extends_not_a_name", "extends: {a: 1}\n", {}, 1, "extends", "a file name or a list",
+     "{'a': 1}", None),
+    ("include_missing", "agents:\n  r: !include parts/none.yaml\n", {}, 2, "agents.r",
+     "an existing file for !include", "none.yaml", None),
+    ("plugin_missing", "plugins: [no_such_module_h1]\n", {}, 1, "plugins[0]",
+     "an importable module", "no_such_module_h1", None),
+    ("run_key_typo", "run: {duraton_s: 3}\n", {}, 1, "run.duraton_s", "one of the keys",
+     "unknown key 'duraton_s'", "duration_s"),
+    ("on_error_value", "run: {on_error: ignore}\n", {}, 1, "run.on_error", "'raise' or 'log'",
+     "'ignore'", None),
+    ("stack_shape_mismatch", agent("sensors:\n  s: {aggregate: max, source: '*.x'}\n"
+                                   "children:\n  a: {kind: t_node, rate_hz: 100}\n"
+                                   "  b:\n    kind: t_node\n    rate_hz: 100\n    sensors:\n"
+                                   "      x: {function: norm_h1, inputs: [v], shape: [2]}"), {},
+     6, "agents.r.sensors.s.source", "one shape and dtype", "b: (2,)", None),
+    ("per_child_without_children", agent("actuators:\n  q: {per_child: true}"), {}, 6,
+     "agents.r.actuators.q", "an agent with children", "no children", None),
+]
+
+
+from framework import register_sensor_function  # noqa: E402
+
+
+@register_sensor_function("norm_h1")
+def norm_h1(v):
+    return float(abs(v).sum()) if hasattr(v, "sum") else abs(v)
+
+
+def test_at_least_25_cases():
+    assert len(CASES) >= 25
+    assert len({c[0] for c in CASES}) == len(CASES)
+
+
+@pytest.mark.parametrize(("case", "text", "files", "line", "path", "expected", "found", "hint"),
+                         CASES, ids=[c[0] for c in CASES])
+def test_malformed(tmp_path, case, text, files, line, path, expected, found, hint):
+    for name, content in files.items():
+        (tmp_path / name).write_text(content)
+    f = tmp_path / "comp.yaml"
+    f.write_text(text)
+    with pytest.raises(ConfigError) as ei:
+        check_build(load_composition(f, entry_points=False))
+    issues = ei.value.issues
+    assert len(issues) == 1, "\n".join(map(str, issues))
+    (issue,) = issues
+    msg = str(issue)
+    assert issue.file.endswith(".yaml"), msg
+    assert issue.line == line, msg
+    from framework.errors import format_path
+
+    assert format_path(issue.path) == path, msg
+    assert expected in issue.expected, msg
+    assert found in issue.found, msg
+    assert issue.suggestion == hint, msg
+    assert msg.startswith(f"{issue.file}:{line}: " if line else f"{issue.file}: "), msg
