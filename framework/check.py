@@ -7,7 +7,9 @@ file is valid, 1 otherwise.
 
 ``schema`` prints the JSON Schema of the composition format (framework keys plus every
 registered section and, per behavior type and agent kind, its ``params``), for editors; the
-committed copy ``framework/composition.schema.json`` is kept equal to it by a test.
+committed copy ``framework/composition.schema.json`` is kept equal to it by a test
+(tests/framework/test_fw_schema.py); ``jupp schema --write`` refreshes it after a package
+changed a section or a ``Params`` model.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from framework.errors import ConfigError
 
@@ -49,19 +52,37 @@ def _count(agents: dict) -> int:
     return sum(1 + _count(a.children) for a in agents.values() if a.enabled)
 
 
-def schema_main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(
-        prog="jupp schema", description="print the composition JSON Schema"
-    )
-    ap.add_argument("--no-entry-points", action="store_true")
-    args = ap.parse_args(argv)
+SCHEMA_FILE = Path(__file__).with_name("composition.schema.json")
+
+
+def schema_text(entry_points: bool = True) -> str:
+    """The schema as the exact text ``jupp schema`` prints (stable: sorted keys)."""
     from framework.jsonschema import composition_schema
 
-    json.dump(
-        composition_schema(entry_points=not args.no_entry_points),
-        sys.stdout,
-        indent=2,
-        sort_keys=True,
+    return (
+        json.dumps(composition_schema(entry_points=entry_points), indent=2, sort_keys=True) + "\n"
     )
-    print()
+
+
+def schema_main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(
+        prog="jupp schema", description="print the JSON Schema of the composition format"
+    )
+    ap.add_argument(
+        "--no-entry-points",
+        action="store_true",
+        help="framework keys only, no plugin sections or params",
+    )
+    ap.add_argument(
+        "--write",
+        action="store_true",
+        help=f"write it to {SCHEMA_FILE.name} (the committed copy) instead",
+    )
+    args = ap.parse_args(argv)
+    text = schema_text(entry_points=not args.no_entry_points)
+    if args.write:
+        SCHEMA_FILE.write_text(text)
+        print(f"wrote {SCHEMA_FILE}")
+    else:
+        sys.stdout.write(text)
     return 0

@@ -164,7 +164,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
                             )
                         )
                 for i, inp in enumerate(s.inputs):
-                    if inp not in sensors:
+                    if inp not in sensors and a.kind in registry.AGENT_KINDS:
                         issues.append(
                             smap.issue(
                                 (*sp, "inputs", i),
@@ -216,7 +216,8 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             else:
                 cls = registry.BEHAVIORS.get(b.type)
                 params_issues(cls.Params, b.params, (*bp, "params"))
-                missing = [w for w in cls.writes if w not in actuators]
+                known = a.kind in registry.AGENT_KINDS  # else the kind error says it all
+                missing = [w for w in cls.writes if w not in actuators] if known else []
                 if missing:
                     issues.append(
                         smap.issue(
@@ -267,7 +268,8 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             have = (
                 set().union(*(layer_names(c)[0] for c in children.values())) if children else set()
             )
-            if sensor not in have:
+            kinds_known = all(c.kind in registry.AGENT_KINDS for c in children.values())
+            if sensor not in have and kinds_known:
                 issues.append(
                     smap.issue(rp, "a sensor some child has", repr(sensor), closest(sensor, have))
                 )
@@ -285,7 +287,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             )
             return
         have = layer_names(children[child])[0]
-        if sensor not in have:
+        if sensor not in have and children[child].kind in registry.AGENT_KINDS:
             issues.append(
                 smap.issue(rp, f"a sensor of {child!r}", repr(sensor), closest(sensor, have))
             )

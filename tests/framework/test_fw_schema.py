@@ -1,0 +1,70 @@
+"""The published JSON Schema: committed copy in sync, and it accepts/rejects like the loader."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import fw_helpers  # noqa: F401  (registers t_* names)
+import jsonschema
+import pytest
+import yaml
+
+from framework.check import SCHEMA_FILE
+from framework.jsonschema import composition_schema
+
+
+def test_committed_schema_equals_jupp_schema_output():
+    # a fresh process: the schema must not depend on what other tests registered
+    out = subprocess.run([sys.executable, "-m", "jupp", "schema"], capture_output=True,
+                         text=True, check=True).stdout
+    assert out == SCHEMA_FILE.read_text(), (
+        "framework/composition.schema.json is stale: run `jupp schema --write`")
+
+
+GOOD = """
+run: {duration_s: 3, seed: 2}
+templates:
+  j: &j {kind: t_node, rate_hz: 180}
+agents:
+  robot:
+    kind: t_node
+    period_s: 0.024
+    params: {signal: const, value: 1.0}
+    sensors:
+      m: {aggregate: mean, source: leg.x}
+    actuators:
+      cmd: {shape: [3], unit: m/s}
+    behaviors:
+      walk: {type: t_const, params: {a: 0.5}, hysteresis: {on_at: 0.6, off_at: 0.2}}
+      kick: {type: t_motion, params: {schedule: [[0, 1]]}, inhibits: [walk]}
+    children:
+      leg: *j
+"""
+
+
+@pytest.fixture(scope="module")
+def validator():
+    schema = composition_schema(entry_points=False)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return jsonschema.Draft202012Validator(schema)
+
+
+def test_schema_accepts_a_valid_composition(validator):
+    errors = list(validator.iter_errors(yaml.safe_load(GOOD)))
+    assert errors == []
+
+
+@pytest.mark.parametrize(("old", "new"), [
+    ("run: {duration_s: 3", "run: {duraton_s: 3"),  # unknown key
+    ("period_s: 0.024", "period_s: fast"),  # wrong type
+    ("params: {a: 0.5}", "params: {aa: 0.5}"),  # unknown behavior param (per-type rule)
+    ("type: t_const", "type: t_cnst"),  # unregistered behavior
+    ("kind: t_node\n    period", "kind: t_nod\n    period"),  # unregistered kind
+    ("params: {signal: const, value: 1.0}", "params: {signal: const, valu: 1.0}"),  # kind params
+    ("on_at: 0.6", "on_at: 1.6"),  # out of range
+])
+def test_schema_rejects_what_the_loader_rejects(validator, old, new):
+    bad = GOOD.replace(old, new, 1)
+    assert bad != GOOD
+    assert list(validator.iter_errors(yaml.safe_load(bad)))
