@@ -93,7 +93,7 @@ class GaitEngine:
     def step(self, t_s: float, dt_s: float, v_robot: np.ndarray) -> None:
         """Advance by one body-part tick at time ``t_s`` toward the command ``v_robot``.
 
-        ``v_robot`` = (v_x m/s to the right, v_y m/s forward, v_theta rad/s to the left).
+        ``v_robot`` = (v_x m/s to the right, v_y m/s forward, v_theta rad/s clockwise).
         Non-finite commands raise ``ValueError`` (from :func:`limit_amplitudes`).
         """
         c = self.c

@@ -6,10 +6,10 @@ shape (two legs per tick, or a thousand phases for a plot). The behavior wrapper
 (behaviors/gait.py) adds the clock, the command ramp, the fade-in and the framework plumbing.
 
 Conventions (those of the leg interface, agents/leg_interface.py): per-leg roll and yaw are
-mirrored (> 0 = outward on both legs), pitch > 0 = forward / toe up. a_r > 0 walks to the right
-(v_x, the lateral speed, points right, v_y forward, as in the paper's (x, y) naming), a_p > 0
-walks forward, a_y > 0 turns left (counter-clockwise seen from above). The leg sign is ls = -1
-for the left leg and +1 for the right leg, as printed.
+mirrored (> 0 = outward on both legs), pitch > 0 = forward / toe up. The leg sign is ls = -1 for
+the left leg and +1 for the right leg, as printed; with it, eqs (14) and (16) make a_r > 0 walk
+to the **right** and a_y > 0 turn **clockwise** (to the right, seen from above), and a_p > 0
+walk forward. v_Robot = (v_x, v_y, v_theta) has the same signs (eqs (3)-(4)).
 
 Where this code departs from the printed equations (each pinned in tests/gait/test_paper_notes.py,
 numbers refer to shared/docs/paper-notes.md):
@@ -24,8 +24,10 @@ numbers refer to shared/docs/paper-notes.md):
 5. Eqs (17)/(18): the leg sign multiplies the foot *roll* (17), not the foot *pitch* (18) -- the
    printed placement breaks left/right mirror symmetry of sideways and of forward walking.
 6. theta_FootShort: **+** a_p * c_FootShort (cos(phi_Short) + 1): the toe goes up during the
-   forward swing with our foot-pitch convention (printed sign: toe down). The coefficient stays
-   at the printed 1.25 unless the robot file overrides it.
+   forward swing with our foot-pitch convention (printed sign: toe down), and c_FootShort =
+   **0.125** (printed 1.25): 1.25 lifts the toe by 0.62 rad (36 deg) at a_p = 0.25, so the heel
+   hits the carpet mid-swing; in simulation the printed size falls walking backward at
+   a_p = -0.25 within 4 s, 0.125 walks both ways (``jupp bench walk --evidence``).
 7. Eq (5): theta_Shift = **-** a_Shift sin(phi_Leg): with roll > 0 = outward, the printed sign
    puts the trunk over the leg that is being shortened; the negated sign puts it over the stance
    leg (at phi_Leg = -pi/2, the middle of the shortening, the swing leg is rolled outward and the
@@ -44,9 +46,11 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 LEFT, RIGHT = 0, 1
-#: Sign of eq (5): -1 is this implementation (item 7), +1 the print. Only the evidence runs of
-#: benchmarks/walk.py (``--printed-shift``) set it to +1, to show that the print falls.
-SHIFT_SIGN = -1.0
+#: Evidence runs only (``jupp bench walk --evidence``): names of departures to undo, so that the
+#: printed form of an equation can be simulated beside ours. Empty in normal use. Keys:
+#: "shift" (item 7), "swing" (3), "load" (4), "foot_swing" (5), "foot_short" (6: sign and 1.25),
+#: "leg_bal" (8).
+PRINTED: set[str] = set()
 #: ls per leg index (LEFT, RIGHT), as printed below eq (18).
 LEG_SIGN = np.array([-1.0, 1.0])
 #: Phase offset of each leg against the trunk clock (paper-notes item 2).
@@ -62,7 +66,7 @@ class GaitConstants:
     """
 
     psi: float = 1.573            # step frequency, steps/s (section VI)
-    leg_length_m: float = 0.30    # l of eq (3): hip-to-ankle length, m (robot file overrides)
+    leg_length_m: float = 0.28    # l of eq (3): hip-to-ankle length, m (robot.leg_length)
     # eq (5): a_Shift = a_shift_0 + a_shift_speed * |(a_r, a_p)| + a_shift_lateral * |a_r|, rad
     a_shift_0: float = 0.12
     a_shift_speed: float = 0.08
@@ -74,7 +78,7 @@ class GaitConstants:
     # a_Short = a_short_0 + a_short_speed * |(a_r, a_p)|
     a_short_0: float = 0.2
     a_short_speed: float = 2.0
-    c_foot_short: float = 1.25    # theta_FootShort coefficient, rad per unit a_p
+    c_foot_short: float = 0.125   # theta_FootShort coefficient (printed 1.25, item 6)
     # eqs (9)-(11): loading
     v_load: float = 3.0
     a_load_0: float = 0.025
@@ -131,7 +135,7 @@ def leg_phases(phi_trunk: np.ndarray | float) -> np.ndarray:
 
 
 def swing_amplitudes(v: np.ndarray, c: GaitConstants, out: np.ndarray | None = None) -> np.ndarray:
-    """Eqs (3)-(4): v_Robot (v_x m/s right, v_y m/s forward, v_theta rad/s left) -> a_Robot.
+    """Eqs (3)-(4): v_Robot (v_x m/s right, v_y m/s forward, v_theta rad/s clockwise) -> a_Robot.
 
     The asin argument is limited to the envelope first, so any finite command maps to a finite,
     feasible amplitude; :func:`limit_amplitudes` then limits the combination.
@@ -213,7 +217,7 @@ def leg_trajectories(
 
     # Shifting, eqs (5)-(7); sign departs from the print (module docstring, item 7).
     a_shift = c.a_shift_0 + c.a_shift_speed * speed + c.a_shift_lateral * abs(a_r)
-    shift = SHIFT_SIGN * a_shift * np.sin(phi)
+    shift = (1.0 if "shift" in PRINTED else -1.0) * a_shift * np.sin(phi)
     leg_shift = shift
     foot_shift = c.foot_shift * shift
 
@@ -225,28 +229,37 @@ def leg_trajectories(
     gamma_short = -a_short * bump_short
     # theta_FootShort: toe up during the forward swing (item 6).
     foot_short = a_p * c.c_foot_short * 2.0 * bump_short
+    if "foot_short" in PRINTED:
+        foot_short = -a_p * 1.25 * 2.0 * bump_short
 
     # Loading, eqs (9)-(11), a_Load included (item 4).
     phi_load = c.v_load * pi_cut(phi + math.pi / 2 - math.pi / c.v_short + c.o_short) - math.pi
     in_load = (phi_load >= -math.pi) & (phi_load < math.pi)
     a_load = c.a_load_0 + c.a_load_speed * (1.0 - math.cos(abs(a_p)))
+    if "load" in PRINTED:
+        a_load = 1.0
     gamma_load = np.where(in_load, -a_load * 0.5 * (np.cos(phi_load) + 1.0), 0.0)
 
     # Swinging, eqs (12)-(18); ls on foot roll, not foot pitch (item 5).
     phi_swing = c.v_swing * _wrap_from(phi + math.pi / 2 + c.o_swing, -math.pi / (2 * c.v_swing))
     th_swing = swing(phi_swing, c.v_swing)
+    if "swing" in PRINTED:  # the printed -1 on the phi_Swing >= pi/2 branch
+        th_swing = np.where(phi_swing >= math.pi / 2, th_swing - 2.0, th_swing)
     leg_swing_r = ls * a_r * th_swing
     leg_swing_p = a_p * th_swing
     leg_swing_y = ls * a_y * th_swing
     foot_swing_r = ls * c.foot_swing_r * a_r * th_swing
     foot_swing_p = c.foot_swing_p * a_p * th_swing
+    if "foot_swing" in PRINTED:
+        foot_swing_r = c.foot_swing_r * a_r * th_swing
+        foot_swing_p = ls * c.foot_swing_p * a_p * th_swing
 
     # Balance, eqs (19)-(22); |a_y| in (22) (item 8).
     foot_bal_r = c.foot_bal_r * ls * a_r * np.cos(phi + c.foot_bal_r_phase)
     foot_bal_p = (c.foot_bal_p_0 + c.foot_bal_p_speed * a_p
                   - c.foot_bal_p_osc * a_p * np.cos(2.0 * phi + c.foot_bal_p_phase))
     leg_bal_r = (c.leg_bal_r_0 + c.leg_bal_r_lateral * (ls * a_r + abs(a_r))
-                 + c.leg_bal_r_turn * abs(a_y))
+                 + c.leg_bal_r_turn * (a_y if "leg_bal" in PRINTED else abs(a_y)))
 
     # Output, eqs (23)-(28).
     shape = np.broadcast_shapes(phi.shape, ls.shape)

@@ -240,12 +240,63 @@ agents:
       trunk:
         kind: trunk
         period_s: 0.012           # paper: targets every 12 ms
+        behaviors:
+          # The omnidirectional gait engine (behaviors/gait.py): the central clock runs in the
+          # trunk (paper V-B) and configures the limbs below. Every constant of eqs (3)-(28)
+          # under the paper's names; values are the paper's unless marked.
+          gait:
+            type: gait
+            params:
+              psi: 1.573             # steps/s (paper, VI)
+              leg_length_m: 0.28     # l of eq (3) = robot.leg_length
+              a_shift_0: 0.12        # eq (5): a_Shift = 0.12 + 0.08 |(a_r, a_p)| + 0.7 |a_r|
+              a_shift_speed: 0.08
+              a_shift_lateral: 0.7
+              foot_shift: -0.5       # eq (7)
+              v_short: 3.0           # eq (8)
+              o_short: -0.05
+              a_short_0: 0.2         # a_Short = 0.2 + 2 |(a_r, a_p)|
+              a_short_speed: 2.0
+              c_foot_short: 0.125    # theta_FootShort; printed 1.25 (paper-notes 6: heel strikes)
+              v_load: 3.0            # eq (9)
+              a_load_0: 0.025        # eq (10)
+              a_load_speed: 0.5
+              v_swing: 2.0           # eq (12)
+              o_swing: -0.15
+              foot_swing_r: 0.25     # eq (17)
+              foot_swing_p: 0.25     # eq (18)
+              foot_bal_r: 0.5        # eq (19)
+              foot_bal_r_phase: 0.35
+              foot_bal_p_0: 0.02     # eqs (20)-(21)
+              foot_bal_p_speed: 0.08
+              foot_bal_p_osc: 0.04
+              foot_bal_p_phase: 0.7
+              leg_bal_r_0: 0.01      # eq (22)
+              leg_bal_r_lateral: 1.0
+              leg_bal_r_turn: 0.1
+              # chosen: the feasible envelope of a_Robot (rad), see `jupp bench walk`
+              a_r_max: 0.15
+              a_p_max: 0.35
+              a_p_min: -0.25
+              a_y_max: 0.4
+              # chosen: the arms swing with the contralateral leg (paper V-C, no equations given)
+              arm_swing: 1.0
+              arm_roll_0: 0.15
+              arm_extension_0: -0.3
+              trunk_pitch_0: 0.0
+              # chosen: command ramp (rad of a_Robot per s) and fade-in from standing (s)
+              ramp_r: 0.1
+              ramp_p: 0.25
+              ramp_y: 0.4
+              fade_s: 1.0
+          stand: {type: stand, inhibits: [gait]}   # while the robot layer sets gait_enable false
         children:
           imu: {kind: imu, rate_hz: 180, params: {tau_s: 0.5}}
           trunk_pitch: {kind: joint, rate_hz: 180, params: {joint: trunk_pitch}}
           left_leg:
             kind: leg
             period_s: 0.012
+            behaviors: {gait: {type: leg_gait}}   # follows the trunk's gait; motions inhibit it
             params: {side: left, knee_min_rad: -2.6}     # knee range -150 deg (robot.joints)
             children:
               left_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: left_thigh_yaw}}
@@ -257,6 +308,7 @@ agents:
           right_leg:
             kind: leg
             period_s: 0.012
+            behaviors: {gait: {type: leg_gait}}   # follows the trunk's gait; motions inhibit it
             params: {side: right, knee_min_rad: -2.6}
             children:
               right_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: right_thigh_yaw}}
@@ -268,6 +320,7 @@ agents:
           left_arm:
             kind: arm
             period_s: 0.012
+            behaviors: {gait: {type: arm_gait}}
             params: {side: left}
             children:
               left_shoulder_pitch: {kind: joint, rate_hz: 180, params: {joint: left_shoulder_pitch}}
@@ -276,6 +329,7 @@ agents:
           right_arm:
             kind: arm
             period_s: 0.012
+            behaviors: {gait: {type: arm_gait}}
             params: {side: right}
             children:
               right_shoulder_pitch: {kind: joint, rate_hz: 180, params: {joint: right_shoulder_pitch}}

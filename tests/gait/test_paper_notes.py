@@ -139,12 +139,22 @@ def test_item5_foot_roll_carries_the_leg_sign_and_pitch_does_not():
 
 
 def test_item6_toe_goes_up_in_the_forward_swing():
-    x = trajectories((0, 0.25, 0))
-    gamma, foot_p = x[:, LEFT, 5], x[:, LEFT, 4]
+    from dataclasses import replace
+
+    def foot_short(a):
+        with_term = trajectories(a)
+        _leg, foot, _gamma = leg_trajectories(leg_phases(PHI), np.array(a),
+                                            replace(C, c_foot_short=0.0), LEG_SIGN)
+        return with_term[:, LEFT, 4] - foot[:, LEFT, 1], with_term[:, LEFT, 5]
+
+    term, gamma = foot_short((0, 0.25, 0))
     i = np.argmin(gamma)  # deepest shortening: mid swing
-    assert foot_p[i] > 0.5  # foot pitch > 0 lifts the toe (agents/leg_interface.py)
-    back = trajectories((0, -0.2, 0))
-    assert back[np.argmin(back[:, LEFT, 5]), LEFT, 4] < 0.0  # backward: heel up
+    # foot pitch > 0 lifts the toe (agents/leg_interface.py); peak = 2 * c_FootShort * a_p
+    assert term[i] == pytest.approx(2 * C.c_foot_short * 0.25)
+    assert term.min() >= 0.0
+    assert C.c_foot_short == 0.125  # printed 1.25: the heel strikes mid-swing (module docstring)
+    term, gamma = foot_short((0, -0.2, 0))
+    assert term[np.argmin(gamma)] < 0.0  # backward: heel up
 
 
 def test_item7_trunk_is_shifted_over_the_stance_leg():
