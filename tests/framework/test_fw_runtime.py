@@ -31,7 +31,7 @@ def test_observer_sees_every_ticked_layer_with_values_and_activations(tmp_path):
     rt.run(0.06)
     assert [round(t, 3) for t, _ in got] == [0.0, 0.01, 0.02, 0.03, 0.04, 0.05]
     assert [[r["agent"] for r in recs] for _, recs in got][:2] == [["leg", "robot"], ["leg"]]
-    t, recs = got[4]
+    _, recs = got[4]
     robot = recs[1]
     assert robot["t_s"] == pytest.approx(0.04)
     assert robot["sensors"]["leg_x"] == pytest.approx((0.03 + 0.04) / 2)
@@ -108,7 +108,8 @@ def test_timing_records_layer_cost(tmp_path):
 def test_describe_lists_the_tree(tmp_path):
     rt = runtime(compose(tmp_path, COMP))
     text = rt.describe()
-    assert text.splitlines()[0].startswith("robot [t_node, 50 Hz] behaviors: kick:t_sched, walk:t_sched")
+    first = "robot [t_node, 50 Hz] behaviors: kick:t_sched, walk:t_sched"
+    assert text.splitlines()[0].startswith(first)
     assert text.splitlines()[1].startswith("  leg [t_node, 100 Hz]")
 
 
