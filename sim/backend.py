@@ -387,13 +387,13 @@ class MujocoBackend(Backend):
     def _t_base(self) -> None:
         d, lay = self.world.data, self.layout
         t = self.frame.truth
-        a = lay.root_qpos_adr
         get = dict.__getitem__
-        get(t, "base_pos")[:] = d.qpos[a:a + 3]
+        get(t, "base_pos")[:] = d.xpos[lay.root_body_id]
         q = get(t, "base_quat")
-        q[:] = d.qpos[a + 3:a + 7]
+        q[:] = d.xquat[lay.root_body_id]
         quat_to_rpy(q, get(t, "base_rpy"))
-        get(t, "base_vel")[:] = d.qvel[lay.root_dof_adr:lay.root_dof_adr + 3]
+        if lay.root_dof_adr >= 0:
+            get(t, "base_vel")[:] = d.qvel[lay.root_dof_adr:lay.root_dof_adr + 3]
 
     def _t_com(self) -> None:
         dict.__getitem__(self.frame.truth, "com")[:] = self.world.data.subtree_com[

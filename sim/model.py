@@ -137,8 +137,11 @@ def _add_robot(spec: mujoco.MjSpec, section: RobotSection, inst: RobotInstance) 
     def build(parent_body: mujoco.MjsBody, name: str, is_root: bool) -> None:
         s = segs[name]
         if is_root:
-            body = parent_body.add_body(name=p + name, pos=[inst.pos[0], inst.pos[1], z], quat=quat)
-            body.add_freejoint(name=p + "root")
+            zr = z + inst.lift if inst.fixed else z
+            body = parent_body.add_body(name=p + name, pos=[inst.pos[0], inst.pos[1], zr],
+                                        quat=quat)
+            if not inst.fixed:
+                body.add_freejoint(name=p + "root")
         else:
             body = parent_body.add_body(name=p + name, pos=s.pos)
         gtype = {
@@ -229,8 +232,8 @@ def _fill_layout(model: mujoco.MjModel, lay: RobotLayout) -> None:
         np.int64,
     )
     root_j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, p + "root")
-    lay.root_qpos_adr = int(model.jnt_qposadr[root_j])
-    lay.root_dof_adr = int(model.jnt_dofadr[root_j])
+    lay.root_qpos_adr = int(model.jnt_qposadr[root_j]) if root_j >= 0 else -1
+    lay.root_dof_adr = int(model.jnt_dofadr[root_j]) if root_j >= 0 else -1
     lay.root_body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, lay.root_body)
     lay.body_ids = np.array(
         [b for b in range(model.nbody) if (model.body(b).name or "").startswith(p)], np.int64

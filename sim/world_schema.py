@@ -82,6 +82,10 @@ class RobotInstance(Strict):
     pos: Vec2Length = Field(default_factory=lambda: [0.0, 0.0])
     yaw: Angle = 0.0
     posture: Literal["standing", "face_down", "face_up"] = "standing"
+    # welded to the world ``lift`` above its standing height (a test stand: servo step
+    # responses without the robot falling over)
+    fixed: bool = False
+    lift: Length = 0.3
 
 
 class WorldSection(Strict):
