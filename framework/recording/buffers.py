@@ -54,8 +54,8 @@ class Series:
 class ScalarBlock:
     """Time-indexed rows of several scalar entities that are sampled together.
 
-    ``add`` declares entities before the first row; ``row(t_ns)`` returns the next row (a view)
-    for the caller to fill in place; ``flush(rec)`` sends and empties the block.
+    ``add`` declares entities, ``finalize`` allocates; ``row(t_ns)`` returns the next row (a
+    view) for the caller to fill in place; ``flush(rec)`` sends and empties the block.
     """
 
     def __init__(self, capacity: int) -> None:
@@ -69,17 +69,42 @@ class ScalarBlock:
         self.n = 0
         self.rows_sent = 0
 
-    def add(self, path: str, names: Sequence[str]) -> Series:
-        """Declare an entity with ``len(names)`` series; returns its column slice."""
-        if self.n:
-            raise RuntimeError("ScalarBlock.add after rows were written")
+    def add(self, path: str, names: Sequence[str], *, share: Series | None = None) -> Series:
+        """Declare an entity with ``len(names)`` series; returns its column slice.
+
+        ``share``: the entity shows the same columns as an earlier one (a group's behaviors,
+        logged under every member); no storage is added and the row is filled once.
+        """
+        if self.n or self._values.shape[1]:
+            raise RuntimeError("ScalarBlock.add after finalize")
         if not names:
             raise ValueError(f"entity {path!r} needs at least one series")
+        if share is not None:
+            if len(names) != share.width:
+                raise ValueError(f"entity {path!r} shares {share.path!r} of another width")
+            s = Series(path, tuple(str(n) for n in names), share.start)
+            self.series.append(s)
+            return s
         s = Series(path, tuple(str(n) for n in names), self._width)
         self.series.append(s)
         self._width = s.stop
-        self._values = np.empty((self.capacity, self._width))
         return s
+
+    def finalize(self) -> np.ndarray:
+        """Allocate the storage after the last ``add``; returns the (capacity, width) matrix.
+
+        Callers may keep views of it (strided column views filled in place per tick); it is
+        never reallocated afterwards.
+        """
+        if self._values.shape[1] != self._width:
+            if self.n:
+                raise RuntimeError("ScalarBlock.finalize after rows were written")
+            self._values = np.zeros((self.capacity, self._width))
+        return self._values
+
+    @property
+    def values(self) -> np.ndarray:
+        return self._values
 
     @property
     def width(self) -> int:
@@ -92,6 +117,8 @@ class ScalarBlock:
     def row(self, t_ns: int) -> np.ndarray:
         """The row for simulated time ``t_ns`` (a view into the block); the caller fills it."""
         i = self.n
+        if i == 0 and self._values.shape[1] != self._width:
+            self.finalize()
         self._t_ns[i] = t_ns
         self.n = i + 1
         return self._values[i]

@@ -3,26 +3,34 @@
 ``default`` is sized to follow a demo in a small file; ``full`` keeps everything. Both log the
 same entities (so the blueprint and the tests are the same); they differ only in how often.
 
-| what                                   | default                         | full                 |
-|----------------------------------------|---------------------------------|----------------------|
-| agent sensors, actuators, activations  | every own tick up to 50 Hz;     | every own tick       |
-|                                        | faster agents every k-th tick   |                      |
-| 3D world poses                         | 30 Hz                           | every instant        |
-| tick cost per layer                    | on the sampled ticks            | every tick           |
-| text log, hierarchy graph              | every change                    | every change         |
+| what                                | default                         | full           |
+|-------------------------------------|---------------------------------|----------------|
+| robot layer                         | every own tick                  | every own tick |
+| body-part layer                     | every own tick up to 50 Hz      | every own tick |
+|                                     | (83.3 Hz body parts: every 2nd) |                |
+| joint layer (joints, sensor agents) | every own tick up to 15 Hz      | every own tick |
+|                                     | (180 Hz joints: every 12th)     |                |
+| 3D world poses                      | 25 Hz                           | every instant  |
+| tick cost per layer                 | mean over 0.1 s windows         | every instant  |
+| text log, hierarchy graph           | every change                    | every change   |
 
-Why decimate by whole ticks (every k-th own tick, k = ceil(rate / 50 Hz)) and not by time: a
+Why these numbers: the file size is dominated by the number of values logged (floats do not
+compress), and the joint layer has most of them (20 joint agents x 6 sensors at 180 Hz). The gait
+lives in the body-part layer, so that layer keeps a rate that resolves a step (about 27 samples
+per step at 1.57 steps/s); joint traces at 15 Hz still show each step's shape; 25 Hz is enough for
+smooth-looking 3D playback. Measured sizes: ``jupp bench logging``.
+
+Why decimate by whole ticks (every k-th own tick, k = ceil(rate / max rate)) and not by time: a
 sample is then always a real tick of the agent, on the agent's exact tick grid, so a sampled value
-in the file equals the framework's snapshot at that instant. The body-part layer (83.3 Hz) is
-sampled every 2nd tick and the 180 Hz joints every 4th in ``default``; the robot layer is kept
-whole. Events (activation changes, falls, kicks, errors) are never decimated: a change that
-happens between two samples still appears in the text log and the graph at its exact time.
+in the file equals the framework's snapshot at that instant. Events (activation changes, falls,
+kicks, errors) are never decimated: a change between two samples still appears in the text log
+and the graph at its exact time.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 from fractions import Fraction
 
@@ -36,34 +44,46 @@ class Detail(StrEnum):
 class DetailPolicy:
     """Sampling rules of one detail level (``None`` = every tick / every instant)."""
 
-    max_agent_rate_hz: float | None
-    world_rate_hz: float | None
-    # Rows buffered per agent block before a flush, in simulated seconds of that agent (chosen:
-    # 2 s gives chunks of a few hundred rows, and a live viewer lags by at most that).
-    block_s: float = 2.0
+    max_rate_hz: dict[str, float | None] = field(default_factory=dict)  # by layer name
+    world_rate_hz: float | None = None
+    cost_window_s: float | None = None
+    # Rows buffered per agent block before a flush, in simulated seconds (chosen: every flush
+    # makes one chunk per entity, about 1-2 kB of schema and index each, so long blocks keep
+    # the file small; live viewers are flushed on a wall-clock interval instead).
+    block_s: float = 20.0
 
-    def agent_stride(self, period_s: Fraction) -> int:
-        """Log every ``stride``-th own tick of an agent with this period."""
-        if self.max_agent_rate_hz is None:
+    def agent_stride(self, period_s: Fraction, layer: str) -> int:
+        """Log every ``stride``-th own tick of an agent with this period in this layer."""
+        max_hz = self.max_rate_hz.get(layer)
+        if max_hz is None:
             return 1
         rate = 1 / float(period_s)
-        return max(1, math.ceil(rate / self.max_agent_rate_hz - 1e-9))
+        return max(1, math.ceil(rate / max_hz - 1e-9))
 
     def world_period(self) -> Fraction | None:
         """Minimum simulated time between two 3D world samples (``None``: every instant)."""
         if self.world_rate_hz is None:
             return None
-        return Fraction(1) / Fraction(self.world_rate_hz).limit_denominator(1000)
+        return 1 / Fraction(self.world_rate_hz).limit_denominator(1000)
 
-    def block_rows(self, period_s: Fraction) -> int:
+    def cost_window(self) -> Fraction | None:
+        if self.cost_window_s is None:
+            return None
+        return Fraction(self.cost_window_s).limit_denominator(1000)
+
+    def block_rows(self, period_s: Fraction, stride: int = 1) -> int:
         """Rows of a block holding ``block_s`` of logged ticks of an agent with this period."""
-        logged_hz = 1 / (float(period_s) * self.agent_stride(period_s))
+        logged_hz = 1 / (float(period_s) * stride)
         return max(16, math.ceil(self.block_s * logged_hz))
 
 
 POLICIES: dict[Detail, DetailPolicy] = {
-    Detail.DEFAULT: DetailPolicy(max_agent_rate_hz=50.0, world_rate_hz=30.0),
-    Detail.FULL: DetailPolicy(max_agent_rate_hz=None, world_rate_hz=None),
+    Detail.DEFAULT: DetailPolicy(
+        max_rate_hz={"robot": None, "body part": 50.0, "joint": 15.0},
+        world_rate_hz=25.0,
+        cost_window_s=0.1,
+    ),
+    Detail.FULL: DetailPolicy(),
 }
 
 

@@ -5,9 +5,12 @@ framework's runtime before t = 0 (``framework.recording.recorder.describe``). Ke
 description separate from the runtime's live objects means the blueprint can be built and tested
 without running anything, and that the entity paths depend only on names in the composition.
 
-Layers: the issue's tabs are "one per layer (robot, body part, joint)". An agent's layer is its
-depth in the agent tree; depth 0, 1, 2 are named as in Behnke–Rojas (robot, body part, joint) and
-deeper levels "layer N", so any tree gets one tab per level without robot-specific code.
+Layers: the issue's tabs are "one per layer (robot, body part, joint)", named as in
+Behnke–Rojas. Depth alone does not give these layers for Jupp's tree (robot -> trunk -> legs ->
+joints, with the trunk joint and the IMU one level higher than the leg joints), nor do rates
+(the compass ticks at 15 Hz, slower than the robot). The rule is structural and robot-agnostic:
+roots are the *robot* layer, leaves (joints and the sensor agents, the hardware-facing bottom of
+the hierarchy) the *joint* layer, every agent in between the *body part* layer.
 """
 
 from __future__ import annotations
@@ -25,9 +28,11 @@ from framework.recording.paths import (
 LAYER_NAMES = ("robot", "body part", "joint")
 
 
-def layer_name(depth: int) -> str:
-    """The tab name of agents at ``depth`` in the agent tree."""
-    return LAYER_NAMES[depth] if depth < len(LAYER_NAMES) else f"layer {depth}"
+def layer_of(a: AgentInfo) -> str:
+    """The layer (tab) of an agent: root -> robot, leaf -> joint, otherwise body part."""
+    if a.depth == 0:
+        return LAYER_NAMES[0]
+    return LAYER_NAMES[2] if not a.has_children else LAYER_NAMES[1]
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,7 @@ class AgentInfo:
     actuators: list[ValueInfo] = field(default_factory=list)
     behaviors: list[str] = field(default_factory=list)
     inhibits: list[tuple[str, str]] = field(default_factory=list)  # (inhibitor, inhibited)
+    has_children: bool = False
 
     @property
     def name(self) -> str:
@@ -64,7 +70,7 @@ class AgentInfo:
 
     @property
     def layer(self) -> str:
-        return layer_name(self.depth)
+        return layer_of(self)
 
     @property
     def path(self) -> str:
@@ -74,19 +80,28 @@ class AgentInfo:
     def parent_path(self) -> str | None:
         return agent_path(self.chain[:-1]) if len(self.chain) > 1 else None
 
-    def sensor_path(self, name: str) -> str:
-        return sensor_path(self.path, name)
+    @property
+    def sensor_path(self) -> str:
+        return sensor_path(self.path)
 
-    def actuator_path(self, name: str) -> str:
-        return actuator_path(self.path, name)
+    @property
+    def actuator_path(self) -> str:
+        return actuator_path(self.path)
+
+    def sensor_series(self) -> list[str]:
+        """Series names of the sensors entity, in storage order."""
+        return [c for v in self.sensors for c in v.components]
+
+    def actuator_series(self) -> list[str]:
+        return [c for v in self.actuators for c in v.components]
 
     def activation_path(self, *, raw: bool = False) -> str:
         return activation_path(self.path, raw=raw)
 
 
 def layers(agents: list[AgentInfo]) -> dict[str, list[AgentInfo]]:
-    """Agents grouped by layer, top layer first, agents in declaration order."""
-    out: dict[str, list[AgentInfo]] = {}
-    for a in sorted(agents, key=lambda a: a.depth):
-        out.setdefault(a.layer, []).append(a)
-    return out
+    """Agents grouped by layer, robot layer first, agents in the order given (tree order)."""
+    out: dict[str, list[AgentInfo]] = {name: [] for name in LAYER_NAMES}
+    for a in agents:
+        out[a.layer].append(a)
+    return {k: v for k, v in out.items() if v}

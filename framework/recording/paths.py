@@ -3,8 +3,8 @@
 One scheme, used by the recorder, the blueprint and the tests, so a path is spelled once:
 
     agents/<root>/<child>/...     one entity subtree per agent, nested like the hierarchy
-        .../sensors/<name>        the agent's aggregated sensors (vector: one series each)
-        .../actuators/<name>      the agent's actuators after arbitration
+        .../sensors               all the agent's sensors, one series per scalar component
+        .../actuators             all the agent's actuators after arbitration, likewise
         .../activation            every behavior's activation after inhibition
         .../activation_raw        every behavior's activation before inhibition (clamped)
     hierarchy                     GraphNodes/GraphEdges: agents and behaviors
@@ -13,8 +13,14 @@ One scheme, used by the recorder, the blueprint and the tests, so a path is spel
     world/...                     the 3D world (see sim/rerun_world.py)
 
 Why agents nest: the viewer's entity tree then reads like the agent hierarchy, and a series view
-with origin ``agents/robot/left_leg`` shows exactly that leg. Why activations are one entity per
-agent with one series per behavior: the behaviors of one agent compete, so they belong in one plot.
+with origin ``agents/robot/left_leg`` shows exactly that leg. Why one entity per agent and kind
+(not one per sensor): every logged row costs a 16-byte row id, a time and list offsets besides
+its values, and every entity adds a chunk per flush, so one entity per sensor made the file
+several times larger for the same values (measured: 30 MB per simulated minute at default detail
+against about 5 with this scheme); the legend still names every series (``pos_rad``,
+``accel_mps2[0]``), and the behaviors of one agent compete, so they belong in one plot anyway.
+Series names: a scalar value keeps its name, an array's components get ``name[i]`` (``[i,j]``
+for 2-D), per-child actuators ``name[child]``.
 
 Time: everything is on one timeline, ``sim_time`` (a duration). The scheduler's times are exact
 ``Fraction`` seconds; Rerun stores integer nanoseconds, so a time is rounded once, here, to the
@@ -53,12 +59,12 @@ def agent_path(chain: Sequence[str]) -> str:
     return "/".join([AGENTS, *(part(n) for n in chain)])
 
 
-def sensor_path(agent: str, name: str) -> str:
-    return f"{agent}/sensors/{part(name)}"
+def sensor_path(agent: str) -> str:
+    return f"{agent}/sensors"
 
 
-def actuator_path(agent: str, name: str) -> str:
-    return f"{agent}/actuators/{part(name)}"
+def actuator_path(agent: str) -> str:
+    return f"{agent}/actuators"
 
 
 def activation_path(agent: str, *, raw: bool = False) -> str:

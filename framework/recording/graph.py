@@ -1,0 +1,149 @@
+"""The agent hierarchy as a Rerun graph whose nodes light up with the active behaviors.
+
+Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``).
+Edges (static): parent agent -> child agent, agent -> each of its behaviors, inhibitor ->
+inhibited behavior. Positions are a fixed tree layout (depth down the y axis, leaves spread
+along x, behaviors fanned out below their agent) so the picture is the same in every run and does
+not wobble as a force layout would.
+
+Only node colours change over time: a behavior node is green while its activation after
+inhibition is > 0 and grey while it is inactive (the activation values themselves are in the
+series plots). A new graph row is buffered only when some behavior's active state
+changes (``update`` returns True then); rows are sent in one ``send_columns`` per flush.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import rerun as rr
+
+from framework.recording.buffers import EventColumns, time_column
+from framework.recording.layout import AgentInfo
+from framework.recording.paths import HIERARCHY
+
+_AGENT_RGBA = (70, 110, 170, 255)
+_IDLE_RGBA = (90, 90, 90, 255)
+_ACTIVE_RGBA = (60, 220, 60, 255)
+_X_STEP = 120.0  # graph units between neighbouring leaves
+_Y_STEP = 140.0  # between depths
+_BEHAVIOR_DY = 60.0
+
+
+def node_id(chain: Sequence[str], behavior: str | None = None) -> str:
+    base = "/".join(chain)
+    return base if behavior is None else f"{base}:{behavior}"
+
+
+class HierarchyGraph:
+    """Static structure plus a buffer of node-state rows (one per change)."""
+
+    def __init__(self, agents: list[AgentInfo]) -> None:
+        self.agents = agents
+        self.ids: list[str] = []
+        self.labels: list[str] = []
+        self.positions: list[tuple[float, float]] = []
+        self._behavior_index: dict[tuple[str, str], int] = {}
+        self.edges: list[tuple[str, str]] = []
+        self._layout()
+        n = len(self.ids)
+        self._colors = np.tile(np.array(_AGENT_RGBA, dtype=np.uint8), (n, 1))
+        for i in self._behavior_index.values():
+            self._colors[i] = _IDLE_RGBA
+        self._active = np.zeros(n, dtype=bool)
+        self.started = False
+        self._rows = EventColumns(HIERARCHY)
+
+    def _layout(self) -> None:
+        by_chain = {a.chain: a for a in self.agents}
+        children: dict[tuple[str, ...], list[AgentInfo]] = {}
+        roots = []
+        for a in self.agents:
+            parent = a.chain[:-1]
+            if parent in by_chain:
+                children.setdefault(parent, []).append(a)
+            else:
+                roots.append(a)
+        x_next = [0.0]
+
+        def place(a: AgentInfo) -> float:
+            kids = children.get(a.chain, [])
+            if kids:
+                xs = [place(k) for k in kids]
+                x = (min(xs) + max(xs)) / 2
+            else:
+                x = x_next[0]
+                x_next[0] += _X_STEP * max(1, len(a.behaviors))
+            self._add_agent(a, x)
+            return x
+
+        for r in roots:
+            place(r)
+        for a in self.agents:
+            for inhibitor, inhibited in a.inhibits:
+                self.edges.append((node_id(a.chain, inhibitor), node_id(a.chain, inhibited)))
+
+    def _add_agent(self, a: AgentInfo, x: float) -> None:
+        aid = node_id(a.chain)
+        y = a.depth * _Y_STEP
+        self.ids.append(aid)
+        self.labels.append(a.name)
+        self.positions.append((x, y))
+        if len(a.chain) > 1:
+            self.edges.append((node_id(a.chain[:-1]), aid))
+        k = len(a.behaviors)
+        for j, b in enumerate(a.behaviors):
+            bx = x + (j - (k - 1) / 2) * (_X_STEP * 0.8)
+            self._behavior_index[(aid, b)] = len(self.ids)
+            self.ids.append(node_id(a.chain, b))
+            self.labels.append(b)
+            self.positions.append((bx, y + _BEHAVIOR_DY))
+            self.edges.append((aid, node_id(a.chain, b)))
+
+    def behavior_slots(self, a: AgentInfo) -> np.ndarray:
+        """Node indices of ``a``'s behaviors, in the agent's behavior order."""
+        aid = node_id(a.chain)
+        return np.array([self._behavior_index[(aid, b)] for b in a.behaviors], dtype=np.int64)
+
+    def log_static(self, rec: rr.RecordingStream) -> None:
+        """Edges once; node states are time-varying rows (the first one at t = 0)."""
+        rec.log(HIERARCHY, rr.GraphEdges(self.edges, graph_type="directed"), static=True)
+
+    def update(self, t_ns: int, slots: np.ndarray, activation: np.ndarray) -> bool:
+        """Record the activations of the behaviors at node ``slots``; True if a row was added."""
+        active = activation > 0.0
+        if np.array_equal(active, self._active[slots]) and self.started:
+            return False
+        self.started = True
+        self._active[slots] = active
+        for i, on in zip(slots, active, strict=True):
+            self._colors[i] = _ACTIVE_RGBA if on else _IDLE_RGBA
+        self._rows.append(t_ns, colors=self._colors.copy())
+        return True
+
+    @property
+    def pending(self) -> EventColumns:
+        return self._rows
+
+    def active_ids(self) -> list[str]:
+        """Node ids of the behaviors active in the latest row (tests, summaries)."""
+        return [self.ids[i] for i in np.flatnonzero(self._active)]
+
+    def flush(self, rec: rr.RecordingStream) -> None:
+        if not len(self._rows):
+            return
+        t, rows = self._rows.take()
+        n = len(self.ids)
+        m = len(rows)
+        rec.send_columns(
+            HIERARCHY,
+            indexes=[time_column(t)],
+            columns=rr.GraphNodes.columns(
+                node_ids=self.ids * m,
+                positions=np.tile(np.asarray(self.positions), (m, 1)),
+                colors=np.concatenate([r["colors"] for r in rows]),
+                labels=self.labels * m,
+                show_labels=[True] * (n * m),
+            ).partition([n] * m),
+        )

@@ -1,0 +1,423 @@
+"""The Rerun recorder: a runtime observer that logs every layer on its own ticks.
+
+``Recorder(runtime, rec, detail=...)`` describes the built hierarchy once (``describe``), logs the
+static parts (series names, graph edges, the 3D world's shapes), then ``attach()`` registers
+``on_instant`` as a runtime observer and ``on_event`` as an event-log subscriber.
+
+Per instant (``on_instant``, called by the runtime after the act phase), for each layer that
+ticked: if the detail level samples this tick (every k-th own tick, see ``detail.py``) one row of
+the layer's ``ScalarBlock`` is filled from the layer's live storage — sensors, actuators, then
+the behaviors' activations before and after inhibition — by a precomputed plan: array values are
+copied with one numpy slice assignment (a whole group of 19 joints in one copy), scalars with one
+dict read. Independently of sampling, the active set of the layer's behaviors is compared with
+the previous tick and a hierarchy-graph row is buffered on a change, so no activation edge is
+lost to decimation. The 3D world is sampled on its own rate. Nothing calls Rerun on this path;
+blocks send themselves (``send_columns``) when full, and ``flush`` sends everything.
+
+Time: the scheduler's instant is exact integer units (``Instant.tick``, ``units_per_s`` per
+second); it is converted to integer nanoseconds with integer arithmetic (round half up), which is
+exactly ``paths.t_ns(Fraction(tick, units_per_s))``, so values in the file sit at the same
+simulated times as the framework's snapshots.
+
+Groups (batched agents): each member is logged under its own path in the tree with its row of
+the group's stacked values; the group's behaviors (one activation for all members) are logged
+under every member, since each member is an agent of that layer.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any, Protocol
+
+import numpy as np
+import rerun as rr
+
+from framework.agent import AgentGroup
+from framework.events import Event
+from framework.recording.blueprint import build_blueprint
+from framework.recording.buffers import EventColumns, ScalarBlock, time_column
+from framework.recording.detail import Detail, DetailPolicy, policy
+from framework.recording.graph import HierarchyGraph
+from framework.recording.layout import LAYER_NAMES, AgentInfo, ValueInfo, layer_of
+from framework.recording.paths import LOG, cost_path, t_ns
+
+_TEXT_LEVEL = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR"}
+# Flush sparse columns (text log, graph rows) once this many are pending, or at flush().
+_EVENT_FLUSH_ROWS = 512
+# When streaming to a live viewer, flush at least this often (wall seconds).
+_LIVE_FLUSH_S = 0.5
+
+
+class WorldLog(Protocol):
+    """The 3D world logger the recorder drives (sim/rerun_world.MujocoWorldLog)."""
+
+    def log_static(self, rec: rr.RecordingStream) -> None: ...
+    def record(self, t_ns: int) -> None: ...
+    def flush(self) -> None: ...
+
+
+def _components(name: str, value: Any, child_names: list[str] | None) -> tuple[str, ...]:
+    """Series names of a value's scalar components (row-major for arrays)."""
+    arr = np.asarray(value)
+    if arr.ndim == 0:
+        return (name,)
+    if child_names is not None and arr.shape[0] == len(child_names):
+        rest = arr.shape[1:]
+        if not rest:
+            return tuple(f"{name}[{c}]" for c in child_names)
+        return tuple(
+            f"{name}[{c},{','.join(map(str, i))}]" for c in child_names for i in np.ndindex(*rest)
+        )
+    return tuple(f"{name}[{','.join(map(str, i))}]" for i in np.ndindex(*arr.shape))
+
+
+def _per_child(agent: Any, name: str) -> bool:
+    spec = type(agent).actuators_spec.get(name)
+    return bool(spec is not None and getattr(spec, "per_child", False))
+
+
+@dataclass
+class _Unit:
+    """One ticking layer (an agent or a group) and how its row is filled."""
+
+    layer: Any
+    view: Any
+    infos: list[AgentInfo]
+    stride: int
+    block: ScalarBlock
+    arrays: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
+    scalars: list[tuple[dict[str, Any], str, int]] = field(default_factory=list)
+    behaviors: tuple[Any, ...] = ()
+    raw_start: int = 0
+    act_start: int = 0
+    graph_slots: np.ndarray | None = None
+    active: np.ndarray | None = None
+    acts: np.ndarray | None = None
+    cost_index: int = 0
+    ticks: int = 0
+
+
+def describe(runtime: Any) -> list[AgentInfo]:
+    """The hierarchy as ``AgentInfo`` records, tree order (parents before children)."""
+    infos: dict[str, AgentInfo] = {}
+    for ly in runtime.layers:
+        for info in _unit_infos(ly):
+            infos[info.path] = info
+    return sorted(infos.values(), key=lambda a: _tree_key(runtime, a))
+
+
+def _tree_key(runtime: Any, a: AgentInfo) -> tuple[int, ...]:
+    order = {name: i for i, name in enumerate(runtime.agents)}
+    return tuple(order.get(n, 0) for n in a.chain)
+
+
+def _unit_infos(ly: Any) -> list[AgentInfo]:
+    agent = ly.agent
+    behaviors = [b.name for b in ly.behaviors]
+    inhibits = [
+        (inh.name, b.name)
+        for b, inhs in zip(ly.behaviors, ly.inhibitors, strict=True)
+        for inh in inhs
+    ]
+    if isinstance(agent, AgentGroup):
+        members = agent.members
+        stacked_s, stacked_a = agent.sensors, agent.actuators
+        out = []
+        for m in members:
+            sensors = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_s.items()]
+            actuators = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_a.items()]
+            out.append(_info(m, sensors, actuators, behaviors, inhibits))
+        return out
+    kids = [c.name for c in agent.children]
+    sensors = [ValueInfo(k, _components(k, v, None)) for k, v in agent.sensors.items()]
+    actuators = [
+        ValueInfo(k, _components(k, v, kids if _per_child(agent, k) else None))
+        for k, v in agent.actuators.items()
+    ]
+    return [_info(agent, sensors, actuators, behaviors, inhibits)]
+
+
+def _info(agent: Any, sensors, actuators, behaviors, inhibits) -> AgentInfo:
+    chain = tuple(agent.path.split("/"))
+    return AgentInfo(
+        chain=chain,
+        kind=agent.kind_name,
+        period_s=Fraction(agent.period_s),
+        sensors=sensors,
+        actuators=actuators,
+        behaviors=list(behaviors),
+        inhibits=list(inhibits),
+        has_children=bool(agent.children),
+    )
+
+
+class Recorder:
+    """Logs a ``Runtime`` to a Rerun recording stream (see the module docstring)."""
+
+    def __init__(
+        self,
+        runtime: Any,
+        rec: rr.RecordingStream,
+        *,
+        detail: Detail | str = Detail.DEFAULT,
+        world: WorldLog | None = None,
+        live: bool = False,
+    ) -> None:
+        self.runtime = runtime
+        self.rec = rec
+        self.detail = Detail(detail)
+        self.policy: DetailPolicy = policy(detail)
+        self.world = world
+        self.live = live
+        self.agents = describe(runtime)
+        self.blueprint = build_blueprint(self.agents)
+        self.graph = HierarchyGraph(self.agents)
+        self.text = EventColumns(LOG)
+        self._ups = int(runtime.scheduler.units_per_s)
+        self._units: list[_Unit] = [self._make_unit(ly) for ly in runtime.layers]
+        self._unit_of = {id(u.view): u for u in self._units}
+        self._cost_layers = sorted({layer_of(a) for a in self.agents}, key=LAYER_NAMES.index)
+        for u in self._units:
+            u.cost_index = self._cost_layers.index(layer_of(u.infos[0]))
+        # cost columns: mean wall ms per tick of each layer over the window, then the recorder's
+        # own ms per instant; sums and counts accumulate on every instant (cheap), rows are
+        # emitted once per window
+        nl = len(self._cost_layers)
+        self._cost = ScalarBlock(1024)
+        for name in self._cost_layers:
+            self._cost.add(cost_path(name), [f"{name} ms per tick"])
+        self._cost.add(cost_path("recording"), ["recording ms per instant"])
+        self._cost.finalize()
+        self._cost_sum = np.zeros(nl + 1)
+        self._cost_cnt = np.zeros(nl + 1)
+        cw = self.policy.cost_window()
+        self._cost_units = None if cw is None else max(1, int(cw * self._ups))
+        self._next_cost = 0
+        self._rec_cost_s = 0.0
+        self._world_units: int | None = None
+        wp = self.policy.world_period()
+        if wp is not None:
+            self._world_units = max(1, int(wp * self._ups))
+        self._next_world = 0
+        self._last_live_flush = time.perf_counter()
+        self._instants = 0
+        self.attached = False
+
+    # ------------------------------------------------------------------ build
+    def _make_unit(self, ly: Any) -> _Unit:
+        """Lay out the layer's block and precompute how a tick fills a row.
+
+        Columns, for ``n`` agents (1, or a group's members): the sensors entity of every agent
+        (member-major: agent 0's sensors, agent 1's, ...), then their actuators entities, then
+        the behaviors' raw and final activations (one set, shared by the members). A value
+        of all members is then one strided column view ``(capacity, n, width)`` of the block,
+        filled per tick with a single assignment from the live ``(n, width)`` storage.
+        """
+        agent = ly.agent
+        infos = _unit_infos(ly)
+        n = len(infos)
+        period = Fraction(agent.period_s)
+        stride = self.policy.agent_stride(period, layer_of(infos[0]))
+        block = ScalarBlock(self.policy.block_rows(period, stride))
+        u = _Unit(layer=ly, view=ly.view, infos=infos, stride=stride, block=block)
+        group = isinstance(agent, AgentGroup)
+        sections = []
+        for store, kind in ((agent.sensors, "sensors"), (agent.actuators, "actuators")):
+            vinfos = getattr(infos[0], kind)
+            width = sum(v.width for v in vinfos)
+            if not width:
+                continue
+            base = block.width
+            for i in infos:
+                names = i.sensor_series() if kind == "sensors" else i.actuator_series()
+                block.add(i.sensor_path if kind == "sensors" else i.actuator_path, names)
+            sections.append((store, vinfos, base, width))
+        if ly.behaviors:
+            names = [b.name for b in ly.behaviors]
+            u.behaviors = tuple(ly.view.behaviors)
+            first = block.add(infos[0].activation_path(raw=True), names)
+            u.raw_start = first.start
+            for i in infos[1:]:
+                block.add(i.activation_path(raw=True), names, share=first)
+            first = block.add(infos[0].activation_path(), names)
+            u.act_start = first.start
+            for i in infos[1:]:
+                block.add(i.activation_path(), names, share=first)
+            u.graph_slots = np.concatenate([self.graph.behavior_slots(i) for i in infos])
+            u.active = np.zeros(len(names), dtype=bool)
+            u.acts = np.zeros(len(names))
+        values = block.finalize()
+        cap = block.capacity
+        for store, vinfos, base, width in sections:
+            section = values[:, base : base + n * width].reshape(cap, n, width)
+            off = 0
+            for v in vinfos:
+                live = store[v.name]
+                if isinstance(live, np.ndarray):
+                    # arrays are never rebound (framework.values), so these views stay live
+                    u.arrays.append((section[:, :, off : off + v.width], live.reshape(n, v.width)))
+                elif group:
+                    raise TypeError(f"group value {v.name!r} is not an array")
+                else:
+                    u.scalars.append((store, v.name, base + off))
+                off += v.width
+        return u
+
+    # ------------------------------------------------------------------ lifecycle
+    def attach(self) -> Recorder:
+        """Log the static parts and start observing the runtime (call once, before running)."""
+        if self.attached:
+            raise RuntimeError("Recorder.attach called twice")
+        rec = self.rec
+        for u in self._units:
+            u.block.log_static(rec)
+        self._cost.log_static(rec)
+        self.graph.log_static(rec)
+        if self.world is not None:
+            self.world.log_static(rec)
+        self.runtime.add_observer(self.on_instant)
+        self.runtime.events.subscribe(self.on_event)
+        self.attached = True
+        return self
+
+    def detach(self) -> None:
+        """Stop observing and flush everything (events subscription is ignored afterwards)."""
+        if self.attached:
+            self.runtime.remove_observer(self.on_instant)
+            self.attached = False
+        self.flush()
+
+    # ------------------------------------------------------------------ per instant
+    def on_instant(self, inst: Any) -> None:
+        """Runtime observer: log the layers that ticked at this instant (see module doc)."""
+        w0 = time.perf_counter()
+        units = inst.tick
+        tn = (units * 2_000_000_000 + self._ups) // (2 * self._ups)
+        cost_sum, cost_cnt = self._cost_sum, self._cost_cnt
+        for view in inst.layers:
+            u = self._unit_of[id(view)]
+            if u.behaviors:
+                self._check_graph(u, tn)
+            if u.ticks % u.stride == 0:
+                k = u.block.n
+                row = u.block.row(tn)
+                for target, live in u.arrays:
+                    target[k] = live
+                for store, key, a in u.scalars:
+                    row[a] = store[key]
+                if u.behaviors:
+                    ra, aa = u.raw_start, u.act_start
+                    for j, bv in enumerate(u.behaviors):
+                        row[ra + j] = bv.activation_raw
+                    row[aa : aa + len(u.behaviors)] = u.acts
+                if u.block.full:
+                    u.block.flush(self.rec)
+            u.ticks += 1
+            cost_sum[u.cost_index] += view.cost_s
+            cost_cnt[u.cost_index] += 1
+        if self.world is not None and (self._world_units is None or units >= self._next_world):
+            self.world.record(tn)
+            if self._world_units is not None:
+                while self._next_world <= units:
+                    self._next_world += self._world_units
+        cost_sum[-1] += self._rec_cost_s
+        cost_cnt[-1] += 1
+        if self._cost_units is None or units >= self._next_cost:
+            self._emit_cost(tn)
+            if self._cost_units is not None:
+                while self._next_cost <= units:
+                    self._next_cost += self._cost_units
+        self._instants += 1
+        if self.live and self._instants % 64 == 0:
+            now = time.perf_counter()
+            if now - self._last_live_flush > _LIVE_FLUSH_S:
+                self.flush()
+                self._last_live_flush = now
+        self._rec_cost_s = time.perf_counter() - w0
+
+    def _emit_cost(self, tn: int) -> None:
+        row = self._cost.row(tn)
+        cnt = self._cost_cnt
+        # ms per tick; a layer that did not tick in the window has no value (a gap, not 0)
+        np.divide(self._cost_sum, np.where(cnt > 0, cnt, 1.0), out=row)
+        row *= 1e3
+        row[cnt == 0] = np.nan
+        self._cost_sum[:] = 0.0
+        cnt[:] = 0.0
+        if self._cost.full:
+            self._cost.flush(self.rec)
+
+    def _check_graph(self, u: _Unit, tn: int) -> None:
+        acts, active = u.acts, u.active
+        changed = False
+        for j, bv in enumerate(u.behaviors):
+            a = bv.activation
+            acts[j] = a
+            on = a > 0.0
+            if on != active[j]:
+                active[j] = on
+                changed = True
+        if changed or not self.graph.started:
+            reps = len(u.infos)
+            self.graph.update(tn, u.graph_slots, np.tile(acts, reps))
+            if len(self.graph.pending) >= _EVENT_FLUSH_ROWS:
+                self.graph.flush(self.rec)
+
+    def on_event(self, ev: Event) -> None:
+        """Event-log subscriber: every event becomes a text log line at its simulated time."""
+        self.text.append(t_ns(ev.t_s), level=_TEXT_LEVEL.get(ev.level, "INFO"),
+                         text=f"{ev.source}: {ev.text}")
+        if len(self.text) >= _EVENT_FLUSH_ROWS:
+            self._flush_text()
+
+    # ------------------------------------------------------------------ flushing
+    def _flush_text(self) -> None:
+        if not len(self.text):
+            return
+        t, rows = self.text.take()
+        self.rec.send_columns(
+            LOG,
+            indexes=[time_column(t)],
+            columns=rr.TextLog.columns(
+                text=[r["text"] for r in rows], level=[r["level"] for r in rows]
+            ),
+        )
+
+    def flush(self) -> None:
+        """Send everything buffered (blocks, cost, graph, text, world)."""
+        for u in self._units:
+            u.block.flush(self.rec)
+        self._cost.flush(self.rec)
+        self.graph.flush(self.rec)
+        self._flush_text()
+        if self.world is not None:
+            self.world.flush()
+
+    # ------------------------------------------------------------------ summaries
+    def rows_logged(self) -> int:
+        """Agent rows sent or buffered so far (summaries, benchmark)."""
+        return sum(u.block.rows_sent + u.block.n for u in self._units)
+
+    def entity_paths(self) -> list[str]:
+        """Every time-series entity the recorder writes (tests)."""
+        out = [s.path for u in self._units for s in u.block.series]
+        return out + [s.path for s in self._cost.series]
+
+
+def _layer_rank(name: str) -> int:
+    return LAYER_NAMES.index(name)
+
+
+def record_runtime(
+    runtime: Any,
+    rec: rr.RecordingStream,
+    *,
+    detail: Detail | str = Detail.DEFAULT,
+    world: WorldLog | None = None,
+    live: bool = False,
+) -> Recorder:
+    """Build a recorder for ``runtime`` and attach it (convenience for ``jupp run`` and tests)."""
+    return Recorder(runtime, rec, detail=detail, world=world, live=live).attach()
+
