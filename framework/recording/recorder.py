@@ -372,6 +372,10 @@ class Recorder:
         if len(self.text) >= _EVENT_FLUSH_ROWS:
             self._flush_text()
 
+    def log_text(self, t_s: float, level: str, source: str, text: str) -> None:
+        """A text log line from outside the runtime's event log (e.g. ground-truth falls)."""
+        self.on_event(Event(float(t_s), level, source, text))
+
     # ------------------------------------------------------------------ flushing
     def _flush_text(self) -> None:
         if not len(self.text):

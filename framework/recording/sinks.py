@@ -43,6 +43,14 @@ def display_available() -> bool:
     return True
 
 
+def no_display_message() -> str:
+    return (
+        "--viewer: no display on this machine (neither DISPLAY nor WAYLAND_DISPLAY is set), so "
+        "the native Rerun viewer cannot open. Record with --rrd FILE and open it where a display "
+        "exists (`rerun FILE`), or use --serve to watch in a browser on this machine."
+    )
+
+
 def _free_port(preferred: int) -> int:
     """``preferred`` if nothing listens on it on localhost, else a free port from the OS."""
     for port in (preferred, 0):
@@ -144,11 +152,7 @@ def open_recording(
     Raises ``NoDisplayError`` for ``viewer=True`` without a display (before anything starts).
     """
     if viewer and not display_available():
-        raise NoDisplayError(
-            "--viewer: no display on this machine (neither DISPLAY nor WAYLAND_DISPLAY is set), "
-            "so the native Rerun viewer cannot open. Record with --rrd FILE and open it where a "
-            "display exists (`rerun FILE`), or use --serve to watch in a browser on this machine."
-        )
+        raise NoDisplayError(no_display_message())
     sinks = Sinks()
     targets: list[object] = []
     if rrd is not None:
