@@ -362,7 +362,7 @@ world:
     radius: 3.3 cm          # rules: standard orange tennis ball (6.5-6.9 cm)
     mass: 57 g              # ITF tennis ball 56-59.4 g
     pos: 0.5 0 m            # chosen: half a metre in front of the robot
-    rolling_friction: 1.5 mm   # chosen: a ball rolled at 1 m/s stops within about 2 m on carpet
+    rolling_friction: 1.5 mm   # chosen: a ball rolled at 1 m/s stops after about 2.2 m on carpet
     sliding_friction: 0.8   # chosen
   robots:
     - name: jupp

@@ -7,6 +7,7 @@ heading, ground distance from the camera).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -65,7 +66,7 @@ def test_joint_sensor_latency_and_rate():
 
 
 def test_accelerometer_and_gyro_saturate():
-    world, (b,) = make_world(robot=_quiet_robot())
+    _, (b,) = make_world(robot=_quiet_robot())
     b.advance_to(0.5)
     b.push(np.array([0.0, 400.0, 0.0]), 0.02, segment="trunk")  # a hard sideways hit
     acc, gyro = [], []
@@ -87,7 +88,7 @@ def test_compass_rate_and_latency():
     for _ in range(int(0.5 * 900)):
         world.advance_to(world.time_s + 1 / 900)
         values.append(b.read().compass_rad)
-    changes = sum(1 for a, c in zip(values[:-1], values[1:], strict=True) if a != c)
+    changes = sum(1 for a, c in itertools.pairwise(values) if a != c)
     # 15 Hz for 0.5 s, the first reading arrives after the 70 ms latency
     assert 5 <= changes <= 8
 
@@ -109,7 +110,8 @@ def test_noise_is_as_configured():
     assert np.std(acc) == pytest.approx(0.02, rel=0.15)
     assert np.std(gyro) == pytest.approx(0.005, rel=0.15)
     # 0.2 deg noise, then rounded to the 0.3 deg resolution
-    assert np.std(joint) == pytest.approx(math.radians(math.hypot(0.2, 0.3 / math.sqrt(12))), rel=0.2)
+    expected = math.radians(math.hypot(0.2, 0.3 / math.sqrt(12)))
+    assert np.std(joint) == pytest.approx(expected, rel=0.2)
 
 
 def _ball_detection(b, world):
