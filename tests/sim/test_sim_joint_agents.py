@@ -53,7 +53,7 @@ if "simtest_part" not in AGENT_KINDS:
 
     class _ScriptParams(BehaviorParams):
         step_at_s: float = 0.024
-        q: list[float] = [0.1, -0.05]
+        q: tuple[float, float] = (0.1, -0.05)
         relax_at_s: float = 1e9
 
     @register_behavior("simtest_script")
@@ -101,7 +101,7 @@ def _run(path, backend, seconds=0.1):
 
 
 def test_targets_are_interpolated_linearly_over_12_ms(tmp_path):
-    rt, group, log = _run(_composition(tmp_path), KinematicBackend(JOINTS))
+    rt, _, log = _run(_composition(tmp_path), KinematicBackend(JOINTS))
     dt, P = 1 / 180, 0.012
     for t, q in log:
         t_k = math.floor((t + 1e-9) / P) * P  # the parent's last tick
@@ -119,8 +119,8 @@ def test_targets_are_interpolated_linearly_over_12_ms(tmp_path):
 
 
 def test_speed_and_range_limits(tmp_path):
-    path = _composition(tmp_path, joint_params=", max_speed_rad_s: 2.0, min_rad: -0.02, max_rad: 0.5",
-                        script="q: [1.0, -1.0]")
+    limits = ", max_speed_rad_s: 2.0, min_rad: -0.02, max_rad: 0.5"
+    path = _composition(tmp_path, joint_params=limits, script="q: [1.0, -1.0]")
     _, _, log = _run(path, KinematicBackend(JOINTS), seconds=0.6)
     steps = np.diff(np.array([q for _, q in log]), axis=0)
     assert np.abs(steps).max() <= 2.0 / 180 + 1e-12  # never faster than the speed limit
@@ -132,7 +132,7 @@ def test_speed_and_range_limits(tmp_path):
 def test_relax_on_request(tmp_path):
     path = _composition(tmp_path, script="relax_at_s: 0.06")
     backend = KinematicBackend(JOINTS)
-    rt, group, _ = _run(path, backend, seconds=0.1)
+    _, group, _ = _run(path, backend, seconds=0.1)
     assert list(backend._relaxed) == [True, False]
     # a relaxed joint's target follows its measured position (no jump when powered again)
     assert group.sensors["target_rad"][0] == pytest.approx(group.sensors["pos_rad"][0])
