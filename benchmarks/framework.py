@@ -272,38 +272,54 @@ def build(timing: bool = False):
     return Runtime(comp, KinematicBackend(JOINTS), timing=timing)
 
 
-def measure(sim_s: float, repeat: int, observer: bool = False, timing: bool = False) -> dict:
-    best = float("inf")
-    rt = None
-    for _ in range(repeat):
-        rt = build(timing=timing)
-        if observer:
-            seen = [0]
+VARIANTS = {"plain": {}, "observer": {"observer": True}, "timing": {"timing": True}}
 
-            def obs(inst, seen=seen) -> None:
-                for v in inst.layers:
-                    seen[0] += len(v.behaviors)
 
-            rt.add_observer(obs)
-        t0 = time.perf_counter()
-        rt.run(sim_s)
-        best = min(best, time.perf_counter() - t0)
-    assert rt is not None
+def run_once(sim_s: float, observer: bool = False, timing: bool = False):
+    """One run; returns (wall s, cpu s, runtime)."""
+    rt = build(timing=timing)
+    if observer:
+        seen = [0]
+
+        def obs(inst, seen=seen) -> None:  # touches every view, as a logger would
+            for v in inst.layers:
+                seen[0] += len(v.behaviors)
+
+        rt.add_observer(obs)
+    c0, t0 = time.process_time(), time.perf_counter()
+    rt.run(sim_s)
+    return time.perf_counter() - t0, time.process_time() - c0, rt
+
+
+def measure(sim_s: float, repeat: int) -> dict[str, dict]:
+    """Best of ``repeat`` runs per variant, variants interleaved so that load from other
+    processes on a shared machine hits all of them alike. Wall time is time.perf_counter;
+    cpu time (time.process_time) is reported beside it."""
     from framework.runtime import tick_counts
 
-    ticks = tick_counts(rt)
-    n_layer_ticks = sum(ticks.values())
-    n_instants = len({0}) and _instants(rt)
-    return {
-        "sim_s": sim_s,
-        "wall_s": best,
-        "sim_s_per_wall_s": sim_s / best,
-        "wall_ms_per_sim_s": 1e3 * best / sim_s,
-        "layer_ticks": n_layer_ticks,
-        "instants": n_instants,
-        "us_per_layer_tick": 1e6 * best / n_layer_ticks,
-        "ticks": ticks,
-    }
+    best = {k: [float("inf"), float("inf"), None] for k in VARIANTS}
+    for _ in range(repeat):
+        for name, kw in VARIANTS.items():
+            wall, cpu, rt = run_once(sim_s, **kw)
+            b = best[name]
+            b[0], b[1], b[2] = min(b[0], wall), min(b[1], cpu), rt
+    rows = {}
+    for name, (wall, cpu, rt) in best.items():
+        ticks = tick_counts(rt)
+        n_layer_ticks = sum(ticks.values())
+        rows[name] = {
+            "sim_s": sim_s,
+            "wall_s": wall,
+            "cpu_s": cpu,
+            "sim_s_per_wall_s": sim_s / wall,
+            "sim_s_per_cpu_s": sim_s / cpu,
+            "wall_ms_per_sim_s": 1e3 * wall / sim_s,
+            "layer_ticks": n_layer_ticks,
+            "instants": _instants(rt),
+            "us_per_layer_tick": 1e6 * wall / n_layer_ticks,
+            "ticks": ticks,
+        }
+    return rows
 
 
 def _instants(rt) -> int:
@@ -318,14 +334,10 @@ def _instants(rt) -> int:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench framework", description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
-    ap.add_argument("--sim-s", type=float, default=60.0, help="simulated seconds per run")
-    ap.add_argument("--repeat", type=int, default=3, help="runs per variant (best is reported)")
+    ap.add_argument("--sim-s", type=float, default=30.0, help="simulated seconds per run")
+    ap.add_argument("--repeat", type=int, default=5, help="runs per variant (best is reported)")
     args = ap.parse_args(argv)
-    rows = {
-        "plain": measure(args.sim_s, args.repeat),
-        "observer": measure(args.sim_s, args.repeat, observer=True),
-        "timing": measure(args.sim_s, args.repeat, timing=True),
-    }
+    rows = measure(args.sim_s, args.repeat)
     target = 100.0
     result = {
         "hierarchy": "robot 41.7 Hz, 5 body parts 83.3 Hz, 19 joints 180 Hz (one group); "
@@ -339,17 +351,30 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     print(f"jupp bench framework: {result['hierarchy']}")
     print(
-        f"{'variant':<10} {'sim s/wall s':>13} {'wall ms/sim s':>14} {'us/layer tick':>14} "
-        f"{'layer ticks':>12} {'instants':>9}"
+        f"best of {args.repeat} runs of {args.sim_s:g} simulated s, KinematicBackend (no physics)"
     )
+    head = (
+        "variant",
+        "sim s/wall s",
+        "sim s/cpu s",
+        "wall ms/sim s",
+        "us/layer tick",
+        "layer ticks",
+        "instants",
+    )
+    print(f"{head[0]:<10}" + "".join(f"{h:>15}" for h in head[1:]))
     for name, r in rows.items():
-        print(
-            f"{name:<10} {r['sim_s_per_wall_s']:>13.1f} {r['wall_ms_per_sim_s']:>14.2f} "
-            f"{r['us_per_layer_tick']:>14.2f} {r['layer_ticks']:>12d} {r['instants']:>9d}"
+        cells = (
+            f"{r['sim_s_per_wall_s']:.1f}",
+            f"{r['sim_s_per_cpu_s']:.1f}",
+            f"{r['wall_ms_per_sim_s']:.2f}",
+            f"{r['us_per_layer_tick']:.2f}",
+            str(r["layer_ticks"]),
+            str(r["instants"]),
         )
-    print(
-        f"ticks in {args.sim_s:g} s: "
-        + ", ".join(f"{k} {v}" for k, v in rows["plain"]["ticks"].items())
-    )
-    print(f"target >= {target:g} simulated s per wall s: {'PASS' if result['pass'] else 'FAIL'}")
+        print(f"{name:<10}" + "".join(f"{c:>15}" for c in cells))
+    ticks = ", ".join(f"{k} {v}" for k, v in rows["plain"]["ticks"].items())
+    print(f"ticks per run: {ticks}")
+    verdict = "PASS" if result["pass"] else "FAIL"
+    print(f"target >= {target:g} simulated s per wall s (plain): {verdict}")
     return 0

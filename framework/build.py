@@ -344,7 +344,10 @@ class Builder:
                 a.config = pa.actuators  # type: ignore[union-attr]
                 continue
             per_child = {n: pa.actuators[n] for n, s in p.actuator_specs.items() if s.per_child}
-            a.config = ConfigView(pa.actuators, per_child, k)  # type: ignore[union-attr]
+            # no per-child actuators: the parent's dict itself (one lookup per read)
+            a.config = (  # type: ignore[union-attr]
+                ConfigView(pa.actuators, per_child, k) if per_child else pa.actuators
+            )
 
     def _group_config(self, group: AgentGroup) -> None:
         cls = type(group)
@@ -447,6 +450,7 @@ class Builder:
         ports: dict[str, Any] = {}  # one per actuator some behavior writes
         self._behaviors(node, agent, layer, ports)
         layer.ports = list(ports.values())
+        layer.finalize()
         self._sensors(node, agent, layer)
 
     def _behaviors(
@@ -484,7 +488,6 @@ class Builder:
             layer.behaviors.append(b)
             layer.inhibitors.append(tuple(made[i] for i in inhibitors[n]))
             layer._hyst.append((d.hysteresis.on_at, d.hysteresis.off_at) if d.hysteresis else None)
-        layer.finalize()
         return list(made.values())
 
     def _sensors(self, node: Node, agent: Agent, layer: Layer) -> None:
@@ -527,8 +530,16 @@ class Builder:
             fn = registry.SENSOR_FUNCTIONS.get(s.function)
             model = fn.params_model
             params = model.model_validate(s.params) if model is not None else None
-            fs = FunctionSensor(agent.sensors, sname, fn, list(s.inputs), params)
-            layer.functions.append(fs.update)
+            source = f"{agent.name}.{sname}"
+            fs = FunctionSensor(
+                agent.sensors,
+                sname,
+                fn,
+                list(s.inputs),
+                params,
+                lambda text, src=source, ag=agent: ag.log("warning", text, source=src),
+            )
+            layer.functions.append(fs.bind_update())
 
     def _getter(self, node: Node, ref: str) -> tuple[Callable[[], Any], list[Layer]]:
         child, sname = ref.split(".", 1)

@@ -58,18 +58,31 @@ class Layer:
         self.cost_s = 0.0  # wall time of the last tick (sense + act), when timing is on
         self.view: LayerView | None = None
         self._hyst: list[tuple[float, float] | None] = []
-        self._latch: list[float] = []
+        self._resolve: list[Callable[[], None]] = []
         self._plan: list[
             tuple[Behavior, tuple[Behavior, ...], tuple[float, float] | None, bool]
         ] = []
         self.disabled: set[str] = set()
 
     def finalize(self) -> None:
-        """Freeze the per-tick plan (call after behaviors, ports and feeds are all added)."""
+        """Freeze the per-tick plan (call after behaviors, ports and feeds are all added).
+
+        Bound methods are looked up once here; a behavior that keeps the default
+        ``activation()`` (always 1.0) is not called for it at all."""
         self._plan = [
-            (b, inh, hyst, not type(b).interruptible)
+            (
+                b,
+                None
+                if type(b).activation is Behavior.activation and "activation" not in vars(b)
+                else b.activation,
+                b.execute,
+                inh,
+                hyst,
+                not type(b).interruptible,
+            )
             for b, inh, hyst in zip(self.behaviors, self.inhibitors, self._hyst, strict=True)
         ]
+        self._resolve = [p.resolve for p in self.ports]
 
     # ------------------------------------------------------------------ sense
     def sense(self, t_s: float) -> None:
@@ -86,19 +99,22 @@ class Layer:
 
     # ------------------------------------------------------------------ act
     def act(self, t_s: float) -> None:
-        for b, inhibitors, hyst, nonint in self._plan:
+        for b, activation, execute, inhibitors, hyst, nonint in self._plan:
             # try is free in CPython 3.11 until something raises
             try:
                 latched = False
                 if nonint and b.running:
                     latched = not b.done()
-                a = b.activation()
-                if not a > 0.0:  # also catches NaN
-                    if a != a:
-                        b.log("warning", "activation() returned NaN; treated as 0")
-                    a = 0.0
-                elif a > 1.0:
+                if activation is None:
                     a = 1.0
+                else:
+                    a = activation()
+                    if not a > 0.0:  # also catches NaN
+                        if a != a:
+                            b.log("warning", "activation() returned NaN; treated as 0")
+                        a = 0.0
+                    elif a > 1.0:
+                        a = 1.0
                 if hyst is not None:
                     on, off = hyst
                     if b.activation_raw > 0.0:
@@ -118,20 +134,18 @@ class Layer:
                         b._latched_a = a
                         b.log("info", f"activated (a={a:.3g})")
                         b.on_activate()
-                    b.execute()
+                    execute()
                     b.executed = True
-                else:
-                    b.executed = False
-                    if b.running:
-                        b.running = False
-                        b.log("info", "deactivated")
-                        b.on_deactivate()
+                elif b.running:
+                    b.executed = b.running = False
+                    b.log("info", "deactivated")
+                    b.on_deactivate()
             except Exception as exc:
                 if self.on_error == "raise":
                     raise
                 self._disable(b, exc)
-        for p in self.ports:
-            p.resolve()
+        for resolve in self._resolve:
+            resolve()
         if self.actuate_hook is not None:
             self.actuate_hook()
         for copy in self.post_act:
@@ -149,6 +163,7 @@ class Layer:
         b.activation = _zero  # type: ignore[method-assign]
         b.a = b.activation_raw = 0.0
         b.running = b.executed = False
+        self.finalize()  # rebind the plan to the replaced activation
         b.log("error", f"{type(exc).__name__}: {exc} (at {where}); behavior disabled")
 
     def tick_timed(self, t_s: float, phase: str) -> None:

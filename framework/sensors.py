@@ -73,8 +73,7 @@ class AggregatedSensor:
     the storage (Python scalar or array), chosen at build time so the tick runs no dispatch.
     """
 
-    __slots__ = ("_bad", "acc", "agg", "clock", "cur", "get", "kind", "log", "n", "name",
-                 "values")
+    __slots__ = ("_bad", "acc", "agg", "clock", "cur", "get", "kind", "log", "n", "name", "values")
 
     def __init__(
         self,
@@ -220,9 +219,11 @@ class AggregatedSensor:
 
 
 class FunctionSensor:
-    """``function: NAME``: a value computed from sensors of the same layer."""
+    """``function: NAME``: a value computed from sensors of the same layer.
 
-    __slots__ = ("args", "fn", "inputs", "kwargs", "name", "values")
+    ``bind_update()`` returns a closure specialised for the number of inputs, params and the
+    storage kind, so a tick runs one call of the user function plus one store. A non-finite
+    result is held and logged like an aggregated sensor's."""
 
     def __init__(
         self,
@@ -231,15 +232,74 @@ class FunctionSensor:
         fn: Callable[..., Any],
         inputs: list[str],
         params: Any,
+        log: Callable[[str], None] | None = None,
     ):
-        self.values, self.name, self.fn, self.inputs = values, name, fn, inputs
-        self.kwargs = {} if params is None else {"params": params}
+        self.values, self.name, self.fn, self.inputs, self.params = values, name, fn, inputs, params
+        self.log = log or (lambda text: None)
+        self._bad = False
 
     def update(self) -> None:
-        v = self.values
-        out = self.fn(*[v[i] for i in self.inputs], **self.kwargs)
-        cur = v[self.name]
-        if isinstance(cur, np.ndarray):
-            cur[...] = out
+        self.bind_update()()
+
+    def bind_update(self) -> Callable[[], None]:
+        v, name, fn, inputs, params = self.values, self.name, self.fn, self.inputs, self.params
+        cur = v[name]
+        if params is not None:
+
+            def compute() -> Any:
+                return fn(*[v[i] for i in inputs], params=params)
+        elif len(inputs) == 1:
+            (i0,) = inputs
+
+            def compute() -> Any:
+                return fn(v[i0])
+        elif len(inputs) == 2:
+            i0, i1 = inputs
+
+            def compute() -> Any:
+                return fn(v[i0], v[i1])
         else:
-            v[self.name] = type(cur)(out)
+
+            def compute() -> Any:
+                return fn(*[v[i] for i in inputs])
+
+        if isinstance(cur, np.ndarray):
+            check = cur.dtype.kind == "f"
+
+            def update() -> None:
+                out = compute()
+                if check:
+                    total = out.sum() if isinstance(out, np.ndarray) else out
+                    if total - total != 0.0:
+                        self._nonfinite(out)
+                        return
+                cur[...] = out
+                if self._bad:
+                    self._recovered()
+        else:
+            kind = type(cur)
+
+            def update() -> None:
+                out = compute()
+                if type(out) is not kind:
+                    out = kind(out)
+                if kind is float and out - out != 0.0:
+                    self._nonfinite(out)
+                    return
+                v[name] = out
+                if self._bad:
+                    self._recovered()
+
+        return update
+
+    def _recovered(self) -> None:
+        self._bad = False
+        self.log(f"sensor {self.name!r} finite again")
+
+    def _nonfinite(self, out: Any) -> None:
+        if not self._bad:
+            self._bad = True
+            self.log(
+                f"sensor {self.name!r} = {self.fn.__name__}(...) is non-finite "
+                f"({out!r}); holding {self.values[self.name]!r}"
+            )
