@@ -72,4 +72,5 @@ def activation_path(agent: str, *, raw: bool = False) -> str:
 
 
 def cost_path(layer: str) -> str:
-    return f"{COST}/{part(layer)}"
+    """``cost/body_part``: layer names with spaces become underscores (no escaping needed)."""
+    return f"{COST}/{part(layer.replace(' ', '_'))}"

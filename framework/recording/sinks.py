@@ -4,7 +4,7 @@ Decisions:
 
 - ``--serve`` must listen on localhost only. The SDK's own ``serve_grpc``/``serve_web_viewer``
   bind 0.0.0.0 in rerun-sdk 0.41 with no way to choose the address, so we start the Rerun CLI
-  (shipped inside the rerun-sdk wheel, run as ``python -m rerun_cli``) with
+  (the binary shipped inside the rerun-sdk wheel) with
   ``--serve-web --bind 127.0.0.1`` and stream to it over gRPC. Its address is printed; the
   server keeps the whole recording in memory so a browser that connects late sees everything.
 - ``--viewer`` spawns the native viewer, which needs a display. On Linux without ``DISPLAY`` or
@@ -63,6 +63,21 @@ def _free_port(preferred: int) -> int:
     raise RuntimeError("no free localhost port")
 
 
+def rerun_executable() -> str:
+    """The Rerun CLI binary shipped in the rerun-sdk wheel (package ``rerun_cli``).
+
+    Started directly, not through ``python -m rerun_cli``: that wrapper runs the binary as its
+    own child, so stopping the wrapper would leave the server running.
+    """
+    import rerun_cli
+
+    suffix = ".exe" if sys.platform.startswith("win") else ""
+    path = Path(rerun_cli.__file__).parent / f"rerun{suffix}"
+    if not path.exists():
+        raise RuntimeError(f"the Rerun CLI binary is missing at {path} (reinstall rerun-sdk)")
+    return str(path)
+
+
 def _wait_listening(port: int, proc: subprocess.Popen[bytes], timeout_s: float) -> None:
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
@@ -109,7 +124,7 @@ def start_web_server(
     grpc_port = _free_port(grpc_port)
     web_port = _free_port(web_port)
     cmd = [
-        sys.executable, "-m", "rerun_cli", "--serve-web", "--bind", LOCALHOST,
+        rerun_executable(), "--serve-web", "--bind", LOCALHOST,
         "--port", str(grpc_port), "--web-viewer-port", str(web_port),
     ]
     proc = subprocess.Popen(
