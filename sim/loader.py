@@ -69,14 +69,33 @@ def robot_instances(comp: Composition) -> list[tuple[RobotSection, RobotInstance
     return out
 
 
+def _check_rates(comp: Composition, robots, physics: PhysicsSection) -> None:
+    """Every servo's control period must be whole physics steps (the servo loop is discrete)."""
+    issues = []
+    seen = set()
+    for section, _inst in robots:
+        for name, st in section.servo_types.items():
+            steps = physics.rate / st.control_rate
+            if (id(section), name) in seen or (abs(steps - round(steps)) < 1e-9 and steps >= 1):
+                continue
+            seen.add((id(section), name))
+            issues.append(comp.source.issue(
+                ("robot", "servo_types", name, "control_rate"),
+                f"a control rate that divides run.physics.rate ({physics.rate:g} Hz) into whole "
+                "physics steps", f"{st.control_rate:g} Hz"))
+    if issues:
+        raise ConfigError(issues)
+
+
 def build_from_composition(comp: Composition) -> BuiltWorld:
     world: WorldSection = comp.section("world") or WorldSection()
     physics: PhysicsSection = comp.section("run.physics") or PhysicsSection()
     robots = robot_instances(comp)
+    _check_rates(comp, robots, physics)
     try:
         return build_world(robots, world, physics)
     except ModelError as exc:
-        raise ConfigError([comp.source.issue(("robot",), "a model consistent with the robot file",
+        raise ConfigError([comp.source.issue(exc.path, "a model consistent with the robot file",
                                              str(exc))]) from exc
 
 

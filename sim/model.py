@@ -34,7 +34,13 @@ from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
 
 
 class ModelError(ValueError):
-    """The robot file validates but the built model contradicts it (height, placement)."""
+    """The robot file validates but the built model contradicts it (height, mass, names).
+
+    ``path`` is the key path (in the composition) of the value the model contradicts."""
+
+    def __init__(self, message: str, path: tuple[str | int, ...] = ("robot",)):
+        super().__init__(message)
+        self.path = path
 
 
 @dataclass
@@ -108,7 +114,7 @@ def _add_robot(spec: mujoco.MjSpec, section: RobotSection, inst: RobotInstance) 
     if abs(height - section.height) > 0.02 * section.height:
         raise ModelError(
             f"robot {section.name!r}: the built model is {height:.3f} m tall at the zero pose, "
-            f"robot.height says {section.height:.3f} m (±2 %)"
+            f"robot.height says {section.height:.3f} m (±2 %)", ("robot", "height"),
         )
     by_segment = {j.segment: (name, j) for name, j in joints.items()}
     children: dict[str | None, list[str]] = {}
@@ -255,7 +261,7 @@ def _fill_layout(model: mujoco.MjModel, lay: RobotLayout) -> None:
     if abs(lay.mass_kg - lay.section.mass) > 0.02 * lay.section.mass:
         raise ModelError(
             f"robot {lay.section.name!r}: built model mass {lay.mass_kg:.3f} kg, "
-            f"robot.mass says {lay.section.mass:.3f} kg (±2 %)"
+            f"robot.mass says {lay.section.mass:.3f} kg (±2 %)", ("robot", "mass"),
         )
 
 
@@ -282,7 +288,8 @@ def build_world(
     """Compile one model holding the world and every robot instance."""
     names = [inst.name for _, inst in robots]
     if len(set(names)) != len(names):
-        raise ModelError(f"robot instance names must be unique, found {names}")
+        raise ModelError(f"robot instance names must be unique, found {names}",
+                         ("world", "robots"))
     spec = mujoco.MjSpec()
     spec.modelname = "jupp_world"
     spec.compiler.degree = False
@@ -311,6 +318,15 @@ def build_world(
         b1, b2 = model.geom_bodyid[c.geom1], model.geom_bodyid[c.geom2]
         n1, n2 = model.body(b1).name, model.body(b2).name
         if n1 and n2 and n1.split("/")[0] == n2.split("/")[0] and "/" in n1 and "/" in n2:
+            pairs.add((n1, n2))
+    # (H5, issue 6) Bodies two joints apart (pelvis and the thigh-yaw block across the hip roll
+    # and pitch axes, which meet in one point) are one compact servo assembly on the robot:
+    # without this exclusion the pelvis box stops the hip at ~37 deg of its 110 deg range, and
+    # squatting and getting up are impossible.
+    for b in range(1, model.nbody):
+        gp = model.body_parentid[model.body_parentid[b]]
+        n1, n2 = model.body(gp).name, model.body(b).name
+        if gp > 0 and "/" in n1 and n1.split("/")[0] == n2.split("/")[0]:
             pairs.add((n1, n2))
     if pairs:
         for n1, n2 in sorted(pairs):

@@ -336,6 +336,7 @@ def semantic_issues(section: RobotSection) -> list[Problem]:
         if seg not in segs:
             out.append((("sensors", key, "segment"), "a segment name" + hint(seg, segs), seg))
     total = sum(s.mass for s in segs.values())
+    out = list(dict.fromkeys(out))  # a mirrored twin repeats its left original's problem
     if abs(total - section.mass) > 0.02 * section.mass:
         out.append((("mass",), f"the sum of the segment masses ({total:.3f} kg) within 2 %",
                     f"{section.mass:.3f} kg"))

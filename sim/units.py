@@ -72,7 +72,7 @@ class UnitError(ValueError):
 def _split(text: str) -> tuple[list[float], str]:
     m = _QUANTITY.match(text)
     if not m:
-        raise UnitError(f"cannot read {text!r} as numbers followed by a unit")
+        raise UnitError("numbers followed by one unit, e.g. '0 0.05 -0.02 m'")
     numbers = [float(x) for x in re.split(r"[,\s]+", m.group(1).strip()) if x]
     return numbers, m.group(2)
 
@@ -81,7 +81,7 @@ def _convert(value: float, dimension: str, unit: str) -> float:
     factor = UNITS[dimension][unit]
     if factor < 0:  # "s/60deg": time per 60 degrees of travel -> rad/s
         if value <= 0:
-            raise UnitError(f"a servo speed in s/60deg must be positive, found {value}")
+            raise UnitError("a positive time per 60 degrees of travel")
         return (math.pi / 3.0) / value
     return value * factor
 
@@ -98,21 +98,19 @@ def parse_quantity(raw: object, dimension: str) -> float:
     """One value of ``dimension`` in SI units from a string such as ``"18.5 cm"``."""
     values = parse_vector(raw, dimension)
     if len(values) != 1:
-        raise UnitError(f"expected one value: {_describe(dimension)}; found {len(values)} numbers")
+        raise UnitError(f"one value: {_describe(dimension)} (found {len(values)} numbers)")
     return values[0]
 
 
 def parse_vector(raw: object, dimension: str, length: int | None = None) -> list[float]:
     """Several values of one ``dimension`` in SI units from ``"0 0.05 -0.02 m"``."""
     if isinstance(raw, bool) or not isinstance(raw, str):
-        raise UnitError(f"expected {_describe(dimension)}; found {raw!r} (no unit)")
+        raise UnitError(f"{_describe(dimension)} (this value has no unit)")
     numbers, unit = _split(raw)
     if unit not in UNITS[dimension]:
         other = next((d for d, us in UNITS.items() if unit in us), None)
-        hint = f" ({unit!r} is a unit of {other.replace('_', ' ')})" if other else ""
-        raise UnitError(f"expected {_describe(dimension)}; found unit {unit!r}{hint}")
+        hint = f"; {unit!r} is a unit of {other.replace('_', ' ')}" if other else ""
+        raise UnitError(f"{_describe(dimension)}{hint}")
     if length is not None and len(numbers) != length:
-        raise UnitError(
-            f"expected {length} numbers then a unit ({dimension}), found {len(numbers)} numbers"
-        )
+        raise UnitError(f"{length} numbers then a unit ({dimension}); this has {len(numbers)}")
     return [_convert(v, dimension, unit) for v in numbers]

@@ -1,0 +1,49 @@
+"""``jupp sim`` and ``jupp bench sim`` end to end (short runs)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from simtest_helpers import ROOT
+
+from benchmarks import sim as bench_sim
+from sim import cli
+
+JUPP = str(ROOT / "robots" / "jupp.yaml")
+
+
+def test_jupp_sim_prints_a_summary(capsys):
+    assert cli.main([JUPP, "--duration", "1", "--no-agents"]) == 0
+    out = capsys.readouterr().out
+    assert "simulated 1.000 s" in out and "jupp: upright" in out
+
+
+def test_jupp_sim_json_with_agents(capsys):
+    assert cli.main([JUPP, "--duration", "0.5", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["sim_s"] == 0.5 and s["physics_steps"] == 450
+    (r,) = s["robots"]
+    assert r["name"] == "jupp" and r["fallen_at_s"] is None
+    assert sum(r["mean_foot_force_n"]) == pytest.approx(2.3 * 9.81, rel=0.1)
+
+
+def test_viewer_without_display_says_so(capsys, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert cli.main([JUPP, "--viewer"]) == 2
+    assert "needs a display" in capsys.readouterr().err
+
+
+def test_invalid_file_is_reported(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robot:\n  name: x\n")
+    assert cli.main([str(bad)]) == 1
+    assert "bad.yaml" in capsys.readouterr().err
+
+
+def test_bench_sim_json(capsys):
+    assert bench_sim.main(["--json", "--duration", "0.3", "--repeat", "1"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert set(res["rows"]) == {"bare_mj_step", "servos", "servos_sensors", "full_hierarchy"}
+    assert all(r["sim_s_per_wall_s"] > 0 for r in res["rows"].values())
