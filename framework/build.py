@@ -34,7 +34,7 @@ from framework.errors import ConfigError, Issue, KeyPath
 from framework.layer import Layer
 from framework.scheduler import exact_period
 from framework.schema import BUILTIN_AGGREGATES, AgentDecl, SensorDecl
-from framework.sensors import AggregatedSensor, FunctionSensor
+from framework.sensors import AggregatedSensor, FunctionSensor, SharedWindow
 from framework.values import ActuatorSpec, ValueSpec
 
 if TYPE_CHECKING:
@@ -103,6 +103,7 @@ class Builder:
         self.issues: list[Issue] = []
         self.aggregated: list[AggregatedSensor] = []
         self.pending_feeds: list[tuple[Any, list[Layer], list[Layer]]] = []
+        self.windows: dict[tuple[int, str, Any], SharedWindow] = {}
 
     def fail(self, path: KeyPath, expected: str, found: str) -> None:
         self.issues.append(self.smap.issue(path, expected, found))
@@ -496,9 +497,9 @@ class Builder:
             if s.aggregate is None:
                 continue
             refs = [s.source] if isinstance(s.source, str) else list(s.source)  # type: ignore[arg-type]
-            getters, src_layers = [], []
+            getters, src_layers, rows = [], [], None
             for ref in refs:
-                g, lys = self._getter(node, ref)
+                g, lys, rows = self._getter(node, ref)
                 getters.append(g)
                 src_layers.extend(lys)
             get = getters[0] if len(getters) == 1 else _tuple_getter(getters)
@@ -518,6 +519,19 @@ class Builder:
                 lambda text, src=source, ag=agent: ag.log("warning", text, source=src),
                 lambda f=feed_at: f[0].agent.t,
             )
+            if agg is None and len(refs) == 1 and rows is not None:
+                arr, where = rows
+                if isinstance(where, int) and arr.ndim == 1:
+                    sensor.from_member(arr, where)  # a member's scalar: no getter call
+                elif s.aggregate != "last":
+                    # rows of a group array: one window per (array, kind, consumer period)
+                    key = (id(arr), s.aggregate, agent.period_s)
+                    window = self.windows.get(key)
+                    if window is None:
+                        window = self.windows[key] = SharedWindow(arr, s.aggregate)
+                        self.pending_feeds.append((window.push, src_layers, []))
+                    sensor.share(window, where)
+                    sensor.clock = lambda ag=agent: ag.t
             self.pending_feeds.append((sensor.bind_push(), src_layers, feed_at))
             layer.aggregated.append(sensor.bind_update())
             self.aggregated.append(sensor)
@@ -541,24 +555,32 @@ class Builder:
             )
             layer.functions.append(fs.bind_update())
 
-    def _getter(self, node: Node, ref: str) -> tuple[Callable[[], Any], list[Layer]]:
+    def _getter(self, node: Node, ref: str) -> tuple[Callable[[], Any], list[Layer], Any]:
+        """(getter, source layers, rows) for a source reference. ``rows`` is, when the source
+        lies in one group array, ``(array, index or slice)`` so the aggregation can read or
+        share it without a getter; else None."""
         child, sname = ref.split(".", 1)
         if child != "*":
             c = self.by_name[child]
-            return _member_getter(c.agent, sname, c.sensor_specs[sname]), [c.layer]  # type: ignore[arg-type,list-item]
+            a = c.agent
+            rows = (a.group.sensors[sname], a.index) if isinstance(a, Member) else None
+            return _member_getter(a, sname, c.sensor_specs[sname]), [c.layer], rows  # type: ignore[arg-type,list-item]
         have = [c for c in node.children if sname in c.sensor_specs]
         agents = [c.agent for c in have]
-        first_layer = [c.layer for c in have]
-        if all(isinstance(a, Member) for a in agents) and len({id(a.group) for a in agents}) == 1:  # type: ignore[union-attr]
-            g = agents[0].group  # type: ignore[union-attr]
-            rows = [a.index for a in agents]  # type: ignore[union-attr]
+        layers = [c.layer for c in have]
+        members = [a for a in agents if isinstance(a, Member)]
+        if len(members) == len(agents) and len({id(a.group) for a in members}) == 1:
+            g = members[0].group
+            idx = [a.index for a in members]
             arr = g.sensors[sname]
-            if rows == list(range(rows[0], rows[0] + len(rows))):
-                view = arr[rows[0] : rows[0] + len(rows)]
-                return (lambda v=view: v), first_layer  # type: ignore[return-value]
-            idx = np.array(rows)
-            buf = arr[idx].copy()
-            return (lambda a=arr, i=idx, b=buf: np.take(a, i, axis=0, out=b)), first_layer  # type: ignore[return-value]
+            if idx == list(range(idx[0], idx[0] + len(idx))):
+                sl = slice(idx[0], idx[0] + len(idx))
+                view = arr[sl]
+                return (lambda v=view: v), layers, (arr, sl)  # type: ignore[return-value]
+            ia = np.array(idx)
+            buf = arr[ia].copy()
+            take = lambda a=arr, i=ia, b=buf: np.take(a, i, axis=0, out=b)  # noqa: E731
+            return take, layers, None  # type: ignore[return-value]
         spec = have[0].sensor_specs[sname]
         buf = np.zeros((len(have), *spec.shape), dtype=spec.np_dtype)
         parts = [_member_getter(a, sname, spec) for a in agents]
@@ -568,7 +590,7 @@ class Builder:
                 b[i] = p()
             return b
 
-        return stack, first_layer  # type: ignore[return-value]
+        return stack, layers, None  # type: ignore[return-value]
 
     # ------------------------------------------------------------------ order
     def _sense_order(self) -> list[Layer]:

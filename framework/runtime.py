@@ -126,11 +126,31 @@ class Runtime:
         sched = self.scheduler
         end = self._end_units + Fraction(repr(float(duration_s))) * sched.units_per_s
         end_units = math.ceil(end)
-        step = self.step
-        while sched.peek() < end_units:
-            step()
+        if self.timing or self._observers:
+            step = self.step
+            while sched.next_units < end_units:
+                step()
+        else:
+            # the plain loop of step(), with everything it touches bound to locals
+            pop, per_s = sched.pop, sched.units_per_s
+            advance_to, read = self.backend.advance_to, self.backend.read
+            t_s = self.t_s
+            while sched.next_units < end_units:
+                units, sense, act = pop()
+                t_s = units / per_s
+                advance_to(t_s)
+                read()
+                for ly in sense:
+                    ly.sense(t_s)
+                for ly in act:
+                    ly.act(t_s)
+            self.t_s = t_s
         self._end_units = end
         self.backend.advance_to(float(end / sched.units_per_s))
+
+    def peek_s(self) -> float:
+        """Time of the next instant (s): lets several runtimes share one world in lockstep."""
+        return self.scheduler.next_units / self.scheduler.units_per_s
 
     @property
     def time_exact(self) -> Fraction:

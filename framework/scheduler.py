@@ -57,11 +57,11 @@ class Scheduler:
         self.group_of = [self.distinct.index(i) for i in ints]
         self.period_units = ints
         self._plans: dict[int, tuple[list[Any], list[Any]]] = {}
-        self._next = [0] * len(self.distinct)
-        self.tick = -1  # units of the last fired instant
+        self.reset()  # units of the last fired instant
 
     def reset(self) -> None:
         self._next = [0] * len(self.distinct)
+        self.next_units = 0 if self._next else math.inf  # the next instant, kept by pop()
         self.tick = -1
 
     def seconds(self, tick: int) -> float:
@@ -72,22 +72,23 @@ class Scheduler:
 
     def peek(self) -> int:
         """Units of the next instant (without consuming it)."""
-        return min(self._next) if self._next else 0
+        return self.next_units  # type: ignore[return-value]
 
     def pop(self) -> tuple[int, list[Any], list[Any]]:
         """Consume the next instant: (units, layers to sense in order, layers to act in order)."""
         nxt = self._next
-        t = min(nxt)
+        t = self.next_units
         mask = 0
         for i, v in enumerate(nxt):
             if v == t:
                 mask |= 1 << i
                 nxt[i] = v + self.distinct[i]
+        self.next_units = min(nxt)
         plan = self._plans.get(mask)
         if plan is None:
             plan = self._plan(mask)
-        self.tick = t
-        return t, plan[0], plan[1]
+        self.tick = t  # type: ignore[assignment]
+        return t, plan[0], plan[1]  # type: ignore[return-value]
 
     def _plan(self, mask: int) -> tuple[list[Any], list[Any]]:
         sense = [ly for ly, g in zip(self.layers, self.group_of, strict=True) if mask >> g & 1]

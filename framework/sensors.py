@@ -34,6 +34,10 @@ from pydantic import BaseModel, ConfigDict
 
 from framework.values import ValueSpec
 
+# ndarray.sum() goes through a Python wrapper; the ufunc reduce does not. One sum tells
+# whether any element is NaN or infinite (both make the sum non-finite).
+_sum = np.add.reduce
+
 
 class AggregatorParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
@@ -73,7 +77,24 @@ class AggregatedSensor:
     the storage (Python scalar or array), chosen at build time so the tick runs no dispatch.
     """
 
-    __slots__ = ("_bad", "acc", "agg", "clock", "cur", "get", "kind", "log", "n", "name", "values")
+    __slots__ = (
+        "_bad",
+        "acc",
+        "agg",
+        "clock",
+        "cur",
+        "get",
+        "kind",
+        "log",
+        "n",
+        "name",
+        "scalar_t",
+        "shared",
+        "shared_view",
+        "src_arr",
+        "src_i",
+        "values",
+    )
 
     def __init__(
         self,
@@ -91,9 +112,39 @@ class AggregatedSensor:
         self._bad = False
         cur = values[name]
         self.cur = cur if isinstance(cur, np.ndarray) else None  # array storage, else scalar
+        self.scalar_t = type(cur)
         self.acc: Any = np.zeros(cur.shape) if self.cur is not None else 0.0
+        self.src_arr: np.ndarray | None = None  # set by from_member: a group member's scalar
+        self.src_i = 0
+        self.shared: SharedWindow | None = None  # set by share: window shared with siblings
+        self.shared_view: Any = None
+
+    def from_member(self, arr: np.ndarray, i: int) -> None:
+        """The source is the scalar row ``i`` of a group array: read it without a getter."""
+        self.src_arr, self.src_i = arr, i
+
+    def share(self, window: SharedWindow, rows: slice | int) -> None:
+        """Take this sensor's window from ``window`` (rows of one group array)."""
+        self.shared = window
+        self.shared_view = window.result[rows]
 
     # ---- per source sample (bound by bind_push) ----
+    def push_mean_m(self) -> None:
+        self.acc += self.src_arr.item(self.src_i)  # type: ignore[union-attr]
+        self.n += 1
+
+    def push_min_m(self) -> None:
+        x = self.src_arr.item(self.src_i)  # type: ignore[union-attr]
+        if self.n == 0 or x < self.acc:
+            self.acc = x
+        self.n += 1
+
+    def push_max_m(self) -> None:
+        x = self.src_arr.item(self.src_i)  # type: ignore[union-attr]
+        if self.n == 0 or x > self.acc:
+            self.acc = x
+        self.n += 1
+
     def push_mean_s(self) -> None:
         self.acc += self.get()
         self.n += 1
@@ -136,15 +187,30 @@ class AggregatedSensor:
 
     def bind_push(self) -> Callable[[], None] | None:
         """The method the source layer calls per sample (None for ``last``)."""
-        if self.kind == "last":
+        if self.kind == "last" or self.shared is not None:
             return None
         if self.agg is not None:
             return self.push_custom
+        if self.src_arr is not None:
+            return getattr(self, f"push_{self.kind}_m")
         return getattr(self, f"push_{self.kind}_{'a' if self.cur is not None else 's'}")
 
     # ---- per consumer tick (bound by bind_update) ----
     def update_last_s(self) -> None:
         self._store_s(self.get())
+
+    def update_last_m(self) -> None:
+        v = self.src_arr.item(self.src_i)  # type: ignore[union-attr]
+        if v - v != 0.0:
+            self._nonfinite(v)
+            return
+        self.values[self.name] = v if type(v) is self.scalar_t else self.scalar_t(v)
+        if self._bad:
+            self._recovered()
+
+    def update_shared(self) -> None:
+        if self.shared.close(self.clock()):  # type: ignore[union-attr]
+            self._store_a(self.shared_view)
 
     def update_last_a(self) -> None:
         self._store_a(self.get())
@@ -157,10 +223,16 @@ class AggregatedSensor:
             self._store_s(v)
 
     def update_mean_s(self) -> None:
-        if self.n:
-            v = self.acc / self.n
+        n = self.n
+        if n:
+            v = self.acc / n
             self.n, self.acc = 0, 0.0
-            self._store_s(v)
+            if v - v != 0.0:
+                self._nonfinite(v)
+                return
+            self.values[self.name] = v
+            if self._bad:
+                self._recovered()
 
     def update_minmax_s(self) -> None:
         if self.n:
@@ -181,6 +253,10 @@ class AggregatedSensor:
     def bind_update(self) -> Callable[[], None]:
         if self.agg is not None:
             return self.update_custom
+        if self.shared is not None:
+            return self.update_shared
+        if self.kind == "last" and self.src_arr is not None:
+            return self.update_last_m
         kind = "minmax" if self.kind in ("min", "max") else self.kind
         return getattr(self, f"update_{kind}_{'a' if self.cur is not None else 's'}")
 
@@ -197,7 +273,7 @@ class AggregatedSensor:
     def _store_a(self, v: Any) -> None:
         cur = self.cur
         if cur.dtype.kind == "f":  # type: ignore[union-attr]
-            total = v.sum() if isinstance(v, np.ndarray) else v
+            total = _sum(v, None) if isinstance(v, np.ndarray) else v
             if total - total != 0.0:
                 self._nonfinite(v)
                 return
@@ -216,6 +292,51 @@ class AggregatedSensor:
                 f"sensor {self.name!r} got a non-finite value {v!r}; "
                 f"holding {self.values[self.name]!r}"
             )
+
+
+class SharedWindow:
+    """One time window over a whole group array, shared by every consumer that aggregates
+    rows of it with the same kind and period (e.g. five body parts taking the max of their
+    joints' errors): one numpy call per source tick instead of one per consumer.
+
+    Consumers with equal periods tick at the same instants, so the window closes once per
+    instant: the first consumer to call ``close(t)`` computes the result and restarts the
+    window; the others at the same ``t`` read the same result."""
+
+    __slots__ = ("acc", "closed_t", "kind", "n", "result", "src", "valid")
+
+    def __init__(self, src: np.ndarray, kind: str):
+        self.src, self.kind = src, kind
+        self.acc = np.zeros(src.shape)
+        self.result = np.zeros(src.shape)
+        self.n = 0
+        self.closed_t = -1.0
+        self.valid = False
+
+    def push(self) -> None:
+        if self.n == 0:
+            self.acc[...] = self.src
+        elif self.kind == "max":
+            np.maximum(self.acc, self.src, out=self.acc)
+        elif self.kind == "min":
+            np.minimum(self.acc, self.src, out=self.acc)
+        else:
+            self.acc += self.src
+        self.n += 1
+
+    def close(self, t_s: float) -> bool:
+        """Close the window at consumer time ``t_s``; False if it held no sample (hold)."""
+        if t_s != self.closed_t:
+            self.closed_t = t_s
+            n = self.n
+            self.valid = n > 0
+            if n:
+                if self.kind == "mean":
+                    np.divide(self.acc, n, out=self.result)
+                else:
+                    self.result[...] = self.acc
+                self.n = 0
+        return self.valid
 
 
 class FunctionSensor:
@@ -269,7 +390,7 @@ class FunctionSensor:
             def update() -> None:
                 out = compute()
                 if check:
-                    total = out.sum() if isinstance(out, np.ndarray) else out
+                    total = _sum(out, None) if isinstance(out, np.ndarray) else out
                     if total - total != 0.0:
                         self._nonfinite(out)
                         return

@@ -65,9 +65,15 @@ class _Loader(yaml.SafeLoader):
         if isinstance(node, yaml.MappingNode | yaml.SequenceNode) and node.tag not in _PLAIN_TAGS:
             if node.tag == "!delete":
                 return Delete()
-            self.issues.append(Issue(path, "a plain mapping or list (safe YAML: no tags but "
-                                     "!include and !delete)", f"the tag {node.tag}",
-                                     self.filename, node.start_mark.line + 1))
+            self.issues.append(
+                Issue(
+                    path,
+                    "a plain mapping or list (safe YAML: no tags but !include and !delete)",
+                    f"the tag {node.tag}",
+                    self.filename,
+                    node.start_mark.line + 1,
+                )
+            )
             return None
         if isinstance(node, yaml.MappingNode):
             self.flatten_mapping(node)  # YAML merge keys (<<: *anchor)
@@ -75,10 +81,15 @@ class _Loader(yaml.SafeLoader):
             for knode, vnode in node.value:
                 key = self.construct_object(knode, deep=True)
                 if isinstance(key, bool) and str(knode.value).lower() not in ("true", "false"):
-                    self.issues.append(Issue(
-                        (*path, str(knode.value)), "a string key (YAML 1.1 reads on/off/yes/no "
-                        "as booleans: quote it)", f"the boolean {key}", self.filename,
-                        knode.start_mark.line + 1))
+                    self.issues.append(
+                        Issue(
+                            (*path, str(knode.value)),
+                            "a string key (YAML 1.1 reads on/off/yes/no as booleans: quote it)",
+                            f"the boolean {key}",
+                            self.filename,
+                            knode.start_mark.line + 1,
+                        )
+                    )
                     continue
                 if not isinstance(key, str | int | float | bool):
                     self.issues.append(
