@@ -274,11 +274,13 @@ agents:
               leg_bal_r_0: 0.01      # eq (22)
               leg_bal_r_lateral: 1.0
               leg_bal_r_turn: 0.1
-              # chosen: the feasible envelope of a_Robot (rad), see `jupp bench walk`
-              a_r_max: 0.15
-              a_p_max: 0.35
-              a_p_min: -0.25
-              a_y_max: 0.4
+              # chosen: the feasible envelope of a_Robot (rad): ~80 % of what `jupp bench walk`
+              # sustains alone (0.112, 0.356, -0.431, 0.775); combinations are limited by the
+              # diamond |a_r|/a_r_max + |a_p|/a_p_max (a_p_min) + |a_y|/a_y_max <= 1
+              a_r_max: 0.09
+              a_p_max: 0.28
+              a_p_min: -0.34
+              a_y_max: 0.6
               # chosen: the arms swing with the contralateral leg (paper V-C, no equations given)
               arm_swing: 1.0
               arm_roll_0: 0.15

@@ -37,3 +37,15 @@ world:
       yaw: 0 deg
 # agents: Jupp's hierarchy, inherited unchanged (its root agent keeps the name `jupp`); the gait
 # constants that differ for Max are overridden under agents.jupp... by the gait's owner.
+agents:
+  jupp:
+    children:
+      trunk:
+        behaviors:
+          gait:
+            params:
+              # the few gait values adapted to Max (paper VI: "within few minutes"); all else Jupp's
+              leg_length_m: 0.3267   # l of eq (3) = robot.leg_length
+              psi: 1.4               # chosen: a taller robot's lateral sway is a slower pendulum
+                                     # (1.573 sqrt(60/70) = 1.46); 1.573 fell within 3 s, 1.35-1.4
+                                     # walk forward for 60 s

@@ -1,0 +1,333 @@
+"""``jupp bench walk [--json] [--quick] [--evidence] [--seed N]``: the paper's walking results.
+
+Everything runs through the framework (robot file -> Runtime -> MujocoBackend, see
+benchmarks/walk_sim.py) with the gait constants of the robot file (the paper's, psi = 1.573
+steps/s). Sections, in order:
+
+1. **Rows**: one command a_Robot per row, 60 s each, measured over whole gait cycles after 4 s of
+   start-up: forward and lateral speed in the robot frame, step length (speed / psi), turning
+   rate and turn per step, trunk roll and pitch RMS, falls. The paper's three commands and their
+   opposites are checked against the paper's figures (+-20 %).
+2. **Envelope**: per direction alone and combined, the largest amplitude (bisection on a scale of
+   the direction, 20 s runs, the robot file's envelope lifted for the search) that walks without
+   a fall, and the speed measured there.
+3. **Transitions**: a seeded random sequence of commands inside the robot file's envelope,
+   changed every 1-3 s, for 10 simulated minutes; falls are counted (after a fall the robot is
+   set up anew and the sequence continues).
+4. **Second robot**: robots/max.yaml walking forward at a_p = 0.25 for 60 s.
+5. ``--evidence``: each departure from the printed equations undone alone, 20 s per command,
+   falls and speeds beside ours (shared/docs/paper-notes.md).
+
+``--quick`` shortens every run (smoke test of the benchmark itself, not the figures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from benchmarks.walk_sim import Measured, WalkRig
+
+ROOT = Path(__file__).resolve().parent.parent
+JUPP = ROOT / "robots" / "jupp.yaml"
+MAX = ROOT / "robots" / "max.yaml"
+
+# The paper's figures (section VI): speed, per step; the quantity each row is compared on.
+PAPER = {
+    "forward": {"speed": 0.144, "step": 0.0914, "unit": "m"},
+    "sideways": {"speed": 0.038, "step": 0.0241, "unit": "m"},
+    "turning": {"speed": math.radians(23.6), "step": math.radians(15.0), "unit": "rad"},
+}
+ROWS: tuple[tuple[str, tuple[float, float, float], str | None], ...] = (
+    ("forward", (0.0, 0.25, 0.0), "forward"),
+    ("backward", (0.0, -0.25, 0.0), "forward"),
+    ("right", (0.0625, 0.0, 0.0), "sideways"),
+    ("left", (-0.0625, 0.0, 0.0), "sideways"),
+    ("turn cw", (0.0, 0.0, 0.25), "turning"),
+    ("turn ccw", (0.0, 0.0, -0.25), "turning"),
+    ("in place", (0.0, 0.0, 0.0), None),
+    ("fwd+right", (0.04, 0.15, 0.0), None),
+    ("fwd+left", (-0.04, 0.15, 0.0), None),
+    ("fwd+turn", (0.0, 0.15, 0.15), None),
+    ("back+right", (0.04, -0.12, 0.0), None),
+    ("right+turn", (0.04, 0.0, 0.15), None),
+    ("all three", (0.03, 0.12, 0.1), None),
+)
+ENVELOPE_DIRS: tuple[tuple[str, tuple[float, float, float]], ...] = (
+    ("forward", (0.0, 1.0, 0.0)),
+    ("backward", (0.0, -1.0, 0.0)),
+    ("right", (1.0, 0.0, 0.0)),
+    ("turn cw", (0.0, 0.0, 1.0)),
+    ("fwd+right", (0.5, 0.5, 0.0)),
+    ("fwd+turn", (0.0, 0.5, 0.5)),
+    ("right+turn", (0.5, 0.0, 0.5)),
+    ("all three", (1 / 3, 1 / 3, 1 / 3)),
+)
+# Search caps per axis (rad of a_Robot) and the envelope lifted during the search.
+CAPS = np.array([0.3, 0.6, 0.8])
+LIFTED = {"a_r_max": 0.3, "a_p_max": 0.6, "a_p_min": -0.6, "a_y_max": 0.8}
+EVIDENCE = ("shift", "swing", "load", "foot_swing", "foot_short", "leg_bal")
+EVIDENCE_CMDS = (("in place", (0.0, 0.0, 0.0)), ("forward", (0.0, 0.25, 0.0)),
+                 ("backward", (0.0, -0.25, 0.0)), ("right", (0.0625, 0.0, 0.0)),
+                 ("turn cw", (0.0, 0.0, 0.25)))
+
+
+def _row(name: str, m: Measured, ref: str | None) -> dict[str, Any]:
+    d: dict[str, Any] = {
+        "row": name, "a": list(m.a), "fell": m.fell, "falls": int(m.fell), "t_fall_s": m.t_fall_s,
+        "forward_cm_s": 100 * m.forward_mps, "right_cm_s": 100 * m.right_mps,
+        "turn_cw_deg_s": math.degrees(m.cw_rps),
+        "forward_cm_step": 100 * m.forward_step_m, "right_cm_step": 100 * m.right_step_m,
+        "turn_cw_deg_step": math.degrees(m.cw_step_rad),
+        "roll_rms_deg": math.degrees(m.roll_rms_rad),
+        "pitch_rms_deg": math.degrees(m.pitch_rms_rad),
+    }
+    if ref is not None:
+        measured = {"forward": (m.forward_mps, m.forward_step_m),
+                    "sideways": (m.right_mps, m.right_step_m),
+                    "turning": (m.cw_rps, m.cw_step_rad)}[ref]
+        p = PAPER[ref]
+        speed_ratio = abs(measured[0]) / p["speed"]
+        step_ratio = abs(measured[1]) / p["step"]
+        d["paper"] = ref
+        d["speed_ratio"] = speed_ratio
+        d["step_ratio"] = step_ratio
+        d["within_20pct"] = bool(0.8 <= speed_ratio <= 1.2 and 0.8 <= step_ratio <= 1.2
+                                 and not m.fell)
+    return d
+
+
+def rows(rig: WalkRig, duration_s: float, seed: int, log) -> list[dict[str, Any]]:
+    out = []
+    for name, a, ref in ROWS:
+        m = rig.run(a, duration_s, seed=seed)
+        out.append(_row(name, m, ref))
+        log(f"  row {name:<11} done")
+    return out
+
+
+def envelope(robot: Path, duration_s: float, seed: int, iters: int, log) -> list[dict[str, Any]]:
+    rig = WalkRig(robot, gait_overrides=LIFTED)
+    out = []
+    for name, d in ENVELOPE_DIRS:
+        direction = np.array(d, float)
+        s_hi = float(np.min(CAPS[direction != 0] / np.abs(direction[direction != 0])))
+        s_lo, best = 0.0, None
+        for _ in range(iters):
+            s = 0.5 * (s_lo + s_hi)
+            m = rig.run(tuple(s * direction), duration_s, seed=seed)
+            if m.fell:
+                s_hi = s
+            else:
+                s_lo, best = s, m
+        a = tuple(float(x) for x in s_lo * direction)
+        row = {"direction": name, "a_max": list(a)}
+        if best is not None:
+            row.update({"forward_cm_s": 100 * best.forward_mps, "right_cm_s": 100 * best.right_mps,
+                        "turn_cw_deg_s": math.degrees(best.cw_rps)})
+        out.append(row)
+        log(f"  envelope {name:<11} a = {np.round(a, 3).tolist()}")
+    return out
+
+
+def transition_schedule(seed: int, duration_s: float, rig: WalkRig) -> list[tuple[float, tuple]]:
+    """Seeded commands inside the robot file's envelope, each held for 1-3 s."""
+    rng = np.random.default_rng(seed)
+    c = rig.constants
+    out, t = [], 0.0
+    while t < duration_s:
+        # a point of the diamond |a_r|/r + |a_p|/p + |a_y|/y <= 1 (p by sign of a_p)
+        w = rng.dirichlet(np.ones(4))[:3] * rng.uniform(0.0, 1.0) ** 0.5
+        sign = rng.choice([-1.0, 1.0], 3)
+        a_p = sign[1] * w[1] * (c.a_p_max if sign[1] > 0 else -c.a_p_min)
+        a = (float(sign[0] * w[0] * c.a_r_max), float(a_p), float(sign[2] * w[2] * c.a_y_max))
+        out.append((t, a))
+        t += float(rng.uniform(1.0, 3.0))
+    return out
+
+
+def transitions(rig: WalkRig, duration_s: float, seed: int, log) -> dict[str, Any]:
+    sched = transition_schedule(seed, duration_s, rig)
+    times = np.array([t for t, _ in sched])
+
+    def command_at(offset: float):
+        def f(t: float):
+            return sched[int(np.searchsorted(times, t + offset, side="right")) - 1][1]
+        return f
+
+    falls, fall_times, t0 = 0, [], 0.0
+    rolls, pitches = [], []
+    while t0 < duration_s - 1.0:
+        m = rig.run(command_at(t0), duration_s - t0, seed=seed + falls, t_measure_s=2.0)
+        if not math.isnan(m.roll_rms_rad):
+            rolls.append(m.roll_rms_rad)
+            pitches.append(m.pitch_rms_rad)
+        if not m.fell:
+            break
+        falls += 1
+        fall_times.append(round(t0 + m.t_fall_s, 2))
+        log(f"  transitions: fall at {fall_times[-1]} s")
+        t0 += m.t_fall_s
+    return {"duration_s": duration_s, "commands": len(sched), "seed": seed, "falls": falls,
+            "fall_times_s": fall_times,
+            "roll_rms_deg": math.degrees(max(rolls)) if rolls else math.nan,
+            "pitch_rms_deg": math.degrees(max(pitches)) if pitches else math.nan}
+
+
+def second_robot(duration_s: float, seed: int) -> dict[str, Any]:
+    rig = WalkRig(MAX)
+    m = rig.run((0.0, 0.25, 0.0), duration_s, seed=seed)
+    d = _row("max forward", m, None)
+    d["robot"] = "robots/max.yaml"
+    d["psi"] = rig.constants.psi
+    d["leg_length_m"] = rig.constants.leg_length_m
+    return d
+
+
+def evidence(duration_s: float, seed: int, log) -> list[dict[str, Any]]:
+    from behaviors import gait_equations as ge
+
+    rig = WalkRig(JUPP)
+    out = []
+    for variant in ("ours", *EVIDENCE):
+        ge.PRINTED.clear()
+        if variant != "ours":
+            ge.PRINTED.add(variant)
+        try:
+            for name, a in EVIDENCE_CMDS:
+                m = rig.run(a, duration_s, seed=seed)
+                out.append({"variant": variant, "command": name, "fell": m.fell,
+                            "t_fall_s": m.t_fall_s, **{k: v for k, v in _row(name, m, None).items()
+                                                      if k.endswith("_s") and k != "t_fall_s"}})
+        finally:
+            ge.PRINTED.clear()
+        log(f"  evidence {variant} done")
+    return out
+
+
+def _fmt(x: Any, nd: int = 1) -> str:
+    if isinstance(x, float):
+        return "nan" if math.isnan(x) else f"{x:.{nd}f}"
+    return str(x)
+
+
+def print_report(r: dict[str, Any]) -> None:
+    print(f"jupp bench walk: {r['robot']}, psi = {r['psi']} steps/s, leg length "
+          f"{r['leg_length_m']} m, {r['row_duration_s']:.0f} s per row, seed {r['seed']}")
+    print()
+    head = (f"{'row':<11} {'a_Robot (r, p, y)':<24} {'fwd cm/s':>8} {'cm/step':>7} "
+            f"{'right cm/s':>10} {'cm/step':>7} {'cw deg/s':>8} {'deg/step':>8} "
+            f"{'roll RMS':>8} {'pitch RMS':>9} {'falls':>5}  paper +-20 %")
+    print(head)
+    print("-" * len(head))
+    for d in r["rows"]:
+        a = "(" + ", ".join(f"{x:g}" for x in d["a"]) + ")"
+        check = ""
+        if "paper" in d:
+            check = (f"{d['paper']}: speed x{d['speed_ratio']:.2f}, step x{d['step_ratio']:.2f} "
+                     f"{'ok' if d['within_20pct'] else 'FAIL'}")
+        print(f"{d['row']:<11} {a:<24} {_fmt(d['forward_cm_s']):>8} "
+              f"{_fmt(d['forward_cm_step']):>7} "
+              f"{_fmt(d['right_cm_s']):>10} {_fmt(d['right_cm_step']):>7} "
+              f"{_fmt(d['turn_cw_deg_s']):>8} {_fmt(d['turn_cw_deg_step']):>8} "
+              f"{_fmt(d['roll_rms_deg'], 2):>7}° {_fmt(d['pitch_rms_deg'], 2):>8}° "
+              f"{d['falls']:>5}  {check}")
+    print("paper: forward 14.4 cm/s, 9.14 cm/step; sideways 3.8 cm/s, 2.41 cm/step; "
+          "turning 23.6 deg/s, 15 deg/step")
+    if r.get("envelope"):
+        print()
+        print("sustained envelope (largest amplitude without a fall in "
+              f"{r['envelope_duration_s']:.0f} s, and the speed there):")
+        for e in r["envelope"]:
+            a = ", ".join(f"{x:.3f}" for x in e["a_max"])
+            print(f"  {e['direction']:<11} a = ({a})  fwd {_fmt(e.get('forward_cm_s', math.nan))} "
+                  f"cm/s, right {_fmt(e.get('right_cm_s', math.nan))} cm/s, "
+                  f"cw {_fmt(e.get('turn_cw_deg_s', math.nan))} deg/s")
+    if r.get("transitions"):
+        tr = r["transitions"]
+        print()
+        print(f"transitions: {tr['commands']} random commands inside the envelope over "
+              f"{tr['duration_s']:.0f} s (seed {tr['seed']}): {tr['falls']} falls "
+              f"{tr['fall_times_s'] or ''}, roll RMS {_fmt(tr['roll_rms_deg'], 2)} deg, "
+              f"pitch RMS {_fmt(tr['pitch_rms_deg'], 2)} deg")
+    if r.get("second_robot"):
+        m = r["second_robot"]
+        print()
+        print(f"second robot {m['robot']} (psi {m['psi']}, l {m['leg_length_m']} m), forward "
+              f"a_p = 0.25: {_fmt(m['forward_cm_s'])} cm/s, {_fmt(m['forward_cm_step'])} cm/step, "
+              f"roll RMS {_fmt(m['roll_rms_deg'], 2)} deg, pitch RMS "
+              f"{_fmt(m['pitch_rms_deg'], 2)} deg, falls {m['falls']}")
+    if r.get("evidence"):
+        print()
+        print("evidence: each departure from the print undone alone "
+              f"({r['evidence_duration_s']:.0f} s per command; falls at t s)")
+        by: dict[str, list[str]] = {}
+        for e in r["evidence"]:
+            cell = (f"{e['command']}: FELL {e['t_fall_s']:.1f}s" if e["fell"] else
+                    f"{e['command']}: ok")
+            by.setdefault(e["variant"], []).append(cell)
+        for v, cells in by.items():
+            print(f"  {v:<11} " + "; ".join(cells))
+    print()
+    print(f"wall time {r['wall_s']:.0f} s")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="jupp bench walk", description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print the same figures as JSON")
+    ap.add_argument("--quick", action="store_true", help="short runs (smoke test)")
+    ap.add_argument("--evidence", action="store_true", help="also run the printed variants")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--robot", type=Path, default=JUPP)
+    args = ap.parse_args(argv)
+    quick = args.quick
+    row_s = 12.0 if quick else 60.0
+    env_s, env_iters = (8.0, 2) if quick else (20.0, 5)
+    trans_s = 30.0 if quick else 600.0
+    ev_s = 8.0 if quick else 20.0
+
+    def log(msg: str) -> None:
+        print(msg, file=sys.stderr, flush=True)
+
+    t0 = time.perf_counter()
+    rig = WalkRig(args.robot)
+    report: dict[str, Any] = {
+        "robot": str(args.robot.relative_to(ROOT) if args.robot.is_relative_to(ROOT)
+                     else args.robot),
+        "psi": rig.constants.psi, "leg_length_m": rig.constants.leg_length_m,
+        "row_duration_s": row_s, "seed": args.seed, "quick": quick,
+    }
+    log("walk bench: rows")
+    report["rows"] = rows(rig, row_s, args.seed, log)
+    log("walk bench: envelope")
+    report["envelope_duration_s"] = env_s
+    report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log)
+    log("walk bench: transitions")
+    report["transitions"] = transitions(rig, trans_s, args.seed, log)
+    if MAX.exists():
+        log("walk bench: second robot")
+        report["second_robot"] = second_robot(row_s, args.seed)
+    if args.evidence:
+        log("walk bench: evidence")
+        report["evidence_duration_s"] = ev_s
+        report["evidence"] = evidence(ev_s, args.seed, log)
+    report["wall_s"] = time.perf_counter() - t0
+    paper_rows = [d for d in report["rows"] if "paper" in d]
+    report["summary"] = {
+        "paper_rows_within_20pct": sum(d["within_20pct"] for d in paper_rows),
+        "paper_rows": len(paper_rows),
+        "row_falls": sum(d["falls"] for d in report["rows"]),
+        "transition_falls": report["transitions"]["falls"],
+    }
+    if args.json:
+        print(json.dumps(report, indent=2, default=float))
+    else:
+        print_report(report)
+    return 0
