@@ -2,6 +2,10 @@
 
 Gait: gait_equations.py (eqs (3)-(28), pure numpy), gait_engine.py (clock, ramp, fade),
 gait.py (the trunk-layer ``gait`` and the limb followers ``leg_gait``/``arm_gait``), stand.py.
+Soccer: perception.py (robot-layer percepts), soccer.py (skills), motions/ (kicks, get-ups),
+scenario.py (pushes and ball placement for demos and tests).
 """
 
 from behaviors import gait, stand  # noqa: F401  (registration side effects)
+from behaviors import perception, scenario, soccer  # noqa: F401  (soccer skills, issue 6)
+from behaviors.motions import whole_body  # noqa: F401  (kicks, get-ups)

@@ -319,15 +319,27 @@ def build_world(
         n1, n2 = model.body(b1).name, model.body(b2).name
         if n1 and n2 and n1.split("/")[0] == n2.split("/")[0] and "/" in n1 and "/" in n2:
             pairs.add((n1, n2))
-    # (H5, issue 6) Bodies two joints apart (pelvis and the thigh-yaw block across the hip roll
-    # and pitch axes, which meet in one point) are one compact servo assembly on the robot:
-    # without this exclusion the pelvis box stops the hip at ~37 deg of its 110 deg range, and
-    # squatting and getting up are impossible.
-    for b in range(1, model.nbody):
-        gp = model.body_parentid[model.body_parentid[b]]
-        n1, n2 = model.body(gp).name, model.body(b).name
-        if gp > 0 and "/" in n1 and n1.split("/")[0] == n2.split("/")[0]:
-            pairs.add((n1, n2))
+    # (H5, issue 6) Bodies at most three joints apart in the tree (the hip blocks and the chest
+    # around the pelvis hub, the pelvis and the thigh across the three hip axes that meet in one
+    # point) are one compact servo assembly on the robot: left to collide, the pelvis stops the
+    # hip at ~37 deg of its 110 deg range and the chest hits the hip blocks when bending forward,
+    # so squatting and getting up are impossible. The legs still collide with each other.
+    def _ancestors(b: int) -> list[int]:
+        out = [b]
+        while b > 0:
+            b = int(model.body_parentid[b])
+            out.append(b)
+        return out
+
+    anc = {b: _ancestors(b) for b in range(1, model.nbody)}
+    for b1 in range(1, model.nbody):
+        for b2 in range(b1 + 1, model.nbody):
+            n1, n2 = model.body(b1).name, model.body(b2).name
+            if "/" not in n1 or n1.split("/")[0] != n2.split("/")[0] or "/" not in n2:
+                continue
+            common = next(a for a in anc[b1] if a in anc[b2])
+            if anc[b1].index(common) + anc[b2].index(common) <= 3:
+                pairs.add((n1, n2))
     if pairs:
         for n1, n2 in sorted(pairs):
             spec.add_exclude(bodyname1=n1, bodyname2=n2)

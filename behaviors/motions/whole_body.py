@@ -1,0 +1,161 @@
+"""``motion``: keyframe motions (kicks, get-ups) as one behavior of the trunk's layer.
+
+Where it sits and why. The body-part layer of this robot is the trunk agent with the limbs as
+its children (agents/trunk.py): the gait engine is one behavior there, writing the trunk's
+``leg_targets`` / ``arm_targets`` / ``trunk_pitch``, and each limb applies its row. A whole-body
+motion needs all limbs on one clock, so it is a behavior of the same layer that writes the same
+actuators: it inhibits ``gait`` (and ``stand``) through the YAML ``inhibits:`` list, the limbs
+keep following the trunk's targets, and no limb ever has to be synchronised with a sibling.
+
+Configuration from above. The robot layer selects the motion with its discrete ``motion``
+actuator (priority arbitrated; ids in library.py). A motion starts on a *new* request (the value
+changes to a non-zero id) and then runs to its end whatever the robot layer does: the behavior is
+non-interruptible, and the request only has to be present on one trunk tick. Requesting the same
+motion again needs the value to go back to 0 first, so a held request never replays a motion.
+
+Activation: 1 from a new non-zero ``motion`` request until the keyframes are done, else 0.
+Writes: ``leg_targets``, ``arm_targets``, ``trunk_pitch``, and ``gait_velocity`` = 0 (the robot
+does not walk while a motion runs; the robot layer's odometry integrates it).
+
+Motions are designed in joint space (library.py). Every tick the sampled joint angles go back
+into the interface spaces the limbs expect: the exact inverse of eqs (1)-(2) for the legs
+(agents.leg_interface.joints_to_leg_interface) and of the arm interface; the limbs' kinematic
+interfaces turn them into the same joint angles again.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+
+from agents.arm import ARM_JOINTS, arm_interface_to_joints
+from agents.leg_interface import LEG_JOINTS, gamma_limit, joints_to_leg_interface
+from agents.leg_interface import leg_interface_to_joints as _leg_fwd
+from behaviors.motions import library
+from behaviors.motions.keyframes import Motion, MotionPlayer
+from framework import Behavior, BehaviorParams, register_behavior
+
+SIDES = ("left", "right")
+LEG_NAMES = tuple(
+    tuple(f"{s}_{'thigh_yaw' if r == 'thigh' else r}" for r in LEG_JOINTS) for s in SIDES
+)
+ARM_NAMES = tuple(tuple(f"{s}_{r}" for r in ARM_JOINTS) for s in SIDES)
+JOINT_NAMES: tuple[str, ...] = (*LEG_NAMES[0], *LEG_NAMES[1], *ARM_NAMES[0], *ARM_NAMES[1],
+                                "trunk_pitch")
+_L = (slice(0, 6), slice(6, 12))
+_A = (slice(12, 15), slice(15, 18))
+_T = 18
+
+
+def arm_joints_to_interface(q: np.ndarray, eta_min: float, elbow_flex_sign: float,
+                            out: np.ndarray) -> np.ndarray:
+    """Inverse of agents.arm.arm_interface_to_joints: (shoulder_pitch, shoulder_roll, elbow) ->
+    (arm roll, arm pitch, extension); the elbow is limited to what the interface can express."""
+    half_max = math.acos(eta_min)
+    half = min(max(0.5 * float(q[2]) * elbow_flex_sign, 0.0), half_max)
+    out[0] = q[1]
+    out[1] = q[0] + half
+    out[2] = (math.cos(half) - 1.0) / (1.0 - eta_min)
+    return out
+
+
+class MotionParams(BehaviorParams):
+    request: str = "motion"  # the robot-layer actuator that selects the motion
+
+
+@register_behavior("motion")
+class WholeBodyMotion(Behavior):
+    """Keyframe motions of the whole body, selected by the robot layer (see module docstring)."""
+
+    Params = MotionParams
+    interruptible: ClassVar[bool] = False
+    writes: ClassVar[tuple[str, ...]] = ("leg_targets", "arm_targets", "trunk_pitch",
+                                         "gait_velocity")
+
+    def setup(self) -> None:
+        """Once before t = 0: players for every library motion, limb parameters from the tree."""
+        legs = {c.params.side: c for c in self.agent.children if c.kind_name == "leg"}
+        arms = {c.params.side: c for c in self.agent.children if c.kind_name == "arm"}
+        self._leg_eta = [legs[s].params.eta_min for s in SIDES]
+        self._leg_gmin = [gamma_limit(legs[s].params.eta_min, legs[s].params.knee_min_rad)
+                          for s in SIDES]
+        self._arm = [(arms[s].params.eta_min, arms[s].params.elbow_flex_sign) for s in SIDES]
+        self.players: dict[int, MotionPlayer] = {
+            mid: MotionPlayer(m, JOINT_NAMES) for mid, m in motions().items()
+        }
+        self._seen = 0
+        self._pending = False
+        self._player: MotionPlayer | None = None
+        self._t0 = 0.0
+        self._q0 = np.zeros(len(JOINT_NAMES))
+        self._legs = np.zeros((2, 6))
+        self._arms = np.zeros((2, 3))
+        self._zero3 = np.zeros(3)
+
+    def activation(self) -> float:
+        """Every trunk tick: 1 on a new request and while the motion plays, else 0."""
+        req = int(self.config.get(self.params.request, 0))
+        new = req != self._seen and req != 0
+        self._seen = req
+        if self._player is not None and not self._player.done(self.t - self._t0):
+            return 1.0
+        if new and req in self.players:
+            self._player = self.players[req]
+            self._pending = True
+            return 1.0
+        if new:
+            self.log("warning", f"unknown motion id {req}; ignored")
+        self._player = None
+        return 0.0
+
+    def on_activate(self) -> None:
+        """The tick a motion starts: begin from the trunk's current targets (the gait's pose)."""
+        self._start()
+
+    def _start(self) -> None:
+        self._pending = False
+        self._t0 = self.t
+        a, q = self.actuators, self._q0
+        for i in range(2):
+            lt = a["leg_targets"][i]
+            q[_L[i]] = _leg_fwd(lt[:3], lt[3:5], lt[5], self._leg_eta[i], self._leg_gmin[i])
+            at = a["arm_targets"][i]
+            arm_interface_to_joints(at[:2], at[2], *self._arm[i], q[_A[i]])
+        q[_T] = a["trunk_pitch"]
+        assert self._player is not None
+        self._player.start(q)
+        self.log("info", f"motion {self._player.motion.name} starts "
+                         f"({self._player.duration_s:.2f} s)")
+
+    def execute(self) -> None:
+        """Every trunk tick while playing: sample the keyframes, convert, write the targets."""
+        if self._pending:  # a second motion requested right after the first ended
+            self._start()
+        assert self._player is not None
+        q = self._player.sample(self.t - self._t0)
+        for i in range(2):
+            leg, foot, gamma = joints_to_leg_interface(q[_L[i]], self._leg_eta[i])
+            self._legs[i, :3] = leg
+            self._legs[i, 3:5] = foot
+            self._legs[i, 5] = gamma
+            arm_joints_to_interface(q[_A[i]], *self._arm[i], self._arms[i])
+        self.write("leg_targets", self._legs)
+        self.write("arm_targets", self._arms)
+        self.write("trunk_pitch", float(q[_T]))
+        self.write("gait_velocity", self._zero3)
+
+    def done(self) -> bool:
+        """Asked while running: the keyframes have all been played."""
+        return self._player is None or self._player.done(self.t - self._t0)
+
+    def on_deactivate(self) -> None:
+        """The tick the motion has ended (the gait takes over again, fading in)."""
+        self.log("info", "motion ends")
+        self._player = None
+
+
+def motions() -> dict[int, Motion]:
+    """The library's motions by id."""
+    return dict(library.MOTIONS)

@@ -1,0 +1,77 @@
+"""``scenario``: the referee of a demo or test -- ball placement and pushes, from the composition.
+
+Not part of the robot's control: an agent of kind ``scenario`` acts on the *world* through the
+simulation backend (``backend.world.set_ball``, ``backend.push``), so that a demo file says
+everything about its run (where the ball lies for this seed, when the robot is pushed) and
+``jupp run demos/get_up.yaml`` needs no scenario code in the runner. It is a leaf agent beside
+the body parts; it has no behaviors and no actuators, and its sensor ``pushes_done`` shows the
+pushes in the recording.
+
+Determinism: the random ball position is drawn in ``setup()`` from a generator seeded with the
+run's seed (``runtime.seed``) and the agent's ``seed_offset``, so the same seed gives the same
+ball, and ``Runtime.reset(seed)`` draws again.
+
+Params:
+- ``ball_box`` [[x_min, y_min], [x_max, y_max]] m (field frame): put the ball at a uniform
+  random point of the box at t = 0 (omit: keep ``world.ball.pos``).
+- ``pushes`` [[t_s, f_x N, f_y N, f_z N, duration_s], ...]: world-frame forces on the pelvis.
+- ``push_random_yaw``: rotate each push by a random angle in [-v, v] rad (seeded).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+from pydantic import Field
+
+from framework import Agent, AgentParams, Sensor, register_agent_kind
+
+
+class ScenarioParams(AgentParams):
+    ball_box: tuple[tuple[float, float], tuple[float, float]] | None = None
+    pushes: list[tuple[float, float, float, float, float]] = Field(default_factory=list)
+    push_random_yaw: float = 0.0
+    seed_offset: int = 0
+
+
+@register_agent_kind("scenario")
+class Scenario(Agent):
+    """Places the ball and pushes the robot as the composition says (see module docstring)."""
+
+    Params = ScenarioParams
+    sensors_spec: ClassVar[dict] = {
+        "pushes_done": Sensor(dtype="int", doc="pushes applied so far"),
+        "ball_start": Sensor(shape=(2,), unit="m", doc="where the ball was put at t = 0"),
+    }
+
+    def setup(self) -> None:
+        """Once before t = 0 (after the backend reset): place the ball, plan the pushes."""
+        p = self.params
+        rng = np.random.default_rng([int(self.runtime.seed), 7919, p.seed_offset])
+        world = getattr(self.backend, "world", None)
+        if p.ball_box is not None:
+            if world is None or not hasattr(world, "set_ball"):
+                raise TypeError("scenario.ball_box needs a simulation backend with a ball")
+            (x0, y0), (x1, y1) = p.ball_box
+            xy = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1)])
+            world.set_ball(xy)
+            self.sensors["ball_start"][:] = xy
+        self._pushes = []
+        for t, fx, fy, fz, dur in sorted(p.pushes):
+            a = rng.uniform(-p.push_random_yaw, p.push_random_yaw) if p.push_random_yaw else 0.0
+            c, s = math.cos(a), math.sin(a)
+            self._pushes.append((t, np.array([c * fx - s * fy, s * fx + c * fy, fz]), dur))
+        if self._pushes and not hasattr(self.backend, "push"):
+            raise TypeError("scenario.pushes needs a simulation backend (backend.push)")
+        self._next = 0
+
+    def sense(self) -> None:
+        """Sense phase of every tick: apply the pushes that are due."""
+        while self._next < len(self._pushes) and self._pushes[self._next][0] <= self.t + 1e-9:
+            _, f, dur = self._pushes[self._next]
+            self.backend.push(f, dur)  # type: ignore[attr-defined]
+            self._next += 1
+            self.sensors["pushes_done"] = self._next
+            self.log("info", f"push {f.round(1).tolist()} N for {dur} s")

@@ -1,0 +1,427 @@
+"""Robot-level soccer behaviors: they configure the body-part layer through the robot's actuators.
+
+Each behavior computes an activation from the robot layer's percepts (behaviors/perception.py)
+and, while active, writes the robot agent's actuators:
+
+* ``walk`` (3,) = v_Robot in the paper's signs (v_x right, v_y forward, v_theta clockwise,
+  agents/robot.py). Arbitration is activation-weighted, so two skills with partial activations
+  blend their walking directions (approaching fades into positioning as the ball gets near).
+  The geometry is computed egocentrically (forward, left, ccw; soccer_geometry.py) and converted
+  once, in ``_walk``.
+* ``motion`` (int, priority): a whole-body motion request (behaviors/motions/library.py ids),
+  read by the trunk's ``motion`` behavior. Requests are pulses: the id for ``request_s``, then 0.
+* ``gait_enable`` (bool, priority): False lets the trunk's ``stand`` hold still (before a kick).
+
+Inhibitions are declared in the composition, not here (demos/*.yaml): ``get_up`` inhibits every
+other behavior; ``stay_in_field`` inhibits the ball skills in proportion to how close the robot
+is to a side line; ``kick`` inhibits positioning while it runs; ``circle_ball`` inhibits
+``position_for_kick``.
+
+Sensors every behavior may read (declared on the robot agent): ``ball`` (seen, angle, distance,
+age, x, y), ``ball_seen``, ``ball_angle_rad``, ``ball_distance_m``, ``pose`` (x, y, heading,
+fixes), ``goal`` (angle, distance of the target goal), ``alignment_rad``, ``fallen``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+from pydantic import Field
+
+from behaviors.motions import library
+from behaviors.soccer_geometry import (
+    WalkLimits,
+    approach_command,
+    circle_command,
+    clip_walk,
+    field_return_command,
+    in_kick_box,
+    kick_pose,
+    kick_side,
+    pose_command,
+    wrap_angle,
+)
+from framework import Behavior, BehaviorParams, register_behavior
+
+
+class WalkParams(BehaviorParams):
+    forward_mps: float = 0.14  # paper: 14.4 cm/s forward at a_p = 0.25
+    backward_mps: float = 0.06
+    sideways_mps: float = 0.04  # paper: 3.8 cm/s sideways at a_r = 0.0625
+    turn_rps: float = 0.40  # paper: 23.6 deg/s = 0.41 rad/s at a_y = 0.25
+
+
+class _Skill(Behavior):
+    """Common helpers: the walking limits and the egocentric -> paper-sign conversion."""
+
+    Params: ClassVar = WalkParams
+    writes: ClassVar[tuple[str, ...]] = ("walk",)
+
+    def setup(self) -> None:
+        """Once before t = 0: the walking envelope and the output buffer."""
+        p = self.params
+        self.lim = WalkLimits(p.forward_mps, p.backward_mps, p.sideways_mps, p.turn_rps)
+        self._v = np.zeros(3)
+
+    def _walk(self, v: tuple[float, float, float]) -> None:
+        fwd, left, turn = v
+        self._v[0], self._v[1], self._v[2] = -left, fwd, -turn
+        self.write("walk", self._v)
+
+    def _ball_xy(self) -> tuple[float, float]:
+        b = self.sensors["ball"]
+        return float(b[4]), float(b[5])
+
+    def _goal_xy(self) -> tuple[float, float]:
+        a, d = self.sensors["goal"]
+        return d * math.cos(a), d * math.sin(a)
+
+
+# ----------------------------------------------------------------------------- safety
+class GetUpParams(BehaviorParams):
+    request_s: float = 0.1  # s the request pulse lasts (> one trunk period)
+    settle_s: float = 0.8  # s after the motion before the fall state counts again
+
+
+@register_behavior("get_up")
+class GetUp(Behavior):
+    """Get up when fallen.
+
+    Activation: 1 while ``fallen`` != 0 (face down: 1, face up: 2); non-interruptible until the
+    get-up motion has played and ``settle_s`` passed (a failed attempt re-activates it, and the
+    motion is requested again). Inhibits everything else (composition).
+    Writes: ``motion`` (getup_front / getup_back pulse), ``walk`` = 0.
+    """
+
+    Params = GetUpParams
+    interruptible: ClassVar[bool] = False
+    writes: ClassVar[tuple[str, ...]] = ("motion", "walk", "gait_enable")
+
+    def setup(self) -> None:
+        """Once before t = 0."""
+        self._t0 = 0.0
+        self._id = library.GETUP_FRONT
+        self._zero = np.zeros(3)
+
+    def activation(self) -> float:
+        """Every robot tick: fallen?"""
+        return 1.0 if int(self.sensors["fallen"]) != 0 else 0.0
+
+    def on_activate(self) -> None:
+        """Fall detected: pick the routine for the side the robot lies on."""
+        self._attempt()
+
+    def _attempt(self) -> None:
+        self._t0 = self.t
+        side = int(self.sensors["fallen"])
+        self._id = library.GETUP_FRONT if side == 1 else library.GETUP_BACK
+        self.log("warning", f"fallen {'face down' if side == 1 else 'face up'}: "
+                            f"{library.NAMES[self._id]}")
+
+    def execute(self) -> None:
+        """Every robot tick while active: request pulse, stand still; still lying after an
+        attempt (and its settling time): try again, choosing the routine anew."""
+        if self.done():
+            self._attempt()
+        self.write("motion", self._id if self.t - self._t0 < self.params.request_s else 0)
+        self.write("walk", self._zero)
+        self.write("gait_enable", True)
+
+    def done(self) -> bool:
+        """Motion played and settled."""
+        m = library.MOTIONS[self._id]
+        return self.t - self._t0 >= m.duration_s + self.params.settle_s
+
+
+class FieldParams(WalkParams):
+    half_length_m: float = 3.0  # field 6 x 4 m (robots/jupp.yaml world.field)
+    half_width_m: float = 2.0
+    margin_m: float = 0.6  # urgency rises from 0 at this depth inside a line to 1 on it
+
+
+@register_behavior("stay_in_field")
+class StayInField(_Skill):
+    """Walk back toward the centre near a side or goal line.
+
+    Activation: urgency in [0, 1] from the localised ``pose`` (0 deeper than ``margin_m``
+    inside every line, 1 on a line); it inhibits the ball skills by that much (composition), so
+    the walk blends from the skill's command to the return command. Writes: ``walk``.
+    """
+
+    Params = FieldParams
+
+    def activation(self) -> float:
+        """Every robot tick: how close to a line the robot believes it is."""
+        pose = self.sensors["pose"]
+        p = self.params
+        *self._cmd, u = field_return_command((float(pose[0]), float(pose[1]), float(pose[2])),
+                                             p.half_length_m, p.half_width_m, p.margin_m,
+                                             self.lim)
+        return u
+
+    def execute(self) -> None:
+        """Every robot tick while active: walk toward the centre spot."""
+        self._walk(tuple(self._cmd))
+
+
+# ----------------------------------------------------------------------------- ball skills
+class SearchParams(WalkParams):
+    turn_s: float = 12.0  # s of turning in place (a bit more than one full turn at 0.4 rad/s)
+    walk_s: float = 5.0  # s of walking toward the field centre before turning again
+
+
+@register_behavior("search_ball")
+class SearchBall(_Skill):
+    """Find the ball: turn in place toward where it was last seen, then walk, then turn again.
+
+    Activation: 1 while ``ball_seen`` is False. Writes: ``walk``.
+    """
+
+    Params = SearchParams
+
+    def activation(self) -> float:
+        """Every robot tick: ball not seen."""
+        return 0.0 if self.sensors["ball_seen"] else 1.0
+
+    def on_activate(self) -> None:
+        """Ball lost: turn toward the side it was last seen on."""
+        self._t0 = self.t
+        self._dir = 1.0 if self.sensors["ball"][1] >= 0.0 else -1.0
+
+    def execute(self) -> None:
+        """Every robot tick while active: turn phase, then walk phase, repeating."""
+        p = self.params
+        phase = (self.t - self._t0) % (p.turn_s + p.walk_s)
+        if phase < p.turn_s:
+            self._walk((0.0, 0.0, self._dir * self.lim.turn_rps))
+        else:
+            pose = self.sensors["pose"]
+            cx, cy = -float(pose[0]), -float(pose[1])  # the centre spot, field frame offset
+            h = float(pose[2])
+            bearing = wrap_angle(math.atan2(cy, cx) - h)
+            self._walk(clip_walk((self.lim.forward_mps * max(0.0, math.cos(bearing)), 0.0,
+                                  1.5 * bearing), self.lim))
+
+
+class NearParams(WalkParams):
+    near_m: float = 0.5  # the ball counts as near inside this distance
+    blend_m: float = 0.2  # approach fades into positioning over this distance
+
+
+@register_behavior("approach_ball")
+class ApproachBall(_Skill):
+    """Walk to the ball, turning to face it.
+
+    Activation: ball seen, rising from 0 at ``near_m`` to 1 at ``near_m + blend_m`` (below it
+    the positioning skills take over smoothly). Writes: ``walk``.
+    """
+
+    Params = NearParams
+
+    def activation(self) -> float:
+        """Every robot tick: ball seen and not yet near."""
+        if not self.sensors["ball_seen"]:
+            return 0.0
+        d = float(self.sensors["ball_distance_m"])
+        return float(np.clip((d - self.params.near_m) / self.params.blend_m, 0.0, 1.0))
+
+    def execute(self) -> None:
+        """Every robot tick while active: approach command."""
+        self._walk(approach_command(float(self.sensors["ball_angle_rad"]),
+                                    float(self.sensors["ball_distance_m"]), self.lim,
+                                    stop_m=0.0, slow_m=self.params.near_m))
+
+
+def _near(b: Behavior) -> float:
+    """Shared by the near-ball skills: 1 inside near_m, fading out over blend_m beyond it."""
+    if not b.sensors["ball_seen"]:
+        return 0.0
+    d = float(b.sensors["ball_distance_m"])
+    return float(np.clip((b.params.near_m + b.params.blend_m - d) / b.params.blend_m, 0.0, 1.0))
+
+
+class CircleParams(NearParams):
+    radius_m: float = 0.3  # circle radius around the ball
+    align_on_rad: float = 0.6  # full activation beyond this misalignment
+    align_off_rad: float = 0.3  # no activation below it (positioning takes over)
+    direction: float = 0.0  # 0: the way that reduces the misalignment; +1 left, -1 right
+
+
+@register_behavior("circle_ball")
+class CircleBall(_Skill):
+    """Walk around the ball while keeping it in view (straight ahead).
+
+    Activation: ball near, times how far the robot is from the goal line behind the ball
+    (``alignment_rad`` between ``align_off_rad`` and ``align_on_rad``); with ``direction`` set it
+    circles forever (circle_ball demo). Writes: ``walk``.
+    """
+
+    Params = CircleParams
+
+    def activation(self) -> float:
+        """Every robot tick: ball near and misaligned."""
+        p = self.params
+        if p.direction != 0.0:
+            return _near(self)
+        a = abs(float(self.sensors["alignment_rad"]))
+        return _near(self) * float(np.clip((a - p.align_off_rad)
+                                           / (p.align_on_rad - p.align_off_rad), 0.0, 1.0))
+
+    def execute(self) -> None:
+        """Every robot tick while active: sideways around the ball, turning toward it."""
+        p = self.params
+        d = p.direction or -math.copysign(1.0, float(self.sensors["alignment_rad"]))
+        self._walk(circle_command(float(self.sensors["ball_angle_rad"]),
+                                  float(self.sensors["ball_distance_m"]), d, p.radius_m, self.lim))
+
+
+class KickPoseParams(NearParams):
+    behind_m: float = 0.11  # ball centre ahead of the camera at the kick (motion design)
+    foot_offset_m: float = 0.06  # ball centre beside the robot's centre line (hip spacing / 2)
+
+
+@register_behavior("position_for_kick")
+class PositionForKick(_Skill):
+    """Walk to the kick pose: behind the ball on the goal line, the ball before one foot.
+
+    Activation: ball near (the composition lets ``circle_ball`` inhibit it while misaligned).
+    The foot is chosen by the side the ball lies on. Writes: ``walk``.
+    """
+
+    Params = KickPoseParams
+
+    def activation(self) -> float:
+        """Every robot tick: ball near."""
+        return _near(self)
+
+    def execute(self) -> None:
+        """Every robot tick while active: omnidirectional walk to the kick pose."""
+        ball = self._ball_xy()
+        side = kick_side(ball[1])
+        target = kick_pose(ball, self._goal_xy(), self.params.behind_m,
+                           self.params.foot_offset_m, side)
+        self._walk(pose_command(target, self.lim))
+
+
+class KickParams(KickPoseParams):
+    x_range_m: tuple[float, float] = (0.06, 0.17)  # ball ahead of the camera, m
+    y_tolerance_m: float = 0.03
+    align_tol_rad: float = 0.25  # kick only if the goal lies this close to the kick line
+    max_goal_m: float = 10.0  # kick only this close to the goal (dribble farther away)
+    prepare_s: float = 0.6  # s standing still before the kick (the gait settles)
+    request_s: float = 0.1
+    settle_s: float = 0.3
+
+
+@register_behavior("kick")
+class Kick(_Skill):
+    """Kick the ball toward the goal with the foot on the ball's side.
+
+    Activation: 1 when the ball lies in front of a foot (``x_range_m``, ``y_tolerance_m``), the
+    goal is aligned within ``align_tol_rad`` and nearer than ``max_goal_m``; non-interruptible
+    until the kick motion has played. Writes: ``walk`` = 0, ``gait_enable`` (False while
+    preparing: the trunk's ``stand`` holds still), ``motion`` (kick_left / kick_right pulse).
+    """
+
+    Params = KickParams
+    interruptible: ClassVar[bool] = False
+    writes: ClassVar[tuple[str, ...]] = ("walk", "motion", "gait_enable")
+
+    def activation(self) -> float:
+        """Every robot tick: ball at a foot and goal aligned."""
+        s, p = self.sensors, self.params
+        if not s["ball_seen"] or float(s["goal"][1]) > p.max_goal_m:
+            return 0.0
+        if abs(float(s["alignment_rad"])) > p.align_tol_rad:
+            return 0.0
+        ball = self._ball_xy()
+        ok = in_kick_box(ball, kick_side(ball[1]), p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
+        return 1.0 if ok else 0.0
+
+    def on_activate(self) -> None:
+        """Kick decided: remember the foot."""
+        self._t0 = self.t
+        side = kick_side(self._ball_xy()[1])
+        self._id = library.KICK_LEFT if side == "left" else library.KICK_RIGHT
+        self.log("info", f"kick with the {side} foot")
+
+    def execute(self) -> None:
+        """Every robot tick while active: stand, then request the kick, then wait for it."""
+        p = self.params
+        dt = self.t - self._t0
+        self._walk((0.0, 0.0, 0.0))
+        self.write("gait_enable", dt >= p.prepare_s)
+        self.write("motion", self._id if p.prepare_s <= dt < p.prepare_s + p.request_s else 0)
+
+    def done(self) -> bool:
+        """Prepared, kicked and settled."""
+        p = self.params
+        m = library.MOTIONS[self._id]
+        return self.t - self._t0 >= p.prepare_s + m.duration_s + p.settle_s
+
+
+class DribbleParams(NearParams):
+    align_tol_rad: float = 0.35  # dribble while the goal lies this close to the ball line
+    min_goal_m: float = 0.0  # dribble only farther than this from the goal (kick nearer)
+    speed_mps: float = 0.10
+
+
+@register_behavior("dribble")
+class Dribble(_Skill):
+    """Walk through the ball toward the goal, keeping it between the feet.
+
+    Activation: ball near and aligned with the goal (``align_tol_rad``), goal farther than
+    ``min_goal_m``. Writes: ``walk``.
+    """
+
+    Params = DribbleParams
+
+    def activation(self) -> float:
+        """Every robot tick: ball near, goal behind it."""
+        s, p = self.sensors, self.params
+        if float(s["goal"][1]) < p.min_goal_m:
+            return 0.0
+        a = abs(float(s["alignment_rad"]))
+        return _near(self) * float(np.clip((p.align_tol_rad - a) / (0.5 * p.align_tol_rad),
+                                           0.0, 1.0))
+
+    def execute(self) -> None:
+        """Every robot tick while active: forward into the ball, steering it at the goal."""
+        _bx, by = self._ball_xy()
+        align = float(self.sensors["alignment_rad"])
+        turn = 1.2 * float(self.sensors["ball_angle_rad"]) + 0.8 * align
+        self._walk(clip_walk((self.params.speed_mps, 0.8 * by, turn), self.lim))
+
+
+# ----------------------------------------------------------------------------- scripted
+class ScriptParams(BehaviorParams):
+    #: [t_s, forward m/s, left m/s, turn ccw rad/s]: from t_s on, walk with that command
+    script: list[tuple[float, float, float, float]] = Field(min_length=1)
+
+
+@register_behavior("walk_script")
+class WalkScript(Behavior):
+    """Scripted walking directions (omni_walk demo): piecewise constant commands in time.
+
+    Activation: always 1. Writes: ``walk`` (the gait ramps between the pieces).
+    """
+
+    Params = ScriptParams
+    writes: ClassVar[tuple[str, ...]] = ("walk",)
+
+    def setup(self) -> None:
+        """Once before t = 0: sort the script."""
+        self._script = sorted(self.params.script)
+        self._v = np.zeros(3)
+
+    def execute(self) -> None:
+        """Every robot tick: the command of the current piece."""
+        cur = self._script[0]
+        for row in self._script:
+            if row[0] <= self.t:
+                cur = row
+        _, fwd, left, turn = cur
+        self._v[0], self._v[1], self._v[2] = -left, fwd, -turn
+        self.write("walk", self._v)
