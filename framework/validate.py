@@ -17,6 +17,7 @@ Runs after the structural (pydantic) pass. Checks, for every enabled agent (path
 
 from __future__ import annotations
 
+import heapq
 from typing import Any
 
 from pydantic import ValidationError
@@ -62,6 +63,30 @@ def find_cycle(graph: dict[str, list[str]]) -> list[str] | None:
             if found:
                 return found
     return None
+
+
+def toposort(names: list[str], edges: dict[str, list[str]], reverse: bool = False) -> list[str]:
+    """Kahn order of ``names`` where ``a -> b`` in edges puts a before b (reverse: b before a);
+    YAML order among independent names. The graph is acyclic (validated)."""
+    succ = {n: list(edges.get(n, ())) for n in names}
+    if reverse:
+        succ = {n: [m for m in names if n in edges.get(m, ())] for n in names}
+    indeg = {n: 0 for n in names}
+    for n in names:
+        for m in succ[n]:
+            indeg[m] += 1
+    pos = {n: i for i, n in enumerate(names)}
+    heap = [(pos[n], n) for n in names if indeg[n] == 0]
+    heapq.heapify(heap)
+    out = []
+    while heap:
+        _, n = heapq.heappop(heap)
+        out.append(n)
+        for m in succ[n]:
+            indeg[m] -= 1
+            if indeg[m] == 0:
+                heapq.heappush(heap, (pos[m], m))
+    return out
 
 
 def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
