@@ -8,10 +8,10 @@ Everything the tick needs is decided here, so the tick only follows precomputed 
 * value storage: kind defaults + YAML declarations; aggregated sensors take shape and dtype from
   their source (``*.x`` stacks over the children that have ``x``); per-child actuators get one
   row per child;
-* configs: a single agent reads its parent's actuator dict (per-child actuators: its own row);
-  a group gathers its ``config_spec`` from each member's parent, sharing memory (a view of the
-  group's stacked array) where a parent's per-child actuator covers contiguous rows, copying
-  after the parent's act phase otherwise;
+* configs and sensor sources (:mod:`framework.wiring`): a single agent reads its parent's
+  actuator dict (per-child actuators: its own row); a group gathers its ``config_spec`` from
+  each member's parent, sharing memory where it can; aggregated sensors get getters matched to
+  their source's storage;
 * behaviors in topological order of the inhibition DAG (YAML order among independent ones),
   each with its tuple of inhibitors and its ports;
 * aggregation feeds, bound to the source layer's sense phase;

@@ -139,3 +139,16 @@ def test_bench_hierarchy_builds_and_runs():
     assert ticks["bench_joint_group"] == 90 and ticks["leg_left"] == 42 and ticks["robot"] == 21
     assert all(len(ly.behaviors) >= 2 for ly in rt.layers)
     assert rt.backend.writes == 90
+
+
+def test_framework_imports_no_simulator_and_no_robot_packages():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, framework, framework.runtime, framework.composition, framework.check, "
+        "framework.jsonschema, framework.build\n"
+        "bad = [m for m in ('mujoco', 'agents', 'behaviors', 'sim', 'rerun') if m in sys.modules]\n"
+        "assert not bad, bad\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
