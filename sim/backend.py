@@ -94,16 +94,17 @@ class _RobotSensors:
         self.camera = Camera(s.camera, rate, rng_cam)
         self.acc_available = np.array([a in s.accelerometer.axes for a in "xyz"])
         self.gyro_range = np.array(s.gyro.range)
+        self.neg_gyro_range = -self.gyro_range
+        self.noise_n = np.zeros(n)
+        self.noise_3 = np.zeros(3)
         self.periods = [self.joints.period, self.acc.period, self.gyro.period,
                         self.compass.period, self.camera.period]
         # steps (mod the periods' lcm) at which any of this robot's sensors samples
-        self.lcm = math.lcm(*self.periods)
-        self.due_table = np.zeros(min(self.lcm, 1 << 20), dtype=bool)
+        self.lcm = math.lcm(*self.periods)  # bounded by MujocoWorld's event-table check
+        table = np.zeros(min(self.lcm, 1 << 16), dtype=bool)
         for p in self.periods:
-            self.due_table[::p] = True
-        if self.lcm > len(self.due_table):  # huge lcm: no table, check every step
-            self.due_table[:] = True
-            self.lcm = len(self.due_table)
+            table[::p] = True
+        self.due_table = table.tolist()
         self.n = n
 
     def reset(self) -> None:
@@ -151,6 +152,7 @@ class MujocoWorld:
                                            strict=True)]
         self._periods = sorted({p for s in self.sensors for p in s.periods}
                                | {g.period_steps for g in self.servos.groups})
+        self._build_event_table()
         self._pushes.clear()
         self.step = 0
         # camera object lists: per robot, (kind, position array view) of everything it can see
@@ -171,24 +173,57 @@ class MujocoWorld:
         self.servos.update(d, 0)
 
     # -- time ------------------------------------------------------------------------------
+    def _build_event_table(self) -> None:
+        """Event steps over one cycle of all periods: which steps sample, which run servos.
+
+        ``_next[r]`` is the distance from step ``r`` (mod the cycle) to the next event step, so
+        the stepping loop finds its next stop with one lookup instead of scanning periods.
+        """
+        cycle = math.lcm(*self._periods)
+        if cycle > 1 << 16:
+            raise ValueError(
+                f"the servo and sensor periods {self._periods} (physics steps) repeat only every "
+                f"{cycle} steps; choose sensor rates closer to divisors of run.physics.rate")
+        servo = np.zeros(cycle, dtype=bool)
+        for g in self.servos.groups:
+            servo[::g.period_steps] = True
+        sense = np.zeros(cycle, dtype=bool)
+        for s in self.sensors:
+            for p in s.periods:
+                sense[::p] = True
+        event = servo | sense
+        steps = np.flatnonzero(event)
+        nxt = np.empty(cycle, np.int64)
+        for r in range(cycle):
+            later = steps[steps > r]
+            nxt[r] = (later[0] if len(later) else steps[0] + cycle) - r
+        self._cycle = cycle
+        self._next = nxt.tolist()
+        self._servo_due = servo.tolist()
+        self._sense_due = sense.tolist()
+
     def advance_to(self, t_s: float) -> None:
         """Step physics to the step nearest ``t_s`` (never backwards)."""
         target = round(t_s * self.rate)
         m, d = self.model, self.data
-        while self.step < target:
-            nxt = min(-(-(self.step + 1) // p) * p for p in self._periods)
-            n = min(nxt, target) - self.step
+        cycle, nxt_tab, servo_due, sense_due = (
+            self._cycle, self._next, self._servo_due, self._sense_due)
+        step = self.step
+        while step < target:
+            nxt = step + nxt_tab[step % cycle]
+            if self._pushes:
+                nxt = min(nxt, min(end for end, _, _ in self._pushes))
+            n = min(nxt, target) - step
             mujoco.mj_step(m, d, nstep=n)
-            self.step += n
+            step += n
+            self.step = step
             if self._pushes:
                 self._expire_pushes()
-            if self.step == nxt:
-                self._sample(self.step)
-                if self.servos.single_group:
-                    if self.step % self.servos.groups[0].period_steps == 0:
-                        self.servos.update(d, self.step)
-                elif any(self.step % g.period_steps == 0 for g in self.servos.groups):
-                    self.servos.update(d, self.step)
+            r = step % cycle
+            if sense_due[r]:
+                self._sample(step)
+            if servo_due[r]:
+                self.servos.update(d, step)
 
     @property
     def time_s(self) -> float:
@@ -207,28 +242,41 @@ class MujocoWorld:
                 pos = row[:n]
                 d.qpos.take(lay.qpos_adr, out=pos)
                 js = spec.joints
+                nb = s.noise_n
                 if js.noise > 0:
-                    pos += js.noise * s.rng_joint.standard_normal(n)
+                    s.rng_joint.standard_normal(out=nb)
+                    nb *= js.noise
+                    pos += nb
                 if js.resolution > 0:
-                    np.round(pos / js.resolution, out=pos)
+                    pos /= js.resolution
+                    np.round(pos, out=pos)
                     pos *= js.resolution
                 off = self.servos.offsets[r]
                 duty = row[n:]
                 duty[:] = self.servos.duty[off:off + n]
                 if js.duty_noise > 0:
-                    duty += js.duty_noise * s.rng_joint.standard_normal(n)
-                np.clip(duty, -1.0, 1.0, out=duty)
+                    s.rng_joint.standard_normal(out=nb)
+                    nb *= js.duty_noise
+                    duty += nb
+                np.minimum(duty, 1.0, out=duty)
+                np.maximum(duty, -1.0, out=duty)
             if s.acc.due(step):
                 row = s.acc.slot(step)
                 row[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
                 a = spec.accelerometer
-                row += a.noise * s.rng_acc.standard_normal(3)
-                np.clip(row, -a.range, a.range, out=row)
+                s.rng_acc.standard_normal(out=s.noise_3)
+                s.noise_3 *= a.noise
+                row += s.noise_3
+                np.minimum(row, a.range, out=row)
+                np.maximum(row, -a.range, out=row)
             if s.gyro.due(step):
                 row = s.gyro.slot(step)
                 row[:] = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
-                row += spec.gyro.noise * s.rng_gyro.standard_normal(3)
-                np.clip(row, -s.gyro_range, s.gyro_range, out=row)
+                s.rng_gyro.standard_normal(out=s.noise_3)
+                s.noise_3 *= spec.gyro.noise
+                row += s.noise_3
+                np.minimum(row, s.gyro_range, out=row)
+                np.maximum(row, s.neg_gyro_range, out=row)
             if s.compass.due(step):
                 row = s.compass.slot(step)
                 R = d.xmat[lay.compass_body_id]

@@ -8,7 +8,8 @@ lives here, the framework recorder (``framework/recording``) calls this through 
 
 Entity layout (all under ``world/``, the 3D view's origin):
 
-- ``world/bodies/<body>``            time-varying ``Transform3D``: world pose (``xpos``, ``xquat``)
+- ``world/bodies/<body>``            time-varying ``Transform3D``: world pose (``xpos``, ``xquat``);
+  bodies welded to the world (goals) get one static pose
 - ``world/bodies/<body>/<geom>``     static shape, with a static transform from body to geom frame
 - ``world/bodies/<body>/<camera>``   static transform and ``Pinhole``: the camera's field of view
   (a frustum drawn by the viewer; MuJoCo cameras look along -Z with +Y up, Rerun's ``RUB``)
@@ -44,8 +45,14 @@ _FRUSTUM_DISTANCE_M = 0.4
 
 
 def _name(model: mujoco.MjModel, obj: mujoco.mjtObj, i: int, prefix: str) -> str:
+    """An entity path part for a MuJoCo object.
+
+    Robot instances prefix their names (``jupp/left_foot``); the slash becomes a dot
+    (``jupp.left_foot``) rather than a nested path, because body entities carry *world* poses
+    and must never be nested in another body's entity (Rerun composes nested transforms).
+    """
     name = mujoco.mj_id2name(model, obj, i)
-    return rr.escape_entity_path_part(name) if name else f"{prefix}{i}"
+    return rr.escape_entity_path_part(name.replace("/", ".")) if name else f"{prefix}{i}"
 
 
 def _rgba_u8(rgba: np.ndarray) -> list[int]:
@@ -108,18 +115,29 @@ class MujocoWorldLog:
         model: mujoco.MjModel,
         data: mujoco.MjData,
         *,
-        capacity: int = 256,
+        capacity: int = 2048,
         frustum_distance_m: float = _FRUSTUM_DISTANCE_M,
     ) -> None:
         self.model = model
         self.data = data
         self.frustum_distance_m = float(frustum_distance_m)
-        # Bodies that move: everything but the world body (0). Static bodies welded to the world
-        # (mocap or no dofs under the world) still get poses; cheap, and always right.
-        self.body_paths = [
-            f"{WORLD}/bodies/{_name(model, _BODY, b, 'body')}" for b in range(1, model.nbody)
+        # Bodies that can move get a pose per sample: those with a joint between them and the
+        # world (``body_weldid != 0``) and mocap bodies. Bodies welded to the world (goals) get
+        # one static pose in ``log_static``.
+        moving = [
+            b for b in range(1, model.nbody)
+            if model.body_weldid[b] != 0 or model.body_mocapid[b] >= 0
         ]
-        nb = model.nbody - 1
+        self.moving = np.array(moving, dtype=np.int64)
+        self.static_bodies = [b for b in range(1, model.nbody) if b not in set(moving)]
+        # contiguous ids (the normal case: robots and the ball after the static world) copy
+        # as a slice view; otherwise np.take into the preallocated row
+        self._slice = (
+            slice(moving[0], moving[-1] + 1)
+            if moving and moving == list(range(moving[0], moving[-1] + 1)) else None
+        )
+        self.body_paths = [f"{WORLD}/bodies/{_name(model, _BODY, b, 'body')}" for b in moving]
+        nb = len(moving)
         self._t_ns = np.empty(capacity, dtype=np.int64)
         self._pos = np.empty((capacity, nb, 3))
         self._quat = np.empty((capacity, nb, 4))
@@ -133,6 +151,17 @@ class MujocoWorldLog:
         self._rec = rec
         m = self.model
         rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        if self.static_bodies:
+            # a private MjData: the logger never touches the simulation's state
+            d = mujoco.MjData(m)
+            mujoco.mj_kinematics(m, d)
+            for b in self.static_bodies:
+                rec.log(
+                    f"{WORLD}/bodies/{_name(m, _BODY, b, 'body')}",
+                    rr.Transform3D(translation=d.xpos[b],
+                                   quaternion=rr.Quaternion(xyzw=_xyzw(d.xquat[b]))),
+                    static=True,
+                )
         for g in range(m.ngeom):
             shape = geom_archetype(m, g)
             if shape is None:
@@ -177,8 +206,12 @@ class MujocoWorldLog:
         """Buffer the world pose of every body at simulated time ``t_ns`` (no allocation)."""
         i = self._n
         self._t_ns[i] = t_ns
-        self._pos[i] = self.data.xpos[1:]  # a view: copies in place, allocates nothing
-        self._quat[i] = self.data.xquat[1:]
+        if self._slice is not None:
+            self._pos[i] = self.data.xpos[self._slice]  # a view: copies in place
+            self._quat[i] = self.data.xquat[self._slice]
+        else:
+            np.take(self.data.xpos, self.moving, axis=0, out=self._pos[i])
+            np.take(self.data.xquat, self.moving, axis=0, out=self._quat[i])
         self._n = i + 1
         if self._n == len(self._t_ns):
             self.flush()
