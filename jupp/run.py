@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         except sinks.NoDisplayError as exc:
             return _fail(str(exc))
         for msg in opened.messages:
-            if "open it with" not in msg:
+            if not msg.startswith("recording saved"):
                 print(msg, flush=True)
     t0 = time.perf_counter()
     try:
@@ -105,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     _print_summary(session, wall, duration, recorder)
     if opened is not None:
         for msg in opened.messages:
-            if "open it with" in msg:
+            if msg.startswith("recording saved"):
                 print(msg)
         if opened.server is not None:
             _keep_serving(opened, args.serve_seconds)

@@ -64,8 +64,8 @@ class ScalarBlock:
         self.capacity = int(capacity)
         self.series: list[Series] = []
         self._width = 0
-        self._t_ns = np.empty(self.capacity, dtype=np.int64)
-        self._values = np.empty((self.capacity, 0))
+        self.t_ns = np.empty(self.capacity, dtype=np.int64)
+        self.values = np.empty((self.capacity, 0))
         self.n = 0
         self.rows_sent = 0
 
@@ -75,7 +75,7 @@ class ScalarBlock:
         ``share``: the entity shows the same columns as an earlier one (a group's behaviors,
         logged under every member); no storage is added and the row is filled once.
         """
-        if self.n or self._values.shape[1]:
+        if self.n or self.values.shape[1]:
             raise RuntimeError("ScalarBlock.add after finalize")
         if not names:
             raise ValueError(f"entity {path!r} needs at least one series")
@@ -96,15 +96,11 @@ class ScalarBlock:
         Callers may keep views of it (strided column views filled in place per tick); it is
         never reallocated afterwards.
         """
-        if self._values.shape[1] != self._width:
+        if self.values.shape[1] != self._width:
             if self.n:
                 raise RuntimeError("ScalarBlock.finalize after rows were written")
-            self._values = np.zeros((self.capacity, self._width))
-        return self._values
-
-    @property
-    def values(self) -> np.ndarray:
-        return self._values
+            self.values = np.zeros((self.capacity, self._width))
+        return self.values
 
     @property
     def width(self) -> int:
@@ -117,11 +113,11 @@ class ScalarBlock:
     def row(self, t_ns: int) -> np.ndarray:
         """The row for simulated time ``t_ns`` (a view into the block); the caller fills it."""
         i = self.n
-        if i == 0 and self._values.shape[1] != self._width:
+        if i == 0 and self.values.shape[1] != self._width:
             self.finalize()
-        self._t_ns[i] = t_ns
+        self.t_ns[i] = t_ns
         self.n = i + 1
-        return self._values[i]
+        return self.values[i]
 
     def log_static(self, rec: rr.RecordingStream) -> None:
         """Series names once per entity, so the viewer's legend names every line."""
@@ -133,12 +129,12 @@ class ScalarBlock:
         n = self.n
         if n == 0:
             return
-        times = [time_column(self._t_ns[:n])]
+        times = [time_column(self.t_ns[:n])]
         for s in self.series:
             rec.send_columns(
                 s.path,
                 indexes=times,
-                columns=rr.Scalars.columns(scalars=self._values[:n, s.start : s.stop]),
+                columns=rr.Scalars.columns(scalars=self.values[:n, s.start : s.stop]),
             )
         self.rows_sent += n
         self.n = 0

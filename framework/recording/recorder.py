@@ -301,19 +301,23 @@ class Recorder:
             if u.behaviors:
                 self._check_graph(u, tn)
             if u.ticks % u.stride == 0:
-                k = u.block.n
-                row = u.block.row(tn)
+                # ScalarBlock.row() inlined: this is the hottest loop of the recorder
+                block = u.block
+                k = block.n
+                block.t_ns[k] = tn
+                row = block.values[k]
+                block.n = k + 1
                 for target, live in u.arrays:
                     target[k] = live
                 for store, key, a in u.scalars:
                     row[a] = store[key]
                 if u.behaviors:
-                    ra, aa = u.raw_start, u.act_start
+                    ra = u.raw_start
                     for j, bv in enumerate(u.behaviors):
                         row[ra + j] = bv.activation_raw
-                    row[aa : aa + len(u.behaviors)] = u.acts
-                if u.block.full:
-                    u.block.flush(self.rec)
+                    row[u.act_start : u.act_start + len(u.behaviors)] = u.acts
+                if k + 1 == block.capacity:
+                    block.flush(self.rec)
             u.ticks += 1
             cost_sum[u.cost_index] += view.cost_s
             cost_cnt[u.cost_index] += 1

@@ -78,6 +78,16 @@ def rerun_executable() -> str:
     return str(path)
 
 
+def _rerun_command() -> str:
+    """How the user starts the viewer: the venv's ``rerun`` script if it is not on PATH."""
+    import shutil
+
+    script = Path(sys.executable).parent / "rerun"
+    if shutil.which("rerun") == str(script) or not script.exists():
+        return "rerun"
+    return str(script)
+
+
 def _wait_listening(port: int, proc: subprocess.Popen[bytes], timeout_s: float) -> None:
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
@@ -175,7 +185,12 @@ def open_recording(
         path.parent.mkdir(parents=True, exist_ok=True)
         targets.append(rr.FileSink(str(path)))
         sinks.rrd = path
-        sinks.messages.append(f"recording saved to {path}; open it with: rerun {path}")
+        rerun = _rerun_command()
+        sinks.messages.append(
+            f"recording saved to {path}\n  open it with: {rerun} {path}\n"
+            f"  or, without a display, in a browser on this machine: "
+            f"{rerun} --serve-web --bind {LOCALHOST} {path}"
+        )
     if serve:
         sinks.server = start_web_server()
         targets.append(rr.GrpcSink(sinks.server.grpc_url))

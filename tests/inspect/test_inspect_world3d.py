@@ -25,7 +25,10 @@ def small_model() -> mujoco.MjModel:
                 rgba=[0.1, 0.6, 0.1, 1])
     wb.add_geom(name="goal_post", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.05, 0.4, 0],
                 pos=[3.0, 0.7, 0.4])
-    trunk = wb.add_body(name="trunk", pos=[0, 0, 0.5])
+    goal = wb.add_body(name="goal", pos=[-3.0, 0.0, 0.0])  # welded to the world: static
+    goal.add_geom(name="crossbar", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.05, 0.75, 0.05],
+                  pos=[0, 0, 0.9])
+    trunk = wb.add_body(name="robot/trunk", pos=[0, 0, 0.5])
     trunk.add_freejoint()
     trunk.add_geom(name="torso", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.05, 0.08, 0.1],
                    mass=1.0)
@@ -64,7 +67,7 @@ def recorded(tmp_path_factory):
 def test_static_shapes_and_camera(recorded):
     _model, rec, _ = recorded
     assert "world/static/field" in rec and "world/static/goal_post" in rec
-    assert rec["world/bodies/trunk/torso"]["Boxes3D:half_sizes"][1][0][0] == pytest.approx(
+    assert rec["world/bodies/robot.trunk/torso"]["Boxes3D:half_sizes"][1][0][0] == pytest.approx(
         [0.05, 0.08, 0.1])
     # capsule: MuJoCo centres it, Rerun starts it at the origin; length is the full 2*half
     shank = rec["world/bodies/leg/shank"]
@@ -73,7 +76,7 @@ def test_static_shapes_and_camera(recorded):
     assert shank["Transform3D:translation"][1][0][0] == pytest.approx([0, 0, -0.1], abs=1e-6)
     assert rec["world/bodies/ball/ball"]["Ellipsoids3D:half_sizes"][1][0][0] == pytest.approx(
         [0.045] * 3)
-    eye = rec["world/bodies/trunk/eye"]
+    eye = rec["world/bodies/robot.trunk/eye"]
     focal = eye["Pinhole:image_from_camera"][1][0][0]
     # fov_y 60 degrees on a 480 px high image: f = 240 / tan(30 deg)
     assert focal[4] == pytest.approx(240 / math.tan(math.radians(30)), rel=1e-5)
@@ -81,15 +84,20 @@ def test_static_shapes_and_camera(recorded):
 
 def test_body_poses_equal_mujoco_at_the_same_times(recorded):
     _model, rec, samples = recorded
-    trunk = rec["world/bodies/trunk"]
+    trunk = rec["world/bodies/robot.trunk"]
     ball = rec["world/bodies/ball"]
     assert len(trunk["Transform3D:translation"][0]) == len(samples)
     for tn, (xpos, xquat) in samples.items():
         # Rerun stores transforms as float32: compare to 1e-6 m / 1e-6
-        assert at(trunk["Transform3D:translation"], tn)[0] == pytest.approx(xpos[1], abs=1e-6)
-        w, x, y, z = xquat[1]
+        assert at(trunk["Transform3D:translation"], tn)[0] == pytest.approx(xpos[2], abs=1e-6)
+        w, x, y, z = xquat[2]
         assert at(trunk["Transform3D:quaternion"], tn)[0] == pytest.approx([x, y, z, w], abs=1e-6)
-        assert at(ball["Transform3D:translation"], tn)[0] == pytest.approx(xpos[3], abs=1e-6)
+        assert at(ball["Transform3D:translation"], tn)[0] == pytest.approx(xpos[4], abs=1e-6)
+    # the goal is welded to the world: one static pose, no time series
+    goal = rec["world/bodies/goal"]["Transform3D:translation"]
+    assert goal[0] is None and goal[1][0][0] == pytest.approx([-3.0, 0.0, 0.0])
+    assert rec["world/bodies/goal/crossbar"]["Boxes3D:half_sizes"][1][0][0] == pytest.approx(
+        [0.05, 0.75, 0.05])
     # the ball falls under gravity, so the logged heights really change over time
     zs = [v[0][2] for v in ball["Transform3D:translation"][1]]
     assert zs[-1] < zs[0]

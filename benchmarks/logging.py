@@ -1,0 +1,151 @@
+"""``jupp bench logging [--json] [--composition FILE] [--duration S] [--repeat N]``.
+
+What Rerun logging costs: the same simulated run (MuJoCo physics, servo and sensor models, the
+whole agent hierarchy of the composition, default robots/jupp.yaml with its gait running) is
+timed with no recording, with the ``default`` detail level and with ``full`` detail, each
+written to an .rrd file as ``jupp run --rrd`` does (the recorder, per-layer timing, the 3D world,
+the file sink: everything on the measured path).
+
+Figures:
+
+- simulated seconds per wall second for each mode (best of ``--repeat`` runs, modes interleaved
+  so that load from other processes hits all of them alike), and the slowdown of each logging
+  mode against no logging (issue 5: full logging may slow a run by at most 2x);
+- file size per simulated minute for default and full: (size after the run - size of the same
+  recording with nothing run) / simulated minutes, i.e. the growth rate without the fixed part
+  (blueprint, shapes, series names), which is reported separately.
+
+Each run builds a fresh session (not timed), so every mode simulates exactly the same thing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+MODES = ("none", "default", "full")
+
+
+def _session(composition: str, seed: int, timing: bool) -> Any:
+    from sim.session import Session
+
+    session = Session(composition, seed=seed)
+    if not session.runtimes:
+        raise SystemExit(f"jupp bench logging: {composition} has no agents to run")
+    for rt in session.runtimes:
+        rt.timing = timing
+    return session
+
+
+def _recorded(session: Any, detail: str, path: Path) -> tuple[Any, Any]:
+    import rerun as rr
+
+    from framework.recording import Recorder, open_recording
+    from sim.rerun_world import MujocoWorldLog
+
+    rec = rr.RecordingStream("jupp_bench_logging")
+    world = MujocoWorldLog(session.sim.world.model, session.sim.world.data)
+    recorder = Recorder(session.runtimes[0], rec, detail=detail, world=world)
+    open_recording(rec, recorder.blueprint, rrd=path)
+    recorder.attach()
+    return recorder, rec
+
+
+def run_once(composition: str, mode: str, duration_s: float, seed: int, out: Path) -> dict:
+    """One timed run; for logging modes also the file size."""
+    from framework.recording import close_recording
+
+    session = _session(composition, seed, timing=mode != "none")
+    recorder = rec = None
+    path = out / f"{mode}.rrd"
+    t0 = time.perf_counter()
+    if mode != "none":
+        recorder, rec = _recorded(session, mode, path)
+    session.run(duration_s)
+    if recorder is not None:
+        recorder.detach()
+        close_recording(rec)
+    wall = time.perf_counter() - t0
+    res: dict[str, Any] = {"wall_s": wall, "sim_per_wall": duration_s / wall}
+    if mode != "none":
+        res["bytes"] = path.stat().st_size
+        res["rows"] = recorder.rows_logged()
+    return res
+
+
+def static_bytes(composition: str, mode: str, seed: int, out: Path) -> int:
+    """Size of a recording with nothing run: blueprint, shapes, names (the fixed part)."""
+    from framework.recording import close_recording
+
+    session = _session(composition, seed, timing=True)
+    path = out / f"static_{mode}.rrd"
+    recorder, rec = _recorded(session, mode, path)
+    recorder.detach()
+    close_recording(rec)
+    return path.stat().st_size
+
+
+def measure(composition: str, duration_s: float, repeat: int, seed: int) -> dict:
+    best: dict[str, dict] = {}
+    with tempfile.TemporaryDirectory(prefix="jupp_bench_logging_") as tmp:
+        out = Path(tmp)
+        for _ in range(repeat):
+            for mode in MODES:
+                r = run_once(composition, mode, duration_s, seed, out)
+                if mode not in best or r["wall_s"] < best[mode]["wall_s"]:
+                    best[mode] = r
+        fixed = {m: static_bytes(composition, m, seed, out) for m in MODES[1:]}
+    base = best["none"]["sim_per_wall"]
+    res: dict[str, Any] = {
+        "composition": composition,
+        "duration_s": duration_s,
+        "repeat": repeat,
+        "sim_s_per_wall_s": {m: round(best[m]["sim_per_wall"], 2) for m in MODES},
+        "slowdown_vs_none": {m: round(base / best[m]["sim_per_wall"], 3) for m in MODES[1:]},
+        "file_mb_per_sim_minute": {},
+        "file_fixed_mb": {m: round(fixed[m] / 1e6, 3) for m in fixed},
+        "file_mb": {m: round(best[m]["bytes"] / 1e6, 3) for m in MODES[1:]},
+        "agent_rows_per_sim_s": {m: round(best[m]["rows"] / duration_s, 1) for m in MODES[1:]},
+    }
+    for m in MODES[1:]:
+        growth = (best[m]["bytes"] - fixed[m]) / (duration_s / 60.0)
+        res["file_mb_per_sim_minute"][m] = round(growth / 1e6, 2)
+    res["full_within_2x"] = res["slowdown_vs_none"]["full"] <= 2.0
+    return res
+
+
+def _default_composition() -> str:
+    root = Path(__file__).resolve().parent.parent
+    return os.path.relpath(root / "robots" / "jupp.yaml")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="jupp bench logging", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--json", action="store_true", help="print the figures as JSON")
+    ap.add_argument("--composition", default=None,
+                    help="composition to run (default robots/jupp.yaml)")
+    ap.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per mode; the best counts")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    comp = args.composition or _default_composition()
+    res = measure(comp, args.duration, max(1, args.repeat), args.seed)
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return 0
+    sp, sl = res["sim_s_per_wall_s"], res["slowdown_vs_none"]
+    print(f"jupp bench logging: {comp}, {args.duration:g} s simulated, best of {res['repeat']}")
+    print(f"  no logging      {sp['none']:7.2f} sim s / wall s")
+    for m in MODES[1:]:
+        print(f"  {m:<8} detail {sp[m]:7.2f} sim s / wall s  ({sl[m]:.2f}x slower), "
+              f"{res['file_mb_per_sim_minute'][m]:.2f} MB per simulated minute "
+              f"(+{res['file_fixed_mb'][m]:.2f} MB fixed), "
+              f"{res['agent_rows_per_sim_s'][m]:.0f} agent rows / sim s")
+    verdict = "within" if res["full_within_2x"] else "NOT within"
+    print(f"  full logging is {verdict} the 2x budget ({sl['full']:.2f}x)")
+    return 0
