@@ -257,3 +257,24 @@ def test_registered_sections_are_validated_and_unknown_keys_rejected(tmp_path):
         registry.SECTIONS.remove("run.physics")
     with pytest.raises(ConfigError, match=r"run\.physics: expected no physics options"):
         load_composition(c, entry_points=False)
+
+
+def test_extends_chain_and_disabled_subtree(tmp_path):
+    write(tmp_path, "a.yaml", BASE)
+    write(tmp_path, "b.yaml", """
+        extends: a.yaml
+        agents: {robot: {behaviors: {walk: {params: {value: 5.0}}}}}
+    """)
+    c = write(tmp_path, "c.yaml", """
+        extends: b.yaml
+        agents:
+          robot:
+            behaviors: {search: !delete}
+            children: {leg: {enabled: false}}
+    """)
+    comp = load_composition(c, entry_points=False)
+    rt = runtime(comp)
+    assert list(rt.agents) == ["robot", "arm"]
+    assert [b.name for b in rt.agents["robot"].layer.behaviors] == ["walk"]
+    rt.step()
+    assert rt.agents["robot"].actuators["out"] == 5.0
