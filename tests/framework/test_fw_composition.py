@@ -269,7 +269,8 @@ def test_extends_chain_and_disabled_subtree(tmp_path):
         extends: b.yaml
         agents:
           robot:
-            behaviors: {search: !delete}
+            behaviors:
+              search: !delete
             children: {leg: {enabled: false}}
     """)
     comp = load_composition(c, entry_points=False)
