@@ -14,9 +14,12 @@ Modelling choices:
   torque) carry the servo torque that :mod:`sim.servo` computes; the motor's back-EMF is joint
   damping (stall torque / no-load speed), which MuJoCo integrates implicitly and which is what
   limits the speed; the gearbox adds armature (reflected rotor inertia) and friction loss.
-- The robot is placed so that its lowest point touches the carpet at the zero pose; geoms of one
-  robot that touch each other at the zero pose (hip blocks inside the pelvis) are excluded from
-  colliding, everything else (foot against foot, arm against leg, robot against robot) collides.
+- The robot is placed so that its lowest point touches the carpet at the zero pose. Self
+  collisions: geoms of one robot that touch each other at the zero pose, and bodies at most three
+  joints apart in the tree (the servo blocks of the 3-DOF hip around the pelvis hub, shoulder
+  blocks and arms against the chest), are one compact servo assembly on the real robot and are
+  excluded (H5: otherwise the pelvis box stops the hip at ~37 deg of its 110 deg range); the legs
+  collide with each other, the thighs with the chest, robots with robots.
 - Model height and mass are checked against the robot file's stated totals (±2 %).
 """
 
