@@ -1,0 +1,171 @@
+"""``jupp run`` end to end on the simulated Jupp: recording, errors, localhost-only serving.
+
+The robot file's own hierarchy (robots/jupp.yaml: robot -> trunk -> legs, arms -> 19 joints,
+gait running) is recorded for half a second of simulated time in MuJoCo and read back; values
+are compared with the framework's snapshots and the 3D poses with MuJoCo's at the same times.
+"""
+
+from __future__ import annotations
+
+import socket
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rerun as rr
+from inspect_rrd import at, blueprint_strings, read_recording
+
+from framework.recording import Recorder, close_recording, open_recording
+from framework.recording.paths import t_ns
+from framework.recording.sinks import start_web_server
+from jupp.run import main as run_main
+
+ROOT = Path(__file__).resolve().parents[2]
+JUPP = str(ROOT / "robots" / "jupp.yaml")
+
+
+@pytest.fixture(scope="module")
+def jupp_recording(tmp_path_factory):
+    from sim.rerun_world import MujocoWorldLog
+    from sim.session import Session
+
+    session = Session(JUPP, seed=0)
+    rt = session.runtimes[0]
+    rt.timing = True
+    ups = rt.scheduler.units_per_s
+    world = session.sim.world
+    snaps: dict = {}
+    poses: dict = {}
+    pelvis = world.model.body("jupp/pelvis").id
+
+    def keep(inst) -> None:
+        tn = t_ns(Fraction(inst.tick, ups))
+        for v in inst.layers:
+            snaps[(v.path, tn)] = r = v.record()
+            for i, m in enumerate(v.members):  # group members: (the group's record, row)
+                snaps[(m, tn)] = (r, i)
+        poses[tn] = world.data.xpos[pelvis].copy()
+
+    rt.add_observer(keep)
+    rec = rr.RecordingStream("jupp_test_run")
+    recorder = Recorder(rt, rec, detail="default", world=MujocoWorldLog(world.model, world.data))
+    path = tmp_path_factory.mktemp("jupp") / "jupp.rrd"
+    open_recording(rec, recorder.blueprint, rrd=path)
+    recorder.attach()
+    session.run(0.5)
+    recorder.detach()
+    close_recording(rec)
+    return snaps, poses, read_recording(path), path
+
+
+def test_jupp_entities_and_layers(jupp_recording):
+    _, _, rec, path = jupp_recording
+    for a in ("jupp", "jupp/trunk", "jupp/trunk/left_leg", "jupp/trunk/left_leg/left_knee",
+              "jupp/trunk/imu", "jupp/camera", "jupp/trunk/trunk_pitch"):
+        assert f"agents/{a}/sensors" in rec or f"agents/{a}/actuators" in rec, a
+    assert "agents/jupp/trunk/activation" in rec
+    assert "world/bodies/jupp.pelvis" in rec and "world/bodies/jupp.pelvis/jupp.pelvis" in rec
+    names = rec["agents/jupp/trunk/left_leg/actuators"]["SeriesLines:names"][1][0]
+    assert names[:6] == ["leg_angle[0]", "leg_angle[1]", "leg_angle[2]", "foot_angle[0]",
+                         "foot_angle[1]", "leg_extension"]
+    assert "joint_target[left_knee]" in names
+    tabs = blueprint_strings(path, "ContainerBlueprint:display_name")
+    assert {"overview", "robot", "body part", "joint"} <= set(tabs)
+    # body-part tab: one column per body part, named after it
+    assert {"trunk", "left_leg", "right_leg", "left_arm", "right_arm"} <= set(tabs)
+
+
+def test_jupp_values_equal_snapshots(jupp_recording):
+    snaps, poses, rec, _ = jupp_recording
+    legs = rec["agents/jupp/trunk/left_leg/actuators"]["Scalars:scalars"]
+    knee = rec["agents/jupp/trunk/left_leg/left_knee/sensors"]
+    knee_names = knee["SeriesLines:names"][1][0]
+    compared = 0
+    for tn in legs[0]:
+        snap = snaps[("jupp/trunk/left_leg", int(tn))]["actuators"]
+        want = np.concatenate([np.ravel(snap[k]) for k in snap]).astype(float).tolist()
+        assert at(legs, int(tn)) == want
+        compared += 1
+    assert compared == 21  # 83.3 Hz every 2nd tick in [0, 0.5) s
+    for tn in knee["Scalars:scalars"][0]:
+        group, i = snaps[("left_knee", int(tn))]
+        want = [float(np.asarray(group["sensors"][n.split("[")[0]])[i]) for n in knee_names]
+        assert at(knee["Scalars:scalars"], int(tn)) == want
+    body = rec["world/bodies/jupp.pelvis"]["Transform3D:translation"]
+    assert len(body[0]) >= 12  # 25 Hz over 0.5 s
+    for tn in body[0]:
+        assert at(body, int(tn))[0] == pytest.approx(poses[int(tn)], abs=1e-6)
+
+
+def test_run_records_and_says_how_to_open(tmp_path, capsys):
+    out = tmp_path / "out" / "r.rrd"
+    assert run_main([JUPP, "--duration", "0.3", "--rrd", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert f"recording saved to {out}" in text and "open it with:" in text
+    assert "--serve-web --bind 127.0.0.1" in text
+    assert "simulated 0.300 s" in text
+    rec = read_recording(out)
+    assert "agents/jupp/trunk/actuators" in rec and "log" in rec
+
+
+def test_missing_demo_is_a_clear_error(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert run_main(["demos/striker.yaml", "--rrd", "out/striker.rrd"]) == 2
+    err = capsys.readouterr().err
+    assert "'demos/striker.yaml' does not exist" in err and "issue 6" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_viewer_without_display_says_so(monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert run_main([JUPP, "--viewer", "--duration", "0.1"]) == 2
+    err = capsys.readouterr().err
+    assert "no display" in err and "--rrd" in err and "--serve" in err
+
+
+def test_bad_arguments(capsys):
+    assert run_main([JUPP, "--duration", "0"]) == 2
+    with pytest.raises(SystemExit):
+        run_main([JUPP, "--detail", "everything"])
+
+
+def _listening_addresses(port: int) -> set[str]:
+    """Local addresses with a LISTEN socket on ``port`` (Linux /proc/net/tcp, tcp6)."""
+    found = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            local, state = line.split()[1], line.split()[3]
+            addr, p = local.split(":")
+            if int(p, 16) == port and state == "0A":
+                found.add(addr)
+    return found
+
+
+def test_serve_binds_localhost_only():
+    server = start_web_server(grpc_port=0, web_port=0)
+    try:
+        for port in (server.grpc_port, server.web_port):
+            assert _listening_addresses(port) == {"0100007F"}, port  # 127.0.0.1, nothing else
+        assert server.web_url.startswith(f"http://127.0.0.1:{server.web_port}/")
+        rec = rr.RecordingStream("jupp_test_serve")
+        rec.set_sinks(rr.GrpcSink(server.grpc_url))
+        rec.log("x", rr.TextLog("hello"))
+        rec.flush()
+        rec.disconnect()
+        with socket.create_connection(("127.0.0.1", server.web_port), timeout=5):
+            pass
+    finally:
+        server.stop()
+    assert server.proc.poll() is not None
+
+
+def test_run_serve_prints_the_address(capsys):
+    assert run_main([JUPP, "--duration", "0.1", "--serve", "--serve-seconds", "0"]) == 0
+    text = capsys.readouterr().out
+    assert "web viewer (localhost only): http://127.0.0.1:" in text
