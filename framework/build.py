@@ -42,7 +42,7 @@ if TYPE_CHECKING:
     from framework.runtime import Runtime
 
 
-@dataclass
+@dataclass(eq=False)  # identity: nodes are compared and looked up as tree positions
 class Node:
     """One YAML agent during the build."""
 
@@ -56,6 +56,7 @@ class Node:
     layer: Layer | None = None
     sensor_specs: dict[str, ValueSpec] = field(default_factory=dict)
     actuator_specs: dict[str, ActuatorSpec] = field(default_factory=dict)
+    post_act: list[Callable[[], None]] = field(default_factory=list)  # config copies to groups
 
 
 class Builder(Wiring):
@@ -273,7 +274,7 @@ class Builder(Wiring):
         else:
             node = owner
             agent = node.agent
-            post = getattr(node, "layer_post_act", [])
+            post = node.post_act
         layer = Layer(agent)
         agent.layer = layer
         layer.on_error = self.rt.on_error

@@ -181,11 +181,13 @@ class Wiring:
                 ]
                 src = pa.actuators[cname]  # type: ignore[union-attr]
                 if spec.per_child:
-                    if src.shape[1:] != dst.shape[1:]:
+                    if src.shape[1:] != dst.shape[1:] or src.dtype != dst.dtype:
+                        want = cls.config_spec[cname]
                         self.fail(
                             (*pnode.path, "actuators", cname),
-                            f"per-child shape {list(dst.shape[1:])}",
-                            str(list(src.shape[1:])),
+                            f"per-child shape {list(want.shape)} and dtype {want.dtype} (what "
+                            f"{cls.kind_name!r} reads)",
+                            f"shape {list(spec.shape)} and dtype {spec.dtype}",
                         )
                         continue
                     contiguous = rows == list(range(rows[0], rows[0] + len(rows)))
@@ -197,11 +199,19 @@ class Wiring:
                     r, c = np.array(rows), np.array(child_idx)
                     copy = _copier(dst, r, pa.actuators, cname, c)
                 else:
+                    if tuple(spec.shape) != dst.shape[1:]:
+                        want = cls.config_spec[cname]
+                        self.fail(
+                            (*pnode.path, "actuators", cname),
+                            f"shape {list(want.shape)} (what {cls.kind_name!r} reads), or "
+                            "per_child: true",
+                            f"shape {list(spec.shape)}",
+                        )
+                        continue
                     r = np.array(rows)
                     copy = _copier(dst, r, pa.actuators, cname, None)  # type: ignore[arg-type]
-                copy()
-                pnode.layer_post_act = getattr(pnode, "layer_post_act", [])  # type: ignore[attr-defined]
-                pnode.layer_post_act.append(copy)  # type: ignore[attr-defined]
+                copy()  # the initial values
+                pnode.post_act.append(copy)  # after every act phase of the parent
 
     def _sensors(self, node: Node, agent: Agent, layer: Layer) -> None:
         fn_decls = {n: s for n, s in node.decl.sensors.items() if s.function}

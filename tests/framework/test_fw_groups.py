@@ -182,3 +182,24 @@ def test_parent_without_config_actuator_is_an_error(tmp_path):
     """)
     with pytest.raises(ConfigError, match=r"agents\.body\.actuators: expected an actuator 'q'"):
         runtime(comp, ("j",))
+
+
+@pytest.mark.parametrize(("decl", "message"), [
+    ("q: {per_child: true, dtype: int, arbitration: priority}",
+     r"agents\.body\.actuators\.q: expected per-child shape \[\] and dtype float"),
+    ("q: {shape: [2]}", r"agents\.body\.actuators\.q: expected shape \[\] .*found shape \[2\]"),
+])
+def test_parent_config_actuator_must_match_what_members_read(tmp_path, decl, message):
+    comp = compose(tmp_path, f"""
+        agents:
+          body:
+            kind: t_node
+            period_s: 0.01
+            actuators:
+              {decl}
+              gain: {{}}
+            children:
+              j: {{kind: t_joint, rate_hz: 180, params: {{joint: j}}}}
+    """)
+    with pytest.raises(ConfigError, match=message):
+        runtime(comp, ("j",))
