@@ -6,6 +6,9 @@ the layer calls ``resolve()``, which stores the arbitrated value into the layer'
 and clears the port. A port nobody wrote leaves the value unchanged (an actuator keeps its last
 value).
 
+Writes made with activation 0 (from ``on_deactivate``) weigh nothing in a weighted mean; if
+every write of a tick has weight 0, the first one is taken.
+
 Exactness: a single write is stored as written (no ``a * v / a`` rounding), so a layer with one
 writer per actuator passes values through bit for bit. The hot path allocates nothing: scalars
 are accumulated as Python floats, arrays in preallocated buffers.
@@ -41,7 +44,8 @@ class WeightedScalarPort:
     def resolve(self) -> None:
         n = self.n
         if n:
-            self.values[self.name] = self.first if n == 1 else self.swv / self.sw
+            # all writers at activation 0 (writes from on_deactivate): the first write
+            self.values[self.name] = self.first if n == 1 or self.sw <= 0.0 else self.swv / self.sw
             self.n = 0
 
 
@@ -72,7 +76,7 @@ class WeightedArrayPort:
     def resolve(self) -> None:
         n = self.n
         if n:
-            if n == 1:
+            if n == 1 or self.sw <= 0.0:
                 self.target[...] = self.first
             else:
                 np.divide(self.acc, self.sw, out=self.target)

@@ -218,3 +218,31 @@ class BadWrite(Behavior):
 
     def execute(self) -> None:
         self.write("nope", 1.0)
+
+
+@register_behavior("t_reset_on_exit")
+class ResetOnExit(Behavior):
+    """Writes 1.0 while active and -1.0 from on_deactivate (activation 0 then)."""
+
+    writes = ("out",)
+
+    def activation(self) -> float:
+        return 1.0 if self.t < 0.015 else 0.0
+
+    def execute(self) -> None:
+        self.write("out", 1.0)
+
+    def on_deactivate(self) -> None:
+        self.write("out", -1.0)
+
+
+def test_writes_from_on_deactivate_weigh_nothing_unless_alone(tmp_path):
+    rt = one_layer(tmp_path, "              r: {type: t_reset_on_exit}")
+    rt.run(0.03)
+    assert rt.agents["a"].actuators["out"] == -1.0  # alone at 0.02: taken
+    rt = one_layer(tmp_path, """
+              r: {type: t_reset_on_exit}
+              c: {type: t_const, params: {a: 0.5, value: 3.0}}
+    """)
+    rt.run(0.03)
+    assert rt.agents["a"].actuators["out"] == 3.0  # beside an active writer: weight 0
