@@ -340,28 +340,29 @@ agents:
 
 world:
   field:
-    # RoboCup Humanoid League KidSize field, rules of 2008-2009 (6 m x 4 m carpet area inside the
-    # lines, coloured goals 1.5 m wide, 0.9 m crossbar, 0.5 m deep, orange tennis ball); figures of
-    # the 2009 goals and ball as summarised in IEEE Xplore document 5420187, field size as recalled
-    # from the 2008/2009 rules. Jupp itself played the smaller 2005 field; see sim/world.py.
+    # RoboCup Humanoid League KidSize field with coloured goals (rules 2008-2009). Goals (1.5 m
+    # wide, 0.9 m crossbar, 0.5 m deep, 0.4 m walls, yellow and blue) and ball (standard orange
+    # tennis ball) as the 2009 KidSize rules are summarised in IEEE Xplore document 5420187; the
+    # 6 m x 4 m field inside the lines is the 2008/2009 figure as recalled, not verified against
+    # the rule book. Jupp's own 2005 field was smaller.
     source: RoboCup Humanoid League rules 2009, KidSize
-    length: 6 m
-    width: 4 m
+    length: 6 m             # rules 2009 (as recalled)
+    width: 4 m              # rules 2009 (as recalled)
     border: 0.7 m           # chosen: carpet beyond the lines
-    line_width: 5 cm
-    center_circle_diameter: 1.2 m
+    line_width: 5 cm        # chosen: typical painted line
+    center_circle_diameter: 1.2 m   # chosen: scaled from the FIFA field
     carpet:
       friction: 1.0                  # chosen: felt-like carpet against a carbon sole
       contact_time_constant: 20 ms   # chosen: compliant carpet (a few mm of sink)
       contact_damping_ratio: 1.0     # chosen: critically damped, no bounce
   goals:
-    width: 1.5 m
-    height: 0.9 m
-    depth: 0.5 m
-    post_diameter: 10 cm
-    wall_height: 0.4 m
+    width: 1.5 m            # rules 2009 (IEEE 5420187)
+    height: 0.9 m           # rules 2009: crossbar height
+    depth: 0.5 m            # rules 2009
+    post_diameter: 10 cm    # chosen
+    wall_height: 0.4 m      # rules 2009: goal wall
   ball:
-    radius: 3.3 cm          # rules: standard orange tennis ball (6.5-6.9 cm)
+    radius: 3.3 cm          # rules 2009: standard orange tennis ball (ITF: 6.54-6.86 cm diameter)
     mass: 57 g              # ITF tennis ball 56-59.4 g
     pos: 0.5 0 m            # chosen: half a metre in front of the robot
     rolling_friction: 1.5 mm   # chosen: a ball rolled at 1 m/s stops after about 2.2 m on carpet
@@ -376,5 +377,5 @@ run:
   seed: 0
   physics:
     rate: 900 Hz            # chosen: 3 steps per 300 Hz servo tick, 5 per 180 Hz board cycle
-    integrator: implicitfast
-    solver_iterations: 50
+    integrator: implicitfast   # chosen: implicit joint damping (back-EMF) stays stable
+    solver_iterations: 50      # chosen: MuJoCo's default

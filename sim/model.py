@@ -196,13 +196,12 @@ def _add_robot(spec: mujoco.MjSpec, section: RobotSection, inst: RobotInstance) 
         gyro_site = p + "imu"
     cam = sens.camera
     body_of[cam.segment].add_site(name=p + "camera", pos=cam.pos)
-    # MuJoCo cameras look along their -z with +y up: rotate so -z points forward (+x), pitched
-    # down by `cam.pitch` (negative pitch = looking down).
-    qa = np.zeros(4)
-    mujoco.mju_euler2Quat(qa, np.array([math.pi / 2, -math.pi / 2, 0.0]), "XYZ")
-    qp = np.array([math.cos(-cam.pitch / 2), 0.0, math.sin(-cam.pitch / 2), 0.0])
+    # MuJoCo cameras look along their -z with +y up and +x to the right: in the segment frame
+    # the view is (cos p, 0, sin p) (p = pitch, < 0 looks down), up (-sin p, 0, cos p), right -y.
+    cp, sp = math.cos(cam.pitch), math.sin(cam.pitch)
+    rot = np.array([[0.0, -sp, -cp], [-1.0, 0.0, 0.0], [0.0, cp, -sp]])  # columns x, y, z
     qc = np.zeros(4)
-    mujoco.mju_mulQuat(qc, qp, qa)
+    mujoco.mju_mat2Quat(qc, rot.flatten())
     body_of[cam.segment].add_camera(
         name=p + "camera", pos=cam.pos, quat=qc, fovy=math.degrees(cam.fov[1])
     )

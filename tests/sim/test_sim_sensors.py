@@ -170,3 +170,18 @@ def test_camera_noise_and_detection_rate():
     assert seen / frames == pytest.approx(0.95, abs=0.04)
     assert np.mean(dist) == pytest.approx(1.0 - 0.045, rel=0.02)
     assert np.std(dist) / np.mean(dist) == pytest.approx(0.10, rel=0.2)
+
+
+def test_mujoco_camera_looks_where_the_perception_model_looks():
+    # the model's camera (MuJoCo viewer, Rerun frustum) and the perception model share one axis
+    import mujoco
+
+    world, _ = make_world()
+    m, d = world.model, world.data
+    cid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, "jupp/camera")
+    R = d.cam_xmat[cid].reshape(3, 3)
+    pitch = robot_section().sensors.camera.pitch
+    trunk = d.xmat[m.body("jupp/trunk").id].reshape(3, 3)
+    expected = trunk @ np.array([math.cos(pitch), 0.0, math.sin(pitch)])
+    np.testing.assert_allclose(-R[:, 2], expected, atol=1e-9)  # MuJoCo cameras look along -z
+    assert m.cam_fovy[cid] == pytest.approx(150.0)  # the vertical field of view, degrees
