@@ -152,3 +152,25 @@ def test_framework_imports_no_simulator_and_no_robot_packages():
         "assert not bad, bad\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_steady_state_ticks_do_not_accumulate_memory():
+    """Over 2 simulated s of the bench hierarchy (~1300 layer ticks) the net allocation is
+    a few small ints, not per-tick objects."""
+    import gc
+    import tracemalloc
+
+    from benchmarks.framework import build
+
+    rt = build()
+    rt.run(0.5)
+    gc.collect()
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        rt.run(2.0)
+        gc.collect()
+        after = tracemalloc.get_traced_memory()[0]
+    finally:
+        tracemalloc.stop()
+    assert after - before < 4096
