@@ -238,6 +238,12 @@ class Joints(AgentGroup):
         if relax.any():
             np.copyto(self._out, self.sensors["pos_rad"], where=relax)
         self.sensors["target_rad"][:] = self._out
+        # (H5) several joint groups (the trunk joint ticks in its own group) share the
+        # backend's target vector: start from its current targets, so one group's write does
+        # not reset the other groups' joints to their stale values.
+        cur = getattr(self.backend, "targets", None)
+        if cur is not None:
+            self._full[:] = cur
         self._full[self.idx] = self._out
         self.backend.write_joint_targets(self._full)
         if (relax != self._relax_prev).any():

@@ -73,12 +73,12 @@ _STAND_UP = [
 # settle in the squat, stand up.
 GETUP_BACK_MOTION = _motion("getup_back", [
     (0.80, _first(dict(trunk_pitch=90, hip_pitch=90, shoulder_pitch=45))),
-    (0.76, dict(trunk_pitch=-10.6, hip_pitch=70.5, knee=-146.6, ankle_pitch=56.2,
-                shoulder_pitch=-59.4)),
-    (0.37, dict(trunk_pitch=53.7, hip_pitch=102.7, knee=-150.0, ankle_pitch=50.3,
-                shoulder_pitch=-58.4)),
-    (0.20, dict(trunk_pitch=18.3, hip_pitch=110.0, knee=-150.0, ankle_pitch=37.4,
-                shoulder_pitch=98.6)),
+    (0.84, dict(trunk_pitch=-5.6, hip_pitch=78.2, knee=-150.0, ankle_pitch=44.4,
+                shoulder_pitch=-54.6)),
+    (0.43, dict(trunk_pitch=38.6, hip_pitch=94.2, knee=-150.0, ankle_pitch=35.1,
+                shoulder_pitch=-43.0)),
+    (0.52, dict(trunk_pitch=27.1, hip_pitch=102.3, knee=-150.0, ankle_pitch=52.5,
+                shoulder_pitch=115.2)),
     *_STAND_UP,
 ])
 
