@@ -29,17 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from behaviors.gait_equations import (
-    LEG_SIGN,
-    GaitConstants,
-    arm_trajectories,
-    leg_phases,
-    leg_trajectories,
-    limit_amplitudes,
-    swing_amplitudes,
-    trunk_phase,
-    velocity_of,
-)
+from behaviors.gait_equations import GaitConstants, limit_amplitudes, swing_amplitudes
+from behaviors.gait_tick import body_targets
 
 
 @dataclass(frozen=True)
@@ -65,7 +56,7 @@ class GaitEngine:
     def __init__(self, c: GaitConstants, ramp: RampLimits | None = None):
         self.c = c
         self.ramp = ramp or RampLimits()
-        self._rate = np.array([self.ramp.ramp_r, self.ramp.ramp_p, self.ramp.ramp_y])
+        self._rate_list = (self.ramp.ramp_r, self.ramp.ramp_p, self.ramp.ramp_y)
         self.legs = np.zeros((2, 6))
         self.arms = np.zeros((2, 3))
         self.trunk_pitch = 0.0
@@ -78,7 +69,6 @@ class GaitEngine:
         self._start_legs = np.zeros((2, 6))
         self._start_arms = np.zeros((2, 3))
         self._start_trunk = 0.0
-        self._step = np.zeros(3)
 
     def start(self, legs: np.ndarray | None = None, arms: np.ndarray | None = None,
               trunk_pitch: float = 0.0) -> None:
@@ -98,11 +88,11 @@ class GaitEngine:
         """
         c = self.c
         swing_amplitudes(v_robot, c, out=self.a_target)
-        np.subtract(self.a_target, self.a, out=self._step)
-        lim = self._rate * dt_s
-        np.clip(self._step, -lim, lim, out=self._step)
-        self.a += self._step
-        limit_amplitudes(self.a, c, out=self.a)
+        a, target, rate = self.a, self.a_target, self._rate_list
+        for i in (0, 1, 2):  # per-axis rate limit (plain floats: three values per tick)
+            lim = rate[i] * dt_s
+            a[i] += min(max(target[i] - a[i], -lim), lim)
+        limit_amplitudes(a, c, out=a)
 
         # weight 0 at the first tick after start(), 1 after fade_s: a raised cosine
         x = self._fade_t / self.ramp.fade_s if self.ramp.fade_s > 0 else 1.0
@@ -110,15 +100,11 @@ class GaitEngine:
         self.fade = f
         self._fade_t = min(self._fade_t + dt_s, self.ramp.fade_s)
 
-        phi = float(trunk_phase(t_s, c.psi, self.ramp.phi0))
+        # the central clock, phi_Trunk = piCut(phi_0 + pi psi t) (paper-notes item 1)
+        phi = (self.ramp.phi0 + math.pi * c.psi * t_s + math.pi) % (2.0 * math.pi) - math.pi
         self.phi_trunk = phi
-        phis = leg_phases(phi)
-        leg, foot, gamma = leg_trajectories(phis, self.a, c, LEG_SIGN)
         legs = self.legs
-        legs[:, 0:3] = leg
-        legs[:, 3:5] = foot
-        legs[:, 5] = gamma
-        self.arms[...] = arm_trajectories(phis, self.a, c)
+        body_targets(phi, self.a, c, legs, self.arms)
         trunk = c.trunk_pitch_0
         if f < 1.0:
             legs *= f
@@ -127,5 +113,8 @@ class GaitEngine:
             self.arms += (1.0 - f) * self._start_arms
             trunk = f * trunk + (1.0 - f) * self._start_trunk
         self.trunk_pitch = trunk
-        self.velocity[...] = velocity_of(self.a, c)
-        self.velocity *= f
+        scale = c.psi * c.leg_length_m * f
+        vel = self.velocity
+        vel[0] = scale * math.sin(a[0])  # inverse of eqs (3)-(4), see velocity_of
+        vel[1] = scale * math.sin(a[1])
+        vel[2] = c.psi * a[2] * f
