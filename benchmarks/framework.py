@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import tempfile
 import time
 from pathlib import Path
@@ -261,23 +262,38 @@ def composition_yaml() -> str:
     return "\n".join(lines) + "\n"
 
 
-def build(timing: bool = False):
+@register_behavior("bench_noop")
+class Noop(Behavior):
+    """Does nothing: the ``noop`` variant measures the framework without behavior work."""
+
+
+def noop_yaml() -> str:
+    """The same hierarchy, sensors and inhibitions with every behavior a no-op."""
+    return re.sub(r"type: bench_\w+(, params: \{[^}]*\})?", "type: bench_noop", composition_yaml())
+
+
+def build(timing: bool = False, noop: bool = False):
     from framework.composition import load_composition
     from framework.runtime import Runtime
 
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "bench_framework.yaml"
-        path.write_text(composition_yaml())
+        path.write_text(noop_yaml() if noop else composition_yaml())
         comp = load_composition(path, entry_points=False)
     return Runtime(comp, KinematicBackend(JOINTS), timing=timing)
 
 
-VARIANTS = {"plain": {}, "observer": {"observer": True}, "timing": {"timing": True}}
+VARIANTS = {
+    "plain": {},
+    "observer": {"observer": True},
+    "timing": {"timing": True},
+    "noop": {"noop": True},
+}
 
 
-def run_once(sim_s: float, observer: bool = False, timing: bool = False):
+def run_once(sim_s: float, observer: bool = False, timing: bool = False, noop: bool = False):
     """One run; returns (wall s, cpu s, runtime)."""
-    rt = build(timing=timing)
+    rt = build(timing=timing, noop=noop)
     if observer:
         seen = [0]
 
@@ -375,6 +391,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:<10}" + "".join(f"{c:>15}" for c in cells))
     ticks = ", ".join(f"{k} {v}" for k, v in rows["plain"]["ticks"].items())
     print(f"ticks per run: {ticks}")
+    plain = rows["plain"]
+    if plain["wall_s"] > 1.25 * plain["cpu_s"]:
+        print(
+            f"note: wall time was {plain['wall_s'] / plain['cpu_s']:.1f}x cpu time: other "
+            "processes competed for the core; sim s/cpu s is the framework's one-core cost"
+        )
     verdict = "PASS" if result["pass"] else "FAIL"
     print(f"target >= {target:g} simulated s per wall s (plain): {verdict}")
     return 0
