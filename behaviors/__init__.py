@@ -6,6 +6,5 @@ Soccer: perception.py (robot-layer percepts), soccer.py (skills), motions/ (kick
 scenario.py (pushes and ball placement for demos and tests).
 """
 
-from behaviors import gait, stand  # noqa: F401  (registration side effects)
-from behaviors import perception, scenario, soccer  # noqa: F401  (soccer skills, issue 6)
+from behaviors import gait, perception, scenario, soccer, stand  # noqa: F401  (registration side effects)  # noqa: F401  (soccer skills, issue 6)
 from behaviors.motions import whole_body  # noqa: F401  (kicks, get-ups)
