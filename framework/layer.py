@@ -21,6 +21,10 @@ Act phase (``Layer.act``), run top-down:
 5. copies into children's gathered configs (group members whose parent's actuator could not be
    shared zero-copy).
 
+Faults: with ``on_error: raise`` any exception stops the run. With ``log`` a raising behavior
+is logged and disabled (what it inhibited is released), a raising agent hook is logged (first
+time, then every 100th) and the tick goes on with that agent's values of the previous tick.
+
 Everything a tick touches is precomputed at build time (lists of behaviors, ports, feeds,
 bound methods); the tick itself allocates nothing beyond what behaviors do.
 """
@@ -63,6 +67,7 @@ class Layer:
             tuple[Behavior, tuple[Behavior, ...], tuple[float, float] | None, bool]
         ] = []
         self.disabled: set[str] = set()
+        self.hook_errors: dict[str, int] = {}
 
     def finalize(self) -> None:
         """Freeze the per-tick plan (call after behaviors, ports and feeds are all added).
@@ -89,7 +94,12 @@ class Layer:
         agent = self.agent
         agent.t = t_s
         if self.sense_hook is not None:
-            self.sense_hook()
+            try:
+                self.sense_hook()
+            except Exception as exc:
+                if self.on_error == "raise":
+                    raise
+                self._hook_failed("sense", exc)
         for update in self.aggregated:
             update()
         for update in self.functions:
@@ -147,7 +157,12 @@ class Layer:
         for resolve in self._resolve:
             resolve()
         if self.actuate_hook is not None:
-            self.actuate_hook()
+            try:
+                self.actuate_hook()
+            except Exception as exc:
+                if self.on_error == "raise":
+                    raise
+                self._hook_failed("actuate", exc)
         for copy in self.post_act:
             copy()
 
@@ -165,6 +180,19 @@ class Layer:
         b.running = b.executed = False
         self.finalize()  # rebind the plan to the replaced activation
         b.log("error", f"{type(exc).__name__}: {exc} (at {where}); behavior disabled")
+
+    def _hook_failed(self, hook: str, exc: Exception) -> None:
+        """on_error=log: an agent hook raised; log the first time and every 100th, go on (the
+        agent's own sensors or outputs keep their previous values for this tick)."""
+        n = self.hook_errors.get(hook, 0) + 1
+        self.hook_errors[hook] = n
+        if n == 1 or n % 100 == 0:
+            tb = traceback.extract_tb(exc.__traceback__)
+            where = f"{tb[-1].filename}:{tb[-1].lineno}" if tb else "?"
+            self.agent.log(
+                "error",
+                f"{hook}() raised {type(exc).__name__}: {exc} (at {where}); {n} time(s) so far",
+            )
 
     def tick_timed(self, t_s: float, phase: str) -> None:
         """Sense or act with wall-time accounting into ``cost_s`` (introspection)."""

@@ -246,3 +246,26 @@ def test_writes_from_on_deactivate_weigh_nothing_unless_alone(tmp_path):
     """)
     rt.run(0.03)
     assert rt.agents["a"].actuators["out"] == 3.0  # beside an active writer: weight 0
+
+
+def test_agent_hook_errors_are_contained_with_on_error_log(tmp_path):
+    from framework import Agent, register_agent_kind
+
+    @register_agent_kind("t_flaky")
+    class Flaky(Agent):
+        def actuate(self) -> None:
+            raise ValueError("ik out of reach")
+
+    try:
+        comp = compose(tmp_path, "agents: {a: {kind: t_flaky, period_s: 0.001}}")
+        rt = runtime(comp, on_error="log")
+        rt.run(0.25)
+        errors = rt.events.of(level="error")
+        assert [e.t_s for e in errors] == pytest.approx([0.0, 0.099, 0.199])
+        assert "actuate() raised ValueError: ik out of reach" in errors[0].text
+        with pytest.raises(ValueError):
+            runtime(comp).step()
+    finally:
+        from framework import registry
+
+        registry.AGENT_KINDS.remove("t_flaky")
