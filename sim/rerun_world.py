@@ -41,7 +41,7 @@ _CAM = mujoco.mjtObj.mjOBJ_CAMERA
 _INFINITE_PLANE_HALF_M = 5.0
 # Where the camera frustum's far plane is drawn (chosen: long enough to see it, short enough to
 # not cover the field).
-_FRUSTUM_DISTANCE_M = 0.4
+_FRUSTUM_DISTANCE_M = 0.15
 
 
 def _name(model: mujoco.MjModel, obj: mujoco.mjtObj, i: int, prefix: str) -> str:
@@ -137,12 +137,27 @@ class MujocoWorldLog:
             if moving and moving == list(range(moving[0], moving[-1] + 1)) else None
         )
         self.body_paths = [f"{WORLD}/bodies/{_name(model, _BODY, b, 'body')}" for b in moving]
+        self.focus_path = self._focus(model)
         nb = len(moving)
         self._t_ns = np.empty(capacity, dtype=np.int64)
         self._pos = np.empty((capacity, nb, 3))
         self._quat = np.empty((capacity, nb, 4))
         self._n = 0
         self._rec: rr.RecordingStream | None = None
+
+    @staticmethod
+    def _focus(model: mujoco.MjModel) -> str | None:
+        """The root body of the largest free-moving subtree (the first robot, not the ball)."""
+        sizes = np.zeros(model.nbody, dtype=np.int64)
+        for b in range(model.nbody - 1, 0, -1):  # children have larger ids than parents
+            sizes[b] += 1
+            sizes[model.body_parentid[b]] += sizes[b]
+        roots = [b for b in range(1, model.nbody)
+                 if model.body_parentid[b] == 0 and model.body_weldid[b] != 0]
+        if not roots:
+            return None
+        best = max(roots, key=lambda b: (sizes[b], -b))
+        return f"{WORLD}/bodies/{_name(model, _BODY, best, 'body')}"
 
     # -- protocol used by framework.recording.Recorder -------------------------------------
 

@@ -26,11 +26,10 @@ Design choices:
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Literal
 
 from pydantic import (
     BaseModel,
-    BeforeValidator,
     ConfigDict,
     Field,
     ValidationError,
@@ -38,33 +37,23 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from sim.units import parse_quantity, parse_vector
+from sim.units import quantity_type, vector_type
 
-
-def _q(dim: str) -> Any:
-    return BeforeValidator(lambda v: parse_quantity(v, dim))
-
-
-def _v(dim: str, n: int | None = None) -> Any:
-    return BeforeValidator(lambda v: parse_vector(v, dim, n))
-
-
-Length = Annotated[float, _q("length")]
-Mass = Annotated[float, _q("mass")]
-Angle = Annotated[float, _q("angle")]
-Torque = Annotated[float, _q("torque")]
-AngVel = Annotated[float, _q("angular_velocity")]
-Time = Annotated[float, _q("time")]
-Freq = Annotated[float, _q("frequency")]
-Accel = Annotated[float, _q("acceleration")]
-Inertia = Annotated[float, _q("inertia")]
-Ratio = Annotated[float, _q("ratio")]
-Vec3Length = Annotated[list[float], _v("length", 3)]
-Vec3Angle = Annotated[list[float], _v("angle", 3)]
-SizeLength = Annotated[list[float], _v("length")]
-RangeAngle = Annotated[list[float], _v("angle", 2)]
-Fov = Annotated[list[float], _v("angle", 2)]
-Vec3AngVel = Annotated[list[float], _v("angular_velocity", 3)]
+Length = quantity_type("length")
+Mass = quantity_type("mass")
+Angle = quantity_type("angle")
+Torque = quantity_type("torque")
+AngVel = quantity_type("angular_velocity")
+Time = quantity_type("time")
+Freq = quantity_type("frequency")
+Accel = quantity_type("acceleration")
+Inertia = quantity_type("inertia")
+Ratio = quantity_type("ratio")
+Vec3Length = vector_type("length", 3)
+SizeLength = vector_type("length")
+RangeAngle = vector_type("angle", 2)
+Fov = vector_type("angle", 2)
+Vec3AngVel = vector_type("angular_velocity", 3)
 
 
 class Strict(BaseModel):

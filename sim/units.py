@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import Annotated, Any
 
 # dimension -> {unit: factor to SI}
 UNITS: dict[str, dict[str, float]] = {
@@ -114,3 +115,32 @@ def parse_vector(raw: object, dimension: str, length: int | None = None) -> list
     if length is not None and len(numbers) != length:
         raise UnitError(f"{length} numbers then a unit ({dimension}); this has {len(numbers)}")
     return [_convert(v, dimension, unit) for v in numbers]
+
+
+def _json_schema(dimension: str, length: int | None) -> dict[str, object]:
+    units = "|".join(re.escape(u) for u in UNITS[dimension])
+    numbers = rf"{_NUMBER}(?:\s*[,\s]\s*{_NUMBER})*" if length != 1 else _NUMBER
+    return {
+        "type": "string",
+        "pattern": rf"^\s*\(?\s*{numbers}\s*\)?\s*(?:{units})\s*$",
+        "description": (_describe(dimension) if length == 1
+                        else f"{length or 'several'} numbers, then {_describe(dimension)}"),
+    }
+
+
+def quantity_type(dimension: str) -> Any:
+    """``Annotated[float, ...]``: one value with a unit in YAML, SI float in Python.
+
+    The JSON Schema of the composition format shows it as a string with the accepted units."""
+    from pydantic import BeforeValidator, WithJsonSchema
+
+    return Annotated[float, BeforeValidator(lambda v: parse_quantity(v, dimension)),
+                     WithJsonSchema(_json_schema(dimension, 1))]
+
+
+def vector_type(dimension: str, length: int | None = None) -> Any:
+    """``Annotated[list[float], ...]``: ``length`` values and one unit, SI floats in Python."""
+    from pydantic import BeforeValidator, WithJsonSchema
+
+    return Annotated[list[float], BeforeValidator(lambda v: parse_vector(v, dimension, length)),
+                     WithJsonSchema(_json_schema(dimension, length))]

@@ -9,28 +9,18 @@ this composition), a pose on the field and a posture to start in.
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field
 
-from sim.units import parse_quantity, parse_vector
+from sim.units import quantity_type, vector_type
 
-
-def _q(dim: str) -> Any:
-    return BeforeValidator(lambda v: parse_quantity(v, dim))
-
-
-def _v(dim: str, n: int | None = None) -> Any:
-    return BeforeValidator(lambda v: parse_vector(v, dim, n))
-
-
-Length = Annotated[float, _q("length")]
-Mass = Annotated[float, _q("mass")]
-Angle = Annotated[float, _q("angle")]
-Time = Annotated[float, _q("time")]
-Freq = Annotated[float, _q("frequency")]
-Vec2Length = Annotated[list[float], _v("length", 2)]
-Vec3Length = Annotated[list[float], _v("length", 3)]
+Length = quantity_type("length")
+Mass = quantity_type("mass")
+Angle = quantity_type("angle")
+Time = quantity_type("time")
+Freq = quantity_type("frequency")
+Vec2Length = vector_type("length", 2)
 
 
 class Strict(BaseModel):
