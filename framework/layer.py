@@ -13,7 +13,9 @@ Act phase (``Layer.act``), run top-down:
    non-interruptible and running -> ask ``done()``; ``activation()`` clamped to [0, 1]
    (NaN -> 0, logged), hysteresis; ``a = a_raw * prod(1 - a_inhibitor)`` over its inhibitors
    (already final, so chains are transitive); a latched non-interruptible behavior keeps at
-   least the activation it had when it started (``max(a, a_latched)``),
+   least the activation it had when it started (``max(a, a_latched)``); on the tick its
+   ``done()`` returns True its activation is 0 (the episode ends with ``on_deactivate``; it may
+   start again, with ``on_activate``, from the next tick),
 2. edges and execution, in the same order: ``on_activate`` when ``a`` becomes > 0, then
    ``execute()`` while ``a > 0``; ``on_deactivate`` when ``a`` becomes 0,
 3. arbitration: every port resolves its writes (nobody wrote: value kept),
@@ -112,9 +114,10 @@ class Layer:
         for b, activation, execute, inhibitors, hyst, nonint in self._plan:
             # try is free in CPython 3.11 until something raises
             try:
-                latched = False
+                latched = released = False
                 if nonint and b.running:
                     latched = not b.done()
+                    released = not latched
                 if activation is None:
                     a = 1.0
                 else:
@@ -137,6 +140,8 @@ class Layer:
                     a *= 1.0 - inh.a
                 if latched and a < b._latched_a:
                     a = b._latched_a
+                elif released:
+                    a = 0.0  # a finished motion ends: on_deactivate now, may restart next tick
                 b.a = a
                 if a > 0.0:
                     if not b.running:
