@@ -33,7 +33,9 @@ from framework import Behavior, BehaviorParams, register_behavior
 
 
 def _params_model() -> type[BehaviorParams]:
-    spec = {f.name: (float, f.default) for f in fields(GaitConstants)}
+    spec: dict = {f.name: (float, f.default) for f in fields(GaitConstants)}
+    # l of eq (3): by default the robot file's robot.leg_length (see resolve_leg_length)
+    spec["leg_length_m"] = (float | None, None)
     spec.update({f.name: (float, f.default) for f in fields(RampLimits)})
     model = create_model("GaitParams", __base__=BehaviorParams, **spec)  # type: ignore[call-overload]
     model.__doc__ = ("Gait constants (behaviors/gait_equations.GaitConstants, paper names) and "
@@ -44,8 +46,23 @@ def _params_model() -> type[BehaviorParams]:
 GaitParams = _params_model()
 
 
-def split_params(p: BehaviorParams) -> tuple[GaitConstants, RampLimits]:
+def resolve_leg_length(p: BehaviorParams, composition: object | None) -> float:
+    """l of eq (3): the gait param if set, else the composition's ``robot.leg_length``."""
+    if p.leg_length_m is not None:
+        return float(p.leg_length_m)
+    robot = composition.section("robot") if composition is not None else None
+    length = getattr(robot, "leg_length", None)
+    if length is None:
+        raise ValueError("gait: no leg_length_m param and no robot.leg_length in the composition "
+                         "(eq (3) needs the leg length l)")
+    return float(length)
+
+
+def split_params(p: BehaviorParams, composition: object | None = None
+                 ) -> tuple[GaitConstants, RampLimits]:
+    """The engine's constants and ramp limits from validated params (+ the robot's leg length)."""
     d = p.model_dump()
+    d["leg_length_m"] = resolve_leg_length(p, composition)
     return (GaitConstants(**{f.name: d[f.name] for f in fields(GaitConstants)}),
             RampLimits(**{f.name: d[f.name] for f in fields(RampLimits)}))
 
@@ -65,7 +82,7 @@ class Gait(Behavior):
 
     def setup(self) -> None:
         """Once before t = 0: build the engine from the params."""
-        c, ramp = split_params(self.params)
+        c, ramp = split_params(self.params, self.agent.runtime.composition)
         self.engine = GaitEngine(c, ramp)
         self._walk_key = "walk" if "walk" in self.config else None
 

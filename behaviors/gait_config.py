@@ -1,7 +1,9 @@
-"""Gait constants from a robot file (used by ``jupp plot gait`` and the walk benchmark).
+"""Gait constants of a robot file without running it (``jupp plot gait``, the walk benchmark).
 
-The constants live in the robot file as the ``params:`` of the gait behavior; this module finds
-them without running a composition, so the plots show the same numbers the robot walks with.
+The constants live in the robot file as the ``params:`` of the behavior of type ``gait``
+(files that ``extends:`` another are merged first, by the framework's loader); l of eq (3)
+defaults to the file's ``robot.leg_length``. The plots thereby show the numbers the robot walks
+with.
 """
 
 from __future__ import annotations
@@ -9,32 +11,37 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from behaviors.gait_engine import RampLimits
 from behaviors.gait_equations import GaitConstants
 
 
-def _find_gait_params(node: Any) -> dict | None:
-    if isinstance(node, dict):
-        if any(node.get(k) == "gait" for k in ("behavior", "type", "kind")) and isinstance(
-            node.get("params"), dict
-        ):
-            return node["params"]
-        for value in node.values():
-            found = _find_gait_params(value)
-            if found is not None:
-                return found
-    elif isinstance(node, list):
-        for value in node:
-            found = _find_gait_params(value)
-            if found is not None:
-                return found
+def find_gait_params(agents: dict[str, Any]) -> dict[str, Any] | None:
+    """The ``params`` of the first behavior of type ``gait`` in an ``agents:`` tree."""
+    for decl in agents.values():
+        if not isinstance(decl, dict):
+            continue
+        for b in (decl.get("behaviors") or {}).values():
+            if isinstance(b, dict) and b.get("type") == "gait":
+                return dict(b.get("params") or {})
+        found = find_gait_params(decl.get("children") or {})
+        if found is not None:
+            return found
     return None
 
 
-def gait_constants_from_file(path: Path) -> GaitConstants:
-    """GaitConstants with the gait params of ``path`` applied (FileNotFoundError if absent)."""
-    text = Path(path).read_text()
-    params = _find_gait_params(yaml.safe_load(text)) or {}
-    known = set(GaitConstants.names())
-    return GaitConstants(**{k: float(v) for k, v in params.items() if k in known})
+def gait_constants_from_file(path: Path, overrides: dict[str, Any] | None = None
+                             ) -> tuple[GaitConstants, RampLimits]:
+    """Constants and ramp limits of the gait in ``path`` (FileNotFoundError if absent)."""
+    from behaviors.gait import GaitParams, split_params
+    from framework.composition import load_composition
+    from framework.yamlio import load_yaml
+
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(path)
+    data, _ = load_yaml(path)
+    params = find_gait_params(data.get("agents") or {})
+    if params is None:
+        raise ValueError(f"{path}: no behavior of type 'gait' under agents:")
+    params.update(overrides or {})
+    return split_params(GaitParams(**params), load_composition(path))

@@ -49,7 +49,7 @@ def constants_from_robot_file(path: Path) -> tuple[GaitConstants, str]:
     from behaviors.gait_config import gait_constants_from_file
 
     try:
-        return gait_constants_from_file(path), str(path)
+        return gait_constants_from_file(path)[0], str(path)
     except FileNotFoundError:
         return GaitConstants(), "printed defaults"
 

@@ -26,7 +26,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from behaviors.gait import split_params
+from behaviors.gait import GaitParams, split_params
+from behaviors.gait_config import find_gait_params
 from behaviors.gait_equations import GaitConstants, velocity_of
 
 FALL_TILT_RAD = math.radians(45.0)
@@ -59,19 +60,6 @@ class Measured:
     @property
     def cw_step_rad(self) -> float:
         return self.cw_rps / self.psi
-
-
-def _find_gait(agents: dict[str, Any]) -> dict | None:
-    for decl in agents.values():
-        if not isinstance(decl, dict):
-            continue
-        for b in (decl.get("behaviors") or {}).values():
-            if isinstance(b, dict) and b.get("type") == "gait":
-                return b
-        found = _find_gait(decl.get("children") or {})
-        if found is not None:
-            return found
-    return None
 
 
 def _gait_path(agents: dict[str, Any], prefix: tuple[str, ...] = ()) -> tuple[str, ...] | None:
@@ -110,31 +98,33 @@ class WalkRig:
             node["params"] = dict(gait_overrides)
         if extra:
             _merge(over, extra)
-        self._tmp = tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="jupp_walk_",
-                                                delete=False)
-        with self._tmp as fh:
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="jupp_walk_",
+                                         delete=False) as fh:
             fh.write(f"extends: {json.dumps(str(self.robot_file))}\n")
             yaml.safe_dump(over, fh, sort_keys=False)
-        self.path = Path(self._tmp.name)
+        self.path = Path(fh.name)
         try:
             self.composition = load_composition(self.path)
         finally:
             self.path.unlink()
         merged, _ = load_yaml(self.robot_file)
-        gait = _find_gait(merged.get("agents") or {}) or {}
-        params = dict(gait.get("params") or {})
+        params = find_gait_params(merged.get("agents") or {}) or {}
         params.update(gait_overrides or {})
-        from behaviors.gait import GaitParams
-
-        self.constants, self.ramp = split_params(GaitParams(**params))
+        self.constants, self.ramp = split_params(GaitParams(**params), self.composition)
 
     def velocity(self, a: Sequence[float]) -> np.ndarray:
         """v_Robot that commands the amplitudes ``a`` (inverse of eqs (3)-(4))."""
         return velocity_of(np.asarray(a, float), self.constants)
 
     def run(self, schedule: Callable[[float], Sequence[float]] | Sequence[float], duration_s: float,
-            seed: int = 0, t_measure_s: float = 4.0, stop_on_fall: bool = True) -> Measured:
-        """Walk for ``duration_s``; ``schedule`` is a fixed a_Robot or a function of time."""
+            seed: int = 0, t_measure_s: float = 4.0, stop_on_fall: bool = True,
+            control: Callable[[Any, float], None] | None = None) -> Measured:
+        """Walk for ``duration_s``; ``schedule`` is a fixed a_Robot or a function of time.
+
+        ``control(runtime, t)``, if given, runs before every body-part tick (tests use it to
+        flip robot actuators such as ``gait_enable`` or to record values); the trajectory of the
+        last run is kept in ``self.log`` (t, x, y, yaw, roll, pitch).
+        """
         from framework.runtime import Runtime
         from sim.backend import MujocoBackend, MujocoWorld
         from sim.loader import build_from_composition
@@ -161,6 +151,8 @@ class WalkRig:
                 if a_t != a_now:
                     walk[:] = self.velocity(a_t)
                     a_now = a_t
+            if control is not None:
+                control(rt, t)
             rt.run(BODY_PART_DT)
             p, rpy = truth["base_pos"], truth["base_rpy"]
             log[k] = (t + BODY_PART_DT, p[0], p[1], rpy[2], rpy[0], rpy[1])
@@ -171,6 +163,7 @@ class WalkRig:
                     break
         rt.close()
         log = log[: k_end + 1]
+        self.log = log
         return self._measure(fixed or (math.nan,) * 3, log, duration_s, fell, t_fall,
                              t_measure_s)
 

@@ -248,7 +248,7 @@ agents:
             type: gait
             params:
               psi: 1.573             # steps/s (paper, VI)
-              leg_length_m: 0.28     # l of eq (3) = robot.leg_length
+              # leg_length_m: l of eq (3); unset = robot.leg_length (28 cm)
               a_shift_0: 0.12        # eq (5): a_Shift = 0.12 + 0.08 |(a_r, a_p)| + 0.7 |a_r|
               a_shift_speed: 0.08
               a_shift_lateral: 0.7

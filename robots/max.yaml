@@ -44,8 +44,8 @@ agents:
         behaviors:
           gait:
             params:
-              # the few gait values adapted to Max (paper VI: "within few minutes"); all else Jupp's
-              leg_length_m: 0.3267   # l of eq (3) = robot.leg_length
+              # the gait values adapted to Max (paper VI: "within few minutes"); all else is Jupp's,
+              # and l of eq (3) follows robot.leg_length (32.67 cm) by itself
               psi: 1.4               # chosen: a taller robot's lateral sway is a slower pendulum
                                      # (1.573 sqrt(60/70) = 1.46); 1.573 fell within 3 s, 1.35-1.4
                                      # walk forward for 60 s

@@ -74,6 +74,8 @@ def test_walking_targets_are_the_engine_output_at_that_instant(runtime):
     trunk = rt.agents["trunk"]
     gait = next(b for b in trunk.layer.behaviors if b.name == "gait")
     np.testing.assert_array_equal(trunk.actuators["leg_targets"], gait.engine.legs)
+    # l of eq (3) comes from the robot file when the gait params do not set it
+    assert gait.engine.c.leg_length_m == rt.composition.section("robot").leg_length == 0.28
     assert trunk.actuators["phi_trunk"] == pytest.approx(
         float(ge.trunk_phase(trunk.t, gait.engine.c.psi)))
     # each leg follows its row of the trunk's targets (after the followers' fade-in)
