@@ -35,6 +35,14 @@ from sim.sensors import Camera, SampledSignal, steps_for, wrap_angle
 from sim.servo import ServoBank
 
 
+class SimulationError(RuntimeError):
+    """The physics diverged (MuJoCo flagged a bad state and would silently reset it)."""
+
+
+_BAD_NAMES = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADCTRL")
+_BAD = tuple(int(getattr(mujoco.mjtWarning, n)) for n in _BAD_NAMES)
+
+
 def quat_to_rpy(q: np.ndarray, out: np.ndarray) -> np.ndarray:
     """Roll, pitch, yaw (rad, x-y-z intrinsic as z-y-x extrinsic) from a (w, x, y, z) quaternion."""
     w, x, y, z = q
@@ -136,7 +144,7 @@ class MujocoWorld:
         """Initial state: robots at their poses in the stand pose, servos powered, clock 0."""
         self._seed = seed
         m, d = self.model, self.data
-        mujoco.mj_resetData(m, d)
+        mujoco.mj_resetData(m, d)  # also clears the warning counters
         stand = np.zeros(self.servos.n)
         for r, lay in enumerate(self.built.robots):
             off = self.servos.offsets[r]
@@ -224,6 +232,17 @@ class MujocoWorld:
                 self._sample(step)
             if servo_due[r]:
                 self.servos.update(d, step)
+        if any(d.warning[w].number for w in _BAD):
+            self._diverged()
+
+    def _diverged(self) -> None:
+        """MuJoCo met NaN/inf (and reset the state): never continue silently."""
+        d = self.data
+        what = ", ".join(f"{n[7:]} x{d.warning[w].number} (last at index {d.warning[w].lastinfo})"
+                         for n, w in zip(_BAD_NAMES, _BAD, strict=True) if d.warning[w].number)
+        raise SimulationError(
+            f"physics diverged before t = {self.time_s:.4f} s: {what}. Typical causes: a NaN "
+            "joint target, an extreme push, or a timestep too large for the servo stiffness.")
 
     @property
     def time_s(self) -> float:
@@ -400,7 +419,11 @@ class MujocoBackend(Backend):
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
         """Servo targets (rad, joint order), clipped to the joint range.
 
-        They act from the next servo control tick on."""
+        They act from the next servo control tick on. A non-finite target is refused (ValueError
+        naming the joints): it would turn into a NaN torque and a diverged simulation."""
+        if not np.isfinite(q_rad).all():
+            bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
+            raise ValueError(f"non-finite joint targets for {bad}")
         out = self._target_view
         np.minimum(q_rad, self.joint_max, out=out)
         np.maximum(out, self.joint_min, out=out)

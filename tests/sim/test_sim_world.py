@@ -104,3 +104,21 @@ def test_lying_postures_start_on_the_carpet():
         assert f.truth["base_pos"][2] < 0.1  # lying
         assert sign * f.accel_mps2[0] == pytest.approx(9.81, rel=0.05)  # gravity along the trunk x
         assert mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_BODY, "r/pelvis") >= 0
+
+
+def test_diverging_physics_is_an_error_not_a_silent_reset():
+    from sim.backend import SimulationError
+
+    world, (b,) = make_world(ball=False)
+    world.data.qvel[0] = float("nan")
+    with pytest.raises(SimulationError, match="physics diverged"):
+        b.advance_to(0.1)
+
+
+def test_non_finite_targets_are_refused():
+    _, (b,) = make_world(ball=False)
+    q = np.zeros(19)
+    q[3] = float("nan")
+    with pytest.raises(ValueError, match="left_knee"):
+        b.write_joint_targets(q)
+    assert np.isfinite(b.targets).all()
