@@ -22,8 +22,9 @@ Lifecycle, and when each hook runs:
     on the tick the final activation becomes 0 (``execute`` is not called on that tick).
 ``done() -> bool``
     non-interruptible behaviors only (``interruptible = False``): asked at the start of each
-    tick while running; True ends the episode: activation 0 on that tick (``on_deactivate``
-    runs, the behaviors it inhibited are released); from the next tick it competes again.
+    tick while running; True releases the behavior: from this tick on its own (inhibited)
+    activation counts again. If that is still > 0 it keeps running (no new ``on_activate``);
+    if it is 0, ``on_deactivate`` runs on this tick.
 
 What a behavior sees: ``self.t`` (s), ``self.dt`` (s, the agent's period), ``self.sensors``
 (its layer's sensors, live), ``self.config`` (the parent agent's actuators, held: the values the

@@ -13,9 +13,10 @@ Act phase (``Layer.act``), run top-down:
    non-interruptible and running -> ask ``done()``; ``activation()`` clamped to [0, 1]
    (NaN -> 0, logged), hysteresis; ``a = a_raw * prod(1 - a_inhibitor)`` over its inhibitors
    (already final, so chains are transitive); a latched non-interruptible behavior keeps at
-   least the activation it had when it started (``max(a, a_latched)``); on the tick its
-   ``done()`` returns True its activation is 0 (the episode ends with ``on_deactivate``; it may
-   start again, with ``on_activate``, from the next tick),
+   least the activation it had when it started (``max(a, a_latched)``); once ``done()``
+   returns True its own (inhibited) activation counts again from that tick: if that is still
+   > 0 it keeps running without a new ``on_activate`` (so a behavior can chain a new episode
+   itself, as the keyframe motion does), else ``on_deactivate`` runs,
 2. edges and execution, in the same order: ``on_activate`` when ``a`` becomes > 0, then
    ``execute()`` while ``a > 0``; ``on_deactivate`` when ``a`` becomes 0,
 3. arbitration: every port resolves its writes (nobody wrote: value kept),
@@ -114,10 +115,9 @@ class Layer:
         for b, activation, execute, inhibitors, hyst, nonint in self._plan:
             # try is free in CPython 3.11 until something raises
             try:
-                latched = released = False
+                latched = False
                 if nonint and b.running:
                     latched = not b.done()
-                    released = not latched
                 if activation is None:
                     a = 1.0
                 else:
@@ -140,8 +140,6 @@ class Layer:
                     a *= 1.0 - inh.a
                 if latched and a < b._latched_a:
                     a = b._latched_a
-                elif released:
-                    a = 0.0  # a finished motion ends: on_deactivate now, may restart next tick
                 b.a = a
                 if a > 0.0:
                     if not b.running:

@@ -271,15 +271,19 @@ def test_agent_hook_errors_are_contained_with_on_error_log(tmp_path):
         registry.AGENT_KINDS.remove("t_flaky")
 
 
-def test_done_ends_the_episode_even_if_still_wanted(tmp_path):
-    """Own activation stays 1: each episode lasts duration_s, then one tick off, then again."""
+def test_done_releases_but_a_still_wanted_behavior_keeps_running(tmp_path):
+    """Own activation stays 1: after done() it simply goes on (no second on_activate); it is
+    interruptible again, so an inhibitor can now stop it."""
     rt = one_layer(tmp_path, """
               kick: {type: t_motion, params: {schedule: [[0.0, 1.0]], duration_s: 0.02}}
+              stop:
+                type: t_sched
+                params: {schedule: [[0.0, 0.0], [0.01, 1.0]]}
+                inhibits: [kick]
     """)
     acts = []
-    rt.add_observer(lambda i: acts.append(i.layers[0].behaviors[0].activation))
-    rt.run(0.08)
-    assert acts == [1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0]
+    rt.add_observer(lambda i: acts.append({b.name: b.activation for b in i.layers[0].behaviors}))
+    rt.run(0.05)
+    assert [a["kick"] for a in acts] == [1.0, 1.0, 0.0, 0.0, 0.0]  # latched 0..0.01, done 0.02
     edges = [(round(e.t_s, 3), e.text[:9]) for e in rt.events.of(source="a/kick")]
-    assert edges[:4] == [(0.0, "activated"), (0.02, "deactivat"), (0.03, "activated"),
-                         (0.05, "deactivat")]
+    assert edges == [(0.0, "activated"), (0.02, "deactivat")]
