@@ -1,8 +1,9 @@
 """The JSON Schema of the composition format, generated from the pydantic models.
 
 The framework keys come from :mod:`framework.schema`; every registered section (``robot``,
-``world``, ``run.physics``) adds its model's schema; every registered behavior type and agent
-kind adds an ``if type == X then params: <its Params schema>`` rule, so an editor completes
+``world``, ``run.physics``) adds its model's schema; every registered behavior type, agent
+kind, aggregator and sensor function with a params model adds an ``if type == X then params:
+<its Params schema>`` rule, so an editor completes
 and checks parameters too. ``jupp schema`` prints it; ``framework/composition.schema.json`` is
 the committed copy (a test keeps it equal to the output with the built-in plugins loaded).
 """
@@ -63,6 +64,30 @@ def composition_schema(entry_points: bool = True) -> dict[str, Any]:
     if kind_rules:
         defs["AgentDecl"]["allOf"] = kind_rules
         defs["AgentDecl"]["properties"]["kind"]["enum"] = registry.AGENT_KINDS.names()
+    sensor_rules = []
+    for name, cls in registry.AGGREGATORS.items():
+        sub = cls.Params.model_json_schema(ref_template="#/$defs/{model}")
+        defs.update(sub.pop("$defs", {}))
+        sensor_rules.append(
+            {
+                "if": {"properties": {"aggregate": {"const": name}}, "required": ["aggregate"]},
+                "then": {"properties": {"params": sub}},
+            }
+        )
+    for name, fn in registry.SENSOR_FUNCTIONS.items():
+        model = getattr(fn, "params_model", None)
+        if model is None:
+            continue
+        sub = model.model_json_schema(ref_template="#/$defs/{model}")
+        defs.update(sub.pop("$defs", {}))
+        sensor_rules.append(
+            {
+                "if": {"properties": {"function": {"const": name}}, "required": ["function"]},
+                "then": {"properties": {"params": sub}},
+            }
+        )
+    if sensor_rules:
+        defs["SensorDecl"]["allOf"] = sensor_rules
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["$id"] = SCHEMA_ID
     schema["title"] = "jupp composition"

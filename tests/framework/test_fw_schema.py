@@ -68,3 +68,19 @@ def test_schema_rejects_what_the_loader_rejects(validator, old, new):
     bad = GOOD.replace(old, new, 1)
     assert bad != GOOD
     assert list(validator.iter_errors(yaml.safe_load(bad)))
+
+
+def test_schema_checks_aggregator_and_sensor_function_params(validator):
+    import test_fw_aggregation  # noqa: F401  (registers t_count, t_gain)
+
+    schema = composition_schema(entry_points=False)
+    v = jsonschema.Draft202012Validator(schema)
+    ok = {"agents": {"a": {"kind": "t_node", "period_s": 0.01, "sensors": {
+        "c": {"aggregate": "t_count", "source": "b.x", "params": {"scale": 2.0}},
+        "g": {"function": "t_gain", "inputs": ["x"], "params": {"k": 1.0}}}}}}
+    assert list(v.iter_errors(ok)) == []
+    ok["agents"]["a"]["sensors"]["c"]["params"] = {"scal": 2.0}
+    assert list(v.iter_errors(ok))
+    ok["agents"]["a"]["sensors"]["c"]["params"] = {}
+    ok["agents"]["a"]["sensors"]["g"]["params"] = {"k": "big"}
+    assert list(v.iter_errors(ok))
