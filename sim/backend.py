@@ -16,10 +16,8 @@ at ``s`` compute their duty from the positions at ``s`` (so a target written at 
 ``t`` acts from the first servo tick at or after ``t``, as on the real robot), then physics
 steps to the next event.
 
-``frame.truth`` (tests and analysis only, never for control): ``base_pos`` (m), ``base_quat``
-(w, x, y, z), ``base_rpy`` (rad), ``base_vel`` (m/s), ``com`` (m), ``foot_force`` (N, normal force
-per foot, left/right), ``ball_pos``, ``ball_vel``, ``joint_pos`` (exact positions). The arrays are
-preallocated and updated in place by ``read()``.
+``frame.truth`` (tests and analysis only, never for control) is a :class:`sim.truth.Truth`:
+base pose and velocity, CoM, foot forces, ball pose, exact joint angles, computed when read.
 """
 
 from __future__ import annotations
@@ -30,9 +28,10 @@ import mujoco
 import numpy as np
 
 from framework.backend import Backend, SensorFrame
-from sim.model import BuiltWorld, RobotLayout
-from sim.sensors import Camera, SampledSignal, steps_for, wrap_angle
+from sim.model import BuiltWorld
+from sim.robot_sensors import RobotSensors
 from sim.servo import ServoBank
+from sim.truth import TruthSource
 
 
 class SimulationError(RuntimeError):
@@ -41,84 +40,6 @@ class SimulationError(RuntimeError):
 
 _BAD_NAMES = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADCTRL")
 _BAD = tuple(int(getattr(mujoco.mjtWarning, n)) for n in _BAD_NAMES)
-
-
-def quat_to_rpy(q: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw (rad, x-y-z intrinsic as z-y-x extrinsic) from a (w, x, y, z) quaternion."""
-    w, x, y, z = q
-    out[0] = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    out[1] = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    out[2] = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return out
-
-
-class Truth(dict):
-    """Ground truth of one robot, computed when a key is read (``frame.truth``).
-
-    A dict of preallocated arrays; reading a key (``truth["base_pos"]``, ``.get``) refreshes that
-    array from the physics state first, so a controller that never looks at the truth pays
-    nothing for it, while tests and the recorder always see the current values. The arrays are
-    updated in place: a kept reference shows the value of its last refresh.
-    """
-
-    def __init__(self, refresh: dict[str, object]):
-        super().__init__()
-        self._refresh = refresh
-
-    def __getitem__(self, key: str):
-        fn = self._refresh.get(key)
-        if fn is not None:
-            fn()  # type: ignore[operator]
-        return super().__getitem__(key)
-
-    def get(self, key: str, default=None):
-        if key not in self:
-            return default
-        return self[key]
-
-    def values(self):  # type: ignore[override]
-        return [self[k] for k in self]
-
-    def items(self):  # type: ignore[override]
-        return [(k, self[k]) for k in self]
-
-
-class _RobotSensors:
-    """The sampled sensors of one robot (buffers, noise generators, camera)."""
-
-    def __init__(self, lay: RobotLayout, rate: float, seed_seq: np.random.SeedSequence):
-        s = lay.section.sensors
-        n = len(lay.joint_names)
-        rngs = [np.random.default_rng(ss) for ss in seed_seq.spawn(5)]
-        self.rng_joint, self.rng_acc, self.rng_gyro, self.rng_comp, rng_cam = rngs
-        self.spec = s
-        def signal(dim: int, spec) -> SampledSignal:
-            return SampledSignal(dim, steps_for(spec.rate, rate), round(spec.latency * rate))
-
-        self.joints = signal(2 * n, s.joints)
-        self.acc = signal(3, s.accelerometer)
-        self.gyro = signal(3, s.gyro)
-        self.compass = signal(1, s.compass)
-        self.camera = Camera(s.camera, rate, rng_cam)
-        self.acc_available = np.array([a in s.accelerometer.axes for a in "xyz"])
-        self.gyro_range = np.array(s.gyro.range)
-        self.neg_gyro_range = -self.gyro_range
-        self.noise_n = np.zeros(n)
-        self.noise_3 = np.zeros(3)
-        self.periods = [self.joints.period, self.acc.period, self.gyro.period,
-                        self.compass.period, self.camera.period]
-        # steps (mod the periods' lcm) at which any of this robot's sensors samples
-        self.lcm = math.lcm(*self.periods)  # bounded by MujocoWorld's event-table check
-        table = np.zeros(min(self.lcm, 1 << 16), dtype=bool)
-        for p in self.periods:
-            table[::p] = True
-        self.due_table = table.tolist()
-        self.n = n
-
-    def reset(self) -> None:
-        for sig in (self.joints, self.acc, self.gyro, self.compass):
-            sig.reset()
-        self.camera.reset()
 
 
 class MujocoWorld:
@@ -134,7 +55,7 @@ class MujocoWorld:
         self.step = 0
         self._north = built.world.magnetic_north
         self._seed = seed
-        self.sensors: list[_RobotSensors] = []
+        self.sensors: list[RobotSensors] = []
         self._pushes: list[tuple[int, int, np.ndarray]] = []  # (end step, body id, force)
         self._cam_objects: list[list[tuple[str, np.ndarray]]] = []
         self.reset(seed)
@@ -155,7 +76,7 @@ class MujocoWorld:
         mujoco.mj_forward(m, d)
         self.servos.reset(d, stand)
         root = np.random.SeedSequence(seed)
-        self.sensors = [_RobotSensors(lay, self.rate, ss)
+        self.sensors = [RobotSensors(lay, self.rate, ss)
                         for lay, ss in zip(self.built.robots, root.spawn(len(self.built.robots)),
                                            strict=True)]
         self._periods = sorted({p for s in self.sensors for p in s.periods}
@@ -250,63 +171,11 @@ class MujocoWorld:
 
     # -- sensors ---------------------------------------------------------------------------
     def _sample(self, step: int) -> None:
-        d = self.data
-        for r, (lay, s) in enumerate(zip(self.built.robots, self.sensors, strict=True)):
-            if not s.due_table[step % s.lcm]:
-                continue
-            spec = s.spec
-            if s.joints.due(step):
-                row = s.joints.slot(step)
-                n = s.n
-                pos = row[:n]
-                d.qpos.take(lay.qpos_adr, out=pos)
-                js = spec.joints
-                nb = s.noise_n
-                if js.noise > 0:
-                    s.rng_joint.standard_normal(out=nb)
-                    nb *= js.noise
-                    pos += nb
-                if js.resolution > 0:
-                    pos /= js.resolution
-                    np.round(pos, out=pos)
-                    pos *= js.resolution
-                off = self.servos.offsets[r]
-                duty = row[n:]
-                duty[:] = self.servos.duty[off:off + n]
-                if js.duty_noise > 0:
-                    s.rng_joint.standard_normal(out=nb)
-                    nb *= js.duty_noise
-                    duty += nb
-                np.minimum(duty, 1.0, out=duty)
-                np.maximum(duty, -1.0, out=duty)
-            if s.acc.due(step):
-                row = s.acc.slot(step)
-                row[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
-                a = spec.accelerometer
-                s.rng_acc.standard_normal(out=s.noise_3)
-                s.noise_3 *= a.noise
-                row += s.noise_3
-                np.minimum(row, a.range, out=row)
-                np.maximum(row, -a.range, out=row)
-            if s.gyro.due(step):
-                row = s.gyro.slot(step)
-                row[:] = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
-                s.rng_gyro.standard_normal(out=s.noise_3)
-                s.noise_3 *= spec.gyro.noise
-                row += s.noise_3
-                np.minimum(row, s.gyro_range, out=row)
-                np.maximum(row, s.neg_gyro_range, out=row)
-            if s.compass.due(step):
-                row = s.compass.slot(step)
-                R = d.xmat[lay.compass_body_id]
-                heading = math.atan2(R[3], R[0])  # forward axis (column x) in the plane
-                row[0] = wrap_angle(heading - self._north
-                                    + spec.compass.noise * float(s.rng_comp.standard_normal()))
-            if step % s.camera.period == 0:
-                R = d.xmat[lay.root_body_id]
-                heading = math.atan2(R[3], R[0])
-                s.camera.capture(step, self.dt, d.site_xpos[lay.camera_site_id],
-                                 d.site_xmat[lay.camera_site_id], heading, self._cam_objects[r])
+        """Every robot's sensors due at ``step`` take their samples (see sim.robot_sensors)."""
+        d, duty, offs = self.data, self.servos.duty, self.servos.offsets
+        for r, s in enumerate(self.sensors):
+            s.sample(step, d, duty[offs[r]:offs[r] + s.n], self.dt, self._north,
+                     self._cam_objects[r])
 
     # -- external actions (scenarios, tests) ------------------------------------------------
     def push(self, body: str, force_n: np.ndarray, duration_s: float) -> None:
@@ -367,17 +236,8 @@ class MujocoBackend(Backend):
         sec = self.layout.section
         self.joint_speed = np.array(
             [sec.servo_types[st].no_load_speed for st in self.layout.servo_types])
-        self._force6 = np.zeros(6)
-        refresh = {
-            "base_pos": self._t_base, "base_quat": self._t_base, "base_rpy": self._t_base,
-            "base_vel": self._t_base, "com": self._t_com, "joint_pos": self._t_joints,
-            "ball_pos": self._t_ball, "ball_vel": self._t_ball, "foot_force": self._t_feet,
-        }
-        t = self.frame.truth = Truth(refresh)
-        for key, size in (("base_pos", 3), ("base_quat", 4), ("base_rpy", 3), ("base_vel", 3),
-                          ("com", 3), ("foot_force", 2), ("ball_pos", 3), ("ball_vel", 3)):
-            dict.__setitem__(t, key, np.zeros(size))
-        dict.__setitem__(t, "joint_pos", np.zeros(n))
+        self._truth = TruthSource(world.built, world.data, self.layout, truth_contacts)
+        self.frame.truth = self._truth.truth
         self.frame.accel_available[:] = world.sensors[robot].acc_available
 
     # -- Backend interface -------------------------------------------------------------------
@@ -454,45 +314,3 @@ class MujocoBackend(Backend):
         body = f"{self.layout.instance}/{segment}" if segment else self.layout.root_body
         self.world.push(body, force_n, duration_s)
 
-    # -- ground truth, refreshed on access (see Truth) ----------------------------------------
-    def _t_base(self) -> None:
-        d, lay = self.world.data, self.layout
-        t = self.frame.truth
-        get = dict.__getitem__
-        get(t, "base_pos")[:] = d.xpos[lay.root_body_id]
-        q = get(t, "base_quat")
-        q[:] = d.xquat[lay.root_body_id]
-        quat_to_rpy(q, get(t, "base_rpy"))
-        if lay.root_dof_adr >= 0:
-            get(t, "base_vel")[:] = d.qvel[lay.root_dof_adr:lay.root_dof_adr + 3]
-
-    def _t_com(self) -> None:
-        dict.__getitem__(self.frame.truth, "com")[:] = self.world.data.subtree_com[
-            self.layout.root_body_id]
-
-    def _t_joints(self) -> None:
-        np.take(self.world.data.qpos, self.layout.qpos_adr,
-                out=dict.__getitem__(self.frame.truth, "joint_pos"))
-
-    def _t_ball(self) -> None:
-        b, d, t = self.world.built, self.world.data, self.frame.truth
-        if b.ball_body_id >= 0:
-            dict.__getitem__(t, "ball_pos")[:] = d.qpos[b.ball_qpos_adr:b.ball_qpos_adr + 3]
-            dict.__getitem__(t, "ball_vel")[:] = d.qvel[b.ball_dof_adr:b.ball_dof_adr + 3]
-
-    def _t_feet(self) -> None:
-        w, d, lay = self.world, self.world.data, self.layout
-        ff = dict.__getitem__(self.frame.truth, "foot_force")
-        ff[:] = 0.0
-        ncon = d.ncon
-        if not ncon or not self.truth_contacts:
-            return
-        g1 = d.contact.geom1[:ncon]
-        g2 = d.contact.geom2[:ncon]
-        for k, side in enumerate(("left", "right")):
-            gid = lay.foot_geom_ids.get(side, -1)
-            if gid < 0:
-                continue
-            for c in np.flatnonzero((g1 == gid) | (g2 == gid)):
-                mujoco.mj_contactForce(w.model, d, int(c), self._force6)
-                ff[k] += self._force6[0]

@@ -41,7 +41,7 @@ _CAM = mujoco.mjtObj.mjOBJ_CAMERA
 _INFINITE_PLANE_HALF_M = 5.0
 # Where the camera frustum's far plane is drawn (chosen: long enough to see it, short enough to
 # not cover the field).
-_FRUSTUM_DISTANCE_M = 0.15
+_FRUSTUM_DISTANCE_M = 0.08
 
 
 def _name(model: mujoco.MjModel, obj: mujoco.mjtObj, i: int, prefix: str) -> str:

@@ -1,0 +1,119 @@
+"""All sampled sensors of one simulated robot: buffers, noise generators, the camera.
+
+:class:`RobotSensors` applies the sensor models of :mod:`sim.sensors` to one robot of a
+:class:`sim.backend.MujocoWorld`: :meth:`RobotSensors.sample` runs at every physics step at which
+one of the robot's sensors is due (the world's event table knows which) and fills the delayed
+buffers that :meth:`sim.backend.MujocoBackend.read` delivers from. Noise is drawn into
+preallocated buffers from one generator per sensor, in a fixed order, so a run repeats bit for bit
+and adding a sensor never changes another sensor's noise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from sim.model import RobotLayout
+from sim.sensors import Camera, SampledSignal, steps_for, wrap_angle
+
+
+class RobotSensors:
+    """The sampled sensors of one robot (buffers, noise generators, camera)."""
+
+    def __init__(self, lay: RobotLayout, rate: float, seed_seq: np.random.SeedSequence):
+        s = lay.section.sensors
+        n = len(lay.joint_names)
+        rngs = [np.random.default_rng(ss) for ss in seed_seq.spawn(5)]
+        self.rng_joint, self.rng_acc, self.rng_gyro, self.rng_comp, rng_cam = rngs
+        self.spec = s
+        self.layout = lay
+
+        def signal(dim: int, spec) -> SampledSignal:
+            return SampledSignal(dim, steps_for(spec.rate, rate), round(spec.latency * rate))
+
+        self.joints = signal(2 * n, s.joints)
+        self.acc = signal(3, s.accelerometer)
+        self.gyro = signal(3, s.gyro)
+        self.compass = signal(1, s.compass)
+        self.camera = Camera(s.camera, rate, rng_cam)
+        self.acc_available = np.array([a in s.accelerometer.axes for a in "xyz"])
+        self.gyro_range = np.array(s.gyro.range)
+        self.neg_gyro_range = -self.gyro_range
+        self.noise_n = np.zeros(n)
+        self.noise_3 = np.zeros(3)
+        self.periods = [self.joints.period, self.acc.period, self.gyro.period,
+                        self.compass.period, self.camera.period]
+        # steps (mod the periods' lcm) at which any of this robot's sensors samples
+        self.lcm = math.lcm(*self.periods)  # bounded by MujocoWorld's event-table check
+        table = np.zeros(min(self.lcm, 1 << 16), dtype=bool)
+        for p in self.periods:
+            table[::p] = True
+        self.due_table = table.tolist()
+        self.n = n
+
+    def reset(self) -> None:
+        """Empty the buffers (the world's reset builds new RobotSensors; kept for reuse)."""
+        for sig in (self.joints, self.acc, self.gyro, self.compass):
+            sig.reset()
+        self.camera.reset()
+
+    def sample(self, step: int, d: mujoco.MjData, duty: np.ndarray, dt: float, north: float,
+               objects: list[tuple[str, np.ndarray]]) -> None:
+        """Take the samples due at physics step ``step`` (``duty``: this robot's servo duties;
+        ``objects``: what the camera can see, (kind, world position))."""
+        if not self.due_table[step % self.lcm]:
+            return
+        s, lay, spec = self, self.layout, self.spec
+        if s.joints.due(step):
+            row = s.joints.slot(step)
+            n = s.n
+            pos = row[:n]
+            d.qpos.take(lay.qpos_adr, out=pos)
+            js = spec.joints
+            nb = s.noise_n
+            if js.noise > 0:
+                s.rng_joint.standard_normal(out=nb)
+                nb *= js.noise
+                pos += nb
+            if js.resolution > 0:
+                pos /= js.resolution
+                np.round(pos, out=pos)
+                pos *= js.resolution
+            du = row[n:]
+            du[:] = duty
+            if js.duty_noise > 0:
+                s.rng_joint.standard_normal(out=nb)
+                nb *= js.duty_noise
+                du += nb
+            np.minimum(du, 1.0, out=du)
+            np.maximum(du, -1.0, out=du)
+        if s.acc.due(step):
+            row = s.acc.slot(step)
+            row[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
+            a = spec.accelerometer
+            s.rng_acc.standard_normal(out=s.noise_3)
+            s.noise_3 *= a.noise
+            row += s.noise_3
+            np.minimum(row, a.range, out=row)
+            np.maximum(row, -a.range, out=row)
+        if s.gyro.due(step):
+            row = s.gyro.slot(step)
+            row[:] = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
+            s.rng_gyro.standard_normal(out=s.noise_3)
+            s.noise_3 *= spec.gyro.noise
+            row += s.noise_3
+            np.minimum(row, s.gyro_range, out=row)
+            np.maximum(row, s.neg_gyro_range, out=row)
+        if s.compass.due(step):
+            row = s.compass.slot(step)
+            R = d.xmat[lay.compass_body_id]
+            heading = math.atan2(R[3], R[0])  # forward axis (column x) in the plane
+            row[0] = wrap_angle(heading - north
+                                + spec.compass.noise * float(s.rng_comp.standard_normal()))
+        if step % s.camera.period == 0:
+            R = d.xmat[lay.root_body_id]
+            heading = math.atan2(R[3], R[0])
+            s.camera.capture(step, dt, d.site_xpos[lay.camera_site_id],
+                             d.site_xmat[lay.camera_site_id], heading, objects)
