@@ -209,8 +209,14 @@ class AggregatedSensor:
             self._recovered()
 
     def update_shared(self) -> None:
-        if self.shared.close(self.clock()):  # type: ignore[union-attr]
-            self._store_a(self.shared_view)
+        w = self.shared
+        if w.close(self.clock()):  # type: ignore[union-attr]
+            if w.finite:  # type: ignore[union-attr]  # checked once for all consumers
+                self.cur[...] = self.shared_view  # type: ignore[index]
+                if self._bad:
+                    self._recovered()
+            else:
+                self._store_a(self.shared_view)
 
     def update_last_a(self) -> None:
         self._store_a(self.get())
@@ -303,7 +309,7 @@ class SharedWindow:
     instant: the first consumer to call ``close(t)`` computes the result and restarts the
     window; the others at the same ``t`` read the same result."""
 
-    __slots__ = ("acc", "closed_t", "kind", "n", "result", "src", "valid")
+    __slots__ = ("acc", "closed_t", "finite", "kind", "n", "result", "src", "valid")
 
     def __init__(self, src: np.ndarray, kind: str):
         self.src, self.kind = src, kind
@@ -312,6 +318,7 @@ class SharedWindow:
         self.n = 0
         self.closed_t = -1.0
         self.valid = False
+        self.finite = True  # the whole result is finite (consumers then skip their own check)
 
     def push(self) -> None:
         if self.n == 0:
@@ -336,6 +343,8 @@ class SharedWindow:
                 else:
                     self.result[...] = self.acc
                 self.n = 0
+                total = _sum(self.result, None)
+                self.finite = total - total == 0.0  # False for NaN and inf
         return self.valid
 
 

@@ -203,3 +203,49 @@ def test_parent_config_actuator_must_match_what_members_read(tmp_path, decl, mes
     """)
     with pytest.raises(ConfigError, match=message):
         runtime(comp, ("j",))
+
+
+def test_nan_in_one_group_row_holds_only_the_consumer_that_aggregates_it(tmp_path):
+    from framework import KinematicBackend
+    from framework.runtime import Runtime
+
+    class NanKnee(KinematicBackend):
+        def read(self):
+            f = super().read()
+            f.joint_pos_rad[:] = f.t_s
+            if 0.05 <= f.t_s < 0.08:
+                f.joint_pos_rad[self.joint_names.index("knee")] = float("nan")
+            return f
+
+    comp = compose(tmp_path, """
+        templates:
+          follow: &f {f: {type: t_follow}}
+        agents:
+          robot:
+            kind: t_limb
+            period_s: 0.024
+            children:
+              leg:
+                kind: t_limb
+                period_s: 0.01
+                sensors: {m: {aggregate: max, source: "*.pos"}}
+                children:
+                  hip: {kind: t_joint, rate_hz: 200, params: {joint: hip}, behaviors: *f}
+                  knee: {kind: t_joint, rate_hz: 200, params: {joint: knee}, behaviors: *f}
+              arm:
+                kind: t_limb
+                period_s: 0.01
+                sensors: {m: {aggregate: max, source: "*.pos"}}
+                children:
+                  elbow: {kind: t_joint, rate_hz: 200, params: {joint: elbow}, behaviors: *f}
+    """)
+    rt = Runtime(comp, NanKnee(("hip", "knee", "elbow")), on_error="raise")
+    seen = {}
+    rt.add_observer(lambda i: seen.update({(v.agent, round(i.t_s, 3)): v.sensors["m"].copy()
+                                           for v in i.layers if v.agent in ("leg", "arm")}))
+    rt.run(0.1)
+    np.testing.assert_allclose(seen[("arm", 0.06)], [0.06])  # unaffected, updated
+    np.testing.assert_allclose(seen[("leg", 0.06)], [0.04, 0.04])  # held at the last finite
+    np.testing.assert_allclose(seen[("leg", 0.09)], [0.09, 0.09])  # recovered
+    assert any("non-finite" in e.text and e.source == "leg.m" for e in rt.events)
+    assert not any(e.source == "arm.m" for e in rt.events)
