@@ -65,7 +65,10 @@ robot:
   # `pos` = the segment's origin (its joint) in the parent's frame at the zero pose, `geom_pos` =
   # the shape's centre in the segment frame; the mass sits at the shape's centre. Masses are
   # chosen so that servo masses (paper) sit where the servos are and the total is 2.3 kg; the upper
-  # body is kept low and light (chosen: walking stability, see paper-notes).
+  # body is kept low and light (chosen: walking stability, see paper-notes). Sizes and positions
+  # are chosen unless a line says otherwise: they give the paper's 60 cm, thigh = shank, and
+  # servo-sized blocks where the paper puts servos. The builder checks the model's height and mass
+  # against robot.height and robot.mass (±2 %).
   segments:
     pelvis:                 # root; its origin is the hip point height, between the hips
       parent: null
@@ -201,7 +204,7 @@ robot:
       segment: trunk
       pos: 0 0 4 cm
       axes: [x, y]          # chosen: roll rate on the 150, pitch rate (falls) on the 300
-      range: 150 300 300 deg/s
+      range: 150 300 300 deg/s  # paper: x 150, y 300; z: no such gyro on Jupp (model value)
       noise: 0.005 rad/s    # chosen: datasheet-like rate noise
       rate: 180 Hz          # chosen
       latency: 6 ms         # chosen
