@@ -268,6 +268,12 @@ def _resolve_includes(
 ) -> Any:
     if isinstance(v, _Include):
         target = here.parent / v.target
+        if target.resolve() in stack:
+            chain = " -> ".join(p.name for p in (*stack, target.resolve()))
+            issues.append(
+                Issue(path, "no cycle of extends/!include", chain, v.mark.file, v.mark.line)
+            )
+            return None
         if not target.exists():
             issues.append(
                 Issue(path, "an existing file for !include", str(target), v.mark.file, v.mark.line)

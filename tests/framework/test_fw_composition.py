@@ -279,3 +279,25 @@ def test_extends_chain_and_disabled_subtree(tmp_path):
     assert [b.name for b in rt.agents["robot"].layer.behaviors] == ["walk"]
     rt.step()
     assert rt.agents["robot"].actuators["out"] == 5.0
+
+
+def test_registry_rejects_conflicting_names_and_wrong_types():
+    from framework import Agent, Behavior, register_agent_kind, register_behavior
+
+    @register_behavior("t_unique_h1")
+    class A(Behavior):
+        pass
+
+    try:
+        register_behavior("t_unique_h1")(A)  # the same class again (re-import): fine
+        with pytest.raises(ValueError, match="already registered"):
+            @register_behavior("t_unique_h1")
+            class B(Behavior):
+                pass
+        with pytest.raises(TypeError, match="Behavior subclass"):
+            register_behavior("t_not_a_behavior")(int)
+        with pytest.raises(TypeError, match="Agent subclass"):
+            register_agent_kind("t_not_an_agent")(Behavior)
+        assert issubclass(registry.AGENT_KINDS.get("t_node"), Agent)
+    finally:
+        registry.BEHAVIORS.remove("t_unique_h1")
