@@ -39,8 +39,8 @@ _CAM = mujoco.mjtObj.mjOBJ_CAMERA
 
 # A plane with size 0 is infinite in MuJoCo; the viewer needs a finite patch (chosen: 10 m).
 _INFINITE_PLANE_HALF_M = 5.0
-# Where the camera frustum's far plane is drawn (chosen: long enough to see it, short enough to
-# not cover the field).
+# Where the camera frustum's far plane is drawn (chosen: 8 cm; Jupp's 150 deg wide-angle lens
+# spreads it to about +-30 cm there, enough to see without covering the field).
 _FRUSTUM_DISTANCE_M = 0.08
 
 

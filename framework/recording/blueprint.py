@@ -31,15 +31,25 @@ from framework.recording.paths import COST, HIERARCHY, LOG, WORLD
 # Above this many agents a layer is drawn as a compact grid (chosen: five body parts fit as
 # columns on a laptop screen; 19 joints do not).
 _MAX_COLUMNS = 6
+# Where the 3D eye starts when it follows a robot (chosen: 1.5 m behind-left, 1 m up, so a
+# 60 cm robot fills about a third of the view).
+_FOCUS_EYE_M = [-1.2, 1.2, 1.0]
 
 
-def _world(name: str = "3D world") -> rrb.Spatial3DView:
-    return rrb.Spatial3DView(origin=WORLD, name=name)
+def _world(focus: str | None, name: str = "3D world") -> rrb.Spatial3DView:
+    if focus is None:
+        return rrb.Spatial3DView(origin=WORLD, name=name)
+    # follow the robot: a small robot on a whole field is a few pixels from the default eye
+    eye = rrb.EyeControls3D(
+        kind=rrb.Eye3DKind.Orbital, tracking_entity=focus,
+        position=_FOCUS_EYE_M, look_target=[0.0, 0.0, 0.0], eye_up=[0.0, 0.0, 1.0],
+    )
+    return rrb.Spatial3DView(origin=WORLD, name=name, eye_controls=eye)
 
 
-def _left(name: str) -> rrb.Vertical:
-    return rrb.Vertical(_world(), rrb.TextLogView(origin=LOG, name="log"), row_shares=[3, 1],
-                        name=name)
+def _left(name: str, focus: str | None) -> rrb.Vertical:
+    return rrb.Vertical(_world(focus), rrb.TextLogView(origin=LOG, name="log"),
+                        row_shares=[3, 1], name=name)
 
 
 def _agent_column(a: AgentInfo) -> rrb.Vertical:
@@ -75,29 +85,35 @@ def _agent_cell(a: AgentInfo) -> rrb.TimeSeriesView:
     )
 
 
-def _layer_tab(name: str, agents: list[AgentInfo]) -> rrb.Horizontal:
+def _layer_tab(name: str, agents: list[AgentInfo], focus: str | None) -> rrb.Horizontal:
     if len(agents) > _MAX_COLUMNS:
         series: rrb.Container = rrb.Grid(*[_agent_cell(a) for a in agents], name="agents")
     else:
         series = rrb.Horizontal(*[_agent_column(a) for a in agents], name="agents")
-    return rrb.Horizontal(_left(name), series, column_shares=[2, 3], name=name)
+    return rrb.Horizontal(_left(name, focus), series, column_shares=[2, 3], name=name)
 
 
-def overview_tab() -> rrb.Horizontal:
+def overview_tab(focus: str | None = None) -> rrb.Horizontal:
     right = rrb.Vertical(
         rrb.GraphView(origin=HIERARCHY, name="agent hierarchy (active behaviors lit)"),
         rrb.TimeSeriesView(origin=COST, name="tick cost per layer (wall ms)"),
         row_shares=[2, 1],
     )
-    return rrb.Horizontal(_left("overview"), right, column_shares=[1, 1], name="overview")
+    return rrb.Horizontal(_left("overview", focus), right, column_shares=[1, 1],
+                          name="overview")
 
 
-def build_blueprint(agents: list[AgentInfo]) -> rrb.Blueprint:
-    """The blueprint for a recording of ``agents``: overview tab, then one tab per layer."""
-    tabs = [overview_tab()]
-    tabs += [_layer_tab(name, members) for name, members in layers(agents).items()]
+def build_blueprint(
+    agents: list[AgentInfo], *, focus: str | None = None, active_tab: int | str = 0
+) -> rrb.Blueprint:
+    """The blueprint for a recording of ``agents``: overview tab, then one tab per layer.
+
+    ``focus``: an entity the 3D views follow (the world logger's robot root body), if any.
+    """
+    tabs = [overview_tab(focus)]
+    tabs += [_layer_tab(name, members, focus) for name, members in layers(agents).items()]
     return rrb.Blueprint(
-        rrb.Tabs(*tabs, active_tab=0),
+        rrb.Tabs(*tabs, active_tab=active_tab),
         rrb.TimePanel(state="expanded"),
         rrb.SelectionPanel(state="collapsed"),
         collapse_panels=False,

@@ -26,9 +26,11 @@ from framework.recording.paths import HIERARCHY
 _AGENT_RGBA = (70, 110, 170, 255)
 _IDLE_RGBA = (90, 90, 90, 255)
 _ACTIVE_RGBA = (60, 220, 60, 255)
-_X_STEP = 120.0  # graph units between neighbouring leaves
-_Y_STEP = 140.0  # between depths
-_BEHAVIOR_DY = 60.0
+# Layout in graph units (the viewer fits the whole graph into the view, so only ratios matter):
+# a leaf without behaviors (a joint) takes half a slot, so 19 joints do not squeeze the rest.
+_X_STEP = 100.0  # slot per behavior of a leaf agent
+_Y_STEP = 120.0  # between depths
+_BEHAVIOR_DY = 45.0
 
 
 def node_id(chain: Sequence[str], behavior: str | None = None) -> str:
@@ -74,7 +76,7 @@ class HierarchyGraph:
                 x = (min(xs) + max(xs)) / 2
             else:
                 x = x_next[0]
-                x_next[0] += _X_STEP * max(1, len(a.behaviors))
+                x_next[0] += _X_STEP * max(0.5, len(a.behaviors))
             self._add_agent(a, x)
             return x
 

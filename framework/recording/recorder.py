@@ -51,7 +51,10 @@ _LIVE_FLUSH_S = 0.5
 
 
 class WorldLog(Protocol):
-    """The 3D world logger the recorder drives (sim/rerun_world.MujocoWorldLog)."""
+    """The 3D world logger the recorder drives (sim/rerun_world.MujocoWorldLog).
+
+    It may also have a ``focus_path`` attribute: an entity the blueprint's 3D views follow.
+    """
 
     def log_static(self, rec: rr.RecordingStream) -> None: ...
     def record(self, t_ns: int) -> None: ...
@@ -172,7 +175,7 @@ class Recorder:
         self.world = world
         self.live = live
         self.agents = describe(runtime)
-        self.blueprint = build_blueprint(self.agents)
+        self.blueprint = build_blueprint(self.agents, focus=getattr(world, "focus_path", None))
         self.graph = HierarchyGraph(self.agents)
         self.text = EventColumns(LOG)
         self._ups = int(runtime.scheduler.units_per_s)
@@ -296,8 +299,14 @@ class Recorder:
         units = inst.tick
         tn = (units * 2_000_000_000 + self._ups) // (2 * self._ups)
         cost_sum, cost_cnt = self._cost_sum, self._cost_cnt
+        unit_of = self._unit_of
         for view in inst.layers:
-            u = self._unit_of[id(view)]
+            u = unit_of.get(id(view))
+            if u is None:
+                raise RuntimeError(
+                    "Recorder: the runtime was rebuilt (Runtime.reset) after the recorder was "
+                    "made; a recorder describes one build, make a new one after a reset"
+                )
             if u.behaviors:
                 self._check_graph(u, tn)
             if u.ticks % u.stride == 0:
