@@ -78,6 +78,27 @@ class _Skill(Behavior):
         a, d = self.sensors["goal"]
         return d * math.cos(a), d * math.sin(a)
 
+    def _aim_xy(self, side: str) -> tuple[float, float]:
+        """The point to line the kick up with: the goal rotated about the ball by the kick's
+        sideways deviation (the left foot sends the ball ``kick_deviation_rad`` to the right of
+        the robot's heading, measured in simulation; the right foot mirrors it), so that the
+        deviated kick goes at the goal."""
+        dev = getattr(self.params, "kick_deviation_rad", 0.0)
+        if dev == 0.0:
+            return self._goal_xy()
+        bx, by = self._ball_xy()
+        gx, gy = self._goal_xy()
+        a = dev if side == "left" else -dev
+        c, s = math.cos(a), math.sin(a)
+        dx, dy = gx - bx, gy - by
+        return bx + c * dx - s * dy, by + s * dx + c * dy
+
+    def _aim_alignment(self, side: str) -> float:
+        """Alignment (rad) of robot, ball and the aim point (0: the kick scores)."""
+        from behaviors.soccer_geometry import goal_alignment
+
+        return goal_alignment(self._ball_xy(), self._aim_xy(side))
+
 
 # ----------------------------------------------------------------------------- safety
 class GetUpParams(BehaviorParams):
@@ -279,7 +300,8 @@ class CircleBall(_Skill):
 
 class KickPoseParams(NearParams):
     behind_m: float = 0.11  # ball centre ahead of the camera at the kick (motion design)
-    foot_offset_m: float = 0.06  # ball centre beside the robot's centre line (hip spacing / 2)
+    foot_offset_m: float = 0.07  # ball centre beside the robot's centre line (hip spacing / 2)
+    kick_deviation_rad: float = 0.54  # the left kick goes 31 deg right of the heading (sim)
 
 
 @register_behavior("position_for_kick")
@@ -300,7 +322,7 @@ class PositionForKick(_Skill):
         """Every robot tick while active: omnidirectional walk to the kick pose."""
         ball = self._ball_xy()
         side = kick_side(ball[1])
-        target = kick_pose(ball, self._goal_xy(), self.params.behind_m,
+        target = kick_pose(ball, self._aim_xy(side), self.params.behind_m,
                            self.params.foot_offset_m, side)
         self._walk(pose_command(target, self.lim))
 
@@ -312,7 +334,7 @@ class KickParams(KickPoseParams):
     max_goal_m: float = 10.0  # kick only this close to the goal (dribble farther away)
     prepare_s: float = 0.6  # s standing still before the kick (the gait settles)
     request_s: float = 0.1
-    settle_s: float = 0.3
+    settle_s: float = 0.8  # s standing still after the kick before walking on
 
 
 @register_behavior("kick")
@@ -320,9 +342,10 @@ class Kick(_Skill):
     """Kick the ball toward the goal with the foot on the ball's side.
 
     Activation: 1 when the ball lies in front of a foot (``x_range_m``, ``y_tolerance_m``), the
-    goal is aligned within ``align_tol_rad`` and nearer than ``max_goal_m``; non-interruptible
-    until the kick motion has played. Writes: ``walk`` = 0, ``gait_enable`` (False while
-    preparing: the trunk's ``stand`` holds still), ``motion`` (kick_left / kick_right pulse).
+    aim point (the goal, corrected for the kick's deviation) is aligned within
+    ``align_tol_rad`` and the goal is nearer than ``max_goal_m``; non-interruptible until the
+    kick has played and the robot settled. Writes: ``walk`` = 0, ``gait_enable`` = False (the
+    trunk's ``stand`` holds still before and after the motion), ``motion`` (kick pulse).
     """
 
     Params = KickParams
@@ -334,10 +357,11 @@ class Kick(_Skill):
         s, p = self.sensors, self.params
         if not s["ball_seen"] or float(s["goal"][1]) > p.max_goal_m:
             return 0.0
-        if abs(float(s["alignment_rad"])) > p.align_tol_rad:
-            return 0.0
         ball = self._ball_xy()
-        ok = in_kick_box(ball, kick_side(ball[1]), p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
+        side = kick_side(ball[1])
+        if abs(self._aim_alignment(side)) > p.align_tol_rad:
+            return 0.0
+        ok = in_kick_box(ball, side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
         return 1.0 if ok else 0.0
 
     def on_activate(self) -> None:
@@ -352,7 +376,8 @@ class Kick(_Skill):
         p = self.params
         dt = self.t - self._t0
         self._walk((0.0, 0.0, 0.0))
-        self.write("gait_enable", dt >= p.prepare_s)
+        # stand still before the kick and while the robot settles after it
+        self.write("gait_enable", False)
         self.write("motion", self._id if p.prepare_s <= dt < p.prepare_s + p.request_s else 0)
 
     def done(self) -> bool:
