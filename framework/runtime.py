@@ -4,7 +4,8 @@
 (:mod:`framework.build`), resets the backend with the seed, runs every agent's and behavior's
 ``setup()`` (agents children-first, then behaviors in the same layer order) and is then ready
 at t = 0. ``run(duration_s)`` fires every instant in ``[t, t + duration)`` and leaves the
-backend at ``t + duration``; ``step()`` fires exactly one instant. Per instant:
+backend at ``t + duration``, ``t`` being where the last ``run`` ended or the last ``step``
+fired; ``step()`` fires exactly one instant. Per instant:
 ``backend.advance_to(t)``, ``backend.read()``, sense bottom-up, act top-down, observers.
 
 ``reset(seed)`` rebuilds everything from the composition, so a reset run is bit-for-bit the
@@ -112,6 +113,8 @@ class Runtime:
             for ly in act:
                 ly.act(t_s)
         self.t_s = t_s
+        if units > self._end_units:  # a later run(d) covers (this instant, this instant + d)
+            self._end_units = units
         if self._observers:
             views = self._views_of.get(id(sense))
             if views is None:

@@ -147,3 +147,17 @@ class ReadConfig(Behavior):
 
     def execute(self) -> None:
         self.seen.append((self.t, self.config["out"]))
+
+
+def test_run_after_steps_continues_from_the_last_instant(tmp_path):
+    comp = compose(tmp_path, TREE)
+    a, b = runtime(comp), runtime(comp)
+    ta, tb = [], []
+    a.add_observer(lambda i: ta.append(i.tick))
+    b.add_observer(lambda i: tb.append(i.tick))
+    for _ in range(3):
+        a.step()
+    a.run(0.1)  # instants in (2/180 s, 2/180 s + 0.1 s)
+    b.run(0.2)
+    end = (Fraction(2, 180) + Fraction(1, 10)) * b.scheduler.units_per_s
+    assert ta == [u for u in tb if u < end]
