@@ -55,13 +55,22 @@ class Trunk(Agent):
     }
 
     def setup(self) -> None:
-        """Once before t = 0: find the trunk joint among the children."""
+        """Once before t = 0: find the trunk joint among the children, and the gait."""
         self._row = int(match_children(self, ("trunk_pitch",))[0])
+        self._gait = next((b for b in self.layer.behaviors if b.type_name == "gait"), None)
 
     def sense(self) -> None:
-        """Sense phase: expose the gait state of the last act phase as sensors."""
+        """Sense phase: expose the gait state of the last act phase as sensors.
+
+        ``gait_velocity`` reads 0 whenever the gait did not execute at the last tick (a stand
+        or a whole-body motion inhibited it), whatever the motion left in the actuator, so
+        odometry built on it does not drift during a kick.
+        """
         self.sensors["phi_trunk"] = self.actuators["phi_trunk"]
-        np.copyto(self.sensors["gait_velocity"], self.actuators["gait_velocity"])
+        if self._gait is not None and not self._gait.executed:
+            self.sensors["gait_velocity"][:] = 0.0
+        else:
+            np.copyto(self.sensors["gait_velocity"], self.actuators["gait_velocity"])
 
     def actuate(self) -> None:
         """Act phase, after arbitration: the trunk joint's target."""

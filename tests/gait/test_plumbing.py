@@ -63,6 +63,7 @@ def test_held_stand_pose_reaches_the_servos_as_eqs_1_2(runtime):
     trunk = rt.views["trunk"]
     act = {b.name: b.activation for b in trunk.behaviors}
     assert act == {"gait": 0.0, "stand": 1.0}
+    np.testing.assert_array_equal(trunk.sensors["gait_velocity"], 0.0)  # no odometry drift
 
 
 def test_walking_targets_are_the_engine_output_at_that_instant(runtime):
@@ -74,6 +75,7 @@ def test_walking_targets_are_the_engine_output_at_that_instant(runtime):
     trunk = rt.agents["trunk"]
     gait = next(b for b in trunk.layer.behaviors if b.name == "gait")
     np.testing.assert_array_equal(trunk.actuators["leg_targets"], gait.engine.legs)
+    assert trunk.sensors["gait_velocity"][1] > 0.0  # the commanded forward speed, for odometry
     # l of eq (3) comes from the robot file when the gait params do not set it
     assert gait.engine.c.leg_length_m == rt.composition.section("robot").leg_length == 0.28
     assert trunk.actuators["phi_trunk"] == pytest.approx(
