@@ -24,13 +24,26 @@ from framework.errors import ConfigError
 
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="jupp check", description=__doc__.splitlines()[0])
-    ap.add_argument("files", nargs="+", help="composition or robot YAML files")
+    ap.add_argument("files", nargs="*", help="composition or robot YAML files")
+    ap.add_argument(
+        "--list",
+        action="store_true",
+        help="list every registered agent kind, behavior, aggregator, sensor "
+        "function and section (after loading the plugins)",
+    )
     ap.add_argument(
         "--no-entry-points", action="store_true", help="do not import the jupp.plugins entry points"
     )
     args = ap.parse_args(argv)
     from framework.build import check_build
     from framework.composition import load_composition
+
+    if args.list:
+        print_registries(entry_points=not args.no_entry_points)
+        if not args.files:
+            return 0
+    elif not args.files:
+        ap.error("give at least one FILE (or --list)")
 
     bad = 0
     for f in args.files:
@@ -46,6 +59,26 @@ def main(argv: list[str]) -> int:
         n_agents = _count(comp.agents)
         print(f"{f}: ok ({n_agents} agents)")
     return 1 if bad else 0
+
+
+def print_registries(entry_points: bool = True) -> None:
+    """Every registered name with the first line of its docstring."""
+    from framework import registry
+
+    if entry_points:
+        registry.load_entry_point_plugins()
+    for title, reg in (
+        ("agent kinds", registry.AGENT_KINDS),
+        ("behaviors", registry.BEHAVIORS),
+        ("aggregators", registry.AGGREGATORS),
+        ("sensor functions", registry.SENSOR_FUNCTIONS),
+        ("sections", registry.SECTIONS),
+    ):
+        print(f"{title}:")
+        for name, obj in reg.items():
+            doc = (obj.__doc__ or "").strip().splitlines()
+            where = getattr(obj, "__module__", "?")
+            print(f"  {name:<22} {doc[0] if doc else ''}  [{where}]")
 
 
 def _count(agents: dict) -> int:

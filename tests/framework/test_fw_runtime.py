@@ -174,3 +174,10 @@ def test_steady_state_ticks_do_not_accumulate_memory():
     finally:
         tracemalloc.stop()
     assert after - before < 4096
+
+
+def test_jupp_check_list_prints_registries(capsys):
+    assert check_main(["--list", "--no-entry-points"]) == 0
+    out = capsys.readouterr().out
+    assert "agent kinds:" in out and "behaviors:" in out and "sections:" in out
+    assert "t_node" in out and "t_const" in out
