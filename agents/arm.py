@@ -5,6 +5,7 @@ forearm: ``arm_angle`` (roll > 0 outward, pitch > 0 forward) is the angle of the
 wrist, ``arm_extension`` gamma in [-1, 0] bends the elbow so that the wrist comes to
 eta = 1 + (1 - eta_min) gamma of the arm's length, keeping the line's direction: the elbow
 flexes by 2 acos(eta) and the shoulder pitch gives back half of it (as the hip does for the knee).
+Below -1, gamma is accepted down to the elbow's limit (``elbow_max_rad``; get-up motions).
 ``elbow_flex_sign`` says which sign of the elbow joint flexes the forearm forward in the robot
 file. Joint order: ``ARM_JOINTS``.
 """
@@ -26,13 +27,23 @@ class ArmParams(AgentParams):
     side: Literal["left", "right"]
     eta_min: float = 0.5              # chosen: gamma = -1 bends the elbow by 120 deg
     elbow_flex_sign: float = 1.0
+    elbow_max_rad: float = 2.6        # the elbow's limit bounds arm_extension below -1
+
+
+def arm_gamma_limit(eta_min: float, elbow_max_rad: float) -> float:
+    """The most negative arm extension the elbow can realise (eta = cos(elbow / 2))."""
+    return (math.cos(0.5 * min(abs(elbow_max_rad), math.pi)) - 1.0) / (1.0 - eta_min)
 
 
 def arm_interface_to_joints(arm_angle: np.ndarray, arm_extension: float, eta_min: float,
-                            elbow_flex_sign: float, out: np.ndarray) -> np.ndarray:
-    """(roll, pitch), gamma -> (shoulder_pitch, shoulder_roll, elbow), rad."""
-    g = min(max(float(arm_extension), -1.0), 0.0)
-    half = math.acos(1.0 + (1.0 - eta_min) * g)
+                            elbow_flex_sign: float, out: np.ndarray,
+                            gamma_min: float = -1.0) -> np.ndarray:
+    """(roll, pitch), gamma -> (shoulder_pitch, shoulder_roll, elbow), rad.
+
+    gamma is clipped to [gamma_min, 0]: never longer than straight, never beyond the elbow.
+    """
+    g = min(max(float(arm_extension), gamma_min), 0.0)
+    half = math.acos(max(-1.0, 1.0 + (1.0 - eta_min) * g))
     out[0] = arm_angle[1] - half
     out[1] = arm_angle[0]
     out[2] = elbow_flex_sign * 2.0 * half
@@ -54,11 +65,12 @@ class Arm(Agent):
         """Once before t = 0: map children to ARM_JOINTS."""
         self.side_index = 0 if self.params.side == "left" else 1
         self._rows = match_children(self, ARM_JOINTS)
+        self._gamma_min = arm_gamma_limit(self.params.eta_min, self.params.elbow_max_rad)
         self._q = np.zeros(3)
 
     def actuate(self) -> None:
         """Act phase, after arbitration: arm interface -> the children's joint targets."""
         a = self.actuators
         arm_interface_to_joints(a["arm_angle"], a["arm_extension"], self.params.eta_min,
-                                self.params.elbow_flex_sign, self._q)
+                                self.params.elbow_flex_sign, self._q, self._gamma_min)
         a[JOINT_TARGET][self._rows] = self._q
