@@ -287,3 +287,33 @@ def test_done_releases_but_a_still_wanted_behavior_keeps_running(tmp_path):
     assert [a["kick"] for a in acts] == [1.0, 1.0, 0.0, 0.0, 0.0]  # latched 0..0.01, done 0.02
     edges = [(round(e.t_s, 3), e.text[:9]) for e in rt.events.of(source="a/kick")]
     assert edges == [(0.0, "activated"), (0.02, "deactivat")]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_inhibition_dags_match_the_reference(tmp_path, seed):
+    """a_final(b) = a_raw(b) * prod(1 - a_final(i)) over b's inhibitors, for random DAGs."""
+    rng = np.random.default_rng(seed)
+    n = 7
+    order = list(rng.permutation(n))  # a hidden topological order
+    edges = {i: [] for i in range(n)}
+    for x in range(n):
+        for y in range(x + 1, n):
+            if rng.random() < 0.35:
+                edges[order[x]].append(order[y])  # order[x] inhibits order[y]
+    raw = {i: round(float(rng.random()), 3) for i in range(n)}
+    lines = []
+    for i in range(n):
+        inh = ", ".join(f"b{j}" for j in edges[i])
+        lines.append(f"              b{i}: {{type: t_const, params: {{a: {raw[i]}}}, "
+                     f"inhibits: [{inh}]}}")
+    rt = one_layer(tmp_path, "\n".join(lines))
+    rt.step()
+    final: dict[int, float] = {}
+    for i in [int(k) for k in order]:
+        a = raw[i]
+        for j in range(n):
+            if i in edges[j]:
+                a *= 1.0 - final[j]
+        final[i] = a
+    got = {int(b.name[1:]): b.activation for b in rt.views["a"].behaviors}
+    assert got == pytest.approx(final, abs=1e-12)
