@@ -42,3 +42,14 @@ def test_two_robots_with_their_own_hierarchies(tmp_path):
         assert st.fallen_at_s is None
     names = [b.layout.instance for b in s.sim.backends]
     assert names == ["jupp", "sepp", "max"]
+
+
+def test_hierarchy_holds_the_stand_pose():
+    # gait_enable False: the trunk's stand behavior holds the pose through legs and joint agents
+    s = Session(JUPP, seed=0, on_error="raise")
+    s.runtimes[0].agents["jupp"].actuators["gait_enable"] = False
+    s.run(10.0)
+    (st,) = s.stats
+    assert st.fallen_at_s is None
+    assert st.max_tilt_deg < 2.0
+    assert st.warnings == 0  # no saturated servo, no tracking error
