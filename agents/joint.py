@@ -34,6 +34,7 @@ never propagated: a non-finite reading holds the previous value.
 from __future__ import annotations
 
 import math
+import weakref
 from typing import ClassVar
 
 import numpy as np
@@ -42,6 +43,36 @@ from agents.limb import JOINT_TARGET
 from framework import Actuator, AgentGroup, AgentParams, Sensor, ValueSpec, register_agent_kind
 
 RELAX = "joint_relax"  # optional per-child bool actuator of the body-part parent
+
+
+class _JointBus:
+    """The full target and relax vectors of one backend, shared by all joint groups of a build.
+
+    The backend takes whole vectors (``write_joint_targets``, ``set_relaxed``) while joints of
+    different depth form different groups (the trunk joint sits one level above the leg
+    joints). Each group updates only its own entries here and writes the shared vectors, so one
+    group's write never resets another group's joints to stale values (found by H5).
+    """
+
+    def __init__(self, backend, token: object):
+        n = len(backend.joint_names)
+        self.token = token
+        self.targets = np.zeros(n)
+        cur = getattr(backend, "targets", None)  # MujocoBackend: the servos' current targets
+        self.targets[:] = cur if cur is not None else backend.frame.joint_pos_rad
+        self.relax = np.zeros(n, dtype=bool)
+
+
+_BUSES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _bus(group: AgentGroup) -> _JointBus:
+    """The bus of this group's backend for the current build (a rebuild starts a new one)."""
+    token = group.runtime.groups  # rebuilt by every Runtime.reset
+    bus = _BUSES.get(group.backend)
+    if bus is None or bus.token is not token:
+        bus = _BUSES[group.backend] = _JointBus(group.backend, token)
+    return bus
 
 
 class JointParams(AgentParams):
@@ -121,14 +152,8 @@ class Joints(AgentGroup):
         self._tmp = np.zeros(n)
         self._k = np.zeros(n, np.int64)
         self._relax = np.zeros(n, dtype=bool)
-        self._relax_full = np.zeros(len(names), dtype=bool)
-        self._full = np.zeros(len(names))
-        cur = getattr(self.backend, "targets", None)
-        if cur is not None:
-            self._full[:] = cur
-        self.frame.joint_pos_rad.take(self.idx, out=self._out)
-        if cur is not None:
-            self._full.take(self.idx, out=self._out)
+        self._bus = _bus(self)
+        self._bus.targets.take(self.idx, out=self._out)  # start where the servos are aimed
         self._prev_pos = self._out.copy()
         self._sat_count = np.zeros(n, np.int64)
         self._err_count = np.zeros(n, np.int64)
@@ -139,6 +164,13 @@ class Joints(AgentGroup):
         self._flag = np.zeros(n, dtype=bool)
         self._active = np.ones(n, dtype=bool)
         self._relax_prev = np.zeros(n, dtype=bool)
+        self._logged_sat_any = False
+        self._logged_err_any = False
+        self._relaxed_any = False
+        # one parent period for all members (the usual case): the segment logic runs on scalars
+        self._single_period = float(self._periods[0]) if len(self._periods) == 1 else None
+        self._seg_k = -1
+        self._seg_t0 = 0.0
 
     # -- sense: monitoring ---------------------------------------------------------------------
     def sense(self) -> None:
@@ -146,8 +178,9 @@ class Joints(AgentGroup):
         s = self.sensors
         pos = s["pos_rad"]
         self.frame.joint_pos_rad.take(self.idx, out=self._tmp)
-        finite = np.isfinite(self._tmp)
-        if not finite.all():
+        # one reduction instead of an isfinite mask per tick: a NaN/inf anywhere makes the sum so
+        if not math.isfinite(self._tmp.sum()):
+            finite = np.isfinite(self._tmp)
             if not self._logged_nan:
                 bad = [self.member_names[i] for i in np.flatnonzero(~finite)]
                 self.log("warning", f"non-finite joint measurement held: {bad}")
@@ -184,16 +217,18 @@ class Joints(AgentGroup):
         c += 1
         c *= flag
         np.greater_equal(c, self.monitor_ticks, out=flag)  # flag = tracking fault now
-        if (sat > self._logged_sat).any():
+        if sat.any() or self._logged_sat_any:
             for i in np.flatnonzero(sat > self._logged_sat):
                 self.log("warning", f"servo saturated: {self.member_names[i]} duty "
                          f"{s['duty'][i]:+.2f} for {self.monitor_ticks[i] * self.dt:.2f} s")
-        if (flag > self._logged_err).any():
+            self._logged_sat[:] = sat
+            self._logged_sat_any = bool(sat.any())
+        if flag.any() or self._logged_err_any:
             for i in np.flatnonzero(flag > self._logged_err):
                 self.log("warning", f"tracking error: {self.member_names[i]} target "
                          f"{s['target_rad'][i]:+.3f} rad, measured {s['pos_rad'][i]:+.3f} rad")
-        self._logged_sat[:] = sat
-        self._logged_err[:] = flag
+            self._logged_err[:] = flag
+            self._logged_err_any = bool(flag.any())
 
     # -- act: interpolation, limits, relax, write ---------------------------------------------
     def actuate(self) -> None:
@@ -201,28 +236,40 @@ class Joints(AgentGroup):
         t = self.t
         goal = self._goal
         goal[:] = self.config[JOINT_TARGET]
-        if not np.isfinite(goal).all():
+        if not math.isfinite(goal.sum()):
             bad = ~np.isfinite(goal)
             self.log("warning", "non-finite joint target ignored: "
                      f"{[self.member_names[i] for i in np.flatnonzero(bad)]}")
             goal[bad] = self._out[bad]
-        # index of the parents' latest tick (1e-9 guards float rounding of t = k * dt)
-        np.floor_divide(t + 1e-9, self._parent_period, out=self._tmp)
-        k = self._k
-        k[:] = self._tmp
-        new = k != self._seg_index
-        if new.any():
-            self._seg_index[new] = k[new]
-            self._seg_t[new] = k[new] * self._parent_period[new]
-            self._start[new] = self._out[new]
-        # alpha = min(1, (t - t_k + dt) / P); out_des = start + alpha (goal - start)
-        alpha = self._tmp
-        np.subtract(t + self.dt, self._seg_t, out=alpha)
-        alpha /= self._parent_period
-        np.minimum(alpha, 1.0, out=alpha)
-        np.subtract(goal, self._start, out=goal)
-        goal *= alpha
-        goal += self._start
+        P = self._single_period
+        if P is not None:
+            # index of the parent's latest tick (1e-9 guards float rounding of t = k * dt)
+            k = math.floor((t + 1e-9) / P)
+            if k != self._seg_k:
+                self._seg_k, self._seg_t0 = k, k * P
+                self._start[:] = self._out
+            # alpha = min(1, (t - t_k + dt) / P); out_des = start + alpha (goal - start)
+            alpha = min(1.0, (t - self._seg_t0 + self.dt) / P)
+            if alpha < 1.0:
+                goal -= self._start
+                goal *= alpha
+                goal += self._start
+        else:  # members with parents of different rates: the same per member, as arrays
+            np.floor_divide(t + 1e-9, self._parent_period, out=self._tmp)
+            k_arr = self._k
+            k_arr[:] = self._tmp
+            new = k_arr != self._seg_index
+            if new.any():
+                self._seg_index[new] = k_arr[new]
+                self._seg_t[new] = k_arr[new] * self._parent_period[new]
+                self._start[new] = self._out[new]
+            alpha_arr = self._tmp
+            np.subtract(t + self.dt, self._seg_t, out=alpha_arr)
+            alpha_arr /= self._parent_period
+            np.minimum(alpha_arr, 1.0, out=alpha_arr)
+            np.subtract(goal, self._start, out=goal)
+            goal *= alpha_arr
+            goal += self._start
         # speed limit per tick, then range
         np.subtract(goal, self._out, out=goal)
         np.minimum(goal, self.step_max, out=goal)
@@ -231,23 +278,22 @@ class Joints(AgentGroup):
         np.minimum(self._out, self.q_max, out=self._out)
         np.maximum(self._out, self.q_min, out=self._out)
         # relaxed joints follow their measured position (no jump when powered again)
-        relax = self._relax
-        relax[:] = self.actuators["relax"]
-        for arr, rows, child_rows in self._parents:
-            relax[rows] |= arr[child_rows]
-        if relax.any():
-            np.copyto(self._out, self.sensors["pos_rad"], where=relax)
+        bus = self._bus
+        own = self.actuators["relax"]
+        if self._parents or self._relaxed_any or own.any():
+            relax = self._relax
+            relax[:] = own
+            for arr, rows, child_rows in self._parents:
+                relax[rows] |= arr[child_rows]
+            any_relaxed = bool(relax.any())
+            if any_relaxed:
+                np.copyto(self._out, self.sensors["pos_rad"], where=relax)
+            if (any_relaxed or self._relaxed_any) and (relax != self._relax_prev).any():
+                bus.relax[self.idx] = relax
+                self.backend.set_relaxed(bus.relax)
+                self._relax_prev[:] = relax
+                np.logical_not(relax, out=self._active)
+            self._relaxed_any = any_relaxed
         self.sensors["target_rad"][:] = self._out
-        # (H5) several joint groups (the trunk joint ticks in its own group) share the
-        # backend's target vector: start from its current targets, so one group's write does
-        # not reset the other groups' joints to their stale values.
-        cur = getattr(self.backend, "targets", None)
-        if cur is not None:
-            self._full[:] = cur
-        self._full[self.idx] = self._out
-        self.backend.write_joint_targets(self._full)
-        if (relax != self._relax_prev).any():
-            self._relax_full[self.idx] = relax
-            self.backend.set_relaxed(self._relax_full)
-            self._relax_prev[:] = relax
-            np.logical_not(relax, out=self._active)
+        bus.targets[self.idx] = self._out
+        self.backend.write_joint_targets(bus.targets)

@@ -281,7 +281,7 @@ class MujocoBackend(Backend):
 
         They act from the next servo control tick on. A non-finite target is refused (ValueError
         naming the joints): it would turn into a NaN torque and a diverged simulation."""
-        if not np.isfinite(q_rad).all():
+        if not math.isfinite(q_rad.sum()):  # one reduction, no mask, on the per-tick path
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
             raise ValueError(f"non-finite joint targets for {bad}")
         out = self._target_view
