@@ -350,8 +350,8 @@ def _instants(rt) -> int:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench framework", description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
-    ap.add_argument("--sim-s", type=float, default=30.0, help="simulated seconds per run")
-    ap.add_argument("--repeat", type=int, default=5, help="runs per variant (best is reported)")
+    ap.add_argument("--sim-s", type=float, default=10.0, help="simulated seconds per run")
+    ap.add_argument("--repeat", type=int, default=12, help="runs per variant (best is reported)")
     args = ap.parse_args(argv)
     rows = measure(args.sim_s, args.repeat)
     target = 100.0
