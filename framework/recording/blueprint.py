@@ -55,10 +55,14 @@ def _left(name: str, focus: str | None) -> rrb.Vertical:
 def _agent_column(a: AgentInfo) -> rrb.Vertical:
     views: list[rrb.View] = []
     if a.sensors:
-        views.append(rrb.TimeSeriesView(origin=f"{a.path}/sensors", name=f"{a.name}: sensors"))
-    if a.actuators:
+        views.append(rrb.TimeSeriesView(origin=a.sensor_path, name=f"{a.name}: sensors"))
+    if a.own_actuators():
         views.append(
-            rrb.TimeSeriesView(origin=f"{a.path}/actuators", name=f"{a.name}: actuators")
+            rrb.TimeSeriesView(origin=a.actuator_path, name=f"{a.name}: actuators")
+        )
+    if a.per_child_actuators():
+        views.append(
+            rrb.TimeSeriesView(origin=a.per_child_path, name=f"{a.name}: to its children")
         )
     if a.behaviors:
         views.append(
@@ -80,8 +84,10 @@ def _agent_column(a: AgentInfo) -> rrb.Vertical:
 def _agent_cell(a: AgentInfo) -> rrb.TimeSeriesView:
     return rrb.TimeSeriesView(
         origin=a.path,
-        contents=["$origin/sensors/**", "$origin/actuators/**", "$origin/activation"],
+        contents=["$origin/sensors", "$origin/actuators", "$origin/activation"],
         name=a.name,
+        # a legend would cover a grid cell; the series names show on hover
+        plot_legend=rrb.PlotLegend(visible=False),
     )
 
 

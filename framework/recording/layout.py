@@ -22,6 +22,7 @@ from framework.recording.paths import (
     activation_path,
     actuator_path,
     agent_path,
+    per_child_path,
     sensor_path,
 )
 
@@ -41,6 +42,7 @@ class ValueInfo:
 
     name: str
     components: tuple[str, ...]
+    per_child: bool = False  # an actuator stacked over the agent's children
 
     @property
     def width(self) -> int:
@@ -88,12 +90,26 @@ class AgentInfo:
     def actuator_path(self) -> str:
         return actuator_path(self.path)
 
+    @property
+    def per_child_path(self) -> str:
+        return per_child_path(self.path)
+
+    def own_actuators(self) -> list[ValueInfo]:
+        """Actuators other than per-child ones (for a leg: the leg interface values)."""
+        return [v for v in self.actuators if not v.per_child]
+
+    def per_child_actuators(self) -> list[ValueInfo]:
+        return [v for v in self.actuators if v.per_child]
+
     def sensor_series(self) -> list[str]:
         """Series names of the sensors entity, in storage order."""
         return [c for v in self.sensors for c in v.components]
 
     def actuator_series(self) -> list[str]:
-        return [c for v in self.actuators for c in v.components]
+        return [c for v in self.own_actuators() for c in v.components]
+
+    def per_child_series(self) -> list[str]:
+        return [c for v in self.per_child_actuators() for c in v.components]
 
     def activation_path(self, *, raw: bool = False) -> str:
         return activation_path(self.path, raw=raw)

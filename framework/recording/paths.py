@@ -5,6 +5,7 @@ One scheme, used by the recorder, the blueprint and the tests, so a path is spel
     agents/<root>/<child>/...     one entity subtree per agent, nested like the hierarchy
         .../sensors               all the agent's sensors, one series per scalar component
         .../actuators             all the agent's actuators after arbitration, likewise
+        .../actuators_per_child   per-child actuators (one row per child: a leg's joint targets)
         .../activation            every behavior's activation after inhibition
         .../activation_raw        every behavior's activation before inhibition (clamped)
     hierarchy                     GraphNodes/GraphEdges: agents and behaviors
@@ -65,6 +66,11 @@ def sensor_path(agent: str) -> str:
 
 def actuator_path(agent: str) -> str:
     return f"{agent}/actuators"
+
+
+def per_child_path(agent: str) -> str:
+    """Per-child actuators apart, so a leg's plot shows its leg interface values alone."""
+    return f"{agent}/actuators_per_child"
 
 
 def activation_path(agent: str, *, raw: bool = False) -> str:

@@ -135,10 +135,10 @@ def _unit_infos(ly: Any) -> list[AgentInfo]:
         return out
     kids = [c.name for c in agent.children]
     sensors = [ValueInfo(k, _components(k, v, None)) for k, v in agent.sensors.items()]
-    actuators = [
-        ValueInfo(k, _components(k, v, kids if _per_child(agent, k) else None))
-        for k, v in agent.actuators.items()
-    ]
+    actuators = []
+    for k, v in agent.actuators.items():
+        pc = _per_child(agent, k)
+        actuators.append(ValueInfo(k, _components(k, v, kids if pc else None), per_child=pc))
     return [_info(agent, sensors, actuators, behaviors, inhibits)]
 
 
@@ -214,9 +214,10 @@ class Recorder:
 
         Columns, for ``n`` agents (1, or a group's members): the sensors entity of every agent
         (member-major: agent 0's sensors, agent 1's, ...), then their actuators entities, then
-        the behaviors' raw and final activations (one set, shared by the members). A value
-        of all members is then one strided column view ``(capacity, n, width)`` of the block,
-        filled per tick with a single assignment from the live ``(n, width)`` storage.
+        their per-child actuators, then the behaviors' raw and final activations (one set,
+        shared by the members). A value of all members is then one strided column view
+        ``(capacity, n, width)`` of the block, filled per tick with a single assignment from the
+        live ``(n, width)`` storage.
         """
         agent = ly.agent
         infos = _unit_infos(ly)
@@ -227,15 +228,20 @@ class Recorder:
         u = _Unit(layer=ly, view=ly.view, infos=infos, stride=stride, block=block)
         group = isinstance(agent, AgentGroup)
         sections = []
-        for store, kind in ((agent.sensors, "sensors"), (agent.actuators, "actuators")):
-            vinfos = getattr(infos[0], kind)
+        first = infos[0]
+        kinds = (
+            (agent.sensors, first.sensors, lambda i: i.sensor_path),
+            (agent.actuators, first.own_actuators(), lambda i: i.actuator_path),
+            (agent.actuators, first.per_child_actuators(), lambda i: i.per_child_path),
+        )
+        for store, vinfos, path_of in kinds:
             width = sum(v.width for v in vinfos)
             if not width:
                 continue
             base = block.width
+            names = [c for v in vinfos for c in v.components]
             for i in infos:
-                names = i.sensor_series() if kind == "sensors" else i.actuator_series()
-                block.add(i.sensor_path if kind == "sensors" else i.actuator_path, names)
+                block.add(path_of(i), names)
             sections.append((store, vinfos, base, width))
         if ly.behaviors:
             names = [b.name for b in ly.behaviors]

@@ -79,6 +79,7 @@ def test_entity_paths(full):
     for a in EXPECTED_AGENTS:
         expected |= {f"agents/{a}/sensors", f"agents/{a}/actuators",
                      f"agents/{a}/activation", f"agents/{a}/activation_raw"}
+    expected |= {"agents/bot/limb_a/actuators_per_child", "agents/bot/limb_b/actuators_per_child"}
     expected |= {"hierarchy", "log", "cost/robot", "cost/body_part", "cost/joint",
                  "cost/recording"}
     assert expected <= set(rec)
@@ -91,9 +92,10 @@ def test_series_names(full):
     assert names("agents/bot/sensors") == ["clock_s", "grid[0,0]", "grid[0,1]", "grid[1,0]",
                                            "grid[1,1]"]
     assert names("agents/bot/actuators") == ["walk[0]", "walk[1]", "walk[2]", "mode", "enable"]
-    assert names("agents/bot/limb_a/actuators") == [
-        "angle[0]", "angle[1]", "angle[2]", "extension",
-        "target[ja1]", "target[ja2]", "target[ja3]"]
+    assert names("agents/bot/limb_a/actuators") == ["angle[0]", "angle[1]", "angle[2]",
+                                                     "extension"]
+    assert names("agents/bot/limb_a/actuators_per_child") == ["target[ja1]", "target[ja2]",
+                                                              "target[ja3]"]
     assert names("agents/bot/activation") == names("agents/bot/activation_raw") == ["rest",
                                                                                       "seek"]
     assert names("agents/bot/limb_b/jb2/sensors") == ["pos_rad", "err_rad", "limit"]
@@ -116,8 +118,12 @@ def test_values_equal_snapshots_at_the_same_times(full):
         names = list(snap["sensors"])
         got = at(rec[f"agents/{path}/sensors"]["Scalars:scalars"], tn)
         assert got == _flat(snap["sensors"], names), (path, tn)
+        own = [k for k in snap["actuators"] if k != "target"]  # limbs: `target` is per child
         got = at(rec[f"agents/{path}/actuators"]["Scalars:scalars"], tn)
-        assert got == _flat(snap["actuators"], list(snap["actuators"])), (path, tn)
+        assert got == _flat(snap["actuators"], own), (path, tn)
+        if path != "bot":
+            got = at(rec[f"agents/{path}/actuators_per_child"]["Scalars:scalars"], tn)
+            assert got == _flat(snap["actuators"], ["target"]), (path, tn)
         behaviors = sorted(snap["behaviors"])  # the layer's order is topological: rest first
         raw = at(rec[f"agents/{path}/activation_raw"]["Scalars:scalars"], tn)
         final = at(rec[f"agents/{path}/activation"]["Scalars:scalars"], tn)

@@ -67,9 +67,10 @@ def test_jupp_entities_and_layers(jupp_recording):
     assert "agents/jupp/trunk/activation" in rec
     assert "world/bodies/jupp.pelvis" in rec and "world/bodies/jupp.pelvis/jupp.pelvis" in rec
     names = rec["agents/jupp/trunk/left_leg/actuators"]["SeriesLines:names"][1][0]
-    assert names[:6] == ["leg_angle[0]", "leg_angle[1]", "leg_angle[2]", "foot_angle[0]",
-                         "foot_angle[1]", "leg_extension"]
-    assert "joint_target[left_knee]" in names
+    assert names == ["leg_angle[0]", "leg_angle[1]", "leg_angle[2]", "foot_angle[0]",
+                     "foot_angle[1]", "leg_extension"]
+    per_child = rec["agents/jupp/trunk/left_leg/actuators_per_child"]["SeriesLines:names"][1][0]
+    assert "joint_target[left_knee]" in per_child
     tabs = blueprint_strings(path, "ContainerBlueprint:display_name")
     assert {"overview", "robot", "body part", "joint"} <= set(tabs)
     # body-part tab: one column per body part, named after it
@@ -84,7 +85,8 @@ def test_jupp_values_equal_snapshots(jupp_recording):
     compared = 0
     for tn in legs[0]:
         snap = snaps[("jupp/trunk/left_leg", int(tn))]["actuators"]
-        want = np.concatenate([np.ravel(snap[k]) for k in snap]).astype(float).tolist()
+        own = [k for k in snap if k != "joint_target"]
+        want = np.concatenate([np.ravel(snap[k]) for k in own]).astype(float).tolist()
         assert at(legs, int(tn)) == want
         compared += 1
     assert compared == 21  # 83.3 Hz every 2nd tick in [0, 0.5) s
