@@ -15,8 +15,10 @@ seconds from the same initial state:
 4. ``full_hierarchy``: the robot file's whole agent hierarchy (framework Runtime, joint agents,
    sensor agents and whatever behaviors the file declares) on the MuJoCo backend.
 
-The machine is shared: figures vary by some percent between runs; the best of several repeats
-is the least disturbed one.
+The machine is shared: the variants are run interleaved (one of each per round, ``--repeat``
+rounds) so that a load change hits all of them alike, and each row reports the best round by wall
+time and by process CPU time (``time.process_time``, less sensitive to other processes on a
+shared machine). ``sim_s_per_cpu_s`` is the figure to compare between machines states.
 """
 
 from __future__ import annotations
@@ -32,11 +34,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _best(fn, repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        best = min(best, fn())
-    return best
+def _timed(fn) -> tuple[float, float]:
+    """(wall s, cpu s) of one call."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - w0, time.process_time() - c0
 
 
 def measure(robot: str, duration_s: float, repeat: int) -> dict:
@@ -54,59 +56,60 @@ def measure(robot: str, duration_s: float, repeat: int) -> dict:
     world.advance_to(1.0)
     ctrl_stand = data.ctrl.copy()
 
-    def bare() -> float:
-        world.reset(0)
-        data.ctrl[:] = ctrl_stand
-        t0 = time.perf_counter()
+    def bare() -> None:
         left = n_steps
         while left > 0:
             k = min(left, int(rate))
             mujoco.mj_step(model, data, nstep=k)
             left -= k
-        return time.perf_counter() - t0
+
+    def bare_setup() -> None:
+        world.reset(0)
+        data.ctrl[:] = ctrl_stand
 
     servos = world.servos
     period = servos.groups[0].period_steps
 
-    def with_servos() -> float:
-        world.reset(0)
-        t0 = time.perf_counter()
+    def with_servos() -> None:
         step = 0
         while step < n_steps:
             servos.update(data, step)
             mujoco.mj_step(model, data, nstep=period)
             step += period
-        return time.perf_counter() - t0
 
     ticks = np.arange(1, round(duration_s * 180) + 1) / 180.0
 
-    def with_sensors() -> float:
-        world.reset(0)
-        t0 = time.perf_counter()
+    def with_sensors() -> None:
         for t in ticks:
             backend.advance_to(t)
             backend.read()
-        return time.perf_counter() - t0
 
     rt = Runtime(sim.composition, backend, on_error="raise")
 
-    def full() -> float:
-        rt.reset(0)
-        t0 = time.perf_counter()
+    def full() -> None:
         rt.run(duration_s)
-        return time.perf_counter() - t0
 
+    variants = (("bare_mj_step", bare_setup, bare), ("servos", lambda: world.reset(0), with_servos),
+                ("servos_sensors", lambda: world.reset(0), with_sensors),
+                ("full_hierarchy", lambda: rt.reset(0), full))
+    best = {name: [float("inf"), float("inf")] for name, _, _ in variants}
+    for _ in range(repeat):
+        for name, setup, fn in variants:
+            setup()
+            wall, cpu = _timed(fn)
+            best[name][0] = min(best[name][0], wall)
+            best[name][1] = min(best[name][1], cpu)
     rows = {}
-    for name, fn in (("bare_mj_step", bare), ("servos", with_servos),
-                     ("servos_sensors", with_sensors), ("full_hierarchy", full)):
-        wall = _best(fn, repeat)
+    for name, (wall, cpu) in best.items():
         rows[name] = {
             "sim_s_per_wall_s": round(duration_s / wall, 2),
             "wall_ms_per_sim_s": round(1000.0 * wall / duration_s, 3),
+            "sim_s_per_cpu_s": round(duration_s / cpu, 2) if cpu > 0 else None,
+            "cpu_ms_per_sim_s": round(1000.0 * cpu / duration_s, 3),
         }
-    base = rows["bare_mj_step"]["wall_ms_per_sim_s"]
+    base = rows["bare_mj_step"]["cpu_ms_per_sim_s"]
     for r in rows.values():
-        r["cost_vs_bare"] = round(r["wall_ms_per_sim_s"] / base, 2)
+        r["cpu_cost_vs_bare"] = round(r["cpu_ms_per_sim_s"] / base, 2) if base else None
     truth = backend.read().truth
     return {
         "robot": str(robot),
@@ -133,8 +136,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"jupp bench sim: {res['robot']} (nv {res['nv']}, {res['nbody']} bodies, "
           f"{res['physics_rate_hz']:g} Hz physics), {res['duration_s']:g} s simulated, "
           f"best of {res['repeat']}")
-    print(f"  {'level':<16} {'sim s / wall s':>15} {'wall ms / sim s':>16} {'x bare':>7}")
+    print(f"  {'level':<16} {'sim s/wall s':>13} {'wall ms/sim s':>14} {'sim s/cpu s':>12} "
+          f"{'cpu ms/sim s':>13} {'cpu x bare':>11}")
     for name, r in res["rows"].items():
-        print(f"  {name:<16} {r['sim_s_per_wall_s']:>15.1f} {r['wall_ms_per_sim_s']:>16.2f} "
-              f"{r['cost_vs_bare']:>7.2f}")
+        print(f"  {name:<16} {r['sim_s_per_wall_s']:>13.1f} {r['wall_ms_per_sim_s']:>14.2f} "
+              f"{r['sim_s_per_cpu_s']:>12.1f} {r['cpu_ms_per_sim_s']:>13.2f} "
+              f"{r['cpu_cost_vs_bare']:>11.2f}")
     return 0
