@@ -44,15 +44,19 @@ def add_world(spec: mujoco.MjSpec, world: WorldSection) -> dict[str, np.ndarray]
     lw = f.line_width / 2
     h = 0.0005  # a hair above the carpet so the renderer shows them
     L, W = f.length / 2, f.width / 2
-    _visual(wb, "line_side_left", [L, lw, h], [0, W, h])
-    _visual(wb, "line_side_right", [L, lw, h], [0, -W, h])
-    _visual(wb, "line_goal_yellow", [lw, W, h], [L, 0, h])
-    _visual(wb, "line_goal_blue", [lw, W, h], [-L, 0, h])
-    _visual(wb, "line_center", [lw, W, h], [0, 0, h])
+    # The lines live in a static body of their own: MuJoCo prunes a body whose geoms all have
+    # contype = conaffinity = 0 from the collision search, while in the world body (which holds
+    # the carpet) each line geom would be checked against every robot geom at every step.
+    lines = wb.add_body(name="field_lines")
+    _visual(lines, "line_side_left", [L, lw, h], [0, W, h])
+    _visual(lines, "line_side_right", [L, lw, h], [0, -W, h])
+    _visual(lines, "line_goal_yellow", [lw, W, h], [L, 0, h])
+    _visual(lines, "line_goal_blue", [lw, W, h], [-L, 0, h])
+    _visual(lines, "line_center", [lw, W, h], [0, 0, h])
     r = f.center_circle_diameter / 2
     for k in range(24):  # the centre circle as short chords
         a = 2 * np.pi * (k + 0.5) / 24
-        seg = wb.add_geom(
+        seg = lines.add_geom(
             name=f"line_circle_{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
             size=[lw, np.pi * r / 24, h], pos=[r * np.cos(a), r * np.sin(a), h],
             euler=[0, 0, a], rgba=LINE_RGBA,
