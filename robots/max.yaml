@@ -35,8 +35,8 @@ world:
     - name: max
       pos: 0 0 m
       yaw: 0 deg
-# agents: Jupp's hierarchy, inherited unchanged (its root agent keeps the name `jupp`); the gait
-# constants that differ for Max are overridden under agents.jupp... by the gait's owner.
+# agents: Jupp's hierarchy, inherited (its root agent keeps the name `jupp`); only the gait
+# constants that differ for Max are overridden here.
 agents:
   jupp:
     children:
