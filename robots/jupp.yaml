@@ -191,6 +191,7 @@ robot:
       latency: 6 ms         # chosen: one board cycle (rounded to 5 physics steps)
       noise: 0.2 deg        # chosen
       resolution: 0.3 deg   # chosen: 10-bit A/D over the potentiometer's travel
+      range: 180 deg        # chosen: potentiometer travel +-180 deg; readings saturate beyond
       duty_noise: 0.05      # chosen: duty estimated from the signal's fine structure (paper)
     accelerometer:          # ADXL203, dual axis, +-1.5 g (paper)
       segment: trunk

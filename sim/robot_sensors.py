@@ -81,6 +81,8 @@ class RobotSensors:
                 pos /= js.resolution
                 np.round(pos, out=pos)
                 pos *= js.resolution
+            np.minimum(pos, js.range, out=pos)
+            np.maximum(pos, -js.range, out=pos)
             du = row[n:]
             du[:] = duty
             if js.duty_noise > 0:

@@ -137,6 +137,7 @@ class JointSensors(NoisySensor):
 
     noise: Angle = Field(ge=0)
     resolution: Angle = Field(default=0.0, ge=0)
+    range: Angle = Field(default=math.pi, gt=0)  # potentiometer travel: +-range, saturates beyond
     duty_noise: float = Field(default=0.0, ge=0)
 
 

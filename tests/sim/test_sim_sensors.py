@@ -185,3 +185,16 @@ def test_mujoco_camera_looks_where_the_perception_model_looks():
     expected = trunk @ np.array([math.cos(pitch), 0.0, math.sin(pitch)])
     np.testing.assert_allclose(-R[:, 2], expected, atol=1e-9)  # MuJoCo cameras look along -z
     assert m.cam_fovy[cid] == pytest.approx(150.0)  # the vertical field of view, degrees
+
+
+def test_joint_readings_saturate_at_the_potentiometer_range():
+    robot = _quiet_robot(**{"joints.range": "20 deg"})
+    world, (b,) = make_world([{"name": "r", "fixed": True}], robot=robot, ball=False)
+    i = b.joint_names.index("left_hip_pitch")
+    q = np.zeros(19)
+    q[i] = 0.8  # 46 deg, beyond the 20 deg potentiometer travel of this variant
+    b.write_joint_targets(q)
+    world.advance_to(1.0)
+    f = b.read()
+    assert f.truth["joint_pos"][i] == pytest.approx(0.8, abs=0.02)
+    assert f.joint_pos_rad[i] == pytest.approx(math.radians(20))
