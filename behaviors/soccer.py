@@ -10,7 +10,8 @@ and, while active, writes the robot agent's actuators:
   once, in ``_walk``.
 * ``motion`` (int, priority): a whole-body motion request (behaviors/motions/library.py ids),
   read by the trunk's ``motion`` behavior. Requests are pulses: the id for ``request_s``, then 0.
-* ``gait_enable`` (bool, priority): False lets the trunk's ``stand`` hold still (before a kick).
+* ``gait_enable`` (bool, priority): False lets the trunk's ``stand`` hold still (around a
+  kick); every walking skill writes True.
 
 Inhibitions are declared in the composition, not here (demos/*.yaml): ``get_up`` inhibits every
 other behavior; ``stay_in_field`` inhibits the ball skills in proportion to how close the robot
@@ -39,7 +40,6 @@ from behaviors.soccer_geometry import (
     field_return_command,
     in_kick_box,
     kick_pose,
-    kick_side,
     pose_command,
     wrap_angle,
 )
@@ -57,7 +57,7 @@ class _Skill(Behavior):
     """Common helpers: the walking limits and the egocentric -> paper-sign conversion."""
 
     Params: ClassVar = WalkParams
-    writes: ClassVar[tuple[str, ...]] = ("walk",)
+    writes: ClassVar[tuple[str, ...]] = ("walk", "gait_enable")
 
     def setup(self) -> None:
         """Once before t = 0: the walking envelope and the output buffer."""
@@ -69,6 +69,8 @@ class _Skill(Behavior):
         fwd, left, turn = v
         self._v[0], self._v[1], self._v[2] = -left, fwd, -turn
         self.write("walk", self._v)
+        # a skill that walks wants the gait (a kick leaves gait_enable False behind it)
+        self.write("gait_enable", True)
 
     def _ball_xy(self) -> tuple[float, float]:
         b = self.sensors["ball"]
@@ -81,7 +83,8 @@ class _Skill(Behavior):
     def _aim_xy(self, side: str) -> tuple[float, float]:
         """The point to line the kick up with: the goal rotated about the ball by the kick's
         sideways deviation (the left foot sends the ball ``kick_deviation_rad`` to the right of
-        the robot's heading, measured in simulation; the right foot mirrors it), so that the
+        the robot's heading, negative: to the left, measured in simulation; the right foot
+        mirrors it), so that the
         deviated kick goes at the goal."""
         dev = getattr(self.params, "kick_deviation_rad", 0.0)
         if dev == 0.0:
@@ -92,12 +95,6 @@ class _Skill(Behavior):
         c, s = math.cos(a), math.sin(a)
         dx, dy = gx - bx, gy - by
         return bx + c * dx - s * dy, by + s * dx + c * dy
-
-    def _aim_alignment(self, side: str) -> float:
-        """Alignment (rad) of robot, ball and the aim point (0: the kick scores)."""
-        from behaviors.soccer_geometry import goal_alignment
-
-        return goal_alignment(self._ball_xy(), self._aim_xy(side))
 
 
 # ----------------------------------------------------------------------------- safety
@@ -263,89 +260,142 @@ def _near(b: Behavior) -> float:
     return float(np.clip((b.params.near_m + b.params.blend_m - d) / b.params.blend_m, 0.0, 1.0))
 
 
-class CircleParams(NearParams):
+class KickPoseParams(NearParams):
+    behind_m: float = 0.10  # ball centre ahead of the camera at the kick (motion design)
+    foot_offset_m: float = 0.07  # ball centre beside the robot's centre line (hip spacing / 2)
+    side_hysteresis_m: float = 0.02  # the kicking foot changes only past this much offset
+    kick_deviation_rad: float = -0.08  # the left kick goes 3-10 deg left of the heading (sim)
+    near_turn_rps: float = 0.3  # turning limit close to the ball (sideways + turning is hard)
+
+
+class _NearBall(_Skill):
+    """Shared by the skills around the ball: which foot, where to stand, how far around.
+
+    The foot is the side the ball lies on, with a hysteresis of ``side_hysteresis_m`` so that a
+    ball near the centre line does not flip the target pose by a hip spacing every tick. Every
+    near-ball skill evaluates the same rule on the same sensors, so they agree.
+    """
+
+    Params: ClassVar = KickPoseParams
+
+    def setup(self) -> None:
+        """Once before t = 0: walking limits (tighter turning near the ball), the foot."""
+        super().setup()
+        p = self.params
+        self.lim_near = WalkLimits(p.forward_mps, p.backward_mps, p.sideways_mps,
+                                   min(p.turn_rps, p.near_turn_rps))
+        self.side = "left"
+
+    def _update_side(self) -> str:
+        y = self._ball_xy()[1]
+        h = self.params.side_hysteresis_m
+        if self.side == "left" and y < -h:
+            self.side = "right"
+        elif self.side == "right" and y > h:
+            self.side = "left"
+        return self.side
+
+    def _target(self) -> tuple[float, float, float]:
+        """Egocentric kick pose for the current foot (kick deviation accounted for)."""
+        p = self.params
+        return kick_pose(self._ball_xy(), self._aim_xy(self.side), p.behind_m,
+                         p.foot_offset_m, self.side)
+
+    def _around_error(self) -> float:
+        """Angle about the ball between where the robot is and where the kick pose is (rad);
+        > 0: the robot lies counter-clockwise of it (seen from above)."""
+        bx, by = self._ball_xy()
+        tx, ty, _ = self._target()
+        return wrap_angle(math.atan2(-by, -bx) - math.atan2(ty - by, tx - bx))
+
+    def _heading_error(self) -> float:
+        """Angle (rad) of the aim point, seen from the ball, in the robot's frame: 0 when the
+        robot faces the direction the kick must go."""
+        bx, by = self._ball_xy()
+        ax, ay = self._aim_xy(self.side)
+        return math.atan2(ay - by, ax - bx)
+
+
+class CircleParams(KickPoseParams):
     radius_m: float = 0.3  # circle radius around the ball
-    align_on_rad: float = 0.6  # full activation beyond this misalignment
-    align_off_rad: float = 0.3  # no activation below it (positioning takes over)
-    direction: float = 0.0  # 0: the way that reduces the misalignment; +1 left, -1 right
+    align_on_rad: float = 0.8  # full activation beyond this angle about the ball
+    align_off_rad: float = 0.4  # no activation below it (positioning takes over)
+    direction: float = 0.0  # 0: the way toward the kick pose; +1 left, -1 right
 
 
 @register_behavior("circle_ball")
-class CircleBall(_Skill):
+class CircleBall(_NearBall):
     """Walk around the ball while keeping it in view (straight ahead).
 
-    Activation: ball near, times how far the robot is from the goal line behind the ball
-    (``alignment_rad`` between ``align_off_rad`` and ``align_on_rad``); with ``direction`` set it
-    circles forever (circle_ball demo). Writes: ``walk``.
+    Activation: ball near, times how far around the ball the robot is from its kick pose (an
+    angle about the ball between ``align_off_rad`` and ``align_on_rad``); with ``direction`` set
+    it circles forever (circle_ball demo). Writes: ``walk``.
     """
 
     Params = CircleParams
 
     def activation(self) -> float:
-        """Every robot tick: ball near and misaligned."""
+        """Every robot tick: ball near and the robot on the wrong side of it."""
         p = self.params
         if p.direction != 0.0:
             return _near(self)
-        a = abs(float(self.sensors["alignment_rad"]))
-        return _near(self) * float(np.clip((a - p.align_off_rad)
+        if not self.sensors["ball_seen"]:
+            return 0.0
+        self._update_side()
+        self._err = self._around_error()
+        return _near(self) * float(np.clip((abs(self._err) - p.align_off_rad)
                                            / (p.align_on_rad - p.align_off_rad), 0.0, 1.0))
 
     def execute(self) -> None:
         """Every robot tick while active: sideways around the ball, turning toward it."""
         p = self.params
-        d = p.direction or -math.copysign(1.0, float(self.sensors["alignment_rad"]))
+        # walking left while facing the ball moves the robot clockwise about it
+        d = p.direction or math.copysign(1.0, self._err)
         self._walk(circle_command(float(self.sensors["ball_angle_rad"]),
-                                  float(self.sensors["ball_distance_m"]), d, p.radius_m, self.lim))
-
-
-class KickPoseParams(NearParams):
-    behind_m: float = 0.11  # ball centre ahead of the camera at the kick (motion design)
-    foot_offset_m: float = 0.07  # ball centre beside the robot's centre line (hip spacing / 2)
-    kick_deviation_rad: float = 0.54  # the left kick goes 31 deg right of the heading (sim)
+                                  float(self.sensors["ball_distance_m"]), d, p.radius_m,
+                                  self.lim_near))
 
 
 @register_behavior("position_for_kick")
-class PositionForKick(_Skill):
+class PositionForKick(_NearBall):
     """Walk to the kick pose: behind the ball on the goal line, the ball before one foot.
 
-    Activation: ball near (the composition lets ``circle_ball`` inhibit it while misaligned).
-    The foot is chosen by the side the ball lies on. Writes: ``walk``.
+    Activation: ball near (the composition lets ``circle_ball`` inhibit it while the robot is
+    far around the ball). Writes: ``walk``.
     """
-
-    Params = KickPoseParams
 
     def activation(self) -> float:
         """Every robot tick: ball near."""
+        if self.sensors["ball_seen"]:
+            self._update_side()
         return _near(self)
 
     def execute(self) -> None:
         """Every robot tick while active: omnidirectional walk to the kick pose."""
-        ball = self._ball_xy()
-        side = kick_side(ball[1])
-        target = kick_pose(ball, self._aim_xy(side), self.params.behind_m,
-                           self.params.foot_offset_m, side)
-        self._walk(pose_command(target, self.lim))
+        self._walk(pose_command(self._target(), self.lim_near))
 
 
 class KickParams(KickPoseParams):
-    x_range_m: tuple[float, float] = (0.06, 0.17)  # ball ahead of the camera, m
-    y_tolerance_m: float = 0.03
-    align_tol_rad: float = 0.25  # kick only if the goal lies this close to the kick line
+    x_range_m: tuple[float, float] = (0.06, 0.14)  # ball ahead of the camera, m
+    y_tolerance_m: float = 0.025
+    align_tol_rad: float = 0.2  # kick only if the kick line points this close at the aim
     max_goal_m: float = 10.0  # kick only this close to the goal (dribble farther away)
-    prepare_s: float = 0.6  # s standing still before the kick (the gait settles)
+    step_in_place_s: float = 1.0  # s stepping in place first: the feet come side by side
+    prepare_s: float = 0.8  # s standing still before the kick (the stop's sway decays)
     request_s: float = 0.1
     settle_s: float = 0.8  # s standing still after the kick before walking on
 
 
 @register_behavior("kick")
-class Kick(_Skill):
+class Kick(_NearBall):
     """Kick the ball toward the goal with the foot on the ball's side.
 
-    Activation: 1 when the ball lies in front of a foot (``x_range_m``, ``y_tolerance_m``), the
-    aim point (the goal, corrected for the kick's deviation) is aligned within
-    ``align_tol_rad`` and the goal is nearer than ``max_goal_m``; non-interruptible until the
-    kick has played and the robot settled. Writes: ``walk`` = 0, ``gait_enable`` = False (the
-    trunk's ``stand`` holds still before and after the motion), ``motion`` (kick pulse).
+    Activation: 1 when the ball lies in front of the chosen foot (``x_range_m``,
+    ``y_tolerance_m``), the robot faces the aim point (the goal, corrected for the kick's
+    deviation) within ``align_tol_rad`` and the goal is nearer than ``max_goal_m``;
+    non-interruptible until the kick has played and the robot settled. Writes: ``walk`` = 0,
+    ``gait_enable`` = False (the trunk's ``stand`` holds still before and after the motion),
+    ``motion`` (kick pulse).
     """
 
     Params = KickParams
@@ -353,38 +403,50 @@ class Kick(_Skill):
     writes: ClassVar[tuple[str, ...]] = ("walk", "motion", "gait_enable")
 
     def activation(self) -> float:
-        """Every robot tick: ball at a foot and goal aligned."""
+        """Every robot tick: ball at a foot and the kick line on the goal."""
         s, p = self.sensors, self.params
         if not s["ball_seen"] or float(s["goal"][1]) > p.max_goal_m:
             return 0.0
-        ball = self._ball_xy()
-        side = kick_side(ball[1])
-        if abs(self._aim_alignment(side)) > p.align_tol_rad:
+        side = self._update_side()
+        if abs(self._heading_error()) > p.align_tol_rad:
             return 0.0
-        ok = in_kick_box(ball, side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
+        ok = in_kick_box(self._ball_xy(), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
         return 1.0 if ok else 0.0
 
     def on_activate(self) -> None:
         """Kick decided: remember the foot."""
         self._t0 = self.t
-        side = kick_side(self._ball_xy()[1])
-        self._id = library.KICK_LEFT if side == "left" else library.KICK_RIGHT
-        self.log("info", f"kick with the {side} foot")
+        self._id = library.KICK_LEFT if self.side == "left" else library.KICK_RIGHT
+        self._aborted = self._checked = False
+        self.log("info", f"kick with the {self.side} foot: preparing")
 
     def execute(self) -> None:
-        """Every robot tick while active: stand, then request the kick, then wait for it."""
+        """Every robot tick while active: step in place until the feet are side by side, stand,
+        check the ball is still at the foot (stopping shuffles the feet), request the kick, wait
+        for it; still standing while the robot settles."""
         p = self.params
         dt = self.t - self._t0
         self._walk((0.0, 0.0, 0.0))
-        # stand still before the kick and while the robot settles after it
-        self.write("gait_enable", False)
-        self.write("motion", self._id if p.prepare_s <= dt < p.prepare_s + p.request_s else 0)
+        at_kick = p.step_in_place_s + p.prepare_s
+        if not self._checked and dt >= at_kick:
+            self._checked = True
+            lo, hi = p.x_range_m
+            side = "left" if self._id == library.KICK_LEFT else "right"
+            if not in_kick_box(self._ball_xy(), side, p.foot_offset_m, (lo - 0.02, hi + 0.02),
+                               p.y_tolerance_m + 0.015):
+                self._aborted = True
+                self.log("info", "kick aborted: the ball is no longer at the foot")
+        self.write("gait_enable", dt < p.step_in_place_s or self._aborted)
+        kicking = self._checked and not self._aborted and dt < at_kick + p.request_s
+        self.write("motion", self._id if kicking else 0)
 
     def done(self) -> bool:
-        """Prepared, kicked and settled."""
+        """Prepared, kicked and settled (or aborted)."""
         p = self.params
+        if self._aborted:
+            return True
         m = library.MOTIONS[self._id]
-        return self.t - self._t0 >= p.prepare_s + m.duration_s + p.settle_s
+        return self.t - self._t0 >= p.step_in_place_s + p.prepare_s + m.duration_s + p.settle_s
 
 
 class DribbleParams(NearParams):

@@ -16,22 +16,29 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def penalty_trial(seed: int, duration_s: float = 60.0) -> bool:
+def scoring_trial(path: Path, seed: int, duration_s: float) -> tuple[bool, float, str]:
+    """Run until the ball is in the yellow goal; (scored, time s, why it ended)."""
     from sim.session import Session
 
-    s = Session(ROOT / "demos/penalty.yaml", seed=seed, on_error="log")
+    s = Session(path, seed=seed, on_error="log")
     b = s.controlled[0]
     t = 0.0
     while t < duration_s:
-        s.run(1.0)
-        t += 1.0
+        s.run(0.5)
+        t += 0.5
         bx, by = b.frame.truth["ball_pos"][:2]
         rx, ry = b.frame.truth["base_pos"][:2]
         if abs(rx) > 3.0 or abs(ry) > 2.0:
-            return False  # left the field
-        if bx > 3.0 and abs(by) < 0.75:
-            return True
-    return False
+            return False, t, "robot left the field"
+        if bx > 3.0 + 0.033 and abs(by) < 0.75:
+            return True, t, "goal"
+        if abs(bx) > 3.0 or abs(by) > 2.0:
+            return False, t, "ball out"
+    return False, t, "time"
+
+
+def penalty_trial(seed: int, duration_s: float = 60.0) -> bool:
+    return scoring_trial(ROOT / "demos/penalty.yaml", seed, duration_s)[0]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -100,20 +100,21 @@ GETUP_FRONT_MOTION = _motion("getup_front", [
 # Kick with the left foot, from standing: shift the weight onto the slightly bent right leg (hip
 # and ankle rolls), lean the chest forward against the swing's reaction, lift the left leg, wind
 # back, swing through fast, retract, put it down, shift back. Found with the ES from a
-# hand-made sequence, scored on ball speed and on standing afterwards.
-_A, _SK = 12.8, -13.1  # weight-shift roll (deg), stance knee bend (deg)
-_LIFT = dict(left_hip_pitch=26.9, left_knee=-22.9, left_ankle_pitch=17.4)
+# hand-made sequence, scored on the ball's travel and on standing afterwards, starting from the
+# trunk's ``stand`` pose. The ball leaves ~10 deg outward of the heading (soccer.py aims for it).
+_A, _SK = 10.7, -15.2  # weight-shift roll (deg), stance knee bend (deg)
+_LIFT = dict(left_hip_pitch=22.9, left_knee=-50.2, left_ankle_pitch=16.5)
 KICK_LEFT_MOTION = Motion("kick_left", tuple(Keyframe(d, _both(t)) for d, t in [
-    (0.52, _first(dict(left_hip_roll=_A, right_hip_roll=-_A, left_ankle_roll=-_A,
-                       right_ankle_roll=_A, trunk_pitch=16.5, right_knee=_SK,
+    (0.45, _first(dict(left_hip_roll=_A, right_hip_roll=-_A, left_ankle_roll=-_A,
+                       right_ankle_roll=_A, trunk_pitch=11.3, right_knee=_SK,
                        right_hip_pitch=-_SK / 2, right_ankle_pitch=-_SK / 2, left_hip_pitch=0,
                        left_knee=0, left_ankle_pitch=0))),
-    (0.41, _LIFT),
-    (0.25, dict(left_hip_pitch=18.7, left_knee=-60.0, left_ankle_pitch=-0.8)),
-    (0.17, dict(left_hip_pitch=27.5, left_knee=-35.5, left_ankle_pitch=11.3)),
-    (0.50, _LIFT),
-    (0.52, dict(left_hip_pitch=-_SK / 2, left_knee=_SK, left_ankle_pitch=-_SK / 2)),
-    (0.53, dict(left_hip_roll=0, right_hip_roll=0, left_ankle_roll=0, right_ankle_roll=0,
+    (0.35, _LIFT),
+    (0.43, dict(left_hip_pitch=28.6, left_knee=-95.9, left_ankle_pitch=3.6)),
+    (0.33, dict(left_hip_pitch=76.5, left_knee=-7.6, left_ankle_pitch=2.7)),
+    (0.49, _LIFT),
+    (0.49, dict(left_hip_pitch=-_SK / 2, left_knee=_SK, left_ankle_pitch=-_SK / 2)),
+    (0.38, dict(left_hip_roll=0, right_hip_roll=0, left_ankle_roll=0, right_ankle_roll=0,
                 trunk_pitch=0, left_hip_pitch=0, left_knee=0, left_ankle_pitch=0,
                 right_hip_pitch=0, right_knee=0, right_ankle_pitch=0)),
 ]))
