@@ -1,7 +1,8 @@
 """``jupp bench logging [--json] [--composition FILE] [--duration S] [--repeat N]``.
 
 What Rerun logging costs: the same simulated run (MuJoCo physics, servo and sensor models, the
-whole agent hierarchy of the composition, default robots/jupp.yaml with its gait running) is
+whole agent hierarchy of the composition: by default the quick-start demo demos/striker.yaml,
+the robot file robots/jupp.yaml if the demo is missing) is
 timed with no recording, with the ``default`` detail level and with ``full`` detail, each
 written to an .rrd file as ``jupp run --rrd`` does (the recorder, per-layer timing, the 3D world,
 the file sink: everything on the measured path).
@@ -120,15 +121,19 @@ def measure(composition: str, duration_s: float, repeat: int, seed: int) -> dict
 
 
 def _default_composition() -> str:
+    """The quick-start demo (what a user records first), else the robot file itself."""
     root = Path(__file__).resolve().parent.parent
-    return os.path.relpath(root / "robots" / "jupp.yaml")
+    for rel in ("demos/striker.yaml", "robots/jupp.yaml"):
+        if (root / rel).is_file():
+            return os.path.relpath(root / rel)
+    raise SystemExit("jupp bench logging: neither demos/striker.yaml nor robots/jupp.yaml found")
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench logging", description=__doc__.split("\n\n")[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--composition", default=None,
-                    help="composition to run (default robots/jupp.yaml)")
+                    help="composition to run (default demos/striker.yaml)")
     ap.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3, help="runs per mode; the best counts")
     ap.add_argument("--seed", type=int, default=0)

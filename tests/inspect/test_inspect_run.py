@@ -171,3 +171,28 @@ def test_run_serve_prints_the_address(capsys):
     assert run_main([JUPP, "--duration", "0.1", "--serve", "--serve-seconds", "0"]) == 0
     text = capsys.readouterr().out
     assert "web viewer (localhost only): http://127.0.0.1:" in text
+
+
+def test_recording_does_not_change_the_run(tmp_path):
+    """Observing is read-only: the same seed gives the same physics with or without a recorder."""
+    from sim.rerun_world import MujocoWorldLog
+    from sim.session import Session
+
+    def final_state(record: bool) -> np.ndarray:
+        session = Session(JUPP, seed=4)
+        rec = None
+        if record:
+            rt = session.runtimes[0]
+            rt.timing = True
+            rec = rr.RecordingStream("jupp_test_readonly")
+            w = session.sim.world
+            recorder = Recorder(rt, rec, detail="full", world=MujocoWorldLog(w.model, w.data))
+            open_recording(rec, recorder.blueprint, rrd=tmp_path / "ro.rrd")
+            recorder.attach()
+        session.run(0.3)
+        if rec is not None:
+            recorder.detach()
+            close_recording(rec)
+        return session.sim.world.data.qpos.copy()
+
+    assert np.array_equal(final_state(False), final_state(True))
