@@ -89,10 +89,12 @@ class SelfLocalizer:
     goals: dict[str, tuple[float, float]]  # goal kind -> centre in the field frame (m)
     compass_offset_rad: float = 0.0  # compass reading when the robot faces the field's +x
     gain: float = 0.3  # weight of one goal fix (chosen: goal distance noise ~10 % at 3 m)
+    gate_m: float = 0.5  # fixes farther than gate + 0.3 * distance from the estimate are doubted
     x_m: float = 0.0
     y_m: float = 0.0
     heading_rad: float = 0.0
     fixes: int = 0
+    rejected: int = 0
 
     def set_heading(self, compass_rad: float) -> None:
         if math.isfinite(compass_rad):
@@ -109,10 +111,19 @@ class SelfLocalizer:
         gx, gy = self.goals[kind]
         a = self.heading_rad + angle_rad
         px, py = gx - distance_m * math.cos(a), gy - distance_m * math.sin(a)
+        if self.fixes > 0 and math.hypot(px - self.x_m, py - self.y_m) > (
+            self.gate_m + 0.3 * distance_m
+        ) and self.rejected < 4:
+            # a fix far from the estimate: a sighting from a tilted or lying robot, or the
+            # other robot mistaken for a post. Five such fixes in a row are believed (the robot
+            # really was displaced, e.g. pushed).
+            self.rejected += 1
+            return
         g = 1.0 if self.fixes == 0 else self.gain
         self.x_m += g * (px - self.x_m)
         self.y_m += g * (py - self.y_m)
         self.fixes += 1
+        self.rejected = 0
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -432,8 +432,8 @@ class Kick(_NearBall):
             self._checked = True
             lo, hi = p.x_range_m
             side = "left" if self._id == library.KICK_LEFT else "right"
-            if not in_kick_box(self._ball_xy(), side, p.foot_offset_m, (lo - 0.02, hi + 0.02),
-                               p.y_tolerance_m + 0.015):
+            if not in_kick_box(self._ball_xy(), side, p.foot_offset_m, (lo - 0.01, hi + 0.01),
+                               p.y_tolerance_m):
                 self._aborted = True
                 self.log("info", "kick aborted: the ball is no longer at the foot")
         self.write("gait_enable", dt < p.step_in_place_s or self._aborted)

@@ -12,6 +12,8 @@ actuator (priority arbitrated; ids in library.py). A motion starts on a *new* re
 changes to a non-zero id) and then runs to its end whatever the robot layer does: the behavior is
 non-interruptible, and the request only has to be present on one trunk tick. Requesting the same
 motion again needs the value to go back to 0 first, so a held request never replays a motion.
+The one exception: a get-up requested while a kick plays (the kick made the robot fall) replaces
+the kick at once.
 
 Activation: 1 from a new non-zero ``motion`` request until the keyframes are done, else 0.
 Writes: ``leg_targets``, ``arm_targets``, ``trunk_pitch``, and ``gait_velocity`` = 0 (the robot
@@ -44,6 +46,7 @@ LEG_NAMES = tuple(
 ARM_NAMES = tuple(tuple(f"{s}_{r}" for r in ARM_JOINTS) for s in SIDES)
 JOINT_NAMES: tuple[str, ...] = (*LEG_NAMES[0], *LEG_NAMES[1], *ARM_NAMES[0], *ARM_NAMES[1],
                                 "trunk_pitch")
+_GETUPS = (library.GETUP_FRONT, library.GETUP_BACK)
 _L = (slice(0, 6), slice(6, 12))
 _A = (slice(12, 15), slice(15, 18))
 _T = 18
@@ -100,6 +103,10 @@ class WholeBodyMotion(Behavior):
         new = req != self._seen and req != 0
         self._seen = req
         if self._player is not None and not self._player.done(self.t - self._t0):
+            if new and req in _GETUPS and self._player.motion.name.startswith("kick"):
+                # fallen during a kick: the get-up takes over at once
+                self._player = self.players[req]
+                self._pending = True
             return 1.0
         if new and req in self.players:
             self._player = self.players[req]

@@ -99,3 +99,14 @@ def test_odometry_integrates_circle():
         od.step(v, 0.0, w, dt)
     assert math.hypot(od.x_m, od.y_m) < 1e-3  # one full circle returns to the start
     assert od.step(float("nan"), 0, 0, dt) == (0.0, 0.0, 0.0)
+
+
+def test_self_localizer_doubts_a_far_fix_until_it_repeats():
+    loc = SelfLocalizer(goals={"goal_yellow": (3.0, 0.0)})
+    loc.observe_goal("goal_yellow", 0.0, 3.0)  # first fix: at the centre
+    assert (loc.x_m, loc.y_m) == pytest.approx((0.0, 0.0))
+    for _ in range(4):
+        loc.observe_goal("goal_yellow", 0.0, 1.0)  # claims x = 2: doubted
+    assert loc.x_m == pytest.approx(0.0)
+    loc.observe_goal("goal_yellow", 0.0, 1.0)  # the fifth in a row is believed
+    assert loc.x_m == pytest.approx(0.3 * 2.0)
