@@ -1,7 +1,7 @@
 """What the recorder knows about each agent: a flat, robot-agnostic description of the hierarchy.
 
 The recorder, the blueprint and the tests all work from ``AgentInfo`` records built once from the
-framework's runtime before t = 0 (``framework.recording.recorder.describe``). Keeping this small
+framework's runtime before t = 0 (``describe`` at the end of this module). Keeping this small
 description separate from the runtime's live objects means the blueprint can be built and tested
 without running anything, and that the entity paths depend only on names in the composition.
 
@@ -17,7 +17,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import Any
 
+import numpy as np
+
+from framework.agent import AgentGroup
 from framework.recording.paths import (
     activation_path,
     actuator_path,
@@ -121,3 +125,79 @@ def layers(agents: list[AgentInfo]) -> dict[str, list[AgentInfo]]:
     for a in agents:
         out[a.layer].append(a)
     return {k: v for k, v in out.items() if v}
+
+
+# ---------------------------------------------------------------- from a built runtime
+
+def _components(name: str, value: Any, child_names: list[str] | None) -> tuple[str, ...]:
+    """Series names of a value's scalar components (row-major for arrays)."""
+    arr = np.asarray(value)
+    if arr.ndim == 0:
+        return (name,)
+    if child_names is not None and arr.shape[0] == len(child_names):
+        rest = arr.shape[1:]
+        if not rest:
+            return tuple(f"{name}[{c}]" for c in child_names)
+        return tuple(
+            f"{name}[{c},{','.join(map(str, i))}]" for c in child_names for i in np.ndindex(*rest)
+        )
+    return tuple(f"{name}[{','.join(map(str, i))}]" for i in np.ndindex(*arr.shape))
+
+
+def _per_child(agent: Any, name: str) -> bool:
+    spec = type(agent).actuators_spec.get(name)
+    return bool(spec is not None and getattr(spec, "per_child", False))
+
+
+def describe(runtime: Any) -> list[AgentInfo]:
+    """The hierarchy as ``AgentInfo`` records, tree order (parents before children)."""
+    infos: dict[str, AgentInfo] = {}
+    for ly in runtime.layers:
+        for info in unit_infos(ly):
+            infos[info.path] = info
+    return sorted(infos.values(), key=lambda a: _tree_key(runtime, a))
+
+
+def _tree_key(runtime: Any, a: AgentInfo) -> tuple[int, ...]:
+    order = {name: i for i, name in enumerate(runtime.agents)}
+    return tuple(order.get(n, 0) for n in a.chain)
+
+
+def unit_infos(ly: Any) -> list[AgentInfo]:
+    agent = ly.agent
+    behaviors = [b.name for b in ly.behaviors]
+    inhibits = [
+        (inh.name, b.name)
+        for b, inhs in zip(ly.behaviors, ly.inhibitors, strict=True)
+        for inh in inhs
+    ]
+    if isinstance(agent, AgentGroup):
+        members = agent.members
+        stacked_s, stacked_a = agent.sensors, agent.actuators
+        out = []
+        for m in members:
+            sensors = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_s.items()]
+            actuators = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_a.items()]
+            out.append(_info(m, sensors, actuators, behaviors, inhibits))
+        return out
+    kids = [c.name for c in agent.children]
+    sensors = [ValueInfo(k, _components(k, v, None)) for k, v in agent.sensors.items()]
+    actuators = []
+    for k, v in agent.actuators.items():
+        pc = _per_child(agent, k)
+        actuators.append(ValueInfo(k, _components(k, v, kids if pc else None), per_child=pc))
+    return [_info(agent, sensors, actuators, behaviors, inhibits)]
+
+
+def _info(agent: Any, sensors, actuators, behaviors, inhibits) -> AgentInfo:
+    chain = tuple(agent.path.split("/"))
+    return AgentInfo(
+        chain=chain,
+        kind=agent.kind_name,
+        period_s=Fraction(agent.period_s),
+        sensors=sensors,
+        actuators=actuators,
+        behaviors=list(behaviors),
+        inhibits=list(inhibits),
+        has_children=bool(agent.children),
+    )

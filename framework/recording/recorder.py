@@ -40,7 +40,7 @@ from framework.recording.blueprint import build_blueprint
 from framework.recording.buffers import EventColumns, ScalarBlock, time_column
 from framework.recording.detail import Detail, DetailPolicy, policy
 from framework.recording.graph import HierarchyGraph
-from framework.recording.layout import LAYER_NAMES, AgentInfo, ValueInfo, layer_of
+from framework.recording.layout import LAYER_NAMES, AgentInfo, describe, layer_of, unit_infos
 from framework.recording.paths import LOG, cost_path, t_ns
 
 _TEXT_LEVEL = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR"}
@@ -59,26 +59,6 @@ class WorldLog(Protocol):
     def log_static(self, rec: rr.RecordingStream) -> None: ...
     def record(self, t_ns: int) -> None: ...
     def flush(self) -> None: ...
-
-
-def _components(name: str, value: Any, child_names: list[str] | None) -> tuple[str, ...]:
-    """Series names of a value's scalar components (row-major for arrays)."""
-    arr = np.asarray(value)
-    if arr.ndim == 0:
-        return (name,)
-    if child_names is not None and arr.shape[0] == len(child_names):
-        rest = arr.shape[1:]
-        if not rest:
-            return tuple(f"{name}[{c}]" for c in child_names)
-        return tuple(
-            f"{name}[{c},{','.join(map(str, i))}]" for c in child_names for i in np.ndindex(*rest)
-        )
-    return tuple(f"{name}[{','.join(map(str, i))}]" for i in np.ndindex(*arr.shape))
-
-
-def _per_child(agent: Any, name: str) -> bool:
-    spec = type(agent).actuators_spec.get(name)
-    return bool(spec is not None and getattr(spec, "per_child", False))
 
 
 @dataclass
@@ -100,60 +80,6 @@ class _Unit:
     acts: np.ndarray | None = None
     cost_index: int = 0
     ticks: int = 0
-
-
-def describe(runtime: Any) -> list[AgentInfo]:
-    """The hierarchy as ``AgentInfo`` records, tree order (parents before children)."""
-    infos: dict[str, AgentInfo] = {}
-    for ly in runtime.layers:
-        for info in _unit_infos(ly):
-            infos[info.path] = info
-    return sorted(infos.values(), key=lambda a: _tree_key(runtime, a))
-
-
-def _tree_key(runtime: Any, a: AgentInfo) -> tuple[int, ...]:
-    order = {name: i for i, name in enumerate(runtime.agents)}
-    return tuple(order.get(n, 0) for n in a.chain)
-
-
-def _unit_infos(ly: Any) -> list[AgentInfo]:
-    agent = ly.agent
-    behaviors = [b.name for b in ly.behaviors]
-    inhibits = [
-        (inh.name, b.name)
-        for b, inhs in zip(ly.behaviors, ly.inhibitors, strict=True)
-        for inh in inhs
-    ]
-    if isinstance(agent, AgentGroup):
-        members = agent.members
-        stacked_s, stacked_a = agent.sensors, agent.actuators
-        out = []
-        for m in members:
-            sensors = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_s.items()]
-            actuators = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_a.items()]
-            out.append(_info(m, sensors, actuators, behaviors, inhibits))
-        return out
-    kids = [c.name for c in agent.children]
-    sensors = [ValueInfo(k, _components(k, v, None)) for k, v in agent.sensors.items()]
-    actuators = []
-    for k, v in agent.actuators.items():
-        pc = _per_child(agent, k)
-        actuators.append(ValueInfo(k, _components(k, v, kids if pc else None), per_child=pc))
-    return [_info(agent, sensors, actuators, behaviors, inhibits)]
-
-
-def _info(agent: Any, sensors, actuators, behaviors, inhibits) -> AgentInfo:
-    chain = tuple(agent.path.split("/"))
-    return AgentInfo(
-        chain=chain,
-        kind=agent.kind_name,
-        period_s=Fraction(agent.period_s),
-        sensors=sensors,
-        actuators=actuators,
-        behaviors=list(behaviors),
-        inhibits=list(inhibits),
-        has_children=bool(agent.children),
-    )
 
 
 class Recorder:
@@ -220,7 +146,7 @@ class Recorder:
         live ``(n, width)`` storage.
         """
         agent = ly.agent
-        infos = _unit_infos(ly)
+        infos = unit_infos(ly)
         n = len(infos)
         period = Fraction(agent.period_s)
         stride = self.policy.agent_stride(period, layer_of(infos[0]))

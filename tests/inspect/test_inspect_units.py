@@ -15,9 +15,8 @@ from framework.composition import load_composition
 from framework.recording import Recorder
 from framework.recording.buffers import ScalarBlock
 from framework.recording.detail import Detail, policy
-from framework.recording.layout import AgentInfo, layer_of, layers
+from framework.recording.layout import AgentInfo, _components, layer_of, layers
 from framework.recording.paths import cost_path, t_ns
-from framework.recording.recorder import _components
 from framework.runtime import Runtime
 
 
