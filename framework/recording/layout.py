@@ -155,15 +155,12 @@ def describe(runtime: Any) -> list[AgentInfo]:
     for ly in runtime.layers:
         for info in unit_infos(ly):
             infos[info.path] = info
-    return sorted(infos.values(), key=lambda a: _tree_key(runtime, a))
-
-
-def _tree_key(runtime: Any, a: AgentInfo) -> tuple[int, ...]:
-    order = {name: i for i, name in enumerate(runtime.agents)}
-    return tuple(order.get(n, 0) for n in a.chain)
+    order = {name: i for i, name in enumerate(runtime.agents)}  # depth-first YAML order
+    return sorted(infos.values(), key=lambda a: tuple(order.get(n, 0) for n in a.chain))
 
 
 def unit_infos(ly: Any) -> list[AgentInfo]:
+    """The agents one layer ticks: the agent itself, or every member of a batched group."""
     agent = ly.agent
     behaviors = [b.name for b in ly.behaviors]
     inhibits = [
