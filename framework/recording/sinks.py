@@ -200,7 +200,8 @@ def open_recording(
         )
     if viewer:
         port = _free_port(9876)
-        rr.spawn(port=port, connect=False)
+        # the wheel's own binary: the venv's bin/ need not be on PATH
+        rr.spawn(port=port, connect=False, executable_path=rerun_executable())
         targets.append(rr.GrpcSink(f"rerun+http://{LOCALHOST}:{port}/proxy"))
         sinks.viewer = True
         sinks.messages.append(f"native viewer spawned on port {port}")
