@@ -123,8 +123,9 @@ robot:
       parent: left_ankle_block
       pos: 0 0 0 m
       shape: box
-      size: 14 9 1.2 cm     # chosen: long enough for 9 cm steps; 9 cm wide (H3, walking: 7.5 cm
-                            # tipped over the outer edge at the end of the sway), gap 4 cm
+      size: 14 10 1.2 cm    # chosen: long enough for 9 cm steps; 10 cm wide (H3, walking: 7.5 cm
+                            # tipped over the outer edge at the end of the sway, 9 cm fell in 3 of
+                            # 8 runs forward + sideways + turning), gap between the feet 5 cm
       geom_pos: 2 0.5 -2.9 cm   # sole 3.5 cm below the ankle axis, 2 cm more toe than heel
       mass: 60 g            # chosen
       mirror: true
