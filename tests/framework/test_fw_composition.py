@@ -231,7 +231,28 @@ class _Physics(BaseModel):
     timestep_s: float = 0.002
 
 
-def test_registered_sections_are_validated_and_unknown_keys_rejected(tmp_path):
+class _OtherPhysics(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+@pytest.mark.parametrize("preregistered", [False, True])
+def test_registered_sections_are_validated_and_unknown_keys_rejected(tmp_path, preregistered):
+    # sim/ registers the real run.physics when an earlier test loaded the entry points: the
+    # test sets it aside and puts it back (preregistered=True simulates that order)
+    had = registry.SECTIONS._items.get("run.physics")
+    if preregistered and had is None:
+        registry.SECTIONS.add("run.physics", _OtherPhysics)
+    before = registry.SECTIONS._items.get("run.physics")
+    try:
+        _sections_check(tmp_path)
+    finally:
+        assert registry.SECTIONS._items.get("run.physics") is before
+        if preregistered and had is None:
+            registry.SECTIONS.remove("run.physics")
+
+
+def _sections_check(tmp_path):
+    saved = registry.SECTIONS._items.pop("run.physics", None)
     register_section("t_world", _World)
     register_section("run.physics", _Physics)
     try:
@@ -252,11 +273,14 @@ def test_registered_sections_are_validated_and_unknown_keys_rejected(tmp_path):
         assert any("t_wrld" in t and "did you mean 't_world'" in t for t in texts)
         assert any("t_world.bal_mass_kg" in t and "did you mean 'ball_mass_kg'" in t
                    and "bad.yaml:2" in t for t in texts)
+        registry.SECTIONS.remove("run.physics")
+        with pytest.raises(ConfigError, match=r"run\.physics: expected no physics options"):
+            load_composition(c, entry_points=False)
     finally:
         registry.SECTIONS.remove("t_world")
         registry.SECTIONS.remove("run.physics")
-    with pytest.raises(ConfigError, match=r"run\.physics: expected no physics options"):
-        load_composition(c, entry_points=False)
+        if saved is not None:
+            registry.SECTIONS.add("run.physics", saved)
 
 
 def test_extends_chain_and_disabled_subtree(tmp_path):
