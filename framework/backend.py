@@ -109,12 +109,16 @@ class KinematicBackend(Backend):
         self.frame = SensorFrame(len(self.joint_names))
         self._target = np.zeros(len(self.joint_names))
         self._relaxed = np.zeros(len(self.joint_names), dtype=bool)
+        self._active = np.ones(len(self.joint_names), dtype=bool)
+        self._dirty = False
         self._g = gravity_mps2
         self.writes = 0  # number of write_joint_targets calls, for tests
 
     def reset(self, seed: int) -> None:
         self._target[:] = 0.0
         self._relaxed[:] = False
+        self._active[:] = True
+        self._dirty = False
         f = self.frame
         f.t_s = 0.0
         f.joint_pos_rad[:] = 0.0
@@ -127,14 +131,19 @@ class KinematicBackend(Backend):
     def advance_to(self, t_s: float) -> None:
         f = self.frame
         f.t_s = t_s
-        np.copyto(f.joint_pos_rad, self._target, where=~self._relaxed)
+        if self._dirty:  # targets or relax mask changed since the last instant
+            np.copyto(f.joint_pos_rad, self._target, where=self._active)
+            self._dirty = False
 
     def read(self) -> SensorFrame:
         return self.frame
 
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
         self._target[:] = q_rad
+        self._dirty = True
         self.writes += 1
 
     def set_relaxed(self, mask: np.ndarray) -> None:
         self._relaxed[:] = mask
+        np.logical_not(self._relaxed, out=self._active)
+        self._dirty = True

@@ -181,3 +181,19 @@ def test_jupp_check_list_prints_registries(capsys):
     out = capsys.readouterr().out
     assert "agent kinds:" in out and "behaviors:" in out and "sections:" in out
     assert "t_node" in out and "t_const" in out
+
+
+def test_kinematic_backend_is_an_ideal_position_servo():
+    from framework import KinematicBackend
+
+    b = KinematicBackend(("a", "b"))
+    b.reset(0)
+    b.write_joint_targets(np.array([0.1, 0.2]))
+    assert b.read().joint_pos_rad.tolist() == [0.0, 0.0]  # applied from the next advance
+    b.advance_to(0.01)
+    assert b.read().joint_pos_rad.tolist() == [0.1, 0.2]
+    b.set_relaxed(np.array([False, True]))
+    b.write_joint_targets(np.array([0.3, 0.4]))
+    b.advance_to(0.02)
+    assert b.read().joint_pos_rad.tolist() == [0.3, 0.2]  # relaxed joint keeps its position
+    assert b.read().accel_mps2.tolist() == [0.0, 0.0, 9.81] and b.frame.t_s == 0.02
