@@ -3,7 +3,7 @@
 An agent tree (robot -> body parts -> joints) is composed in YAML; every agent owns a layer of
 sensors, behaviors and actuators and ticks at its own rate on exact simulated time; one
 deterministic scheduler drives all of them in one process. See docs/design.md for the contract
-and /work/notes/framework-api.md for the how-to. Public names are re-exported here.
+and framework/README.md for the how-to. Public names are re-exported here.
 
 This package never imports a simulator, nor the ``agents``/``behaviors``/``sim`` packages.
 """
