@@ -201,7 +201,7 @@ def open_recording(
     if viewer:
         port = _free_port(9876)
         # the wheel's own binary: the venv's bin/ need not be on PATH
-        rr.spawn(port=port, connect=False, executable_path=rerun_executable())
+        rr.spawn(port=port, connect=False, recording=rec, executable_path=rerun_executable())
         targets.append(rr.GrpcSink(f"rerun+http://{LOCALHOST}:{port}/proxy"))
         sinks.viewer = True
         sinks.messages.append(f"native viewer spawned on port {port}")
