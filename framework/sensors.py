@@ -20,8 +20,7 @@ instant (for a stack ``*.x`` over siblings of one rate: after all of them), at i
 Non-finite results (a NaN from a broken sensor) never propagate silently: the previous value is
 held and a warning is logged once per episode (again after the value recovers).
 
-Sensor functions (``function: NAME`` with ``inputs``) compute a value from sensors of the same
-layer after aggregation, in dependency order.
+Sensor functions (``function: NAME`` with ``inputs``) live in :mod:`framework.functions`.
 """
 
 from __future__ import annotations
@@ -346,90 +345,3 @@ class SharedWindow:
                 total = _sum(self.result, None)
                 self.finite = total - total == 0.0  # False for NaN and inf
         return self.valid
-
-
-class FunctionSensor:
-    """``function: NAME``: a value computed from sensors of the same layer.
-
-    ``bind_update()`` returns a closure specialised for the number of inputs, params and the
-    storage kind, so a tick runs one call of the user function plus one store. A non-finite
-    result is held and logged like an aggregated sensor's."""
-
-    def __init__(
-        self,
-        values: dict[str, Any],
-        name: str,
-        fn: Callable[..., Any],
-        inputs: list[str],
-        params: Any,
-        log: Callable[[str], None] | None = None,
-    ):
-        self.values, self.name, self.fn, self.inputs, self.params = values, name, fn, inputs, params
-        self.log = log or (lambda text: None)
-        self._bad = False
-
-    def update(self) -> None:
-        self.bind_update()()
-
-    def bind_update(self) -> Callable[[], None]:
-        v, name, fn, inputs, params = self.values, self.name, self.fn, self.inputs, self.params
-        cur = v[name]
-        if params is not None:
-
-            def compute() -> Any:
-                return fn(*[v[i] for i in inputs], params=params)
-        elif len(inputs) == 1:
-            (i0,) = inputs
-
-            def compute() -> Any:
-                return fn(v[i0])
-        elif len(inputs) == 2:
-            i0, i1 = inputs
-
-            def compute() -> Any:
-                return fn(v[i0], v[i1])
-        else:
-
-            def compute() -> Any:
-                return fn(*[v[i] for i in inputs])
-
-        if isinstance(cur, np.ndarray):
-            check = cur.dtype.kind == "f"
-
-            def update() -> None:
-                out = compute()
-                if check:
-                    total = _sum(out, None) if isinstance(out, np.ndarray) else out
-                    if total - total != 0.0:
-                        self._nonfinite(out)
-                        return
-                cur[...] = out
-                if self._bad:
-                    self._recovered()
-        else:
-            kind = type(cur)
-
-            def update() -> None:
-                out = compute()
-                if type(out) is not kind:
-                    out = kind(out)
-                if kind is float and out - out != 0.0:
-                    self._nonfinite(out)
-                    return
-                v[name] = out
-                if self._bad:
-                    self._recovered()
-
-        return update
-
-    def _recovered(self) -> None:
-        self._bad = False
-        self.log(f"sensor {self.name!r} finite again")
-
-    def _nonfinite(self, out: Any) -> None:
-        if not self._bad:
-            self._bad = True
-            self.log(
-                f"sensor {self.name!r} = {self.fn.__name__}(...) is non-finite "
-                f"({out!r}); holding {self.values[self.name]!r}"
-            )

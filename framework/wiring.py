@@ -26,8 +26,9 @@ import numpy as np
 from framework import registry
 from framework.agent import Agent, AgentGroup, Member, RowValues
 from framework.errors import KeyPath
+from framework.functions import FunctionSensor
 from framework.schema import BUILTIN_AGGREGATES, SensorDecl
-from framework.sensors import AggregatedSensor, FunctionSensor, SharedWindow
+from framework.sensors import AggregatedSensor, SharedWindow
 from framework.validate import toposort
 from framework.values import ValueSpec
 
