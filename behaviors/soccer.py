@@ -81,18 +81,17 @@ class _Skill(Behavior):
         return d * math.cos(a), d * math.sin(a)
 
     def _aim_xy(self, side: str) -> tuple[float, float]:
-        """The point to line the kick up with: the goal rotated about the ball by the kick's
-        sideways deviation (the left foot sends the ball ``kick_deviation_rad`` to the right of
-        the robot's heading, negative: to the left, measured in simulation; the right foot
-        mirrors it), so that the
-        deviated kick goes at the goal."""
-        dev = getattr(self.params, "kick_deviation_rad", 0.0)
+        """The point to line the kick up with: the goal rotated about the ball against the
+        direction the kick really takes (``kick_dir_left_rad`` / ``kick_dir_right_rad``: the
+        ball's direction ccw from the robot's heading, measured in simulation), so that the
+        kick goes at the goal."""
+        p = self.params
+        dev = getattr(p, "kick_dir_left_rad" if side == "left" else "kick_dir_right_rad", 0.0)
         if dev == 0.0:
             return self._goal_xy()
         bx, by = self._ball_xy()
         gx, gy = self._goal_xy()
-        a = dev if side == "left" else -dev
-        c, s = math.cos(a), math.sin(a)
+        c, s = math.cos(-dev), math.sin(-dev)
         dx, dy = gx - bx, gy - by
         return bx + c * dx - s * dy, by + s * dx + c * dy
 
@@ -264,7 +263,10 @@ class KickPoseParams(NearParams):
     behind_m: float = 0.10  # ball centre ahead of the camera at the kick (motion design)
     foot_offset_m: float = 0.07  # ball centre beside the robot's centre line (hip spacing / 2)
     side_hysteresis_m: float = 0.02  # the kicking foot changes only past this much offset
-    kick_deviation_rad: float = -0.08  # the left kick goes 3-10 deg left of the heading (sim)
+    # where the ball goes, ccw from the heading (sim, demo penalty: left 11-13 deg outward,
+    # right 15-34 deg outward; the stance foot turns a little during the kick)
+    kick_dir_left_rad: float = 0.22
+    kick_dir_right_rad: float = -0.40
     near_turn_rps: float = 0.3  # turning limit close to the ball (sideways + turning is hard)
 
 
@@ -377,11 +379,13 @@ class PositionForKick(_NearBall):
 
 class KickParams(KickPoseParams):
     x_range_m: tuple[float, float] = (0.06, 0.14)  # ball ahead of the camera, m
-    y_tolerance_m: float = 0.025
+    y_tolerance_m: float = 0.02
     align_tol_rad: float = 0.2  # kick only if the kick line points this close at the aim
     max_goal_m: float = 10.0  # kick only this close to the goal (dribble farther away)
     step_in_place_s: float = 1.0  # s stepping in place first: the feet come side by side
-    prepare_s: float = 0.8  # s standing still before the kick (the stop's sway decays)
+    prepare_s: float = 1.6  # s standing still before the kick (the stop's sway decays)
+    average_s: float = 1.0  # s over which the ball is averaged before the check (~ a sway)
+    smooth_s: float = 0.6  # s, time constant of the ball position that triggers the kick
     request_s: float = 0.1
     settle_s: float = 0.8  # s standing still after the kick before walking on
 
@@ -408,16 +412,28 @@ class Kick(_NearBall):
         if not s["ball_seen"] or float(s["goal"][1]) > p.max_goal_m:
             return 0.0
         side = self._update_side()
+        # the ball's position low-passed over ~ a gait cycle: the trunk's sway moves the camera
+        # by +-4 cm sideways, as much as the kick box is wide
+        bx, by = self._ball_xy()
+        k = min(1.0, self.dt / p.smooth_s)
+        self._ema[0] += k * (bx - self._ema[0])
+        self._ema[1] += k * (by - self._ema[1])
         if abs(self._heading_error()) > p.align_tol_rad:
             return 0.0
-        ok = in_kick_box(self._ball_xy(), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
+        ok = in_kick_box(tuple(self._ema), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
         return 1.0 if ok else 0.0
+
+    def setup(self) -> None:
+        """Once before t = 0: the smoothed ball position."""
+        super().setup()
+        self._ema = [0.0, 0.0]
 
     def on_activate(self) -> None:
         """Kick decided: remember the foot."""
         self._t0 = self.t
         self._id = library.KICK_LEFT if self.side == "left" else library.KICK_RIGHT
         self._aborted = self._checked = False
+        self._acc = [0.0, 0.0, 0.0]
         self.log("info", f"kick with the {self.side} foot: preparing")
 
     def execute(self) -> None:
@@ -428,14 +444,24 @@ class Kick(_NearBall):
         dt = self.t - self._t0
         self._walk((0.0, 0.0, 0.0))
         at_kick = p.step_in_place_s + p.prepare_s
+        if at_kick - p.average_s <= dt < at_kick:
+            # standing still: average the ball's position (the single estimate jitters by a
+            # few cm at the feet, as much as the foot is wide)
+            bx, by = self._ball_xy()
+            self._acc[0] += bx
+            self._acc[1] += by
+            self._acc[2] += 1.0
         if not self._checked and dt >= at_kick:
             self._checked = True
             lo, hi = p.x_range_m
             side = "left" if self._id == library.KICK_LEFT else "right"
-            if not in_kick_box(self._ball_xy(), side, p.foot_offset_m, (lo - 0.01, hi + 0.01),
+            n = max(self._acc[2], 1.0)
+            mean = (self._acc[0] / n, self._acc[1] / n) if self._acc[2] else self._ball_xy()
+            if not in_kick_box(mean, side, p.foot_offset_m, (lo - 0.01, hi + 0.01),
                                p.y_tolerance_m):
                 self._aborted = True
-                self.log("info", "kick aborted: the ball is no longer at the foot")
+                self.log("info", f"kick aborted: the ball is no longer at the foot "
+                                 f"({mean[0]:.3f}, {mean[1]:.3f}) m")
         self.write("gait_enable", dt < p.step_in_place_s or self._aborted)
         kicking = self._checked and not self._aborted and dt < at_kick + p.request_s
         self.write("motion", self._id if kicking else 0)

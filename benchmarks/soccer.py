@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+BALL_R = 0.033  # m, robots/jupp.yaml world.ball.radius
 
 
 def scoring_trial(path: Path, seed: int, duration_s: float) -> tuple[bool, float, str]:
@@ -30,9 +31,10 @@ def scoring_trial(path: Path, seed: int, duration_s: float) -> tuple[bool, float
         rx, ry = b.frame.truth["base_pos"][:2]
         if abs(rx) > 3.0 or abs(ry) > 2.0:
             return False, t, "robot left the field"
-        if bx > 3.0 + 0.033 and abs(by) < 0.75:
+        # the whole ball behind the goal line between the posts (0.75 m either side) scores
+        if bx > 3.0 + BALL_R and abs(by) < 0.75:
             return True, t, "goal"
-        if abs(bx) > 3.0 or abs(by) > 2.0:
+        if (abs(bx) > 3.0 and abs(by) >= 0.75) or bx < -3.0 - BALL_R or abs(by) > 2.0 + BALL_R:
             return False, t, "ball out"
     return False, t, "time"
 
