@@ -27,7 +27,7 @@ _AGENT_RGBA = (70, 110, 170, 255)
 _IDLE_RGBA = (90, 90, 90, 255)
 _ACTIVE_RGBA = (60, 220, 60, 255)
 # Layout in graph units (the viewer fits the whole graph into the view, so only ratios matter):
-# a leaf without behaviors (a joint) takes half a slot, so 19 joints do not squeeze the rest.
+# a leaf without behaviors takes 0.9 of a slot; the joints of a limb are stacked in a column.
 _X_STEP = 100.0  # slot per behavior of a leaf agent
 _Y_STEP = 120.0  # between depths
 _BEHAVIOR_DY = 45.0
@@ -71,12 +71,20 @@ class HierarchyGraph:
 
         def place(a: AgentInfo) -> float:
             kids = children.get(a.chain, [])
-            if kids:
+            plain_leaves = all(k.chain not in children and not k.behaviors for k in kids)
+            if len(kids) > 2 and plain_leaves:
+                # joints of a limb: a column under their parent, not a row (19 joints in a row
+                # would make the graph too wide to read)
+                x = x_next[0]
+                x_next[0] += _X_STEP * max(1, len(a.behaviors))
+                for i, k in enumerate(kids):
+                    self._add_agent(k, x + _X_STEP * 0.3, (k.depth + i * 0.35) * _Y_STEP)
+            elif kids:
                 xs = [place(k) for k in kids]
                 x = (min(xs) + max(xs)) / 2
             else:
                 x = x_next[0]
-                x_next[0] += _X_STEP * max(0.5, len(a.behaviors))
+                x_next[0] += _X_STEP * max(0.9, len(a.behaviors))
             self._add_agent(a, x)
             return x
 
@@ -86,9 +94,9 @@ class HierarchyGraph:
             for inhibitor, inhibited in a.inhibits:
                 self.edges.append((node_id(a.chain, inhibitor), node_id(a.chain, inhibited)))
 
-    def _add_agent(self, a: AgentInfo, x: float) -> None:
+    def _add_agent(self, a: AgentInfo, x: float, y: float | None = None) -> None:
         aid = node_id(a.chain)
-        y = a.depth * _Y_STEP
+        y = a.depth * _Y_STEP if y is None else y
         self.ids.append(aid)
         self.labels.append(a.name)
         self.positions.append((x, y))
