@@ -134,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--composition", default=None,
                     help="composition to run (default demos/striker.yaml)")
-    ap.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
+    ap.add_argument("--duration", type=float, default=30.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3, help="runs per mode; the best counts")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
