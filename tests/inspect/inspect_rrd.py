@@ -79,3 +79,26 @@ def blueprint_strings(path: str | Path, component: str) -> list[str]:
             for row in rb.column(component).to_pylist():
                 out += [v for v in (row or []) if isinstance(v, str)]
     return out
+
+
+def blueprint_containers(path: str | Path) -> dict[str, list[str]]:
+    """Container display name -> the space origins of the views directly inside it."""
+    comps: dict[str, dict[str, Any]] = defaultdict(dict)
+    for rb in blueprint_chunks(path):
+        ent = rb.schema.metadata.get(b"rerun:entity_path", b"").decode().lstrip("/")
+        for name in rb.schema.names:
+            if ":" in name:
+                vals = rb.column(name).to_pylist()
+                if vals and vals[-1] is not None:
+                    comps[ent][name] = vals[-1]
+    out: dict[str, list[str]] = {}
+    for ent, c in comps.items():
+        if not ent.startswith("container/") or "ContainerBlueprint:display_name" not in c:
+            continue
+        origins = []
+        for child in c.get("ContainerBlueprint:contents", []):
+            origin = comps.get(child, {}).get("ViewBlueprint:space_origin")
+            if origin:
+                origins.append(origin[0])
+        out[c["ContainerBlueprint:display_name"][0]] = origins
+    return out

@@ -196,3 +196,18 @@ def test_recording_does_not_change_the_run(tmp_path):
         return session.sim.world.data.qpos.copy()
 
     assert np.array_equal(final_state(False), final_state(True))
+
+
+def test_blueprint_groups_each_legs_series(jupp_recording):
+    from inspect_rrd import blueprint_containers
+
+    containers = blueprint_containers(jupp_recording[3])
+    for leg in ("left_leg", "right_leg"):
+        origins = containers[leg]
+        base = f"agents/jupp/trunk/{leg}"
+        # the leg interface values (leg_angle, foot_angle, leg_extension) and the leg's
+        # behaviors in one column, apart from the joint targets it sends down
+        assert f"{base}/actuators" in origins and f"{base}/activation" in origins
+        assert f"{base}/actuators_per_child" in origins
+    # the gait's clock lives in the trunk's column
+    assert "agents/jupp/trunk/sensors" in containers["trunk"]
