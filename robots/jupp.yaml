@@ -279,9 +279,11 @@ agents:
               leg_bal_r_0: 0.01      # eq (22)
               leg_bal_r_lateral: 1.0
               leg_bal_r_turn: 0.1
-              # chosen: the feasible envelope of a_Robot (rad): ~80 % of what `jupp bench walk`
-              # sustains alone (0.112, 0.356, -0.431, 0.775); combinations are limited by the
-              # diamond |a_r|/a_r_max + |a_p|/a_p_max (a_p_min) + |a_y|/a_y_max <= 1
+              # chosen: the feasible envelope of a_Robot (rad), well inside what `jupp bench walk`
+              # sustains for 20 s alone (a_r 0.131, a_p 0.525 / -0.544, a_y 0.775) because
+              # transitions and combinations are harder; combinations are limited by the diamond
+              # |a_r|/a_r_max + |a_p|/a_p_max (a_p_min) + |a_y|/a_y_max <= 1 (600 s of random
+              # commands inside it: no fall)
               a_r_max: 0.09
               a_p_max: 0.28
               a_p_min: -0.34
