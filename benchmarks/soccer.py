@@ -1,9 +1,11 @@
 """``jupp bench soccer [--json] [--seeds N]``: soccer-skill pass rates over many seeds.
 
 Rows: getting up from face down and from face up (tests/soccer/lying*.yaml, seeded joint
-perturbations, success = standing after 9 s), penalty (demos/penalty.yaml, success = the ball
-crosses the yellow goal line between the posts within 60 s, the robot never leaving the field).
-Each row prints successes / seeds and the wall time.
+perturbations, success = standing after 9 s); penalty (demos/penalty.yaml) and striker
+(demos/striker.yaml, seeded random ball position), success = the whole ball behind the yellow
+goal line between the posts within 60 s / 120 s while the robot never leaves the field. Each row
+prints successes / seeds, the mean time to success and the wall time. The tests run seeds 0-9
+(fewer for the striker); the benchmark runs seeds 100 and up.
 """
 
 from __future__ import annotations
@@ -44,31 +46,47 @@ def penalty_trial(seed: int, duration_s: float = 60.0) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench soccer")
-    ap.add_argument("--json", action="store_true")
-    ap.add_argument("--seeds", type=int, default=20)
+    ap = argparse.ArgumentParser(prog="jupp bench soccer", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--json", action="store_true", help="print the figures as JSON")
+    ap.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")
     args = ap.parse_args(argv)
     import sys
 
     sys.path.insert(0, str(ROOT))
     from tests.soccer.test_soccer_getup import get_up_trial
 
+    def getup(fixture: str):
+        def trial(seed: int) -> tuple[bool, float]:
+            return get_up_trial(ROOT / "tests/soccer" / fixture, seed)[0], 9.0
+        return trial
+
+    def scoring(demo: str, limit_s: float):
+        def trial(seed: int) -> tuple[bool, float]:
+            ok, t, _ = scoring_trial(ROOT / "demos" / demo, seed, limit_s)
+            return ok, t
+        return trial
+
     rows = []
+    # seeds from 100 on: the tests use 0-9, the benchmark checks that the rates generalise
     for name, fn in (
-        ("get up, face down", lambda k: get_up_trial(ROOT / "tests/soccer/lying.yaml", k)[0]),
-        ("get up, face up", lambda k: get_up_trial(ROOT / "tests/soccer/lying_up.yaml", k)[0]),
-        ("penalty within 60 s", penalty_trial),
+        ("get up, face down", getup("lying.yaml")),
+        ("get up, face up", getup("lying_up.yaml")),
+        ("penalty within 60 s", scoring("penalty.yaml", 60.0)),
+        ("striker within 120 s", scoring("striker.yaml", 120.0)),
     ):
-        n = args.seeds if "get up" in name else max(1, args.seeds // 4)
         t0 = time.perf_counter()
-        ok = sum(bool(fn(100 + k)) for k in range(n))
-        rows.append({"row": name, "passed": ok, "seeds": n, "rate": ok / n,
+        res = [fn(100 + k) for k in range(args.seeds)]
+        ok = [t for good, t in res if good]
+        rows.append({"scenario": name, "passed": len(ok), "seeds": args.seeds,
+                     "rate": len(ok) / args.seeds,
+                     "mean_time_s": round(sum(ok) / len(ok), 1) if ok else None,
                      "wall_s": round(time.perf_counter() - t0, 1)})
     if args.json:
         print(json.dumps({"bench": "soccer", "rows": rows}, indent=2))
     else:
-        print(f"{'scenario':<24} {'passed':>8} {'rate':>6} {'wall s':>8}")
+        print(f"{'scenario':<24} {'passed':>8} {'rate':>6} {'mean t s':>9} {'wall s':>8}")
         for r in rows:
-            print(f"{r['row']:<24} {r['passed']:>4}/{r['seeds']:<3} {r['rate']:>6.0%} "
-                  f"{r['wall_s']:>8}")
+            mt = "-" if r["mean_time_s"] is None else f"{r['mean_time_s']:.1f}"
+            print(f"{r['scenario']:<24} {r['passed']:>4}/{r['seeds']:<3} {r['rate']:>6.0%} "
+                  f"{mt:>9} {r['wall_s']:>8}")
     return 0
