@@ -60,6 +60,7 @@ def test_held_stand_pose_reaches_the_servos_as_eqs_1_2(runtime):
     # the trunk joint is a child of the trunk (its own joint group, depth 2)
     trunk_joints = next(g for g in rt.groups.values() if "trunk_pitch" in g.member_names)
     assert trunk_joints.sensors["target_rad"][0] == pytest.approx(0.1)
+    assert q[names.index("trunk_pitch")] == pytest.approx(0.1)  # and it reaches the servo
     trunk = rt.views["trunk"]
     act = {b.name: b.activation for b in trunk.behaviors}
     assert act == {"gait": 0.0, "stand": 1.0}
