@@ -11,11 +11,14 @@ Layout (built from the ``AgentInfo`` list, so any agent tree gets it without rob
 
 Every layer tab has its own 3D view beside its series, as the issue asks ("each with its series
 beside the 3D view"): a Rerun view lives in one container, so each tab gets its own instance of
-the same world view. An agent's column stacks three plots: its sensors, its actuators, and its
-behaviors' activations (after inhibition, with the raw activation before inhibition in a second
-plot when the agent has more than one behavior, since only then can inhibition change anything).
-Per-behavior values a behavior publishes (for the gait: its phase) are the agent's sensors or
-actuators, so they land in the same leg column as the leg interface values.
+the same world view. An agent's column stacks its plots: its sensors, its actuators (per-child
+actuators apart), and its behaviors' activations (after inhibition, with the raw activation
+before inhibition in a second plot when the agent has more than one behavior, since only then can
+inhibition change anything). When an agent's parent is in the same layer (Jupp's legs and arms
+under the trunk), the parent's sensors head the column: the state the body part is configured
+from. So each leg's column shows the gait phase (the trunk's central clock ``phi_trunk``, and the
+leg's own phase if the leg kind exposes one as a sensor) beside that leg's interface values
+``leg_angle``, ``foot_angle``, ``leg_extension``: grouped per leg, without robot-specific code.
 
 Layers with many agents (19 joints) get a grid of one compact plot per agent (sensors and
 actuators together) instead of columns, so the tab stays legible.
@@ -52,8 +55,14 @@ def _left(name: str, focus: str | None) -> rrb.Vertical:
                         row_shares=[3, 1], name=name)
 
 
-def _agent_column(a: AgentInfo) -> rrb.Vertical:
+def _agent_column(a: AgentInfo, context: AgentInfo | None = None) -> rrb.Vertical:
     views: list[rrb.View] = []
+    if context is not None:
+        # the parent body part's sensors on top: the state this body part is configured from
+        # (for a leg under Jupp's trunk: the gait's central clock and velocity)
+        views.append(
+            rrb.TimeSeriesView(origin=context.sensor_path, name=f"{a.name}: {context.name} sensors")
+        )
     if a.sensors:
         views.append(rrb.TimeSeriesView(origin=a.sensor_path, name=f"{a.name}: sensors"))
     if a.own_actuators():
@@ -95,7 +104,13 @@ def _layer_tab(name: str, agents: list[AgentInfo], focus: str | None) -> rrb.Hor
     if len(agents) > _MAX_COLUMNS:
         series: rrb.Container = rrb.Grid(*[_agent_cell(a) for a in agents], name="agents")
     else:
-        series = rrb.Horizontal(*[_agent_column(a) for a in agents], name="agents")
+        by_path = {a.path: a for a in agents}
+        columns = []
+        for a in agents:
+            parent = by_path.get(a.parent_path or "")
+            context = parent if parent is not None and parent.sensors else None
+            columns.append(_agent_column(a, context))
+        series = rrb.Horizontal(*columns, name="agents")
     return rrb.Horizontal(_left(name, focus), series, column_shares=[2, 3], name=name)
 
 

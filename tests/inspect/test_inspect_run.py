@@ -209,5 +209,7 @@ def test_blueprint_groups_each_legs_series(jupp_recording):
         # behaviors in one column, apart from the joint targets it sends down
         assert f"{base}/actuators" in origins and f"{base}/activation" in origins
         assert f"{base}/actuators_per_child" in origins
-    # the gait's clock lives in the trunk's column
+        # the gait phase (the trunk's central clock) heads each leg's column
+        assert origins[0] == "agents/jupp/trunk/sensors"
+    # and the trunk's own column
     assert "agents/jupp/trunk/sensors" in containers["trunk"]
