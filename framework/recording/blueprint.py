@@ -4,7 +4,8 @@ Layout (built from the ``AgentInfo`` list, so any agent tree gets it without rob
 
     Tabs
       overview   | 3D world + text log | hierarchy graph + per-layer tick cost         |
-      robot      | 3D world + text log | one column of series per robot-layer agent     |
+      robot      | 3D world + text log | one column of series per robot-layer agent,    |
+                 |                     | the hierarchy graph below them                 |
       body part  | 3D world + text log | one column per body-part agent (per leg: gait  |
                  |                     | phase and leg interface values side by side)   |
       joint      | 3D world + text log | a grid, one cell per joint agent               |
@@ -28,7 +29,7 @@ from __future__ import annotations
 
 import rerun.blueprint as rrb
 
-from framework.recording.layout import AgentInfo, layers
+from framework.recording.layout import LAYER_NAMES, AgentInfo, layers
 from framework.recording.paths import COST, HIERARCHY, LOG, WORLD
 
 # Above this many agents a layer is drawn as a compact grid (chosen: five body parts fit as
@@ -111,6 +112,11 @@ def _layer_tab(name: str, agents: list[AgentInfo], focus: str | None) -> rrb.Hor
             context = parent if parent is not None and parent.sensors else None
             columns.append(_agent_column(a, context))
         series = rrb.Horizontal(*columns, name="agents")
+    if name == LAYER_NAMES[0]:
+        # the robot layer decides: its behaviors are easiest to follow with the graph beside
+        series = rrb.Vertical(
+            series, rrb.GraphView(origin=HIERARCHY, name="agent hierarchy"), row_shares=[2, 1]
+        )
     return rrb.Horizontal(_left(name, focus), series, column_shares=[2, 3], name=name)
 
 
