@@ -101,7 +101,8 @@ GETUP_FRONT_MOTION = _motion("getup_front", [
 # and ankle rolls), lean the chest forward against the swing's reaction, lift the left leg, wind
 # back, swing through fast, retract, put it down, shift back. Found with the ES from a
 # hand-made sequence, scored on the ball's travel and on standing afterwards, starting from the
-# trunk's ``stand`` pose. The ball leaves ~10 deg outward of the heading (soccer.py aims for it).
+# trunk's ``stand`` pose. After a walk the ball travels 2-3 m, 11-34 deg outward of the heading
+# (soccer.py's ``kick_dir_*_rad`` aim for it).
 _A, _SK = 10.7, -15.2  # weight-shift roll (deg), stance knee bend (deg)
 _LIFT = dict(left_hip_pitch=22.9, left_knee=-50.2, left_ankle_pitch=16.5)
 KICK_LEFT_MOTION = Motion("kick_left", tuple(Keyframe(d, _both(t)) for d, t in [

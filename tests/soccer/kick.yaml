@@ -13,4 +13,4 @@ world:
   ball:
     pos: 0.15 0.07 m
 run:
-  duration_s: 6
+  duration_s: 8
