@@ -202,8 +202,13 @@ def _add_robot(spec: mujoco.MjSpec, section: RobotSection, inst: RobotInstance) 
     rot = np.array([[0.0, -sp, -cp], [-1.0, 0.0, 0.0], [0.0, cp, -sp]])  # columns x, y, z
     qc = np.zeros(4)
     mujoco.mju_mat2Quat(qc, rot.flatten())
+    # MuJoCo stores only the vertical angle; the resolution's aspect carries the horizontal one
+    # (tan(h/2) / tan(v/2) = width / height), so renderers and the Rerun frustum see 112 x 150 deg.
+    height_px = 480
+    width_px = max(2, round(height_px * math.tan(cam.fov[0] / 2) / math.tan(cam.fov[1] / 2)))
     body_of[cam.segment].add_camera(
-        name=p + "camera", pos=cam.pos, quat=qc, fovy=math.degrees(cam.fov[1])
+        name=p + "camera", pos=cam.pos, quat=qc, fovy=math.degrees(cam.fov[1]),
+        resolution=[width_px, height_px],
     )
     spec.add_sensor(
         name=p + "accelerometer", type=mujoco.mjtSensor.mjSENS_ACCELEROMETER,
