@@ -49,6 +49,7 @@ class MujocoWorld:
         self.built = built
         self.model = built.model
         self.data = mujoco.MjData(self.model)
+        self._warn_number = self.data.warning.number  # live view of the warning counters
         self.dt = float(self.model.opt.timestep)
         self.rate = built.physics.rate
         self.servos = ServoBank(built)
@@ -153,8 +154,10 @@ class MujocoWorld:
                 self._sample(step)
             if servo_due[r]:
                 self.servos.update(d, step)
-        if any(d.warning[w].number for w in _BAD):
-            self._diverged()
+        warn = self._warn_number
+        for w in _BAD:  # numpy indexing of the counters' view; d.warning[w] builds an object
+            if warn[w]:
+                self._diverged()
 
     def _diverged(self) -> None:
         """MuJoCo met NaN/inf (and reset the state): never continue silently."""

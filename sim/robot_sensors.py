@@ -52,6 +52,18 @@ class RobotSensors:
             table[::p] = True
         self.due_table = table.tolist()
         self.n = n
+        # per-tick constants of sample() as arrays: a ufunc with an array operand skips the
+        # Python-float conversion, and the joint row (positions then duties) is noised and
+        # saturated as one 2n vector. One draw of 2n normals is the same stream as the two draws
+        # of n the row would otherwise take (positions first), so the run is bit-identical.
+        js = s.joints
+        self._joint_fused = js.noise > 0 and js.duty_noise > 0
+        self.noise_2n = np.zeros(2 * n)
+        self.noise_scale_2n = np.concatenate([np.full(n, js.noise), np.full(n, js.duty_noise)])
+        self.joint_hi = np.concatenate([np.full(n, js.range), np.ones(n)])
+        self.joint_lo = -self.joint_hi
+        self.acc_hi = np.full(3, s.accelerometer.range)
+        self.acc_lo = -self.acc_hi
 
     def reset(self) -> None:
         """Empty the buffers (the world's reset builds new RobotSensors; kept for reuse)."""
@@ -66,46 +78,50 @@ class RobotSensors:
         if not self.due_table[step % self.lcm]:
             return
         s, lay, spec = self, self.layout, self.spec
-        if s.joints.due(step):
+        if step % s.joints.period == 0:
             row = s.joints.slot(step)
             n = s.n
             pos = row[:n]
             d.qpos.take(lay.qpos_adr, out=pos)
+            row[n:] = duty
             js = spec.joints
-            nb = s.noise_n
-            if js.noise > 0:
+            if s._joint_fused:
+                nb = s.noise_2n
+                s.rng_joint.standard_normal(out=nb)
+                nb *= s.noise_scale_2n
+                row += nb
+            elif js.noise > 0:
+                nb = s.noise_n
                 s.rng_joint.standard_normal(out=nb)
                 nb *= js.noise
                 pos += nb
             if js.resolution > 0:
                 pos /= js.resolution
-                np.round(pos, out=pos)
+                np.rint(pos, out=pos)  # what np.round(decimals=0) calls, without its wrapper
                 pos *= js.resolution
-            np.minimum(pos, js.range, out=pos)
-            np.maximum(pos, -js.range, out=pos)
-            du = row[n:]
-            du[:] = duty
-            if js.duty_noise > 0:
+            if not s._joint_fused and js.duty_noise > 0:
+                nb = s.noise_n
                 s.rng_joint.standard_normal(out=nb)
                 nb *= js.duty_noise
-                du += nb
-            np.minimum(du, 1.0, out=du)
-            np.maximum(du, -1.0, out=du)
-        if s.acc.due(step):
+                row[n:] += nb
+            np.minimum(row, s.joint_hi, out=row)
+            np.maximum(row, s.joint_lo, out=row)
+        if step % s.acc.period == 0:
             row = s.acc.slot(step)
             row[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
-            a = spec.accelerometer
-            s.rng_acc.standard_normal(out=s.noise_3)
-            s.noise_3 *= a.noise
-            row += s.noise_3
-            np.minimum(row, a.range, out=row)
-            np.maximum(row, -a.range, out=row)
-        if s.gyro.due(step):
+            nb = s.noise_3
+            s.rng_acc.standard_normal(out=nb)
+            nb *= spec.accelerometer.noise
+            row += nb
+            np.minimum(row, s.acc_hi, out=row)
+            np.maximum(row, s.acc_lo, out=row)
+        if step % s.gyro.period == 0:
             row = s.gyro.slot(step)
             row[:] = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
-            s.rng_gyro.standard_normal(out=s.noise_3)
-            s.noise_3 *= spec.gyro.noise
-            row += s.noise_3
+            nb = s.noise_3
+            s.rng_gyro.standard_normal(out=nb)
+            nb *= spec.gyro.noise
+            row += nb
             np.minimum(row, s.gyro_range, out=row)
             np.maximum(row, s.neg_gyro_range, out=row)
         if s.compass.due(step):

@@ -110,6 +110,9 @@ class ServoBank:
         self._v = np.zeros(self.n)
         self._e = np.zeros(self.n)
         self._tmp = np.zeros(self.n)
+        self._one = np.ones(self.n)
+        self._neg_one = -self._one
+        self._zero = np.zeros(self.n)
 
     def reset(self, data: mujoco.MjData, targets: np.ndarray) -> None:
         """Targets = given pose, duty 0, all servos powered; back-EMF damping restored."""
@@ -147,12 +150,13 @@ class ServoBank:
         if self.has_deadband:  # no reaction to errors smaller than the band
             np.abs(e, out=tmp)
             np.subtract(tmp, self.deadband, out=tmp)
-            np.maximum(tmp, 0.0, out=tmp)
+            np.maximum(tmp, self._zero, out=tmp)
             np.copysign(tmp, e, out=e)
         np.multiply(self.kp, e, out=tmp)
         np.multiply(self.kd, v, out=e)
         np.subtract(tmp, e, out=tmp)
-        np.clip(tmp, -1.0, 1.0, out=tmp)
+        np.minimum(tmp, self._one, out=tmp)  # = np.clip(tmp, -1, 1) without its wrapper
+        np.maximum(tmp, self._neg_one, out=tmp)
         if self.any_relaxed:
             tmp[self.relaxed] = 0.0
         if self.single_group:
