@@ -1,7 +1,8 @@
 """``jupp bench soccer [--json] [--seeds N]``: soccer-skill pass rates over many seeds.
 
 Rows: getting up from face down and from face up (tests/soccer/lying*.yaml, seeded joint
-perturbations, success = standing after 9 s); penalty (demos/penalty.yaml) and striker
+perturbations, success = standing after 9 s); pushed over twice while walking (demos/get_up.yaml,
+seeded push directions, success = each fall got up from in one attempt, standing at 25 s); penalty (demos/penalty.yaml) and striker
 (demos/striker.yaml, seeded random ball position), success = the whole ball behind the yellow
 goal line between the posts within 60 s / 120 s while the robot never leaves the field. Each row
 prints successes / seeds, the mean time to success and the wall time. The tests run seeds 0-9
@@ -53,12 +54,16 @@ def main(argv: list[str] | None = None) -> int:
     import sys
 
     sys.path.insert(0, str(ROOT))
-    from tests.soccer.test_soccer_getup import get_up_trial
+    from tests.soccer.test_soccer_getup import get_up_trial, push_trial
 
     def getup(fixture: str):
         def trial(seed: int) -> tuple[bool, float]:
             return get_up_trial(ROOT / "tests/soccer" / fixture, seed)[0], 9.0
         return trial
+
+    def pushed(seed: int) -> tuple[bool, float]:
+        standing, falls, _ = push_trial(seed)
+        return standing and falls == ["getup_front", "getup_back"], 25.0
 
     def scoring(demo: str, limit_s: float):
         def trial(seed: int) -> tuple[bool, float]:
@@ -71,6 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     for name, fn in (
         ("get up, face down", getup("lying.yaml")),
         ("get up, face up", getup("lying_up.yaml")),
+        ("pushed twice, gets up", pushed),
         ("penalty within 60 s", scoring("penalty.yaml", 60.0)),
         ("striker within 120 s", scoring("striker.yaml", 120.0)),
     ):

@@ -19,6 +19,7 @@ agents:
         rate_hz: 83.333333333333
         params:
           pushes: [[3.0, 40.0, 0.0, 0.0, 0.15], [14.0, -40.0, 0.0, 0.0, 0.15]]
+          push_random_yaw: 0.4       # rad, seeded: each run falls a little differently
 world:
   ball: null
   robots:

@@ -46,3 +46,27 @@ def test_get_up_succeeds_in_nine_of_ten_seeds(fixture: str, motion: str) -> None
     results = [get_up_trial(HERE / fixture, seed) for seed in range(10)]
     assert all(started and started[0] == motion for _, started in results)
     assert sum(ok for ok, _ in results) >= 9, results
+
+
+def push_trial(seed: int) -> tuple[bool, list[str], float]:
+    """demos/get_up.yaml: walking, pushed from behind at 3 s and from the front at 14 s (seeded
+    push directions); (standing at 25 s, fall events, distance walked after the second fall)."""
+    s = Session(HERE.parents[1] / "demos" / "get_up.yaml", seed=seed, on_error="raise")
+    falls: list[str] = []
+    s.runtimes[0].events.subscribe(
+        lambda ev: falls.append(ev.text.split(": ")[1]) if ev.text.startswith("fallen") else None)
+    b = s.controlled[0]
+    s.run(22.0)
+    x_up = float(b.frame.truth["base_pos"][0])
+    s.run(3.0)
+    tr = b.frame.truth
+    standing = math.degrees(tilt_rad(tr["base_quat"])) < 20.0 and tr["base_pos"][2] > 0.27
+    return bool(standing), falls, float(tr["base_pos"][0]) - x_up
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_pushed_over_while_walking_gets_up_and_walks_on(seed: int) -> None:
+    standing, falls, walked = push_trial(seed)
+    assert falls == ["getup_front", "getup_back"]  # one attempt each, the right routine
+    assert standing
+    assert walked > 0.1  # walking again: the gait took over after the get-up
