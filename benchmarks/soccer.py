@@ -2,8 +2,9 @@
 
 Rows: getting up from face down and from face up (tests/soccer/lying*.yaml, seeded joint
 perturbations, success = standing after 9 s); pushed over twice while walking (demos/get_up.yaml,
-seeded push directions, success = each fall got up from in one attempt, standing at 25 s); penalty (demos/penalty.yaml) and striker
-(demos/striker.yaml, seeded random ball position), success = the whole ball behind the yellow
+seeded push directions, success = each fall got up from in one attempt, standing at 25 s);
+penalty (demos/penalty.yaml) and striker (demos/striker.yaml, seeded random ball position),
+success = the whole ball behind the yellow
 goal line between the posts within 60 s / 120 s while the robot never leaves the field. Each row
 prints successes / seeds, the mean time to success and the wall time. The tests run seeds 0-9
 (fewer for the striker); the benchmark runs seeds 100 and up.
