@@ -155,14 +155,28 @@ class Joints(AgentGroup):
         self._bus = _bus(self)
         self._bus.targets.take(self.idx, out=self._out)  # start where the servos are aimed
         self._prev_pos = self._out.copy()
-        self._sat_count = np.zeros(n, np.int64)
-        self._err_count = np.zeros(n, np.int64)
+        # the two fault monitors run as one 2n vector per tick (saturation rows, then tracking
+        # rows): |duty| >= sat_duty, and |error| > max_error written as >= the next float above
+        # max_error (the same test for every finite value), with one counter array
+        self._mon_abs = np.zeros(2 * n)
+        self._mon_thresh = np.concatenate(
+            [self.sat_duty, np.nextafter(self.max_error, np.inf)])
+        self._mon_ticks = np.concatenate([self.monitor_ticks, self.monitor_ticks])
+        self._mon_count = np.zeros(2 * n, np.int64)
+        self._mon_flag = np.zeros(2 * n, dtype=bool)
+        self._mon_active = np.ones(2 * n, dtype=bool)
+        self._ones = np.ones(n)  # finiteness test: one dot product (NaN/inf propagate)
+        self._dt_n = np.full(n, self.dt)  # vel = dpos / dt with an array operand (same result)
+        # bus entries of this group as a fixed view when they are contiguous (the usual case)
+        i0 = int(self.idx[0])
+        self._bus_view = (self._bus.targets[i0:i0 + n]
+                          if np.array_equal(self.idx, np.arange(i0, i0 + n)) else None)
         self._logged_sat = np.zeros(n, dtype=bool)
         self._logged_err = np.zeros(n, dtype=bool)
         self._logged_nan = False
         self._first = True
         self._flag = np.zeros(n, dtype=bool)
-        self._active = np.ones(n, dtype=bool)
+        self._active = self._mon_active[:n]  # True = powered (relaxed joints are not monitored)
         self._relax_prev = np.zeros(n, dtype=bool)
         self._logged_sat_any = False
         self._logged_err_any = False
@@ -179,7 +193,7 @@ class Joints(AgentGroup):
         pos = s["pos_rad"]
         self.frame.joint_pos_rad.take(self.idx, out=self._tmp)
         # one reduction instead of an isfinite mask per tick: a NaN/inf anywhere makes the sum so
-        if not math.isfinite(self._tmp.sum()):
+        if not math.isfinite(self._tmp.dot(self._ones)):
             finite = np.isfinite(self._tmp)
             if not self._logged_nan:
                 bad = [self.member_names[i] for i in np.flatnonzero(~finite)]
@@ -192,8 +206,9 @@ class Joints(AgentGroup):
         if self._first:
             self._prev_pos[:] = pos
             self._first = False
-        np.subtract(pos, self._prev_pos, out=s["vel_rad_s"])
-        s["vel_rad_s"] /= self.dt
+        vel = s["vel_rad_s"]
+        np.subtract(pos, self._prev_pos, out=vel)
+        np.divide(vel, self._dt_n, out=vel)
         self._prev_pos[:] = pos
         self.frame.joint_duty.take(self.idx, out=s["duty"])
         np.subtract(s["target_rad"], pos, out=s["error_rad"])
@@ -201,34 +216,32 @@ class Joints(AgentGroup):
 
     def _monitor(self, s: dict) -> None:
         # consecutive-tick counters of each fault (reset to 0 when the fault is absent)
-        flag, tmp = self._flag, self._tmp
-        np.abs(s["duty"], out=tmp)
-        np.greater_equal(tmp, self.sat_duty, out=flag)
-        flag &= self._active
-        c = self._sat_count
+        n = self.n
+        mabs, flag, c = self._mon_abs, self._mon_flag, self._mon_count
+        np.abs(s["duty"], out=mabs[:n])
+        np.abs(s["error_rad"], out=mabs[n:])
+        np.greater_equal(mabs, self._mon_thresh, out=flag)
+        flag &= self._mon_active
         c += 1
         c *= flag
+        np.greater_equal(c, self._mon_ticks, out=flag)  # flag = fault held long enough
         sat = s["saturated"]
-        np.greater_equal(c, self.monitor_ticks, out=sat)
-        np.abs(s["error_rad"], out=tmp)
-        np.greater(tmp, self.max_error, out=flag)
-        flag &= self._active
-        c = self._err_count
-        c += 1
-        c *= flag
-        np.greater_equal(c, self.monitor_ticks, out=flag)  # flag = tracking fault now
+        sat[:] = flag[:n]
+        if not (np.count_nonzero(flag) or self._logged_sat_any or self._logged_err_any):
+            return
+        err = flag[n:]
         if sat.any() or self._logged_sat_any:
             for i in np.flatnonzero(sat > self._logged_sat):
                 self.log("warning", f"servo saturated: {self.member_names[i]} duty "
                          f"{s['duty'][i]:+.2f} for {self.monitor_ticks[i] * self.dt:.2f} s")
             self._logged_sat[:] = sat
             self._logged_sat_any = bool(sat.any())
-        if flag.any() or self._logged_err_any:
-            for i in np.flatnonzero(flag > self._logged_err):
+        if err.any() or self._logged_err_any:
+            for i in np.flatnonzero(err > self._logged_err):
                 self.log("warning", f"tracking error: {self.member_names[i]} target "
                          f"{s['target_rad'][i]:+.3f} rad, measured {s['pos_rad'][i]:+.3f} rad")
-            self._logged_err[:] = flag
-            self._logged_err_any = bool(flag.any())
+            self._logged_err[:] = err
+            self._logged_err_any = bool(err.any())
 
     # -- act: interpolation, limits, relax, write ---------------------------------------------
     def actuate(self) -> None:
@@ -236,7 +249,7 @@ class Joints(AgentGroup):
         t = self.t
         goal = self._goal
         goal[:] = self.config[JOINT_TARGET]
-        if not math.isfinite(goal.sum()):
+        if not math.isfinite(goal.dot(self._ones)):
             bad = ~np.isfinite(goal)
             self.log("warning", "non-finite joint target ignored: "
                      f"{[self.member_names[i] for i in np.flatnonzero(bad)]}")
@@ -280,7 +293,9 @@ class Joints(AgentGroup):
         # relaxed joints follow their measured position (no jump when powered again)
         bus = self._bus
         own = self.actuators["relax"]
-        if self._parents or self._relaxed_any or own.any():
+        if self._relaxed_any or np.count_nonzero(own) or any(
+                np.count_nonzero(arr) for arr, _, _ in self._parents):
+            # (nothing relaxed now or before: the block below would only recompute "none")
             relax = self._relax
             relax[:] = own
             for arr, rows, child_rows in self._parents:
@@ -293,7 +308,11 @@ class Joints(AgentGroup):
                 self.backend.set_relaxed(bus.relax)
                 self._relax_prev[:] = relax
                 np.logical_not(relax, out=self._active)
+                self._mon_active[self.n:] = self._active
             self._relaxed_any = any_relaxed
         self.sensors["target_rad"][:] = self._out
-        bus.targets[self.idx] = self._out
+        if self._bus_view is not None:
+            self._bus_view[:] = self._out
+        else:
+            bus.targets[self.idx] = self._out
         self.backend.write_joint_targets(bus.targets)

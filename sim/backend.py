@@ -232,6 +232,7 @@ class MujocoBackend(Backend):
         self._off = world.servos.offsets[robot]
         self._sl = slice(self._off, self._off + n)
         self._target_view = world.servos.target[self._sl]
+        self._ones = np.ones(n)
         self.truth_contacts = truth_contacts
         lo = world.model.jnt_range[[world.model.dof_jntid[a] for a in self.layout.dof_adr]]
         self.joint_min = lo[:, 0].copy()
@@ -284,7 +285,7 @@ class MujocoBackend(Backend):
 
         They act from the next servo control tick on. A non-finite target is refused (ValueError
         naming the joints): it would turn into a NaN torque and a diverged simulation."""
-        if not math.isfinite(q_rad.sum()):  # one reduction, no mask, on the per-tick path
+        if not math.isfinite(q_rad.dot(self._ones)):  # one dot product (NaN/inf propagate)
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
             raise ValueError(f"non-finite joint targets for {bad}")
         out = self._target_view
