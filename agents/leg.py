@@ -21,7 +21,7 @@ from typing import ClassVar, Literal
 
 import numpy as np
 
-from agents.leg_interface import ETA_MIN, LEG_JOINTS, gamma_limit, leg_interface_to_joints
+from agents.leg_interface import ETA_MIN, LEG_JOINTS, gamma_limit, leg_interface_to_joints_one
 from agents.limb import JOINT_TARGET, match_children
 from framework import Actuator, Agent, AgentParams, register_agent_kind
 
@@ -54,6 +54,6 @@ class Leg(Agent):
     def actuate(self) -> None:
         """Act phase, after arbitration: eqs (1)-(2) -> the children's joint targets."""
         a = self.actuators
-        leg_interface_to_joints(a["leg_angle"], a["foot_angle"], a["leg_extension"],
-                                self.params.eta_min, self._gamma_min, out=self._q)
+        leg_interface_to_joints_one(a["leg_angle"], a["foot_angle"], a["leg_extension"],
+                                    self.params.eta_min, self._gamma_min, self._q)
         a[JOINT_TARGET][self._rows] = self._q

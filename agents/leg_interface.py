@@ -32,6 +32,8 @@ beyond numpy's small temporaries. The inverse (joints -> interface) is exact for
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: Column order of joint-angle arrays returned by :func:`leg_interface_to_joints`.
@@ -93,6 +95,36 @@ def leg_interface_to_joints(
     # eq (2): R^-1 = R^T = [[c, -s], [s, c]]
     out[..., ANKLE_PITCH] = half + s * d_r + c * d_p
     out[..., ANKLE_ROLL] = c * d_r - s * d_p
+    return out
+
+
+def leg_interface_to_joints_one(
+    leg_angle: np.ndarray,
+    foot_angle: np.ndarray,
+    leg_extension: float,
+    eta_min: float,
+    gamma_min: float,
+    out: np.ndarray,
+) -> np.ndarray:
+    """:func:`leg_interface_to_joints` for one leg (the per-tick path of agents/leg.py).
+
+    The same operations in the same order on Python floats: a dozen numpy calls on 0-d arrays
+    cost ~20 us per leg and tick, this ~3 us. Bit-identical to the array version: ``math.cos``
+    and ``math.sin`` give numpy's results, and ``acos`` stays ``np.arccos`` (numpy's own
+    arccos differs from libm's in the last bit for ~10 % of arguments).
+    """
+    leg_r, leg_p, yaw = leg_angle.tolist()
+    foot_r, foot_p = foot_angle.tolist()
+    gamma = float(leg_extension)
+    if not (math.isfinite(leg_r) and math.isfinite(leg_p) and math.isfinite(yaw)
+            and math.isfinite(foot_r) and math.isfinite(foot_p) and math.isfinite(gamma)):
+        raise ValueError("leg interface received a non-finite value (NaN or inf)")
+    eta = 1.0 + (1.0 - eta_min) * min(max(gamma, gamma_min), 0.0)
+    half = float(np.arccos(min(max(eta, -1.0), 1.0)))
+    c, s = math.cos(yaw), math.sin(yaw)
+    d_r, d_p = foot_r - leg_r, foot_p - leg_p
+    out[:] = (yaw, leg_r + s * half, leg_p + c * half, -2.0 * half,
+              half + s * d_r + c * d_p, c * d_r - s * d_p)
     return out
 
 

@@ -121,3 +121,18 @@ def test_nan_is_an_error_not_a_joint_target():
         q_of([math.nan, 0, 0], [0, 0], 0.0)
     with pytest.raises(ValueError):
         gamma_limit(1.2, -2.0)
+
+
+def test_one_leg_fast_path_is_bit_identical_to_the_array_version():
+    """agents/leg.py uses the scalar version per tick; it must give the same bits."""
+    from agents.leg_interface import leg_interface_to_joints_one
+
+    rng = np.random.default_rng(7)
+    out = np.zeros(6)
+    for _ in range(2000):
+        la, fa, g = rng.uniform(-1, 1, 3), rng.uniform(-1, 1, 2), rng.uniform(-1.5, 0.3)
+        ref = leg_interface_to_joints(la, fa, g, 0.875, -1.2)
+        assert np.array_equal(leg_interface_to_joints_one(la, fa, g, 0.875, -1.2, out), ref)
+    with pytest.raises(ValueError, match="non-finite"):
+        leg_interface_to_joints_one(np.array([0.0, np.nan, 0.0]), np.zeros(2), 0.0, 0.875, -1.0,
+                                    out)
