@@ -52,26 +52,35 @@ class Imu(Agent):
         self._acc_tilt = np.zeros(2)
         self._started = False
 
-    def _tilt(self, a: np.ndarray) -> None:
-        self._acc_tilt[0] = math.asin(max(-1.0, min(1.0, a[1] / G)))
-        self._acc_tilt[1] = math.asin(max(-1.0, min(1.0, -a[0] / G)))
-
     def sense(self) -> None:
         """Sense phase of every tick: copy the readings, update the attitude filter."""
+        # Python floats (tolist) instead of numpy scalar indexing: the same IEEE operations,
+        # at a fraction of the per-call cost (this runs at 180 Hz)
         f, s = self.frame, self.sensors
         acc, gyro, att = s["accel_mps2"], s["gyro_rps"], s["attitude_rad"]
-        if np.isfinite(f.accel_mps2).all():
+        av = f.accel_mps2.tolist()
+        if math.isfinite(av[0]) and math.isfinite(av[1]) and math.isfinite(av[2]):
             acc[:] = f.accel_mps2
-        if np.isfinite(f.gyro_rps).all():
+        else:  # a non-finite reading holds the previous one
+            av = acc.tolist()
+        gv = f.gyro_rps.tolist()
+        if math.isfinite(gv[0]) and math.isfinite(gv[1]) and math.isfinite(gv[2]):
             gyro[:] = f.gyro_rps
-        self._tilt(acc)
+        else:
+            gv = gyro.tolist()
+        tilt_r = math.asin(max(-1.0, min(1.0, av[1] / G)))
+        tilt_p = math.asin(max(-1.0, min(1.0, -av[0] / G)))
+        tilt = self._acc_tilt
+        tilt[0] = tilt_r
+        tilt[1] = tilt_p
         if not self._started:
-            att[:] = self._acc_tilt
+            att[:] = tilt
             self._started = True
             return
-        a = self._alpha
-        att[0] = a * (att[0] + gyro[0] * self.dt) + (1 - a) * self._acc_tilt[0]
-        att[1] = a * (att[1] + gyro[1] * self.dt) + (1 - a) * self._acc_tilt[1]
+        a, dt = self._alpha, self.dt
+        r, p = att.tolist()
+        att[0] = a * (r + gv[0] * dt) + (1 - a) * tilt_r
+        att[1] = a * (p + gv[1] * dt) + (1 - a) * tilt_p
 
 
 @register_agent_kind("compass")
