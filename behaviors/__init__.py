@@ -2,9 +2,16 @@
 
 Gait: gait_equations.py (eqs (3)-(28), pure numpy), gait_engine.py (clock, ramp, fade),
 gait.py (the trunk-layer ``gait`` and the limb followers ``leg_gait``/``arm_gait``), stand.py.
-Soccer: perception.py (robot-layer percepts), soccer.py (skills), motions/ (kicks, get-ups),
-scenario.py (pushes and ball placement for demos and tests).
+Soccer (issue 6): perception.py (robot-layer percepts), soccer.py and soccer_ball.py (skills),
+motions/ (kicks, get-ups), scenario.py (pushes and ball placement for demos and tests).
 """
 
-from behaviors import gait, perception, scenario, soccer, stand  # noqa: F401  (registration side effects)  # noqa: F401  (soccer skills, issue 6)
+from behaviors import (  # noqa: F401  (registration side effects)
+    gait,
+    perception,
+    scenario,
+    soccer,
+    soccer_ball,
+    stand,
+)
 from behaviors.motions import whole_body  # noqa: F401  (kicks, get-ups)
