@@ -49,9 +49,10 @@ class _JointBus:
     """The full target and relax vectors of one backend, shared by all joint groups of a build.
 
     The backend takes whole vectors (``write_joint_targets``, ``set_relaxed``) while joints of
-    different depth form different groups (the trunk joint sits one level above the leg
-    joints). Each group updates only its own entries here and writes the shared vectors, so one
-    group's write never resets another group's joints to stale values (found by H5).
+    different rates form different groups (joints of one rate form one group whatever their
+    depth, framework/build.py). Each group updates only its own entries here and writes the
+    shared vectors, so one group's write never resets another group's joints to stale values
+    (found by H5).
     """
 
     def __init__(self, backend, token: object):
@@ -89,7 +90,7 @@ class JointParams(AgentParams):
 
 @register_agent_kind("joint")
 class Joints(AgentGroup):
-    """All joint agents of one rate and depth: interpolation, limits, relax, monitoring."""
+    """All joint agents of one rate: interpolation, limits, relax, monitoring."""
 
     Params = JointParams
     sensors_spec: ClassVar[dict] = {

@@ -4,7 +4,11 @@ Everything the tick needs is decided here, so the tick only follows precomputed 
 
 * the agent tree in depth-first YAML order; agents of an :class:`AgentGroup` kind with equal
   period and depth become members of one group (rows in depth-first order, so each parent's
-  children are contiguous rows);
+  children are contiguous rows); leaves (no children) of one kind and period form one group
+  whatever their depth: no leaf is another member's ancestor, so such a group always orders
+  children-first (before every member's parent in the sense phase, after them in the act
+  phase), and the joints of a robot tick in one numpy call even when one of them (Jupp's trunk
+  joint) hangs a level above the others -- each group costs a fixed ~10-20 us per tick;
 * value storage: kind defaults + YAML declarations; aggregated sensors take shape and dtype from
   their source (``*.x`` stacks over the children that have ``x``); per-child actuators get one
   row per child;
@@ -134,7 +138,16 @@ class Builder(Wiring):
                 continue
             agent = cls()
             self._init_agent(agent, node, cls, period)
-        # groups: one instance per (kind, period, depth)
+        # groups: one instance per (kind, period, depth); leaf-only buckets of one kind and
+        # period merge into one (depth -1 in the key), rows again in depth-first YAML order
+        order = {id(n): i for i, n in enumerate(self.nodes)}
+        merged: dict[tuple[str, Any, int], list[Node]] = {}
+        for (kind, period, depth), nodes in members.items():
+            leaf = all(not n.children for n in nodes)
+            merged.setdefault((kind, period, -1 if leaf else depth), []).extend(nodes)
+        for nodes in merged.values():
+            nodes.sort(key=lambda n: order[id(n)])
+        members = merged
         names_per_kind: dict[str, int] = {}
         for key in members:
             names_per_kind[key[0]] = names_per_kind.get(key[0], 0) + 1
@@ -161,14 +174,15 @@ class Builder(Wiring):
             group.name = (
                 f"{kind}_group"
                 if names_per_kind[kind] == 1
-                else f"{kind}_group_{float(1 / period):g}hz_d{depth}"
+                else f"{kind}_group_{float(1 / period):g}hz"
+                + (f"_d{depth}" if depth >= 0 else "")
             )
             group.parent = None
             group.children = []
             group.period_s = period
             group.dt = float(period)
             group.t = 0.0
-            group.depth = depth
+            group.depth = min(n.depth for n in nodes)
             group.runtime = self.rt
             group.backend = self.rt.backend
             group.frame = self.rt.backend.frame

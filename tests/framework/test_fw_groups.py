@@ -249,3 +249,22 @@ def test_nan_in_one_group_row_holds_only_the_consumer_that_aggregates_it(tmp_pat
     np.testing.assert_allclose(seen[("leg", 0.09)], [0.09, 0.09])  # recovered
     assert any("non-finite" in e.text and e.source == "leg.m" for e in rt.events)
     assert not any(e.source == "arm.m" for e in rt.events)
+
+
+def test_leaf_members_of_different_depth_form_one_group(tmp_path):
+    # a joint one level above the others (Jupp's trunk joint) joins them: one tick per instant,
+    # rows in depth-first YAML order, sensing before and acting after every member's parent
+    tree = TREE.replace("      arm:\n", "      neck: {kind: t_joint, rate_hz: 180, params: {joint: "
+                        "neck}, behaviors: *f}\n      arm:\n")
+    TJoints.ticks.clear()
+    rt = runtime(compose(tmp_path, tree), (*JOINTS, "neck"))
+    assert list(rt.groups) == ["t_joint_group"]
+    g = rt.groups["t_joint_group"]
+    assert g.member_names == ("hip", "knee", "neck", "elbow", "wrist")
+    order = [ly.name for ly in rt.layers]
+    assert order.index("t_joint_group") < min(order.index(n) for n in ("leg", "arm", "robot"))
+    rt.run(0.05)
+    assert TJoints.ticks == pytest.approx([k / 180 for k in range(9)])
+    # the robot's per-child q row of the neck reaches the group like the limbs' rows do
+    assert g.config["q"].shape == (5,)
+

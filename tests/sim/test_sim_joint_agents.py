@@ -168,34 +168,36 @@ def test_unknown_backend_joint_is_a_clear_error(tmp_path):
         Runtime(comp, KinematicBackend(("j_a", "other")), on_error="raise")
 
 
-def test_groups_of_different_depth_share_the_backend_vectors(tmp_path):
-    # the trunk joint is one level above the leg joints: two groups; neither may reset the
+@pytest.mark.parametrize("rate_a_hz, n_groups", [(180, 1), (90, 2)])
+def test_joint_groups_share_the_backend_vectors(tmp_path, rate_a_hz, n_groups):
+    # the trunk joint is one level above the leg joints: at one rate all leaf joints form one
+    # group (framework/build.py); at another rate two groups, and neither may reset the
     # other's joints when it writes the backend's whole target/relax vectors
-    text = """
+    text = f"""
 agents:
   part:
     kind: simtest_part
     period_s: 0.012
     behaviors:
-      script: {type: simtest_script, params: {q: [0.2, -0.1], relax_at_s: 0.05}}
+      script: {{type: simtest_script, params: {{q: [0.2, -0.1], relax_at_s: 0.05}}}}
     children:
-      j_a: {kind: joint, rate_hz: 180, params: {joint: j_a}}
+      j_a: {{kind: joint, rate_hz: {rate_a_hz}, params: {{joint: j_a}}}}
       sub:
         kind: simtest_part
         period_s: 0.012
         behaviors:
-          script: {type: simtest_script, params: {q: [0.3, 0.0]}}
+          script: {{type: simtest_script, params: {{q: [0.3, 0.0]}}}}
         children:
-          j_b: {kind: joint, rate_hz: 180, params: {joint: j_b}}
-          j_c: {kind: joint, rate_hz: 180, params: {joint: j_c}}
+          j_b: {{kind: joint, rate_hz: 180, params: {{joint: j_b}}}}
+          j_c: {{kind: joint, rate_hz: 180, params: {{joint: j_c}}}}
 """
     p = tmp_path / "two_groups.yaml"
     p.write_text(text)
     backend = KinematicBackend(("j_a", "j_b", "j_c"))
     rt = Runtime(load_composition(p, entry_points=False), backend, on_error="raise")
-    assert len(rt.groups) == 2
+    assert len(rt.groups) == n_groups
     rt.run(0.2)
     # j_a reached 0.2 and was relaxed at 0.05 s (its target follows the measured 0.2); j_b, j_c
-    # reached theirs; the deeper group's write (last at every instant) kept j_a's entry
+    # reached theirs; no group's write reset another group's entries
     np.testing.assert_allclose(backend._target, [0.2, 0.3, 0.0])
     assert list(backend._relaxed) == [True, False, False]
