@@ -21,7 +21,7 @@ from sim.model import BuiltWorld, RobotLayout
 
 def quat_to_rpy(q: np.ndarray, out: np.ndarray) -> np.ndarray:
     """Roll, pitch, yaw (rad, x-y-z intrinsic as z-y-x extrinsic) from a (w, x, y, z) quaternion."""
-    w, x, y, z = q
+    w, x, y, z = q.tolist() if isinstance(q, np.ndarray) else q  # floats: cheaper than np scalars
     out[0] = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     out[1] = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
     out[2] = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
@@ -111,12 +111,20 @@ class TruthSource:
         ncon = d.ncon
         if not ncon or not self.contacts:
             return
-        g1 = d.contact.geom1[:ncon]
-        g2 = d.contact.geom2[:ncon]
+        # one pass over the contacts in Python ints (a mask and flatnonzero per foot cost more
+        # than the loop for the handful of contacts a standing or walking robot has); the sums
+        # run in contact order as before, so the values are the same bits
+        g1 = d.contact.geom1[:ncon].tolist()
+        g2 = d.contact.geom2[:ncon].tolist()
+        model, f6 = self.built.model, self._force6
+        contact_force = mujoco.mj_contactForce
         for k, side in enumerate(("left", "right")):
             gid = lay.foot_geom_ids.get(side, -1)
             if gid < 0:
                 continue
-            for c in np.flatnonzero((g1 == gid) | (g2 == gid)):
-                mujoco.mj_contactForce(self.built.model, d, int(c), self._force6)
-                ff[k] += self._force6[0]
+            total = 0.0
+            for c in range(ncon):
+                if g1[c] == gid or g2[c] == gid:
+                    contact_force(model, d, c, f6)
+                    total += f6[0]
+            ff[k] = total
