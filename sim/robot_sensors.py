@@ -64,6 +64,17 @@ class RobotSensors:
         self.joint_lo = -self.joint_hi
         self.acc_hi = np.full(3, s.accelerometer.range)
         self.acc_lo = -self.acc_hi
+        # accelerometer and gyro at one period: processed as one 6-vector (adjacent in
+        # sensordata, as the model builder puts them), each still drawing its own noise
+        self._imu_fused = (self.acc.period == self.gyro.period
+                           and lay.gyro_adr == lay.accel_adr + 3)
+        self._imu = np.zeros(6)
+        self._imu_noise = np.zeros(6)
+        self._imu_noise_a, self._imu_noise_g = self._imu_noise[:3], self._imu_noise[3:]
+        self._imu_scale = np.concatenate([np.full(3, s.accelerometer.noise),
+                                          np.full(3, s.gyro.noise)])
+        self._imu_hi = np.concatenate([self.acc_hi, self.gyro_range])
+        self._imu_lo = -self._imu_hi
 
     def reset(self) -> None:
         """Empty the buffers (the world's reset builds new RobotSensors; kept for reuse)."""
@@ -106,7 +117,19 @@ class RobotSensors:
                 row[n:] += nb
             np.minimum(row, s.joint_hi, out=row)
             np.maximum(row, s.joint_lo, out=row)
-        if step % s.acc.period == 0:
+        if s._imu_fused:
+            if step % s.acc.period == 0:
+                imu, nb = s._imu, s._imu_noise
+                imu[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 6]
+                s.rng_acc.standard_normal(out=s._imu_noise_a)
+                s.rng_gyro.standard_normal(out=s._imu_noise_g)
+                nb *= s._imu_scale
+                imu += nb
+                np.minimum(imu, s._imu_hi, out=imu)
+                np.maximum(imu, s._imu_lo, out=imu)
+                s.acc.slot(step)[:] = imu[:3]
+                s.gyro.slot(step)[:] = imu[3:]
+        elif step % s.acc.period == 0:
             row = s.acc.slot(step)
             row[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
             nb = s.noise_3
@@ -115,7 +138,7 @@ class RobotSensors:
             row += nb
             np.minimum(row, s.acc_hi, out=row)
             np.maximum(row, s.acc_lo, out=row)
-        if step % s.gyro.period == 0:
+        if not s._imu_fused and step % s.gyro.period == 0:
             row = s.gyro.slot(step)
             row[:] = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
             nb = s.noise_3
