@@ -88,10 +88,12 @@ class GaitEngine:
         """
         c = self.c
         swing_amplitudes(v_robot, c, out=self.a_target)
-        a, target, rate = self.a, self.a_target, self._rate_list
+        a, rate = self.a, self._rate_list
+        cur, target = a.tolist(), self.a_target.tolist()
         for i in (0, 1, 2):  # per-axis rate limit (plain floats: three values per tick)
             lim = rate[i] * dt_s
-            a[i] += min(max(target[i] - a[i], -lim), lim)
+            cur[i] += min(max(target[i] - cur[i], -lim), lim)
+        a[:] = cur
         limit_amplitudes(a, c, out=a)
 
         # weight 0 at the first tick after start(), 1 after fade_s: a raised cosine

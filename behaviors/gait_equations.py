@@ -140,13 +140,15 @@ def swing_amplitudes(v: np.ndarray, c: GaitConstants, out: np.ndarray | None = N
     The asin argument is limited to the envelope first, so any finite command maps to a finite,
     feasible amplitude; :func:`limit_amplitudes` then limits the combination.
     """
-    v = np.asarray(v, dtype=float)
+    # Python floats (tolist): the same IEEE operations as on numpy scalars, without their
+    # per-operation cost (this runs every gait tick)
+    v_x, v_y, v_theta = np.asarray(v, dtype=float).tolist()
     if out is None:
         out = np.empty(3)
     scale = c.psi * c.leg_length_m
-    out[0] = math.asin(min(max(v[0] / scale, -math.sin(c.a_r_max)), math.sin(c.a_r_max)))
-    out[1] = math.asin(min(max(v[1] / scale, math.sin(c.a_p_min)), math.sin(c.a_p_max)))
-    out[2] = v[2] / c.psi
+    out[0] = math.asin(min(max(v_x / scale, -math.sin(c.a_r_max)), math.sin(c.a_r_max)))
+    out[1] = math.asin(min(max(v_y / scale, math.sin(c.a_p_min)), math.sin(c.a_p_max)))
+    out[2] = v_theta / c.psi
     return limit_amplitudes(out, c, out=out)
 
 
@@ -165,11 +167,12 @@ def limit_amplitudes(a: np.ndarray, c: GaitConstants, out: np.ndarray | None = N
     """
     if out is None:
         out = np.empty(3)
-    if not math.isfinite(a[0] + a[1] + a[2]):
+    a0, a1, a2 = a.tolist() if isinstance(a, np.ndarray) else (float(x) for x in a)
+    if not math.isfinite(a0 + a1 + a2):
         raise ValueError(f"gait command a_Robot is not finite: {a!r}")
-    a_r = min(max(a[0], -c.a_r_max), c.a_r_max)
-    a_p = min(max(a[1], c.a_p_min), c.a_p_max)
-    a_y = min(max(a[2], -c.a_y_max), c.a_y_max)
+    a_r = min(max(a0, -c.a_r_max), c.a_r_max)
+    a_p = min(max(a1, c.a_p_min), c.a_p_max)
+    a_y = min(max(a2, -c.a_y_max), c.a_y_max)
     p_lim = c.a_p_max if a_p >= 0.0 else -c.a_p_min
     norm = abs(a_r) / c.a_r_max + abs(a_p) / p_lim + abs(a_y) / c.a_y_max
     k = 1.0 / norm if norm > 1.0 else 1.0
