@@ -12,8 +12,8 @@ import sys
 
 # name -> (module, function, one-line help)
 COMMANDS: dict[str, tuple[str, str, str]] = {
-    "check": ("framework.check", "main", "validate composition or robot YAML files without running"),
-    "schema": ("framework.check", "schema_main", "print the JSON Schema of the composition format"),
+    "check": ("framework.check", "main", "validate composition or robot YAML files, no run"),
+    "schema": ("framework.check", "schema_main", "print the composition format's JSON Schema"),
     "run": ("jupp.run", "main", "run a composition (demo) in simulation, optionally recording"),
     "sim": ("sim.cli", "main", "step a robot file in MuJoCo headless (or --viewer) and summarise"),
     "plot": ("behaviors.gait_plot", "main", "write figures: `jupp plot gait`"),
@@ -38,18 +38,38 @@ def _usage() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in ("-V", "--version"):
+        from jupp import __version__
+
+        print(f"jupp {__version__}")
+        return 0
+    if argv and argv[0] == "help" and len(argv) > 1:
+        argv = [*argv[1:], "--help"]  # `jupp help run` == `jupp run --help`
     if not argv or argv[0] in ("-h", "--help", "help"):
         print(_usage())
         return 0 if argv else 2
     cmd, rest = argv[0], argv[1:]
     if cmd == "bench":
-        if not rest or rest[0] not in BENCHES:
-            print(_usage(), file=sys.stderr)
+        if not rest or rest[0] in ("-h", "--help"):
+            print(_usage())
+            return 0 if rest else 2
+        if rest[0] not in BENCHES:
+            print(f"jupp bench: unknown benchmark {rest[0]!r}; one of: {', '.join(BENCHES)}",
+                  file=sys.stderr)
             return 2
         module = importlib.import_module(BENCHES[rest[0]][0])
-        return int(module.main(rest[1:]) or 0)
+        return _call(module.main, rest[1:])
     if cmd not in COMMANDS:
         print(f"jupp: unknown command {cmd!r}\n\n{_usage()}", file=sys.stderr)
         return 2
     module_name, func, _ = COMMANDS[cmd]
-    return int(getattr(importlib.import_module(module_name), func)(rest) or 0)
+    return _call(getattr(importlib.import_module(module_name), func), rest)
+
+
+def _call(func, argv: list[str]) -> int:
+    """Run a subcommand; Ctrl-C ends it with the conventional status 130, not a traceback."""
+    try:
+        return int(func(argv) or 0)
+    except KeyboardInterrupt:
+        print("jupp: interrupted", file=sys.stderr)
+        return 130
