@@ -35,10 +35,10 @@ class KickPoseParams(NearParams):
     behind_m: float = 0.10  # ball centre ahead of the camera at the kick (motion design)
     foot_offset_m: float = 0.07  # ball centre beside the robot's centre line (hip spacing / 2)
     side_hysteresis_m: float = 0.02  # the kicking foot changes only past this much offset
-    # where the ball goes, ccw from the heading (sim, demo penalty: left 11-13 deg outward,
-    # right 15-34 deg outward; the stance foot turns a little during the kick)
-    kick_dir_left_rad: float = 0.22
-    kick_dir_right_rad: float = -0.40
+    # where the ball goes, ccw from the heading at the kick (sim, penalty demo, 11 kicks: left
+    # 0-7 deg outward, right 1-11 deg outward)
+    kick_dir_left_rad: float = 0.09
+    kick_dir_right_rad: float = -0.09
     near_turn_rps: float = 0.3  # turning limit close to the ball (sideways + turning is hard)
 
 
