@@ -11,6 +11,9 @@ sensors; its actuators configure the body-part layer below:
   (behaviors/gait.py) turns it into swing amplitudes by eqs (3)-(4), limits and ramps it.
 * ``gait_enable`` bool: True = step (walking, possibly with zero speed, as the paper's gait does
   at v = 0); False = the trunk's ``stand`` behavior takes over and the gait is inhibited.
+  Initially False: a robot stands still until a skill that walks writes True (the paper's gait
+  steps in place at v = 0, which sways the trunk by a few degrees; standing is the sensible
+  default for a composition without skills). The value is held while nobody writes it.
 
 Robot-level perception (attitude, ball, goals, odometry) is added by sensors and aggregators in
 the composition (behaviors/ registers them); the kind itself declares none.
@@ -35,5 +38,5 @@ class Robot(Agent):
     actuators_spec: ClassVar[dict] = {
         "walk": Actuator(shape=(3,), unit="m/s|m/s|rad/s",
                          doc="v_Robot = (v_x right, v_y forward, v_theta clockwise)"),
-        "gait_enable": Actuator(dtype="bool", initial=True, doc="True: step; False: stand"),
+        "gait_enable": Actuator(dtype="bool", initial=False, doc="True: step; False: stand"),
     }

@@ -135,6 +135,7 @@ class WalkRig:
         rt = Runtime(self.composition, backend, seed=seed, on_error="raise")
         robot = next(a for a in rt.agents.values() if a.kind_name == "robot")
         walk = robot.actuators["walk"]
+        robot.actuators["gait_enable"] = True  # the rig walks (robot files stand by default)
         fixed = None if callable(schedule) else tuple(float(x) for x in schedule)
         truth = backend.frame.truth
         n = round(duration_s / BODY_PART_DT)

@@ -239,12 +239,22 @@ agents:
   jupp:
     kind: robot
     period_s: 0.024               # chosen: 41.7 Hz, every second body-part tick
+    sensors:
+      # 0 upright, 1 face down, 2 face up: tilt of gravity in the trunk frame, with hysteresis
+      # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too
+      fallen: {aggregate: fall_state, dtype: int, source: trunk.accel_mps2}
+      fall_accel_mps2: {aggregate: mean, shape: [3], source: trunk.accel_mps2}  # for the log
+    behaviors:
+      # a fall is logged once and stops the gait (the trunk's stand takes over) while fallen
+      fall_guard: {type: fall_guard}
     children:
       compass: {kind: compass, rate_hz: 15}     # the compass module's rate (robot.sensors)
       camera: {kind: camera, rate_hz: 25}       # the camera's frame rate (robot.sensors)
       trunk:
         kind: trunk
         period_s: 0.012           # paper: targets every 12 ms
+        sensors:
+          accel_mps2: {aggregate: mean, source: imu.accel_mps2}   # for the robot's `fallen`
         behaviors:
           # The omnidirectional gait engine (behaviors/gait.py): the central clock runs in the
           # trunk (paper V-B) and configures the limbs below. Every constant of eqs (3)-(28)
@@ -298,7 +308,9 @@ agents:
               ramp_p: 0.25
               ramp_y: 0.4
               fade_s: 1.0
-          stand: {type: stand, inhibits: [gait]}   # while the robot layer sets gait_enable false
+          # holds the pose while the robot layer's gait_enable is False: the default (the robot
+          # stands until a skill walks) and while fallen
+          stand: {type: stand, inhibits: [gait]}
         children:
           imu: {kind: imu, rate_hz: 180, params: {tau_s: 0.5}}
           trunk_pitch: {kind: joint, rate_hz: 180, params: {joint: trunk_pitch}}

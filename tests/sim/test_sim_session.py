@@ -45,9 +45,10 @@ def test_two_robots_with_their_own_hierarchies(tmp_path):
 
 
 def test_hierarchy_holds_the_stand_pose():
-    # gait_enable False: the trunk's stand behavior holds the pose through legs and joint agents
+    # the robot file as a newcomer runs it: gait_enable starts False, so the trunk's stand
+    # behavior holds the pose through legs and joint agents
     s = Session(JUPP, seed=0, on_error="raise")
-    s.runtimes[0].agents["jupp"].actuators["gait_enable"] = False
+    assert not s.runtimes[0].agents["jupp"].actuators["gait_enable"]
     s.run(10.0)
     (st,) = s.stats
     assert st.fallen_at_s is None
