@@ -26,7 +26,6 @@ from behaviors.soccer_geometry import (
     in_kick_box,
     kick_pose,
     pose_command,
-    wrap_angle,
 )
 from framework import register_behavior
 
@@ -76,11 +75,20 @@ class _NearBall(_Skill):
                          p.foot_offset_m, self.side)
 
     def _around_error(self) -> float:
-        """Angle about the ball between where the robot is and where the kick pose is (rad);
-        > 0: the robot lies counter-clockwise of it (seen from above)."""
+        """How far around the ball the robot is from its kick pose (rad): the bearing of the
+        robot, seen from the ball, measured from the line through the kick pose parallel to the
+        kick direction (so that the foot's sideways offset does not count as misalignment when
+        the robot is close). > 0: the robot lies to the left of that line."""
         bx, by = self._ball_xy()
+        ax, ay = self._aim_xy(self.side)
+        ux, uy = ax - bx, ay - by
+        n = math.hypot(ux, uy) or 1.0
+        ux, uy = ux / n, uy / n
+        nx, ny = -uy, ux  # left normal of the kick direction
         tx, ty, _ = self._target()
-        return wrap_angle(math.atan2(-by, -bx) - math.atan2(ty - by, tx - bx))
+        behind = bx * ux + by * uy  # (robot - ball) . (-u), robot at the origin
+        lateral = -(bx * nx + by * ny) - ((tx - bx) * nx + (ty - by) * ny)
+        return math.atan2(lateral, behind)
 
     def _heading_error(self) -> float:
         """Angle (rad) of the aim point, seen from the ball, in the robot's frame: 0 when the
@@ -123,8 +131,8 @@ class CircleBall(_NearBall):
     def execute(self) -> None:
         """Every robot tick while active: sideways around the ball, turning toward it."""
         p = self.params
-        # walking left while facing the ball moves the robot clockwise about it
-        d = p.direction or math.copysign(1.0, self._err)
+        # facing the ball, walking right moves a robot left of the line back toward it
+        d = p.direction or -math.copysign(1.0, self._err)
         self._walk(circle_command(float(self.sensors["ball_angle_rad"]),
                                   float(self.sensors["ball_distance_m"]), d, p.radius_m,
                                   self.lim_near))

@@ -1,13 +1,11 @@
 # Striker (quick-start demo): the ball lies at a random position (seeded); the robot finds it,
-# walks to it, positions itself and kicks (dribbles when far from the goal).
+# walks to it, positions itself behind it and kicks it toward the yellow goal, again and again
+# until it scores. (Dribbling is slower than kicking with this gait: demos/dribble.yaml.)
 # `jupp run demos/striker.yaml --rrd out/striker.rrd`
 extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
 description: find the ball anywhere on the field and score into the yellow goal
 agents:
   jupp:
-    behaviors:
-      dribble: {enabled: true, params: {min_goal_m: 1.8}}
-      kick: {params: {max_goal_m: 2.2}}
     children:
       referee:
         kind: scenario

@@ -60,6 +60,11 @@ def _first(d: dict[str, float]) -> dict[str, float]:
     return {**_REST, **d}
 
 
+# Every get-up first lies flat (all joints zero, then a moment to settle): the routines were
+# designed from that pose, and a robot can land in any pose (a failed attempt leaves it folded).
+_FLAT = [(0.6, _first(dict(hip_pitch=0.0, knee=0.0, ankle_pitch=0.0))), (0.3, {})]
+
+
 # From the deep squat (hips ~110 deg, knees -150, ankles dorsiflexed, chest forward) to standing:
 # the legs extend while the chest stays forward, so the centre of mass stays over the feet.
 _STAND_UP = [
@@ -72,7 +77,8 @@ _STAND_UP = [
 # under the hips with the straight arms behind as props, throw the chest forward over the feet,
 # settle in the squat, stand up.
 GETUP_BACK_MOTION = _motion("getup_back", [
-    (0.80, _first(dict(trunk_pitch=90, hip_pitch=90, shoulder_pitch=45))),
+    *_FLAT,
+    (0.80, dict(trunk_pitch=90, hip_pitch=90, shoulder_pitch=45)),
     (0.84, dict(trunk_pitch=-5.6, hip_pitch=78.2, knee=-150.0, ankle_pitch=44.4,
                 shoulder_pitch=-54.6)),
     (0.43, dict(trunk_pitch=38.6, hip_pitch=94.2, knee=-150.0, ankle_pitch=35.1,
@@ -86,8 +92,9 @@ GETUP_BACK_MOTION = _motion("getup_back", [
 # so the pelvis rises over the chest (a pike); pull the bent legs under the body with the feet
 # dorsiflexed; lift the chest while the arms push the body back over the feet; squat; stand up.
 GETUP_FRONT_MOTION = _motion("getup_front", [
-    (0.97, _first(dict(trunk_pitch=90.0, hip_pitch=96.4, knee=0.0, ankle_pitch=-25.1,
-                       shoulder_pitch=104.2))),
+    *_FLAT,
+    (0.97, dict(trunk_pitch=90.0, hip_pitch=96.4, knee=0.0, ankle_pitch=-25.1,
+                shoulder_pitch=104.2)),
     (0.78, dict(trunk_pitch=90.0, hip_pitch=107.4, knee=-142.4, ankle_pitch=70.0,
                 shoulder_pitch=53.4)),
     (0.83, dict(trunk_pitch=47.5, hip_pitch=110.0, knee=-135.7, ankle_pitch=45.1,
