@@ -19,25 +19,23 @@ connects late still sees everything.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import math
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 from framework.errors import ConfigError
-
-DEMO_HINT = {
-    "demos/striker.yaml": "the striker demo is added with the soccer skills (issue 6); until then "
-    "run a robot file, e.g. `jupp run robots/jupp.yaml --rrd out/jupp.rrd`",
-}
+from jupp.run_summary import GoalWatch, print_summary
 
 
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="jupp run", description=__doc__.split("\n\n")[0])
     ap.add_argument("composition", help="composition or robot file (e.g. demos/striker.yaml)")
-    ap.add_argument("--duration", type=float, default=None,
+    ap.add_argument("--duration", type=_duration, default=None,
                     help="simulated seconds (default: the composition's run.duration_s)")
-    ap.add_argument("--seed", type=int, default=None, help="random seed (default: run.seed)")
+    ap.add_argument("--seed", type=_seed, default=None, help="random seed (default: run.seed)")
     ap.add_argument("--rrd", default=None, metavar="FILE", help="save a Rerun recording to FILE")
     ap.add_argument("--viewer", action="store_true",
                     help="stream to a native Rerun viewer (needs a display)")
@@ -51,26 +49,95 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
+ROOT = Path(__file__).resolve().parent.parent  # the repo root (demos/, robots/)
+
+
 def _fail(msg: str, code: int = 2) -> int:
     print(f"jupp run: {msg}", file=sys.stderr)
     return code
 
 
+def _path_problem(path: Path) -> str | None:
+    """Why ``path`` cannot be a composition (``None`` if it can), with the likely fix."""
+    if path.is_file():
+        return None
+    if path.is_dir():
+        files = sorted(p.name for p in path.glob("*.yaml"))[:8]
+        hint = f"; it holds e.g. {', '.join(files)}" if files else ""
+        return f"{str(path)!r} is a directory, not a composition file{hint}"
+    msg = f"composition file {str(path)!r} does not exist"
+    if not path.is_absolute() and (ROOT / path).is_file():
+        # a demo path from the README, run outside the repo root
+        rel = ROOT / path
+        return f"{msg} (relative to {Path.cwd()}); did you mean {rel}?"
+    return msg
+
+
+def _duration(text: str) -> float:
+    """argparse type of ``--duration``: a finite number of seconds > 0 (inf would never end)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds, found {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a finite number of seconds > 0, found {text}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, found {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {value}")
+    return value
+
+
+@contextlib.contextmanager
+def _mujoco_warnings(sink: list[str]):
+    """Collect MuJoCo's warnings instead of letting it write MUJOCO_LOG.TXT into the cwd.
+
+    MuJoCo's default warning handler appends to ``MUJOCO_LOG.TXT`` in the current directory;
+    with a user handler installed it calls that instead. The handler is process-global, so the
+    previous one is restored afterwards. The warnings that matter (divergence) also stop the
+    run with ``SimulationError``, whose message goes to the terminal and the text log.
+    """
+    import mujoco
+
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(lambda msg: sink.append(str(msg).strip()))
+    try:
+        yield sink
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
+def _error_message(exc: BaseException, t_s: float) -> str:
+    """One line for a fault that stopped the run."""
+    from sim.backend import SimulationError
+
+    text = " ".join(str(exc).split())
+    if isinstance(exc, SimulationError):
+        detail = text.split(": ", 1)[1] if text.startswith("physics diverged") else text
+        return f"physics diverged at t={t_s:.3f} s: {detail}"
+    return f"run failed at t={t_s:.3f} s: {type(exc).__name__}: {text}"
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     path = Path(args.composition)
-    if not path.is_file():
-        hint = DEMO_HINT.get(path.as_posix())
-        return _fail(f"composition file {str(path)!r} does not exist" + (f"; {hint}" if hint
-                                                                          else ""))
-    if args.duration is not None and not args.duration > 0:
-        return _fail(f"--duration must be > 0 s, got {args.duration}")
+    problem = _path_problem(path)
+    if problem is not None:
+        return _fail(problem)
     recording = bool(args.rrd or args.viewer or args.serve)
 
     from framework.recording import sinks
 
-    if args.viewer and not sinks.display_available():
-        return _fail(sinks.no_display_message())
+    if args.viewer:
+        problem = sinks.display_problem()
+        if problem is not None:
+            return _fail(problem)
     from sim.session import Session
 
     try:
@@ -87,31 +154,49 @@ def main(argv: list[str] | None = None) -> int:
     if recording:
         try:
             recorder, rec, opened = _start_recording(session, args)
-        except sinks.NoDisplayError as exc:
+        except (sinks.NoDisplayError, sinks.ViewerError) as exc:
             return _fail(str(exc))
         for msg in opened.messages:
             if not msg.startswith("recording saved"):
                 print(msg, flush=True)
+    goals = GoalWatch(session, session.runtimes[0])
+    if goals.active:
+        session.runtimes[0].add_observer(goals)
+    status, failure = 0, None
     t0 = time.perf_counter()
-    try:
-        session.run(duration)
-    except KeyboardInterrupt:
-        print("jupp run: interrupted", file=sys.stderr)
+    with _mujoco_warnings([]):
+        try:
+            session.run(duration)
+        except KeyboardInterrupt:
+            print("jupp run: interrupted", file=sys.stderr)
+            status = 130
+        except Exception as exc:  # any fault ends the run cleanly, logged and summarised
+            failure = _error_message(exc, session.sim.world.time_s)
+            status = 1
     wall = time.perf_counter() - t0
+    lost = failure is not None and failure.startswith("physics diverged")
+    if status and not lost:
+        session._finish()  # end positions of an interrupted run (the state is still valid)
+    if failure is not None:
+        session.runtimes[0].events.add(session.sim.world.time_s, "error", "jupp run", failure)
     if recorder is not None:
         _log_ground_truth_falls(session, recorder)
-        recorder.detach()
-        sinks.close_recording(rec)
-    _print_summary(session, wall, duration, recorder)
+        recorder.detach()  # sends everything buffered, the text log with the failure included
+        problem = sinks.close_recording(rec, opened)
+        if problem:
+            print(f"jupp run: {problem}", file=sys.stderr)
+    if failure is not None:
+        print(f"jupp run: {failure}", file=sys.stderr)
+        print("summary up to the failure:")
+    print_summary(session, wall, session.sim.world.time_s, recorder, goals, end_known=not lost)
     if opened is not None:
         for msg in opened.messages:
             if msg.startswith("recording saved"):
                 print(msg)
-        if opened.server is not None:
+        if opened.server is not None and status == 0:
             _keep_serving(opened, args.serve_seconds)
         opened.close()
-    return 0
-
+    return status
 
 def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any]:
     import rerun as rr
@@ -139,30 +224,6 @@ def _log_ground_truth_falls(session: Any, recorder: Any) -> None:
         if st.fallen_at_s is not None:
             recorder.log_text(st.fallen_at_s, "warning", f"sim/{st.name}",
                               "fell (ground truth: trunk tilt > 60 deg or base height halved)")
-
-
-def _print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any) -> None:
-    from sim.cli import summary
-
-    s = summary(session, wall_s, duration_s)
-    print(f"simulated {s['sim_s']:.3f} s in {s['wall_s']:.3f} s wall "
-          f"({s['realtime_factor']}x real time)")
-    for r in s["robots"]:
-        fell = f"FELL at {r['fallen_at_s']:.2f} s" if r["fallen_at_s"] is not None else "upright"
-        print(f"  {r['name']}: {fell}; moved {r['start_xy_m']} -> {r['end_xy_m']} m, "
-              f"yaw {r['end_yaw_deg']:.1f} deg, max trunk tilt {r['max_tilt_deg']:.1f} deg, "
-              f"{r['warnings']} warnings")
-    if "ball_xy_m" in s:
-        print(f"  ball at {s['ball_xy_m']} m")
-    for rt in session.runtimes:
-        active = [f"{v.agent}:{b.name}" for v in rt.views.values() for b in v.behaviors
-                  if b.activation > 0]
-        errors = rt.events.of(level="error")
-        print(f"  active behaviors at the end: {', '.join(active) or 'none'}")
-        if errors:
-            print(f"  {len(errors)} errors, first: {errors[0]}")
-    if recorder is not None:
-        print(f"  recorded {recorder.rows_logged()} agent rows at detail '{recorder.detail}'")
 
 
 def _keep_serving(opened: Any, seconds: float | None) -> None:

@@ -10,6 +10,13 @@ Decisions:
 - ``--viewer`` spawns the native viewer, which needs a display. On Linux without ``DISPLAY`` or
   ``WAYLAND_DISPLAY`` the spawn would fail later and obscurely, so we refuse up front with a
   message that names the alternatives (``--rrd`` then open the file elsewhere, or ``--serve``).
+  A set ``DISPLAY`` is not enough (SSH without X forwarding, a stale ``DISPLAY``): the X server
+  socket is connected to first (``display_problem``). The viewer is started by us, not by
+  ``rr.spawn``, for three reasons: it then listens on 127.0.0.1 only (``--bind``; ``rr.spawn``
+  binds 0.0.0.0), we hold its process, so a viewer that dies (no X connection after all) is
+  noticed while waiting for it to listen and reported with its own last error line, and its
+  stderr goes to a file instead of the terminal. The final flush has a timeout
+  (``FLUSH_TIMEOUT_S``): Rerun's default is 1e38 s, i.e. a dead viewer hangs the run forever.
 - Several sinks at once (``--rrd`` with ``--serve``) use ``RecordingStream.set_sinks`` so one
   stream feeds all of them; the blueprint is sent to the stream, so the file and the live viewer
   both open on it.
@@ -17,14 +24,15 @@ Decisions:
 
 from __future__ import annotations
 
-import contextlib
 import os
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import rerun as rr
 import rerun.blueprint as rrb
@@ -32,8 +40,20 @@ import rerun.blueprint as rrb
 LOCALHOST = "127.0.0.1"
 
 
+# Wall seconds the final flush may take before the sinks are given up (chosen: a live viewer
+# on this machine takes well under a second for a demo; a file sink never waits on a peer).
+FLUSH_TIMEOUT_S = 10.0
+# Wall seconds a spawned native viewer gets to open its window and listen (chosen: cold start
+# with shader compilation takes a few seconds on a slow machine).
+VIEWER_START_S = 20.0
+
+
 class NoDisplayError(RuntimeError):
     """``--viewer`` was asked for on a machine where no native window can open."""
+
+
+class ViewerError(RuntimeError):
+    """The native viewer was spawned but died or never listened."""
 
 
 def display_available() -> bool:
@@ -41,6 +61,60 @@ def display_available() -> bool:
     if sys.platform.startswith("linux"):
         return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
     return True
+
+
+def _x_display_reachable(display: str, timeout_s: float = 2.0) -> bool:
+    """Whether something accepts connections on the X server socket of ``display``.
+
+    ``[host]:N[.screen]``: no host (or ``unix``) is the local socket ``/tmp/.X11-unix/XN``
+    (also tried in the abstract namespace, where Xorg and Xwayland listen too), any other host
+    is TCP port 6000 + N. Connecting is all we check (no X protocol, no authorization): it is
+    what fails in the cases that matter (no server, dead forwarding), in milliseconds.
+    """
+    host, sep, rest = display.rpartition(":")
+    number = rest.split(".")[0]
+    if not sep or not number.isdigit():
+        return False
+    if host in ("", "unix"):
+        path = f"/tmp/.X11-unix/X{number}"
+        for addr in (path, "\0" + path):  # file socket, then the abstract namespace
+            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+                s.settimeout(timeout_s)
+                try:
+                    s.connect(addr)
+                except OSError:
+                    continue
+                return True
+        return False
+    try:
+        with socket.create_connection((host, 6000 + int(number)), timeout=timeout_s):
+            return True
+    except OSError:
+        return False
+
+
+def display_problem() -> str | None:
+    """Why the native viewer cannot open here (``None``: a display answers)."""
+    if not display_available():
+        return no_display_message()
+    if not sys.platform.startswith("linux"):
+        return None
+    wayland = os.environ.get("WAYLAND_DISPLAY")
+    if wayland:
+        sock = Path(wayland) if wayland.startswith("/") else (
+            Path(os.environ.get("XDG_RUNTIME_DIR", "/nonexistent")) / wayland)
+        if sock.exists():
+            return None
+    display = os.environ.get("DISPLAY")
+    if display and _x_display_reachable(display):
+        return None
+    which = f"DISPLAY={display!r}" if display else f"WAYLAND_DISPLAY={wayland!r}"
+    return (
+        f"--viewer: {which} is set but no display server answers there (SSH without X "
+        "forwarding, or a stale DISPLAY?), so the native Rerun viewer cannot open. Record with "
+        "--rrd FILE and open it where a display exists (`rerun FILE`), or use --serve to watch "
+        "in a browser on this machine."
+    )
 
 
 def no_display_message() -> str:
@@ -158,6 +232,7 @@ class Sinks:
     server: WebServer | None = None
     viewer: bool = False
     messages: list[str] = field(default_factory=list)
+    viewer_proc: subprocess.Popen[bytes] | None = None
 
     def close(self) -> None:
         if self.server is not None:
@@ -176,8 +251,10 @@ def open_recording(
 
     Raises ``NoDisplayError`` for ``viewer=True`` without a display (before anything starts).
     """
-    if viewer and not display_available():
-        raise NoDisplayError(no_display_message())
+    if viewer:
+        problem = display_problem()
+        if problem is not None:
+            raise NoDisplayError(problem)
     sinks = Sinks()
     targets: list[object] = []
     if rrd is not None:
@@ -199,12 +276,10 @@ def open_recording(
             f"(native viewer: rerun --connect {sinks.server.grpc_url})"
         )
     if viewer:
-        port = _free_port(9876)
-        # the wheel's own binary: the venv's bin/ need not be on PATH
-        rr.spawn(port=port, connect=False, recording=rec, executable_path=rerun_executable())
+        sinks.viewer_proc, port = spawn_viewer()
         targets.append(rr.GrpcSink(f"rerun+http://{LOCALHOST}:{port}/proxy"))
         sinks.viewer = True
-        sinks.messages.append(f"native viewer spawned on port {port}")
+        sinks.messages.append(f"native viewer spawned, listening on {LOCALHOST}:{port}")
     if not targets:
         raise ValueError("open_recording needs at least one of rrd, viewer, serve")
     try:
@@ -217,8 +292,60 @@ def open_recording(
     return sinks
 
 
-def close_recording(rec: rr.RecordingStream) -> None:
-    """Flush everything to the sinks (the .rrd footer is written on disconnect)."""
-    with contextlib.suppress(Exception):
-        rec.flush()
+def _last_line(log: Any) -> str:
+    log.seek(0)
+    lines = [ln.strip() for ln in log.read().decode(errors="replace").splitlines() if ln.strip()]
+    return lines[-1] if lines else "no output"
+
+
+def spawn_viewer(timeout_s: float = VIEWER_START_S) -> tuple[subprocess.Popen[bytes], int]:
+    """Start the native viewer on 127.0.0.1 and wait until it listens; (process, port).
+
+    Raises ``ViewerError`` with the viewer's own last error line if it exits first (e.g.
+    "Failed to open connection to X server") or does not listen within ``timeout_s``. The
+    viewer runs in its own session, so it outlives ``jupp run`` (the user keeps looking) and
+    Ctrl-C in the terminal does not close it.
+    """
+    port = _free_port(9876)
+    cmd = [rerun_executable(), "--port", str(port), "--bind", LOCALHOST, "--expect-data-soon",
+           "--memory-limit", "75%"]
+    # the viewer's stderr, read only to explain a failure (the child keeps its own descriptor)
+    with tempfile.TemporaryFile() as log:
+        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                stderr=log, start_new_session=True)
+        try:
+            _wait_listening(port, proc, timeout_s)
+        except RuntimeError:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+                why = f"did not listen on {LOCALHOST}:{port} within {timeout_s:g} s"
+            else:
+                why = f"exited (code {proc.returncode}): {_last_line(log)}"
+            raise ViewerError(
+                f"--viewer: the native Rerun viewer {why}. Record with --rrd FILE and open it "
+                "elsewhere, or use --serve to watch in a browser."
+            ) from None
+    return proc, port
+
+
+def close_recording(
+    rec: rr.RecordingStream, sinks: Sinks | None = None, timeout_s: float = FLUSH_TIMEOUT_S
+) -> str | None:
+    """Flush everything to the sinks (the .rrd footer is written on disconnect).
+
+    The flush waits at most ``timeout_s``, so a viewer that died or hangs cannot block the end
+    of a run; returns what went wrong with a live viewer (``None`` if nothing did).
+    """
+    problem = None
+    try:
+        rec.flush(timeout_sec=timeout_s)
+    except Exception as exc:  # reported; the file sink is still closed below
+        problem = f"flushing the recording failed: {exc}"
+    viewer = sinks.viewer_proc if sinks is not None else None
+    if viewer is not None and viewer.poll() is not None:
+        problem = (f"the native viewer exited during the run (code {viewer.returncode}); the "
+                   "live view is incomplete" + (", the .rrd file is complete" if sinks.rrd
+                                                 else ""))
     rec.disconnect()
+    return problem

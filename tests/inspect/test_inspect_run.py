@@ -115,8 +115,19 @@ def test_missing_demo_is_a_clear_error(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert run_main(["demos/striker.yaml", "--rrd", "out/striker.rrd"]) == 2
     err = capsys.readouterr().err
-    assert "'demos/striker.yaml' does not exist" in err and "issue 6" in err
+    # run outside the repo root: the repo-relative demo is suggested
+    assert "'demos/striker.yaml' does not exist" in err
+    assert f"did you mean {ROOT / 'demos' / 'striker.yaml'}" in err
     assert not (tmp_path / "out").exists()
+    assert run_main(["demos/nosuch.yaml"]) == 2
+    err = capsys.readouterr().err
+    assert "'demos/nosuch.yaml' does not exist" in err and "did you mean" not in err
+
+
+def test_directory_argument_is_reported_as_a_directory(capsys):
+    assert run_main([str(ROOT / "demos")]) == 2
+    err = capsys.readouterr().err
+    assert "is a directory, not a composition file" in err and "striker.yaml" in err
 
 
 def test_viewer_without_display_says_so(monkeypatch, capsys):
@@ -127,10 +138,16 @@ def test_viewer_without_display_says_so(monkeypatch, capsys):
     assert "no display" in err and "--rrd" in err and "--serve" in err
 
 
-def test_bad_arguments(capsys):
-    assert run_main([JUPP, "--duration", "0"]) == 2
-    with pytest.raises(SystemExit):
-        run_main([JUPP, "--detail", "everything"])
+@pytest.mark.parametrize("args", [
+    ["--duration", "0"], ["--duration", "-1"], ["--duration", "inf"], ["--duration", "nan"],
+    ["--duration", "soon"], ["--seed", "-1"], ["--detail", "everything"],
+])
+def test_bad_arguments(args, capsys):
+    with pytest.raises(SystemExit) as exc:
+        run_main([JUPP, *args])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {args[0]}" in err and "Traceback" not in err
 
 
 def _listening_addresses(port: int) -> set[str]:
