@@ -16,6 +16,7 @@ from framework.registry import (
     register_agent_kind,
     register_aggregator,
     register_behavior,
+    register_check,
     register_section,
     register_sensor_function,
 )
@@ -46,6 +47,7 @@ __all__ = [
     "register_agent_kind",
     "register_aggregator",
     "register_behavior",
+    "register_check",
     "register_section",
     "register_sensor_function",
 ]

@@ -9,6 +9,15 @@ value).
 Writes made with activation 0 (from ``on_deactivate``) weigh nothing in a weighted mean; if
 every write of a tick has weight 0, the first one is taken.
 
+Non-finite writes. ``write`` returns False, and stores nothing, when a float value (or any
+element of a float array) is NaN or infinite: that write takes no part in the tick's
+arbitration, so an actuator nobody else wrote keeps its previous value and one bad behavior
+cannot poison what the layers below receive. The behavior logs it (one warning per behavior and
+actuator until it writes finite values again, :meth:`framework.behavior.Behavior.write`). The
+check is one sum over the written value (NaN or inf anywhere makes it non-finite; a finite sum
+that overflows to inf, |values| ~ 1e308, counts as non-finite too). Integer and boolean
+actuators need no check.
+
 Exactness: a single write is stored as written (no ``a * v / a`` rounding), so a layer with one
 writer per actuator passes values through bit for bit. The hot path allocates nothing: scalars
 are accumulated as Python floats, arrays in preallocated buffers.
@@ -22,6 +31,8 @@ import numpy as np
 
 from framework.values import ActuatorSpec
 
+_sum = np.add.reduce  # ufunc reduce: no Python wrapper, works on lists and arrays alike
+
 
 class WeightedScalarPort:
     """Activation-weighted mean of scalar writes."""
@@ -32,14 +43,17 @@ class WeightedScalarPort:
         self.values, self.name = values, name
         self.n, self.sw, self.swv, self.first = 0, 0.0, 0.0, 0.0
 
-    def write(self, value: Any, a: float, priority: int) -> None:
+    def write(self, value: Any, a: float, priority: int) -> bool:
         v = float(value)
+        if v - v != 0.0:  # NaN or inf
+            return False
         if self.n == 0:
             self.first, self.sw, self.swv = v, a, a * v
         else:
             self.sw += a
             self.swv += a * v
         self.n += 1
+        return True
 
     def resolve(self) -> None:
         n = self.n
@@ -61,17 +75,23 @@ class WeightedArrayPort:
         self.tmp = np.zeros_like(target)
         self.n, self.sw, self.a0 = 0, 0.0, 0.0
 
-    def write(self, value: Any, a: float, priority: int) -> None:
+    def write(self, value: Any, a: float, priority: int) -> bool:
+        tmp = self.tmp
+        tmp[...] = value  # into the buffer first: a rejected write must leave `first` intact
+        total = float(_sum(tmp, None))  # Python float: inf - inf warns nothing
+        if total - total != 0.0:
+            return False
         if self.n == 0:
-            self.first[...] = value
+            self.first[...] = tmp
             self.a0 = self.sw = a
         else:
             if self.n == 1:
                 np.multiply(self.first, self.a0, out=self.acc)
-            np.multiply(value, a, out=self.tmp)
-            self.acc += self.tmp
+            tmp *= a
+            self.acc += tmp
             self.sw += a
         self.n += 1
+        return True
 
     def resolve(self) -> None:
         n = self.n
@@ -93,10 +113,15 @@ class PriorityScalarPort:
         self.kind = type(values[name])
         self.n, self.best, self.best_a, self.best_p = 0, None, -1.0, 0
 
-    def write(self, value: Any, a: float, priority: int) -> None:
+    def write(self, value: Any, a: float, priority: int) -> bool:
+        if self.kind is float:
+            v = float(value)
+            if v - v != 0.0:
+                return False
         if self.n == 0 or a > self.best_a or (a == self.best_a and priority > self.best_p):
             self.best, self.best_a, self.best_p = value, a, priority
         self.n += 1
+        return True
 
     def resolve(self) -> None:
         if self.n:
@@ -107,18 +132,24 @@ class PriorityScalarPort:
 class PriorityArrayPort:
     """Priority arbitration for array actuators (the winning write is copied)."""
 
-    __slots__ = ("best", "best_a", "best_p", "n", "target")
+    __slots__ = ("best", "best_a", "best_p", "check", "n", "target")
 
     def __init__(self, target: np.ndarray):
         self.target = target
         self.best = np.zeros_like(target)
+        self.check = target.dtype.kind == "f"
         self.n, self.best_a, self.best_p = 0, -1.0, 0
 
-    def write(self, value: Any, a: float, priority: int) -> None:
+    def write(self, value: Any, a: float, priority: int) -> bool:
+        if self.check:
+            total = float(_sum(value, None))
+            if total - total != 0.0:
+                return False
         if self.n == 0 or a > self.best_a or (a == self.best_a and priority > self.best_p):
             self.best[...] = value
             self.best_a, self.best_p = a, priority
         self.n += 1
+        return True
 
     def resolve(self) -> None:
         if self.n:

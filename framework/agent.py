@@ -44,9 +44,11 @@ if TYPE_CHECKING:
 
 
 class AgentParams(BaseModel):
-    """Base of an agent kind's ``Params``: unknown keys are errors."""
+    """Base of an agent kind's ``Params``: unknown keys are errors, and NaN/inf are rejected
+    (``psi: .nan`` is a load error with its line, not a fault at run time); a model that needs
+    an infinite value sets ``model_config = ConfigDict(extra="forbid", allow_inf_nan=True)``."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class Agent:

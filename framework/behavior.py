@@ -13,7 +13,7 @@ Lifecycle, and when each hook runs:
     once, after the whole composition is built and the backend reset, before t = 0.
 ``activation() -> float``
     every tick of the agent, act phase; preconditions on ``self.sensors`` / ``self.config``.
-    Values outside [0, 1] are clamped, NaN counts as 0 and is logged.
+    Values outside [0, 1] are clamped, NaN counts as 0 (one warning per episode).
 ``on_activate()``
     on the tick the final activation becomes > 0, before that tick's ``execute``.
 ``execute()``
@@ -45,9 +45,10 @@ if TYPE_CHECKING:
 
 
 class BehaviorParams(BaseModel):
-    """Base of a behavior's ``Params``: unknown keys are errors, values are type-checked."""
+    """Base of a behavior's ``Params``: unknown keys are errors, values are type-checked, NaN
+    and inf are rejected (a model that needs inf sets ``allow_inf_nan=True`` in its config)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class Behavior:
@@ -79,6 +80,8 @@ class Behavior:
         self.running = False  # final activation > 0 at the last tick
         self.executed = False  # execute() ran at the last tick
         self._ports: dict[str, Any] = {}
+        self._nonfinite_writes: set[str] = set()  # actuators last written with NaN/inf
+        self._nan_activations = 0  # ticks whose activation() was NaN (warned on the first)
 
     # ---- lifecycle hooks (override) ----
     def setup(self) -> None:
@@ -113,7 +116,11 @@ class Behavior:
         return self.a
 
     def write(self, name: str, value: Any) -> None:
-        """Propose ``value`` for the layer actuator ``name`` (arbitrated after all executes)."""
+        """Propose ``value`` for the layer actuator ``name`` (arbitrated after all executes).
+
+        A NaN/inf value (any element of an array) is not stored: the write is dropped, the
+        actuator keeps its previous value unless another behavior writes it this tick, and one
+        warning event is logged per actuator until this behavior writes it finitely again."""
         try:
             port = self._ports[name]
         except KeyError:
@@ -121,7 +128,27 @@ class Behavior:
                 f"behavior {self.name!r} ({self.type_name}) writes {name!r}, which is not in its "
                 f"`writes` {self.writes!r} or not an actuator of agent {self.agent.name!r}"
             ) from None
-        port.write(value, self.a, self.priority)
+        if port.write(value, self.a, self.priority):
+            if self._nonfinite_writes:
+                self._finite_again(name)
+        else:
+            self._nonfinite_write(name, value)
+
+    def _nonfinite_write(self, name: str, value: Any) -> None:
+        """A NaN/inf write was dropped by the port (the actuator keeps its previous value unless
+        another behavior writes it); warn once until this behavior writes ``name`` finitely."""
+        if name not in self._nonfinite_writes:
+            self._nonfinite_writes.add(name)
+            self.log(
+                "warning",
+                f"wrote a non-finite value to {name!r} ({value!r}); write dropped, the actuator "
+                "keeps its previous value (warned once until the writes are finite again)",
+            )
+
+    def _finite_again(self, name: str) -> None:
+        if name in self._nonfinite_writes:
+            self._nonfinite_writes.discard(name)
+            self.log("info", f"writes finite values to {name!r} again")
 
     def log(self, level: str, text: str) -> None:
         """Append to the text event log (``level``: debug|info|warning|error)."""

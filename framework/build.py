@@ -341,6 +341,8 @@ class Builder(Wiring):
             b.activation_raw = b.a = b._latched_a = 0.0
             b.running = b.executed = False
             b._ports = {}
+            b._nonfinite_writes = set()
+            b._nan_activations = 0
             for w in cls.writes:
                 if w not in ports:
                     spec = node.actuator_specs[w]
@@ -396,13 +398,42 @@ class Builder(Wiring):
         return [a.depth]
 
 
+def run_checks(comp: Composition) -> None:
+    """Run every registered composition check (:func:`framework.registry.register_check`) and
+    raise one :class:`ConfigError` with all their issues. A check that raises anything but
+    ConfigError is a bug in that check and propagates."""
+    issues: list[Issue] = []
+    for fn in list(registry.CHECKS):
+        try:
+            found = fn(comp)
+        except ConfigError as exc:
+            issues += exc.issues
+            continue
+        if found:
+            issues += list(found)
+    if issues:
+        raise ConfigError(issues)
+
+
 def check_build(comp: Composition) -> None:
-    """Build the hierarchy without a robot (no setup, no run) to surface build-time errors:
-    shapes of stacked sources, per-child actuators, group configs. Raises ConfigError."""
+    """What ``jupp check`` runs after loading: build the hierarchy without a robot (no setup,
+    no run) to surface build-time errors (shapes of stacked sources, per-child actuators, group
+    configs), then the registered composition checks (:func:`run_checks`). Issues of both are
+    reported together. Raises ConfigError."""
     from types import SimpleNamespace
 
     from framework.backend import KinematicBackend
     from framework.events import EventLog
 
+    issues: list[Issue] = []
     stub = SimpleNamespace(backend=KinematicBackend(()), on_error="raise", events=EventLog())
-    Builder(comp, stub).build()  # type: ignore[arg-type]
+    try:
+        Builder(comp, stub).build()  # type: ignore[arg-type]
+    except ConfigError as exc:
+        issues += exc.issues
+    try:
+        run_checks(comp)
+    except ConfigError as exc:
+        issues += exc.issues
+    if issues:
+        raise ConfigError(issues)

@@ -4,7 +4,11 @@
 
 1. :func:`framework.yamlio.load_yaml`: safe parse with line marks, ``!include``, ``extends``;
 2. plugins: the ``jupp.plugins`` entry points, then the file's ``plugins:`` modules, so every
-   name the file uses is registered before it is checked;
+   name the file uses is registered before it is checked. A ``plugins:`` module is looked up
+   on ``sys.path`` (PYTHONPATH, installed packages) and then in the directory of the YAML
+   file that lists it (appended to ``sys.path``, so it never shadows an installed module): a
+   team keeps ``my_behaviors.py`` next to its composition and runs ``jupp run comp.yaml``
+   from anywhere;
 3. the top-level keys: framework keys (:mod:`framework.schema`) or registered sections;
    anything else is an error with the closest known key;
 4. pydantic validation of the framework part and of every registered section;
@@ -24,7 +28,15 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from framework import registry
-from framework.errors import ConfigError, Issue, KeyPath, SourceMap, closest, describe
+from framework.errors import (
+    INVALID,
+    ConfigError,
+    Issue,
+    KeyPath,
+    SourceMap,
+    closest,
+    describe,
+)
 from framework.schema import FRAMEWORK_KEYS, CompositionDecl
 from framework.yamlio import load_yaml
 
@@ -64,6 +76,12 @@ def pydantic_issues(
         etype = err["type"]
         found = "nothing" if etype == "missing" else describe(err.get("input"))
         suggestion = None
+        if etype == INVALID:  # framework.errors.invalid(): the validator wrote both halves
+            ctx = err.get("ctx") or {}
+            if "key" in ctx:
+                path = (*path, ctx["key"])
+            out.append(smap.issue(path, str(ctx["expected"]), str(ctx["found"])))
+            continue
         if etype == "extra_forbidden":
             allowed = _fields_at(model, loc[:-1]) if model is not None else []
             expected = "one of the keys " + ", ".join(allowed) if allowed else "no such key"
@@ -127,11 +145,24 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
         for i, mod in enumerate(plugins):
             if not isinstance(mod, str):
                 continue  # the schema reports it
+            m = smap.mark(("plugins", i))
+            here = Path(m.file).resolve().parent if m else Path(path).resolve().parent
             try:
-                registry.load_module(mod)
+                registry.load_module(mod, search_dir=here)
             except registry.PluginError as exc:
+                cause = exc.__cause__
+                missing = isinstance(cause, ModuleNotFoundError) and cause.name is not None
+                missing = missing and mod.split(".")[0] == str(cause.name).split(".")[0]
                 issues.append(
-                    smap.issue(("plugins", i), "an importable module", str(exc.__cause__ or exc))
+                    smap.issue(
+                        ("plugins", i),
+                        "an importable module",
+                        str(cause or exc),
+                        note=f"plugins are imported from sys.path (PYTHONPATH, installed "
+                        f"packages) and the directory of the file that lists them ({here})"
+                        if missing
+                        else "",
+                    )
                 )
 
     top_sections = {n.split(".")[0] for n in registry.SECTIONS.names()}

@@ -55,9 +55,12 @@ class Issue:
     line: int = 0
     suggestion: str | None = None
     note: str = ""
+    column: int = 0  # 1-based; set where it helps (YAML syntax errors), 0 = not shown
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.line}" if self.line else self.file
+        if self.line and self.column:
+            where += f":{self.column}"
         text = f"{where}: {format_path(self.path)}: expected {self.expected}, found {self.found}"
         if self.suggestion:
             text += f" (did you mean {self.suggestion!r}?)"
@@ -111,6 +114,25 @@ class SourceMap:
             suggestion=suggestion,
             note=note,
         )
+
+
+INVALID = "jupp_invalid"
+
+
+def invalid(expected: str, found: str, key: str | int | None = None) -> Exception:
+    """An error to raise inside a pydantic validator that states expected and found itself.
+
+    ``raise invalid("off_at < on_at", "off_at 0.6 >= on_at 0.3", key="off_at")`` in a model
+    validator becomes the issue ``...hysteresis.off_at: expected off_at < on_at, found off_at
+    0.6 >= on_at 0.3`` (``key`` extends the key path so the line is the key's own), instead of
+    pydantic's message with the whole input dict as "found".
+    """
+    from pydantic_core import PydanticCustomError
+
+    ctx: dict[str, object] = {"expected": expected, "found": found}
+    if key is not None:
+        ctx["key"] = key
+    return PydanticCustomError(INVALID, "{expected} (found {found})", ctx)
 
 
 def describe(value: object) -> str:

@@ -11,15 +11,19 @@ Act phase (``Layer.act``), run top-down:
 
 1. for each behavior in topological order of the inhibition DAG (inhibitors first):
    non-interruptible and running -> ask ``done()``; ``activation()`` clamped to [0, 1]
-   (NaN -> 0, logged), hysteresis; ``a = a_raw * prod(1 - a_inhibitor)`` over its inhibitors
-   (already final, so chains are transitive); a latched non-interruptible behavior keeps at
+   (NaN -> 0, one warning per behavior and episode), hysteresis;
+   ``a = a_raw * prod(1 - a_inhibitor)`` over its inhibitors (already final, so chains are
+   transitive); a latched non-interruptible behavior keeps at
    least the activation it had when it started (``max(a, a_latched)``); once ``done()``
    returns True its own (inhibited) activation counts again from that tick: if that is still
    > 0 it keeps running without a new ``on_activate`` (so a behavior can chain a new episode
    itself, as the keyframe motion does), else ``on_deactivate`` runs,
 2. edges and execution, in the same order: ``on_activate`` when ``a`` becomes > 0, then
    ``execute()`` while ``a > 0``; ``on_deactivate`` when ``a`` becomes 0,
-3. arbitration: every port resolves its writes (nobody wrote: value kept),
+3. arbitration: every port resolves its writes (nobody wrote: value kept). A NaN/inf write
+   never reaches the arbitration: ``Behavior.write`` drops it, so the actuator keeps its
+   previous value (unless another behavior wrote a finite one) and the behavior logs one
+   warning per actuator until it writes finite values again (:mod:`framework.actuators`),
 4. the agent's ``actuate()`` hook (kinematic interface),
 5. copies into children's gathered configs (group members whose parent's actuator could not be
    shared zero-copy).
@@ -124,7 +128,13 @@ class Layer:
                     a = activation()
                     if not a > 0.0:  # also catches NaN
                         if a != a:
-                            b.log("warning", "activation() returned NaN; treated as 0")
+                            b._nan_activations += 1
+                            if b._nan_activations == 1:
+                                b.log(
+                                    "warning",
+                                    "activation() returned NaN; treated as 0 (warned once "
+                                    "per episode)",
+                                )
                         a = 0.0
                     elif a > 1.0:
                         a = 1.0

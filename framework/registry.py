@@ -15,7 +15,9 @@ from __future__ import annotations
 
 import importlib
 import importlib.metadata
+import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, TypeVar
 
 from pydantic import BaseModel
@@ -62,6 +64,8 @@ AGENT_KINDS = Registry("agent kind")
 AGGREGATORS = Registry("aggregator")
 SENSOR_FUNCTIONS = Registry("sensor function")
 SECTIONS = Registry("composition section")
+#: composition checks, in registration order (see :func:`register_check`)
+CHECKS: list[Callable[[Any], Any]] = []
 
 
 def register_behavior(name: str) -> Callable[[type[T]], type[T]]:
@@ -139,6 +143,25 @@ def register_section(name: str, model: type[BaseModel]) -> None:
     SECTIONS.add(name, model)
 
 
+def register_check(fn: Callable[[Any], Any]) -> Callable[[Any], Any]:
+    """Register a composition check: ``fn(comp)`` -> an iterable of :class:`~framework.errors.Issue`
+    (or None), or raise :class:`~framework.errors.ConfigError`.
+
+    A package that registers sections uses it for validation that needs the whole composition
+    but no running robot (duplicate robot names, physics rate vs control rates, joint names of
+    joint agents against the robot file). :func:`framework.build.run_checks` runs every check
+    and collects all their issues; ``jupp check`` (``check_build``) calls it after the
+    robot-less build, and a run path calls it before building, so both report the same errors.
+    A check must return quietly when the sections it looks at are absent. Usable as a
+    decorator; registering the same function twice is a no-op (modules imported twice).
+    """
+    if not callable(fn):
+        raise TypeError(f"register_check needs a callable, got {fn!r}")
+    if all(_qualname(f) != _qualname(fn) for f in CHECKS):
+        CHECKS.append(fn)
+    return fn
+
+
 _loaded_plugins: set[str] = set()
 PLUGIN_GROUP = "jupp.plugins"
 
@@ -147,10 +170,18 @@ class PluginError(ImportError):
     """A plugin module could not be imported (the message names it and the cause)."""
 
 
-def load_module(dotted: str) -> None:
-    """Import one plugin module by dotted name (idempotent)."""
+def load_module(dotted: str, search_dir: str | Path | None = None) -> None:
+    """Import one plugin module by dotted name (idempotent).
+
+    ``search_dir`` (the directory of the composition that lists the plugin) is appended to
+    ``sys.path`` first if it is not there yet: appended, not prepended, so a module of that
+    name on PYTHONPATH or installed still wins and the directory only adds new names."""
     if dotted in _loaded_plugins:
         return
+    if search_dir is not None:
+        d = str(search_dir)
+        if d not in sys.path:
+            sys.path.append(d)
     try:
         importlib.import_module(dotted)
     except Exception as exc:

@@ -23,6 +23,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from framework.errors import invalid
 from framework.values import ActuatorSpec, ValueSpec
 
 BUILTIN_AGGREGATES = ("last", "mean", "min", "max")
@@ -52,13 +53,18 @@ class SensorDecl(ValueSpec):
     @model_validator(mode="after")
     def _one_kind(self) -> SensorDecl:
         if (self.aggregate is None) == (self.function is None):
-            raise ValueError(
-                "a sensor needs exactly one of `aggregate` (with `source`) or `function`"
+            raise invalid(
+                "exactly one of `aggregate` (with `source`) or `function` (with `inputs`)",
+                "neither" if self.aggregate is None else "both",
             )
         if self.aggregate is not None and self.source is None:
-            raise ValueError("`aggregate` needs a `source` (child.sensor or *.sensor)")
+            raise invalid("a `source` (child.sensor or *.sensor) for `aggregate`", "none")
         if self.function is not None and self.source is not None:
-            raise ValueError("`source` belongs to `aggregate`; a `function` takes `inputs`")
+            raise invalid(
+                "`inputs` for a `function` (`source` belongs to `aggregate`)",
+                "a `source`",
+                key="source",
+            )
         return self
 
 
@@ -77,7 +83,11 @@ class Hysteresis(_Strict):
     @model_validator(mode="after")
     def _order(self) -> Hysteresis:
         if not self.off_at < self.on_at:
-            raise ValueError("hysteresis needs off_at < on_at")
+            raise invalid(
+                "off_at < on_at",
+                f"off_at {self.off_at:g} >= on_at {self.on_at:g}",
+                key="off_at",
+            )
         return self
 
 
@@ -112,7 +122,13 @@ class AgentDecl(_Strict):
     @model_validator(mode="after")
     def _one_rate(self) -> AgentDecl:
         if (self.rate_hz is None) == (self.period_s is None):
-            raise ValueError("an agent needs exactly one of `rate_hz` or `period_s`")
+            both = self.rate_hz is not None
+            raise invalid(
+                "exactly one of `rate_hz` or `period_s` for an agent",
+                f"both (rate_hz {self.rate_hz:g} and period_s {self.period_s:g})"
+                if both
+                else "neither",
+            )
         return self
 
 
@@ -120,7 +136,7 @@ class RunDecl(_Strict):
     """How a composition runs by default (CLI flags override)."""
 
     duration_s: float = Field(default=10.0, gt=0)
-    seed: int = 0
+    seed: int = Field(default=0, ge=0, description="random seed (numpy SeedSequence: >= 0)")
     on_error: Literal["raise", "log"] = Field(
         default="log", description="a behavior raising: stop the run, or log and disable it"
     )

@@ -39,7 +39,9 @@ _sum = np.add.reduce
 
 
 class AggregatorParams(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    """Base of an aggregator's ``Params``: unknown keys are errors, NaN/inf rejected."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class Aggregator:

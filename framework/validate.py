@@ -18,6 +18,8 @@ Runs after the structural (pydantic) pass. Checks, for every enabled agent (path
 from __future__ import annotations
 
 import heapq
+import itertools
+import math
 from typing import Any
 
 from pydantic import ValidationError
@@ -89,6 +91,33 @@ def toposort(names: list[str], edges: dict[str, list[str]], reverse: bool = Fals
     return out
 
 
+def nonfinite(v: Any, sub: KeyPath = ()) -> list[tuple[KeyPath, float]]:
+    """(key path, value) of every NaN/inf float in a YAML params tree."""
+    if isinstance(v, float):
+        return [] if math.isfinite(v) else [(sub, v)]
+    if isinstance(v, dict):
+        return [x for k, e in v.items() for x in nonfinite(e, (*sub, k))]
+    if isinstance(v, list):
+        return [x for i, e in enumerate(v) for x in nonfinite(e, (*sub, i))]
+    return []
+
+
+def cycle_site(
+    cyc: list[str], behaviors: dict[str, Any], path: KeyPath, smap: SourceMap
+) -> KeyPath:
+    """Key path of the ``inhibits`` entry to blame for an inhibition cycle: an edge written in
+    the top-level file (the one the user is editing, typically the one that closed the cycle
+    over a base) if there is one, else the first edge of the cycle."""
+    sites = []
+    for u, v in itertools.pairwise(cyc):
+        sites.append((*path, "behaviors", u, "inhibits", behaviors[u].inhibits.index(v)))
+    for site in sites:
+        m = smap.marks.get(site)
+        if m is not None and m.file == smap.default_file:
+            return site
+    return sites[0]
+
+
 def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
     issues: list[Issue] = []
     seen: dict[str, KeyPath] = {}
@@ -96,10 +125,37 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
     def params_issues(model: Any, params: dict[str, Any], path: KeyPath) -> None:
         from framework.composition import pydantic_issues
 
+        reported: set[KeyPath] = set()
         try:
             model.model_validate(params)
         except ValidationError as exc:
-            issues.extend(pydantic_issues(exc, path, smap, model))
+            found = pydantic_issues(exc, path, smap, model)
+            issues.extend(found)
+            reported = {i.path for i in found}
+        # the framework's Params bases forbid NaN/inf (allow_inf_nan=False); a plain pydantic
+        # model (a sensor function's, an aggregator's own base) gets the same rule unless it
+        # says allow_inf_nan explicitly
+        if "allow_inf_nan" not in model.model_config:
+            for sub, v in nonfinite(params):
+                if (*path, *sub) not in reported:
+                    issues.append(
+                        smap.issue(
+                            (*path, *sub),
+                            "a finite number (the Params model does not allow NaN/inf)",
+                            repr(v),
+                        )
+                    )
+
+    def registered(names: list[str], value: Any, path: KeyPath, what: str) -> bool:
+        """True if ``value`` is a registered name, else one issue with the closest name."""
+        if value in names:
+            return True
+        issues.append(
+            smap.issue(
+                path, f"{what} (" + ", ".join(names) + ")", repr(value), closest(str(value), names)
+            )
+        )
+        return False
 
     def walk(name: str, a: AgentDecl, path: KeyPath) -> None:
         if not a.enabled:
@@ -114,16 +170,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             )
         seen[name] = path
         kinds = registry.AGENT_KINDS.names()
-        if a.kind not in registry.AGENT_KINDS:
-            issues.append(
-                smap.issue(
-                    (*path, "kind"),
-                    "a registered agent kind (" + ", ".join(kinds) + ")",
-                    repr(a.kind),
-                    closest(a.kind, kinds),
-                )
-            )
-        else:
+        if registered(kinds, a.kind, (*path, "kind"), "a registered agent kind"):
             params_issues(registry.AGENT_KINDS.get(a.kind).Params, a.params, (*path, "params"))
         sensors, actuators = layer_names(a)
         children = {c: d for c, d in a.children.items() if d.enabled}
@@ -132,15 +179,8 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             sp = (*path, "sensors", sname)
             if s.aggregate is not None:
                 aggs = [*BUILTIN_AGGREGATES, *registry.AGGREGATORS.names()]
-                if s.aggregate not in aggs:
-                    issues.append(
-                        smap.issue(
-                            (*sp, "aggregate"),
-                            "one of " + ", ".join(aggs),
-                            repr(s.aggregate),
-                            closest(s.aggregate, aggs),
-                        )
-                    )
+                if not registered(aggs, s.aggregate, (*sp, "aggregate"), "an aggregate"):
+                    pass
                 elif s.aggregate in registry.AGGREGATORS:
                     params_issues(
                         registry.AGGREGATORS.get(s.aggregate).Params, s.params, (*sp, "params")
@@ -169,16 +209,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
                     )
             else:
                 fns = registry.SENSOR_FUNCTIONS.names()
-                if s.function not in registry.SENSOR_FUNCTIONS:
-                    issues.append(
-                        smap.issue(
-                            (*sp, "function"),
-                            "a registered sensor function (" + ", ".join(fns) + ")",
-                            repr(s.function),
-                            closest(str(s.function), fns),
-                        )
-                    )
-                else:
+                if registered(fns, s.function, (*sp, "function"), "a registered sensor function"):
                     model = registry.SENSOR_FUNCTIONS.get(s.function).params_model
                     if model is not None:
                         params_issues(model, s.params, (*sp, "params"))
@@ -229,16 +260,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
         for bname, b in enabled.items():
             bp = (*path, "behaviors", bname)
             graph[bname] = []
-            if b.type not in registry.BEHAVIORS:
-                issues.append(
-                    smap.issue(
-                        (*bp, "type"),
-                        "a registered behavior (" + ", ".join(types) + ")",
-                        repr(b.type),
-                        closest(b.type, types),
-                    )
-                )
-            else:
+            if registered(types, b.type, (*bp, "type"), "a registered behavior"):
                 cls = registry.BEHAVIORS.get(b.type)
                 params_issues(cls.Params, b.params, (*bp, "params"))
                 known = a.kind in registry.AGENT_KINDS  # else the kind error says it all
@@ -275,7 +297,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
         if cyc:
             issues.append(
                 smap.issue(
-                    (*path, "behaviors", cyc[0], "inhibits"),
+                    cycle_site(cyc, enabled, path, smap),
                     "inhibitions forming a DAG",
                     "the cycle " + " -> ".join(cyc),
                 )

@@ -13,8 +13,15 @@ can name the file and line of any value. Two composition mechanisms:
     the value is the whole content of another file (its own ``extends`` resolved), e.g. a
     shared leg subtree.
 
-Cycles through ``extends``/``!include`` are errors. Duplicate keys in one mapping are errors
-(YAML would silently keep the last).
+Cycles through ``extends``/``!include`` are errors (reported at the ``extends`` line or the
+``!include`` value that closes them). Duplicate keys in one mapping are errors (YAML would
+silently keep the last).
+
+Aliases. ``*a`` inserts the anchored node again, so a few lines of nested aliases can expand to
+billions of nodes (the "billion laughs" bomb). Before anything is constructed, the expanded size
+of the document is computed from the composed node graph (memoized per node, so this costs one
+pass over the text's nodes); above :data:`MAX_EXPANDED_NODES` the file is refused, naming the
+alias use that expands most. A node that contains an alias of itself is refused too.
 """
 
 from __future__ import annotations
@@ -43,6 +50,15 @@ class Delete:
 
 _PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
 
+#: expanded nodes (mapping keys, values and list items counted once per occurrence) a document
+#: may have after aliases are expanded; the largest real composition has ~5 000
+MAX_EXPANDED_NODES = 1_000_000
+
+
+class _Recursive(Exception):
+    def __init__(self, node: yaml.Node):
+        self.node = node
+
 
 class _Include:
     def __init__(self, target: str, mark: Mark):
@@ -57,6 +73,80 @@ class _Loader(yaml.SafeLoader):
         self.filename = filename
         self.key_marks: dict[KeyPath, Mark] = {}
         self.issues: list[Issue] = []
+        self.alias_uses: list[tuple[str, yaml.Mark, yaml.Node]] = []  # (anchor, where, node)
+
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
+        """Composer hook: remember where each alias is used (the node keeps only the anchor's
+        position) so an oversized expansion can be reported at the alias."""
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            node = super().compose_node(parent, index)
+            self.alias_uses.append((event.anchor, event.start_mark, node))
+            return node
+        return super().compose_node(parent, index)
+
+    def check_expansion(self, root: yaml.Node) -> None:
+        """Refuse a document whose alias expansion exceeds :data:`MAX_EXPANDED_NODES` nodes
+        or that is recursive, before constructing anything (see the module docstring)."""
+        if not self.alias_uses:
+            return
+        size: dict[int, int] = {}
+        active: set[int] = set()
+
+        def expanded(node: yaml.Node) -> int:
+            k = id(node)
+            if k in size:
+                return size[k]
+            if k in active:
+                raise _Recursive(node)
+            n = 1
+            if isinstance(node, yaml.SequenceNode | yaml.MappingNode):
+                active.add(k)
+                if isinstance(node, yaml.SequenceNode):
+                    for item in node.value:
+                        n += expanded(item)
+                else:
+                    for knode, vnode in node.value:
+                        n += expanded(knode) + expanded(vnode)
+                active.discard(k)
+            size[k] = n
+            return n
+
+        try:
+            total = expanded(root)
+        except _Recursive as exc:
+            anchor, where = next(
+                ((a, m) for a, m, n in self.alias_uses if n is exc.node), ("?", None)
+            )
+            raise ConfigError(
+                [
+                    Issue(
+                        (),
+                        "no alias inside the node it refers to",
+                        f"the alias *{anchor} used within &{anchor} itself",
+                        self.filename,
+                        where.line + 1 if where else 0,
+                        column=where.column + 1 if where else 0,
+                    )
+                ]
+            ) from None
+        if total <= MAX_EXPANDED_NODES:
+            return
+        anchor, where, node = max(self.alias_uses, key=lambda u: size.get(id(u[2]), 0))
+        raise ConfigError(
+            [
+                Issue(
+                    (),
+                    f"a document of at most {MAX_EXPANDED_NODES:,} nodes once aliases are "
+                    "expanded",
+                    f"{total:,} nodes; this alias *{anchor} alone expands to "
+                    f"{size[id(node)]:,}",
+                    self.filename,
+                    where.line + 1,
+                    column=where.column + 1,
+                )
+            ]
+        )
 
     def _mark(self, node: yaml.Node) -> Mark:
         return Mark(self.filename, node.start_mark.line + 1, node.start_mark.column + 1)
@@ -133,18 +223,31 @@ def _parse(path: Path) -> tuple[Any, dict[KeyPath, Mark]]:
     name = str(path)
     try:
         text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError([Issue((), "an existing YAML file", "no such file", name)]) from None
+    except IsADirectoryError:
+        raise ConfigError([Issue((), "a YAML file", "a directory", name)]) from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            [Issue((), "a UTF-8 text file", f"undecodable byte at offset {exc.start}", name)]
+        ) from None
     except OSError as exc:
         raise ConfigError(
-            [Issue((), "a readable YAML file", f"{type(exc).__name__}: {exc}", name)]
+            [Issue((), "a readable YAML file", exc.strerror or type(exc).__name__, name)]
         ) from None
     loader = _Loader(text, name)
     try:
         node = loader.get_single_node()
+        if node is not None:
+            loader.check_expansion(node)
         data = {} if node is None else loader.build(node, ())
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else 0
-        raise ConfigError([Issue((), "valid YAML", f"{exc.problem or exc}", name, line)]) from None
+        col = mark.column + 1 if mark else 0
+        raise ConfigError(
+            [Issue((), "valid YAML", f"{exc.problem or exc}", name, line, column=col)]
+        ) from None
     except yaml.YAMLError as exc:
         raise ConfigError([Issue((), "valid YAML", str(exc), name)]) from None
     finally:
@@ -214,6 +317,7 @@ def load_yaml(path: str | Path, _stack: tuple[Path, ...] = ()) -> tuple[Any, Sou
         raise ConfigError(issues)
 
     bases: list[str] = []
+    ext: Any = None
     if isinstance(data, dict) and "extends" in data:
         ext = data.pop("extends")
         if isinstance(ext, str):
@@ -235,12 +339,17 @@ def load_yaml(path: str | Path, _stack: tuple[Path, ...] = ()) -> tuple[Any, Sou
             )
     merged: Any = {}
     merged_marks: dict[KeyPath, Mark] = {}
-    for b in bases:
+    for i, b in enumerate(bases):
         bpath = (p.parent / b) if not Path(b).is_absolute() else Path(b)
+        m = marks.get(("extends", i) if isinstance(ext, list) else ("extends",))
+        m = m or marks.get(("extends",))
+        line = m.line if m else 0
         if not bpath.exists():
-            m = marks.get(("extends",))
+            raise ConfigError([Issue(("extends",), "an existing file", str(bpath), shown, line)])
+        if bpath.resolve() in (*_stack, p):  # reported here, at the line that closes the cycle
+            chain = " -> ".join(s.name for s in (*_stack, p, bpath.resolve()))
             raise ConfigError(
-                [Issue(("extends",), "an existing file", str(bpath), shown, m.line if m else 0)]
+                [Issue(("extends",), "no cycle of extends/!include", chain, shown, line)]
             )
         bdata, bmap = load_yaml(_rel(bpath), (*_stack, p))
         merged = deep_merge(merged, bdata, (), merged_marks, bmap.marks)

@@ -325,3 +325,116 @@ def test_registry_rejects_conflicting_names_and_wrong_types():
         assert issubclass(registry.AGENT_KINDS.get("t_node"), Agent)
     finally:
         registry.BEHAVIORS.remove("t_unique_h1")
+
+
+def test_plugin_next_to_the_composition_is_found_and_a_missing_one_gets_a_hint(
+    tmp_path, monkeypatch
+):
+    d = tmp_path / "team"
+    d.mkdir()
+    (d / "near_h1.py").write_text(textwrap.dedent("""
+        from framework import Behavior, register_behavior
+
+        @register_behavior("near_wave_h1")
+        class Wave(Behavior):
+            writes = ("out",)
+            def execute(self):
+                self.write("out", 7.0)
+    """))
+    monkeypatch.setattr(sys, "path", list(sys.path))  # the loader appends the file's directory
+    monkeypatch.chdir(tmp_path)  # not the composition's directory
+    c = write(d, "c.yaml", """
+        plugins: [near_h1]
+        agents:
+          robot: {kind: t_node, period_s: 0.01, behaviors: {w: {type: near_wave_h1}}}
+    """)
+    try:
+        rt = runtime(load_composition(c, entry_points=False))
+        rt.step()
+        assert rt.agents["robot"].actuators["out"] == 7.0
+        assert sys.path[-1] == str(d)  # appended: never shadows an installed module
+    finally:
+        registry.BEHAVIORS.remove("near_wave_h1")
+        sys.modules.pop("near_h1", None)
+        registry._loaded_plugins.discard("near_h1")
+    bad = write(d, "bad.yaml", "plugins: [far_away_h1]\n")
+    with pytest.raises(ConfigError) as ei:
+        load_composition(bad, entry_points=False)
+    msg = str(ei.value.issues[0])
+    assert "No module named 'far_away_h1'" in msg
+    assert "imported from sys.path (PYTHONPATH" in msg and str(d) in msg
+
+
+def test_missing_file_and_directory_are_one_line_errors(tmp_path):
+    for target, found in ((tmp_path / "nope.yaml", "no such file"), (tmp_path, "a directory")):
+        with pytest.raises(ConfigError) as ei:
+            load_composition(target, entry_points=False)
+        (issue,) = ei.value.issues
+        assert issue.found == found and "Errno" not in str(issue) and "\n" not in str(issue)
+
+
+def test_yaml_syntax_error_has_line_and_column(tmp_path):
+    c = write(tmp_path, "c.yaml", "agents:\n  r: {kind: t_node, period_s: 0.01\n  x: 1\n")
+    with pytest.raises(ConfigError) as ei:
+        load_composition(c, entry_points=False)
+    (issue,) = ei.value.issues
+    assert (issue.line, issue.column) == (3, 4)
+    assert str(issue).startswith(f"{c}:3:4: ")
+
+
+def test_alias_bomb_is_refused_fast(tmp_path):
+    lines = ["templates:", "  l0: &l0 [x, x, x, x, x, x, x, x, x, x]"]
+    for i in range(1, 9):  # 10**9 nodes once expanded
+        lines.append(f"  l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 10)}]")
+    c = write(tmp_path, "bomb.yaml", "\n".join(lines) + "\n")
+    with pytest.raises(ConfigError) as ei:  # expanding it would take hours: refused up front
+        load_composition(c, entry_points=False)
+    (issue,) = ei.value.issues
+    assert issue.line == 10 and "*l7 alone expands to 111,111,111" in issue.found
+    # below the bound, aliases still expand normally
+    ok = write(tmp_path, "ok.yaml", "\n".join(lines[:5]) + "\n")
+    assert len(load_composition(ok, entry_points=False).data["templates"]["l3"]) == 10
+
+
+def test_registered_checks_run_in_check_build_and_collect_issues(tmp_path):
+    from framework.build import check_build, run_checks
+    from framework.errors import ConfigError as CE
+
+    calls = []
+
+    def returns_issues(comp):
+        calls.append("a")
+        if "bad" in comp.agents:
+            return [comp.source.issue(("agents", "bad", "kind"), "a good agent", "a bad one")]
+        return None
+
+    def raises(comp):
+        calls.append("b")
+        if "bad" in comp.agents:
+            raise CE([comp.source.issue(("agents", "bad"), "no bad agent", "'bad'")])
+
+    registry.register_check(returns_issues)
+    registry.register_check(returns_issues)  # a second registration is a no-op
+    registry.register_check(raises)
+    try:
+        good = load_composition(
+            write(tmp_path, "g.yaml", "agents: {ok: {kind: t_node, period_s: 0.01}}\n"),
+            entry_points=False,
+        )
+        check_build(good)
+        assert calls == ["a", "b"]
+        bad = load_composition(
+            write(tmp_path, "b.yaml", "agents:\n  bad: {kind: t_node, period_s: 0.01}\n"),
+            entry_points=False,
+        )
+        with pytest.raises(ConfigError) as ei:
+            check_build(bad)
+        assert [(i.line, i.expected) for i in ei.value.issues] == [
+            (2, "a good agent"),
+            (2, "no bad agent"),
+        ]
+        with pytest.raises(ConfigError):
+            run_checks(bad)
+    finally:
+        registry.CHECKS.remove(returns_issues)
+        registry.CHECKS.remove(raises)

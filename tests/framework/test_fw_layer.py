@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from fw_helpers import Const, compose, runtime
 
-from framework import Behavior, register_behavior
+from framework import Behavior, BehaviorParams, register_behavior
 
 
 def one_layer(tmp_path, behaviors: str, period: str = "0.01"):
@@ -161,6 +161,99 @@ def test_activation_is_clamped_and_nan_is_zero(tmp_path):
     acts = {b.name: b.activation for b in rt.views["a"].behaviors}
     assert acts == {"big": 1.0, "neg": 0.0, "nan": 0.0}
     assert any("NaN" in e.text for e in rt.events.of(level="warning"))
+
+
+def test_nan_activation_warns_once_per_episode(tmp_path):
+    rt = one_layer(tmp_path, "              nan: {type: t_nan}")
+    rt.run(0.5)
+    warnings = [e for e in rt.events.of(level="warning") if "NaN" in e.text]
+    assert len(warnings) == 1, warnings  # 50 NaN ticks, one warning
+    rt.reset(0)
+    rt.run(0.1)
+    assert len([e for e in rt.events.of(level="warning") if "NaN" in e.text]) == 1
+
+
+class NanWriteParams(BehaviorParams):
+    a: float = 1.0
+    value: float = 1.0
+    nan_from_s: float = 0.0
+    nan_until_s: float = 1e9
+    inf: bool = False  # write inf instead of NaN
+
+
+@register_behavior("t_nanwrite")
+class NanWrite(Behavior):
+    """Writes ``value`` to out/vec, NaN (or inf) from nan_from_s until nan_until_s."""
+
+    Params = NanWriteParams
+    writes = ("out", "vec")
+
+    def activation(self) -> float:
+        return self.params.a
+
+    def execute(self) -> None:
+        p = self.params
+        bad = p.nan_from_s <= self.t + 1e-12 < p.nan_until_s
+        x = (float("inf") if p.inf else float("nan")) if bad else p.value + self.t
+        self.write("out", x)
+        self.write("vec", [p.value, x, p.value])  # a list: converted by the port
+
+
+def test_nonfinite_write_is_dropped_and_warned_once_until_finite_again(tmp_path):
+    rt = one_layer(tmp_path, """
+              w: {type: t_nanwrite, params: {value: 2.0, nan_from_s: 0.03, nan_until_s: 0.1}}
+    """)
+    a = rt.agents["a"]
+    rt.run(0.03)  # ticks 0, 0.01, 0.02: finite
+    assert a.actuators["out"] == pytest.approx(2.02)
+    rt.run(0.07)  # NaN from 0.03 to 0.09: previous values kept, arrays too
+    assert a.actuators["out"] == pytest.approx(2.02)
+    np.testing.assert_array_equal(a.actuators["vec"], [2.0, 2.02, 2.0])
+
+    def warned() -> list:
+        return [e for e in rt.events.of(level="warning") if "non-finite" in e.text]
+
+    assert len(warned()) == 2  # one per actuator (out, vec), not one per tick
+    assert {("'out'" in e.text, e.source) for e in warned()} == {(True, "a/w"), (False, "a/w")}
+    rt.run(0.05)  # finite again from 0.1: stored, and the warning re-arms
+    assert a.actuators["out"] == pytest.approx(2.14)
+    assert any("finite values to 'out' again" in e.text for e in rt.events.events)
+    a.runtime.events.events.clear()
+    w = rt.layers[0].behaviors[0]
+    w.params = w.params.model_copy(update={"nan_until_s": 1e9, "inf": True})
+    rt.run(0.05)
+    assert len(warned()) == 2 and a.actuators["out"] == pytest.approx(2.14)  # inf too
+
+
+def test_nonfinite_write_takes_no_part_in_arbitration(tmp_path):
+    rt = one_layer(tmp_path, """
+              bad: {type: t_nanwrite, params: {a: 0.9}}
+              good: {type: t_nanwrite, params: {a: 0.3, value: 5.0, nan_from_s: 9}}
+    """)
+    rt.step()
+    a = rt.agents["a"]
+    assert a.actuators["out"] == 5.0  # the finite writer alone, bit exact
+    np.testing.assert_array_equal(a.actuators["vec"], [5.0, 5.0, 5.0])
+
+
+def test_nonfinite_priority_writes_are_dropped(tmp_path):
+    text = """
+        agents:
+          a:
+            kind: t_node
+            period_s: 0.01
+            actuators:
+              out: {arbitration: priority}
+              vec: {shape: [3], arbitration: priority}
+            behaviors:
+              bad: {type: t_nanwrite, params: {a: 0.9}}
+              good: {type: t_nanwrite, params: {a: 0.3, value: 5.0, nan_from_s: 9}}
+    """
+    rt = runtime(compose(tmp_path, text))
+    rt.step()
+    a = rt.agents["a"]
+    assert a.actuators["out"] == 5.0  # the lower activation wins: the higher one was NaN
+    np.testing.assert_array_equal(a.actuators["vec"], [5.0, 5.0, 5.0])
 
 
 @register_behavior("t_nan")

@@ -47,9 +47,9 @@ CASES = [
     ("missing_kind", "agents:\n  r: {period_s: 0.01}\n", {}, 2, "agents.r.kind",
      "required key 'kind'", "nothing", None),
     ("two_rates", agent("rate_hz: 100"), {}, 2, "agents.r", "exactly one of `rate_hz` or",
-     "", None),
+     "both (rate_hz 100 and period_s 0.01)", None),
     ("no_rate", "agents:\n  r: {kind: t_node}\n", {}, 2, "agents.r",
-     "exactly one of `rate_hz` or", "", None),
+     "exactly one of `rate_hz` or", "neither", None),
     ("negative_rate", "agents:\n  r: {kind: t_node, rate_hz: -5}\n", {}, 2, "agents.r.rate_hz",
      "greater than 0", "-5", None),
     ("unknown_kind", "agents:\n  r: {kind: t_nod, rate_hz: 5}\n", {}, 2, "agents.r.kind",
@@ -69,12 +69,12 @@ CASES = [
      "a behavior of agent 'r'", "'wlak'", "walk"),
     ("inhibition_cycle", agent(BEH + "  a: {type: t_const, inhibits: [b]}\n  b: {type: t_const, "
                                "inhibits: [c]}\n  c: {type: t_const, inhibits: [a]}"), {}, 6,
-     "agents.r.behaviors.a.inhibits", "a DAG", "the cycle a -> b -> c -> a", None),
+     "agents.r.behaviors.a.inhibits[0]", "a DAG", "the cycle a -> b -> c -> a", None),
     ("self_inhibition", agent(BEH + "  a: {type: t_const, inhibits: [a]}"), {}, 6,
      "agents.r.behaviors.a.inhibits[0]", "another behavior", "itself", None),
     ("hysteresis_order", agent(BEH + "  a: {type: t_const, hysteresis: {on_at: 0.3, off_at: "
-                               "0.6}}"), {}, 6, "agents.r.behaviors.a.hysteresis",
-     "off_at < on_at", "", None),
+                               "0.6}}"), {}, 6, "agents.r.behaviors.a.hysteresis.off_at",
+     "off_at < on_at", "off_at 0.6 >= on_at 0.3", None),
     ("hysteresis_range", agent(BEH + "  a: {type: t_const, hysteresis: {on_at: 1.5, off_at: "
                                "0.1}}"), {}, 6, "agents.r.behaviors.a.hysteresis.on_at",
      "less than or equal to 1", "1.5", None),
@@ -83,10 +83,10 @@ CASES = [
      "to have the actuator(s) 'out', 'mode', 'vec'", "no actuators", None),
     ("sensor_both_kinds", agent("sensors:\n  s: {aggregate: max, source: c.x, function: f}"),
      {}, 6, "agents.r.sensors.s", "exactly one of `aggregate` (with `source`) or `function`",
-     "", None),
+     "both", None),
     ("aggregate_typo", agent("sensors:\n  s: {aggregate: maxx, source: c.x}\nchildren:\n"
                              "  c: {kind: t_node, rate_hz: 100}"), {}, 6,
-     "agents.r.sensors.s.aggregate", "one of last, mean, min, max", "'maxx'", "max"),
+     "agents.r.sensors.s.aggregate", "an aggregate (last, mean, min, max", "'maxx'", "max"),
     ("source_child_typo", agent("sensors:\n  s: {aggregate: max, source: kne.x}\nchildren:\n"
                                 "  knee: {kind: t_node, rate_hz: 100}"), {}, 6,
      "agents.r.sensors.s.source", "a child agent (knee)", "'kne'", "knee"),
@@ -118,7 +118,7 @@ CASES = [
      "agents.r.children.r", "a unique agent name", "'r' again", None),
     ("extends_missing", "extends: nothere.yaml\n", {}, 1, "extends", "an existing file",
      "nothere.yaml", None),
-    ("extends_cycle", "extends: b.yaml\n", {"b.yaml": "extends: comp.yaml\n"}, 0, "extends",
+    ("extends_cycle", "extends: b.yaml\n", {"b.yaml": "extends: comp.yaml\n"}, 1, "extends",
      "no cycle of extends", "comp.yaml -> b.yaml -> comp.yaml", None),
     ("extends_not_a_name", "extends: {a: 1}\n", {}, 1, "extends", "a file name or a list",
      "{'a': 1}", None),
@@ -129,6 +129,29 @@ CASES = [
      "an existing file for !include", "none.yaml", None),
     ("plugin_missing", "plugins: [no_such_module_h1]\n", {}, 1, "plugins[0]",
      "an importable module", "no_such_module_h1", None),
+    ("self_extends", "extends: comp.yaml\n", {}, 1, "extends", "no cycle of extends",
+     "comp.yaml -> comp.yaml", None),
+    ("nan_behavior_param", agent(BEH + "  x: {type: t_const, params: {value: .nan}}"), {}, 6,
+     "agents.r.behaviors.x.params.value", "a finite number", "nan", None),
+    ("inf_agent_param", agent("params: {value: -.inf}"), {}, 5, "agents.r.params.value",
+     "a finite number", "-inf", None),
+    ("nan_function_param", agent("sensors:\n  s: {function: scale_h1, inputs: [x], params: "
+                                 "{gain: .nan}}"), {}, 6, "agents.r.sensors.s.params.gain",
+     "a finite number", "nan", None),
+    ("negative_seed", "run: {seed: -1}\n", {}, 1, "run.seed", "greater than or equal to 0",
+     "-1", None),
+    ("inhibition_cycle_over_base", "extends: base.yaml\nagents:\n  r:\n    behaviors:\n"
+     "      c: {inhibits: [a]}\n",
+     {"base.yaml": agent(BEH + "  a: {type: t_const, inhibits: [b]}\n  b: {type: t_const, "
+                         "inhibits: [c]}\n  c: {type: t_const}")}, 5,
+     "agents.r.behaviors.c.inhibits[0]", "a DAG", "the cycle a -> b -> c -> a", None),
+    ("recursive_alias", "templates:\n  a: &a [1, *a]\n", {}, 2, "<document>",
+     "no alias inside the node", "*a used within &a", None),
+    ("alias_bomb", "templates:\n  a: &a [x, x, x, x, x, x, x, x, x, x]\n"
+     + "".join(f"  {n}: &{n} [{', '.join([f'*{p}'] * 10)}]\n"
+               for p, n in zip("abcdefg", "bcdefgh", strict=False)), {}, 9, "<document>",
+     "at most 1,000,000 nodes once aliases are expanded", "this alias *g alone expands to",
+     None),
     ("run_key_typo", "run: {duraton_s: 3}\n", {}, 1, "run.duraton_s", "one of the keys",
      "unknown key 'duraton_s'", "duration_s"),
     ("on_error_value", "run: {on_error: ignore}\n", {}, 1, "run.on_error", "'raise' or 'log'",
@@ -143,12 +166,23 @@ CASES = [
 ]
 
 
+from pydantic import BaseModel  # noqa: E402
+
 from framework import register_sensor_function  # noqa: E402
 
 
 @register_sensor_function("norm_h1")
 def norm_h1(v):
     return float(abs(v).sum()) if hasattr(v, "sum") else abs(v)
+
+
+class ScaleParams(BaseModel):  # a plain pydantic model: NaN/inf still rejected by validation
+    gain: float
+
+
+@register_sensor_function("scale_h1", params=ScaleParams)
+def scale_h1(v, params):
+    return params.gain * v
 
 
 def test_at_least_25_cases():
@@ -177,4 +211,5 @@ def test_malformed(tmp_path, case, text, files, line, path, expected, found, hin
     assert expected in issue.expected, msg
     assert found in issue.found, msg
     assert issue.suggestion == hint, msg
-    assert msg.startswith(f"{issue.file}:{line}: " if line else f"{issue.file}: "), msg
+    col = f":{issue.column}" if issue.column else ""
+    assert msg.startswith(f"{issue.file}:{line}{col}: " if line else f"{issue.file}: "), msg
