@@ -48,12 +48,12 @@ def describe_fall(state: int, accel_x_mps2: float, accel_y_mps2: float) -> tuple
     a_x = -g sin p, so pitch = asin(-a_x / g) (nose down > 0); rolled by r (left side up > 0)
     it reads a_y = g sin r, so roll = asin(a_y / g) (the imu agent's conventions).
     """
+    if not math.isfinite(accel_x_mps2 + accel_y_mps2):  # a sensor fault: the state decides
+        return ("face down" if state == 1 else "face up"), math.nan, math.nan
     sx = max(-1.0, min(1.0, -accel_x_mps2 / GRAVITY_MPS2))
     sy = max(-1.0, min(1.0, accel_y_mps2 / GRAVITY_MPS2))
     pitch, roll = math.degrees(math.asin(sx)), math.degrees(math.asin(sy))
-    if not (math.isfinite(pitch) and math.isfinite(roll)):
-        side = "face down" if state == 1 else "face up"
-    elif abs(roll) > abs(pitch):
+    if abs(roll) > abs(pitch):
         side = "on its right side" if roll > 0 else "on its left side"
     else:
         side = "face down" if state == 1 else "face up"

@@ -21,22 +21,58 @@ trunk's current targets, so the robot starts with steps in place and ramps up to
 
 from __future__ import annotations
 
+import math
 from dataclasses import fields
 from typing import ClassVar
 
 import numpy as np
-from pydantic import create_model
+from pydantic import Field, create_model
 
 from behaviors.gait_engine import GaitEngine, RampLimits
 from behaviors.gait_equations import GaitConstants
 from framework import Behavior, BehaviorParams, register_behavior
 
+_PI = math.pi
+#: Ranges of the gait params (pydantic ``Field`` constraints, so ``jupp check`` reports a value
+#: outside them with file, line and key). Each says what the equations need, with a margin for
+#: tuning, not what Jupp uses: a clock that runs (psi > 0, 0.2-5 steps/s), phase rates v_* > 0,
+#: phase offsets within half a cycle, non-negative magnitudes where the paper takes an absolute
+#: value (a_Shift, a_Short, a_Load grow with the speed), an envelope of positive swing
+#: amplitudes below the 1.2 rad where eq (3)'s asin and a 28 cm leg stop making steps (Jupp
+#: sustains a_p 0.53 rad, a_r 0.13, a_y 0.78), ramps > 0 (0 would never start walking), fades
+#: >= 0. Coefficients whose sign is a tuning choice (foot_shift, foot_bal_*, leg_bal_*, arm
+#: offsets) are only kept within +-2 (rad per rad, or rad).
+_BOUNDS: dict[str, dict[str, float]] = {
+    "psi": {"ge": 0.2, "le": 5.0},
+    "leg_length_m": {"gt": 0.0, "le": 2.0},
+    "a_shift_0": {"ge": 0.0, "le": 0.5}, "a_shift_speed": {"ge": 0.0, "le": 2.0},
+    "a_shift_lateral": {"ge": 0.0, "le": 2.0},
+    "v_short": {"gt": 0.0, "le": 10.0}, "o_short": {"ge": -_PI, "le": _PI},
+    "a_short_0": {"ge": 0.0, "le": 1.0}, "a_short_speed": {"ge": 0.0, "le": 5.0},
+    "c_foot_short": {"ge": 0.0, "le": 2.0},
+    "v_load": {"gt": 0.0, "le": 10.0},
+    "a_load_0": {"ge": 0.0, "le": 0.5}, "a_load_speed": {"ge": 0.0, "le": 2.0},
+    "v_swing": {"gt": 0.0, "le": 10.0}, "o_swing": {"ge": -_PI, "le": _PI},
+    "foot_bal_r_phase": {"ge": -_PI, "le": _PI}, "foot_bal_p_phase": {"ge": -_PI, "le": _PI},
+    "a_r_max": {"gt": 0.0, "le": 1.2}, "a_p_max": {"gt": 0.0, "le": 1.2},
+    "a_p_min": {"ge": -1.2, "lt": 0.0}, "a_y_max": {"gt": 0.0, "le": 1.2},
+    "arm_swing": {"ge": 0.0, "le": 2.0},
+    "ramp_r": {"gt": 0.0, "le": 10.0}, "ramp_p": {"gt": 0.0, "le": 10.0},
+    "ramp_y": {"gt": 0.0, "le": 10.0}, "fade_s": {"ge": 0.0, "le": 10.0},
+    "phi0": {"ge": -_PI, "le": _PI},
+}
+_SIGNED = {"ge": -2.0, "le": 2.0}
+
+
+def _field(name: str, default: float | None) -> object:
+    return Field(default=default, **_BOUNDS.get(name, _SIGNED))
+
 
 def _params_model() -> type[BehaviorParams]:
-    spec: dict = {f.name: (float, f.default) for f in fields(GaitConstants)}
+    spec: dict = {f.name: (float, _field(f.name, f.default)) for f in fields(GaitConstants)}
     # l of eq (3): by default the robot file's robot.leg_length (see resolve_leg_length)
-    spec["leg_length_m"] = (float | None, None)
-    spec.update({f.name: (float, f.default) for f in fields(RampLimits)})
+    spec["leg_length_m"] = (float | None, _field("leg_length_m", None))
+    spec.update({f.name: (float, _field(f.name, f.default)) for f in fields(RampLimits)})
     model = create_model("GaitParams", __base__=BehaviorParams, **spec)  # type: ignore[call-overload]
     model.__doc__ = ("Gait constants (behaviors/gait_equations.GaitConstants, paper names) and "
                      "ramp limits (behaviors/gait_engine.RampLimits).")
@@ -121,7 +157,8 @@ _ZERO3.flags.writeable = False
 
 
 class _FollowParams(BehaviorParams):
-    fade_s: float = 0.5  # s, blend from the limb's pose into the trunk's targets on activation
+    fade_s: float = Field(default=0.5, ge=0.0, le=10.0,
+                          description="s, blend from the limb's pose into the trunk's targets")
 
 
 class _Follow(Behavior):

@@ -31,17 +31,23 @@ def find_gait_params(agents: dict[str, Any]) -> dict[str, Any] | None:
 
 def gait_constants_from_file(path: Path, overrides: dict[str, Any] | None = None
                              ) -> tuple[GaitConstants, RampLimits]:
-    """Constants and ramp limits of the gait in ``path`` (FileNotFoundError if absent)."""
+    """Constants and ramp limits of the gait in ``path``.
+
+    Raises FileNotFoundError if the file is absent, :class:`framework.ConfigError` (file, line,
+    key path) if it is not a valid composition -- the whole file is validated first, so a bad
+    gait param is reported like ``jupp check`` reports it -- and ValueError if it has no gait.
+    """
     from behaviors.gait import GaitParams, split_params
     from framework.composition import load_composition
     from framework.yamlio import load_yaml
 
     path = Path(path)
-    if not path.exists():
+    if not path.is_file():
         raise FileNotFoundError(path)
+    composition = load_composition(path)
     data, _ = load_yaml(path)
     params = find_gait_params(data.get("agents") or {})
     if params is None:
         raise ValueError(f"{path}: no behavior of type 'gait' under agents:")
     params.update(overrides or {})
-    return split_params(GaitParams(**params), load_composition(path))
+    return split_params(GaitParams(**params), composition)

@@ -6,15 +6,17 @@ cases: forward a = (0, 0.25, 0), sideways (0.0625, 0, 0) and turning (0, 0, 0.25
 come straight from behaviors/gait_equations.py (the same functions the gait behavior calls), with
 the departures from the print that module documents, so the figures show what the robot does.
 
-The gait constants are read from a robot file (default robots/jupp.yaml, the gait behavior's
-``params:``) when it exists and parses; otherwise the printed defaults are used, and the figure
-title says which.
+The gait constants are read from a robot file (the gait behavior's ``params:``); the default is
+the package's robots/jupp.yaml, found next to this package, not in the current directory. A
+missing or invalid robot file, or an output directory that cannot be written, is a one-line
+error and exit status 1: silently plotting other constants than the robot's would mislead.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -44,14 +46,27 @@ ROWS = (
 )
 
 
+#: the robot file plotted by default: the repository's (or installed package's) robots/jupp.yaml
+DEFAULT_ROBOT = Path(__file__).resolve().parent.parent / "robots" / "jupp.yaml"
+
+
+class PlotError(Exception):
+    """A problem with the command's inputs or output, reported without a traceback."""
+
+
 def constants_from_robot_file(path: Path) -> tuple[GaitConstants, str]:
-    """The gait params of a robot file, or the printed defaults if it has none."""
+    """The gait params of a robot file; :class:`PlotError` if it is missing or invalid."""
     from behaviors.gait_config import gait_constants_from_file
+    from framework.errors import ConfigError
 
     try:
         return gait_constants_from_file(path)[0], str(path)
     except FileNotFoundError:
-        return GaitConstants(), "printed defaults"
+        raise PlotError(f"robot file {path} does not exist") from None
+    except ConfigError as exc:
+        raise PlotError(f"{path} is invalid:\n{exc}") from None
+    except ValueError as exc:  # no gait behavior in the file
+        raise PlotError(str(exc)) from None
 
 
 def plot_case(name: str, title: str, a: tuple[float, float, float], c: GaitConstants,
@@ -86,12 +101,24 @@ def main(argv: list[str] | None = None) -> int:
     """``jupp plot gait [--robot FILE] [--out DIR]``; prints the paths it wrote."""
     parser = argparse.ArgumentParser(prog="jupp plot", description=__doc__.splitlines()[0])
     parser.add_argument("what", choices=["gait"], help="which figures to write")
-    parser.add_argument("--robot", type=Path, default=Path("robots/jupp.yaml"),
-                        help="robot file whose gait params to plot (default robots/jupp.yaml)")
+    parser.add_argument("--robot", type=Path, default=DEFAULT_ROBOT,
+                        help="robot file whose gait params to plot (default: the package's "
+                             "robots/jupp.yaml)")
     parser.add_argument("--out", type=Path, default=Path("figures"),
                         help="output directory (default ./figures)")
     args = parser.parse_args(argv)
-    c, source = constants_from_robot_file(args.robot)
-    for name, title, a in CASES:
-        print(plot_case(name, title, a, c, source, args.out))
+    try:
+        c, source = constants_from_robot_file(args.robot)
+        root, robot = DEFAULT_ROBOT.parent.parent, args.robot.resolve()
+        shown = str(robot.relative_to(root)) if robot.is_relative_to(root) else source
+        for name, title, a in CASES:
+            try:
+                written = plot_case(name, title, a, c, shown, args.out)
+            except OSError as exc:
+                raise PlotError(f"cannot write the figures to {args.out}: "
+                                f"{exc.strerror or exc}") from None
+            print(written)
+    except PlotError as exc:
+        print(f"jupp plot gait: {exc}", file=sys.stderr)
+        return 1
     return 0

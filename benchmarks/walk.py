@@ -119,16 +119,19 @@ def envelope(robot: Path, duration_s: float, seed: int, iters: int, log) -> list
     for name, d in ENVELOPE_DIRS:
         direction = np.array(d, float)
         s_hi = float(np.min(CAPS[direction != 0] / np.abs(direction[direction != 0])))
-        s_lo, best = 0.0, None
+        s_lo, best, s_fell = 0.0, None, None
         for _ in range(iters):
             s = 0.5 * (s_lo + s_hi)
             m = rig.run(tuple(s * direction), duration_s, seed=seed)
             if m.fell:
-                s_hi = s
+                s_hi = s_fell = s
             else:
                 s_lo, best = s, m
         a = tuple(float(x) for x in s_lo * direction)
-        row = {"direction": name, "a_max": list(a)}
+        # the bracket: a_max walks, a_fell (the smallest probe that fell, None if none did)
+        # falls; with few bisection steps (--quick) the bracket is wide and a_max coarse
+        row = {"direction": name, "a_max": list(a),
+               "a_fell": None if s_fell is None else [float(x) for x in s_fell * direction]}
         if best is not None:
             row.update({"forward_cm_s": 100 * best.forward_mps, "right_cm_s": 100 * best.right_mps,
                         "turn_cw_deg_s": math.degrees(best.cw_rps)})
@@ -219,8 +222,8 @@ def _fmt(x: Any, nd: int = 1) -> str:
 
 
 def print_report(r: dict[str, Any]) -> None:
-    print(f"jupp bench walk: {r['robot']}, psi = {r['psi']} steps/s, leg length "
-          f"{r['leg_length_m']} m, {r['row_duration_s']:.0f} s per row, seed {r['seed']}")
+    print(f"jupp bench walk: {r['robot']}, psi = {r['psi']:g} steps/s, leg length "
+          f"{r['leg_length_m']:.4g} m, {r['row_duration_s']:.0f} s per row, seed {r['seed']}")
     print()
     head = (f"{'row':<11} {'a_Robot (r, p, y)':<24} {'fwd cm/s':>8} {'cm/step':>7} "
             f"{'right cm/s':>10} {'cm/step':>7} {'cw deg/s':>8} {'deg/step':>8} "
@@ -244,23 +247,29 @@ def print_report(r: dict[str, Any]) -> None:
     if r.get("envelope"):
         print()
         print("sustained envelope (largest amplitude without a fall in "
-              f"{r['envelope_duration_s']:.0f} s, and the speed there):")
+              f"{r['envelope_duration_s']:.0f} s, {r['envelope_steps']} bisection steps per "
+              "direction, the smallest probe that fell, and the speed there):")
         for e in r["envelope"]:
             a = ", ".join(f"{x:.3f}" for x in e["a_max"])
-            print(f"  {e['direction']:<11} a = ({a})  fwd {_fmt(e.get('forward_cm_s', math.nan))} "
+            fell = ("none up to the search cap" if e["a_fell"] is None else
+                    "(" + ", ".join(f"{x:.3f}" for x in e["a_fell"]) + ")")
+            print(f"  {e['direction']:<11} a = ({a}), fell at {fell}; "
+                  f"fwd {_fmt(e.get('forward_cm_s', math.nan))} "
                   f"cm/s, right {_fmt(e.get('right_cm_s', math.nan))} cm/s, "
                   f"cw {_fmt(e.get('turn_cw_deg_s', math.nan))} deg/s")
     if r.get("transitions"):
         tr = r["transitions"]
         print()
+        at = (" at " + ", ".join(f"{t:g} s" for t in tr["fall_times_s"])
+              if tr["fall_times_s"] else "")
         print(f"transitions: {tr['commands']} random commands inside the envelope over "
-              f"{tr['duration_s']:.0f} s (seed {tr['seed']}): {tr['falls']} falls "
-              f"{tr['fall_times_s'] or ''}, roll RMS {_fmt(tr['roll_rms_deg'], 2)} deg, "
+              f"{tr['duration_s']:.0f} s (seed {tr['seed']}): {tr['falls']} falls{at}; "
+              f"roll RMS {_fmt(tr['roll_rms_deg'], 2)} deg, "
               f"pitch RMS {_fmt(tr['pitch_rms_deg'], 2)} deg")
     if r.get("second_robot"):
         m = r["second_robot"]
         print()
-        print(f"second robot {m['robot']} (psi {m['psi']}, l {m['leg_length_m']} m), forward "
+        print(f"second robot {m['robot']} (psi {m['psi']:g}, l {m['leg_length_m']:.4g} m), forward "
               f"a_p = 0.25: {_fmt(m['forward_cm_s'])} cm/s, {_fmt(m['forward_cm_step'])} cm/step, "
               f"roll RMS {_fmt(m['roll_rms_deg'], 2)} deg, pitch RMS "
               f"{_fmt(m['pitch_rms_deg'], 2)} deg, falls {m['falls']}")
@@ -308,6 +317,7 @@ def main(argv: list[str] | None = None) -> int:
     report["rows"] = rows(rig, row_s, args.seed, log)
     log("walk bench: envelope")
     report["envelope_duration_s"] = env_s
+    report["envelope_steps"] = env_iters
     report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log)
     log("walk bench: transitions")
     report["transitions"] = transitions(rig, trans_s, args.seed, log)

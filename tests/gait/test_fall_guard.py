@@ -77,5 +77,6 @@ def test_describe_fall_side_from_the_accelerometer():
     assert describe_fall(2, g, 0.0)[0] == "face up"
     assert describe_fall(1, -0.2, g)[0] == "on its right side"  # left side up: a_y = +g
     assert describe_fall(2, 0.2, -g)[0] == "on its left side"
-    side, pitch, roll = describe_fall(1, float("nan"), 0.0)  # a sensor fault: the state decides
-    assert side == "face down"
+    # a sensor fault: the state decides, the angles say nan
+    side, pitch, _ = describe_fall(1, float("nan"), 0.0)
+    assert side == "face down" and pitch != pitch
