@@ -2,13 +2,9 @@
 
 Everything the tick needs is decided here, so the tick only follows precomputed lists:
 
-* the agent tree in depth-first YAML order; agents of an :class:`AgentGroup` kind with equal
-  period and depth become members of one group (rows in depth-first order, so each parent's
-  children are contiguous rows); leaves (no children) of one kind and period form one group
-  whatever their depth: no leaf is another member's ancestor, so such a group always orders
-  children-first (before every member's parent in the sense phase, after them in the act
-  phase), and the joints of a robot tick in one numpy call even when one of them (Jupp's trunk
-  joint) hangs a level above the others -- each group costs a fixed ~10-20 us per tick;
+* the agent tree in depth-first YAML order; agents of an :class:`AgentGroup` kind become
+  members of batched groups (:mod:`framework.grouping`: which agents share a group, its name,
+  its member rows);
 * value storage: kind defaults + YAML declarations; aggregated sensors take shape and dtype from
   their source (``*.x`` stacks over the children that have ``x``); per-child actuators get one
   row per child;
@@ -31,10 +27,10 @@ from typing import TYPE_CHECKING, Any
 
 from framework import registry
 from framework.actuators import make_port
-from framework.agent import Agent, AgentGroup, Member
+from framework.agent import Agent, AgentGroup
 from framework.errors import ConfigError, Issue, KeyPath
+from framework.grouping import Grouping
 from framework.layer import Layer
-from framework.scheduler import exact_period
 from framework.schema import AgentDecl
 from framework.sensors import AggregatedSensor, SharedWindow
 from framework.validate import toposort
@@ -63,7 +59,7 @@ class Node:
     post_act: list[Callable[[], None]] = field(default_factory=list)  # config copies to groups
 
 
-class Builder(Wiring):
+class Builder(Grouping, Wiring):
     def __init__(self, comp: Composition, runtime: Runtime):
         self.comp, self.rt = comp, runtime
         self.smap = comp.source
@@ -127,105 +123,7 @@ class Builder(Wiring):
         for cname, c in decl.children.items():
             self._collect(cname, c, (*path, "children", cname), node, depth + 1)
 
-    def _make_agents(self) -> None:
-        members: dict[tuple[str, Any, int], list[Node]] = {}
-        for node in self.nodes:
-            d = node.decl
-            cls = registry.AGENT_KINDS.get(d.kind)
-            period = exact_period(d.rate_hz, d.period_s)
-            if issubclass(cls, AgentGroup):
-                members.setdefault((d.kind, period, node.depth), []).append(node)
-                continue
-            agent = cls()
-            self._init_agent(agent, node, cls, period)
-        # groups: one instance per (kind, period, depth); leaf-only buckets of one kind and
-        # period merge into one (depth -1 in the key), rows again in depth-first YAML order
-        order = {id(n): i for i, n in enumerate(self.nodes)}
-        merged: dict[tuple[str, Any, int], list[Node]] = {}
-        for (kind, period, depth), nodes in members.items():
-            leaf = all(not n.children for n in nodes)
-            merged.setdefault((kind, period, -1 if leaf else depth), []).extend(nodes)
-        for nodes in merged.values():
-            nodes.sort(key=lambda n: order[id(n)])
-        members = merged
-        names_per_kind: dict[str, int] = {}
-        for key in members:
-            names_per_kind[key[0]] = names_per_kind.get(key[0], 0) + 1
-        for key, nodes in members.items():
-            kind, period, depth = key
-            cls = registry.AGENT_KINDS.get(kind)
-            group = cls()
-            first = nodes[0]
-            for other in nodes[1:]:
-                for part in ("sensors", "actuators", "behaviors"):
-                    if getattr(other.decl, part) != getattr(first.decl, part):
-                        self.fail(
-                            (*other.path, part),
-                            f"the same {part} as {first.name!r} (members of "
-                            f"one batched {kind!r} group share one layer)",
-                            "different ones",
-                        )
-                if other.decl.sensors and any(s.aggregate for s in other.decl.sensors.values()):
-                    self.fail(
-                        (*other.path, "sensors"),
-                        "no aggregated sensors in a batched group",
-                        "an aggregate",
-                    )
-            group.name = (
-                f"{kind}_group"
-                if names_per_kind[kind] == 1
-                else f"{kind}_group_{float(1 / period):g}hz"
-                + (f"_d{depth}" if depth >= 0 else "")
-            )
-            group.parent = None
-            group.children = []
-            group.period_s = period
-            group.dt = float(period)
-            group.t = 0.0
-            group.depth = min(n.depth for n in nodes)
-            group.runtime = self.rt
-            group.backend = self.rt.backend
-            group.frame = self.rt.backend.frame
-            group.n = len(nodes)
-            group.member_names = tuple(n.name for n in nodes)
-            group.member_params = [self._params(cls, n) for n in nodes]
-            group.params = None
-            group.members = []
-            self.groups[key] = group
-            for i, n in enumerate(nodes):
-                m = Member(group, i)
-                m.name = n.name
-                m.params = group.member_params[i]
-                m.period_s, m.dt, m.depth = period, float(period), n.depth
-                m.runtime, m.backend, m.frame = self.rt, self.rt.backend, self.rt.backend.frame
-                m.children = []
-                group.members.append(m)
-                n.agent = m
-        for node in self.nodes:
-            a = node.agent
-            a.parent = node.parent.agent if node.parent else None  # type: ignore[union-attr]
-            a.children = [c.agent for c in node.children]  # type: ignore[misc]
-
-    def _params(self, cls: type[Agent], node: Node) -> Any:
-        return cls.Params.model_validate(node.decl.params)
-
-    def _init_agent(self, agent: Agent, node: Node, cls: type[Agent], period: Any) -> None:
-        agent.name = node.name
-        agent.params = self._params(cls, node)
-        agent.period_s = period
-        agent.dt = float(period)
-        agent.t = 0.0
-        agent.depth = node.depth
-        agent.runtime = self.rt
-        agent.backend = self.rt.backend
-        agent.frame = self.rt.backend.frame
-        node.agent = agent
-
     # ------------------------------------------------------------------ values
-    def _group_of(self, node: Node) -> AgentGroup | None:
-        a = node.agent
-        return a.group if isinstance(a, Member) else None
-
     def _values(self, node: Node) -> None:
         """Allocate a node's sensors/actuators (children already done)."""
         cls = registry.AGENT_KINDS.get(node.decl.kind)

@@ -128,7 +128,7 @@ def test_jupp_check_reports_ok_and_errors(tmp_path, capsys):
 
 def test_bench_hierarchy_builds_and_runs():
     """The benchmark's hierarchy is Jupp-shaped and runs (the speed itself is the bench's job)."""
-    from benchmarks.framework import JOINTS, build
+    from benchmarks.framework_hierarchy import JOINTS, build
     from framework.runtime import tick_counts
 
     rt = build()
@@ -160,7 +160,7 @@ def test_steady_state_ticks_do_not_accumulate_memory():
     import gc
     import tracemalloc
 
-    from benchmarks.framework import build
+    from benchmarks.framework_hierarchy import build
 
     rt = build()
     rt.run(0.5)
