@@ -69,7 +69,7 @@ class FunctionSensor:
             def update() -> None:
                 out = compute()
                 if check:
-                    total = _sum(out, None) if isinstance(out, np.ndarray) else out
+                    total = float(_sum(out, None)) if isinstance(out, np.ndarray) else out
                     if total - total != 0.0:
                         self._nonfinite(out)
                         return

@@ -280,7 +280,7 @@ class AggregatedSensor:
     def _store_a(self, v: Any) -> None:
         cur = self.cur
         if cur.dtype.kind == "f":  # type: ignore[union-attr]
-            total = _sum(v, None) if isinstance(v, np.ndarray) else v
+            total = float(_sum(v, None)) if isinstance(v, np.ndarray) else v  # inf-inf: no warning
             if total - total != 0.0:
                 self._nonfinite(v)
                 return
@@ -344,6 +344,6 @@ class SharedWindow:
                 else:
                     self.result[...] = self.acc
                 self.n = 0
-                total = _sum(self.result, None)
+                total = float(_sum(self.result, None))
                 self.finite = total - total == 0.0  # False for NaN and inf
         return self.valid

@@ -438,3 +438,28 @@ def test_registered_checks_run_in_check_build_and_collect_issues(tmp_path):
     finally:
         registry.CHECKS.remove(returns_issues)
         registry.CHECKS.remove(raises)
+
+
+def test_params_may_opt_in_to_inf(tmp_path):
+    from framework import Behavior, BehaviorParams, register_behavior
+
+    class Open(BehaviorParams):
+        model_config = ConfigDict(extra="forbid", allow_inf_nan=True)
+        reach_m: float = 1.0
+
+    @register_behavior("t_open_h1")
+    class OpenB(Behavior):
+        Params = Open
+
+    try:
+        c = write(tmp_path, "c.yaml", """
+            agents:
+              r:
+                kind: t_node
+                period_s: 0.01
+                behaviors: {b: {type: t_open_h1, params: {reach_m: .inf}}}
+        """)
+        rt = runtime(load_composition(c, entry_points=False))
+        assert rt.layers[0].behaviors[0].params.reach_m == float("inf")
+    finally:
+        registry.BEHAVIORS.remove("t_open_h1")
