@@ -76,6 +76,16 @@ def _bus(group: AgentGroup) -> _JointBus:
     return bus
 
 
+def _decl_paths(agents, path=("agents",)) -> dict[str, tuple]:
+    """Agent name -> key path of its YAML declaration (names are unique in the tree)."""
+    out: dict[str, tuple] = {}
+    for name, decl in agents.items():
+        p = (*path, name)
+        out[name] = p
+        out.update(_decl_paths(decl.children, (*p, "children")))
+    return out
+
+
 class JointParams(AgentParams):
     """Per joint: the backend joint it drives, optional overrides of the limits."""
 
@@ -106,13 +116,30 @@ class Joints(AgentGroup):
     }
     config_spec: ClassVar[dict] = {JOINT_TARGET: ValueSpec(unit="rad")}
 
+    def _check_joint_names(self, names) -> None:
+        """A ``joint:`` the backend lacks is a composition error: file, line, closest name.
+
+        (sim's composition check reports it at load already; this covers other backends.)"""
+        from framework.errors import ConfigError, closest
+
+        bad = [(m, p.joint) for m, p in zip(self.members, self.member_params, strict=True)
+               if p.joint not in names]
+        if not bad:
+            return
+        comp = self.runtime.composition
+        paths = _decl_paths(comp.agents)
+        listing = ", ".join(names)
+        raise ConfigError([
+            comp.source.issue((*paths.get(m.name, ("agents",)), "params", "joint"),
+                              f"a joint of the backend ({listing})" if closest(j, names) is None
+                              else "a joint of the backend", repr(j),
+                              suggestion=closest(j, names))
+            for m, j in bad])
+
     def setup(self) -> None:
         """Once before t = 0: backend indices, limits, parent timing, initial output."""
         names = self.backend.joint_names
-        missing = [p.joint for p in self.member_params if p.joint not in names]
-        if missing:
-            raise ValueError(f"joint agents name joints the robot does not have: {missing}; "
-                             f"the robot's joints are {list(names)}")
+        self._check_joint_names(names)
         n = self.n
         self.idx = np.array([names.index(p.joint) for p in self.member_params], np.int64)
         lim = getattr(self.backend, "joint_limits", None)

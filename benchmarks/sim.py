@@ -25,11 +25,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
+
+from framework.errors import ConfigError
+from sim.cli import positive_seconds
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -122,14 +126,30 @@ def measure(robot: str, duration_s: float, repeat: int) -> dict:
     }
 
 
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, found {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, found {v}")
+    return v
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench sim", description=__doc__.split("\n\n")[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
-    ap.add_argument("--duration", type=float, default=10.0, help="simulated seconds per run")
-    ap.add_argument("--repeat", type=int, default=3, help="runs per row, best is reported")
+    ap.add_argument("--duration", type=positive_seconds, default=10.0,
+                    help="simulated seconds per run (> 0)")
+    ap.add_argument("--repeat", type=_positive_int, default=3,
+                    help="runs per row, best is reported (>= 1)")
     ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"))
     args = ap.parse_args(argv)
-    res = measure(args.robot, args.duration, args.repeat)
+    try:
+        res = measure(args.robot, args.duration, args.repeat)
+    except ConfigError as exc:
+        print(f"jupp bench sim: {args.robot} is invalid:\n{exc}", file=sys.stderr)
+        return 1
     if args.json:
         print(json.dumps(res, indent=2))
         return 0

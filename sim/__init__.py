@@ -1,8 +1,9 @@
 """The simulated robot and world: MuJoCo model from robot files, servo and sensor models, field.
 
 Importing ``sim`` (the framework does, through the ``jupp.plugins`` entry point) only registers
-the schemas of the sections this package owns, ``robot``, ``world`` and ``run.physics``, so that
-``jupp check`` validates robot files without loading MuJoCo. The simulator itself is imported
+the schemas of the sections this package owns, ``robot``, ``world`` and ``run.physics``, and
+the cross-section check :func:`sim.check.check_composition`, so that ``jupp check`` validates
+robot files without loading MuJoCo. The simulator itself is imported
 on first use: :func:`sim.loader.load_sim` builds a :class:`sim.backend.MujocoWorld` and one
 :class:`sim.backend.MujocoBackend` per robot from a composition file.
 """
@@ -11,7 +12,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from framework.registry import SECTIONS, register_section
+from framework.registry import SECTIONS, register_check, register_section
+from sim.check import check_composition
 from sim.schema import RobotSection
 from sim.world_schema import PhysicsSection, WorldSection
 
@@ -19,6 +21,8 @@ _SECTIONS = (("robot", RobotSection), ("world", WorldSection), ("run.physics", P
 for _name, _model in _SECTIONS:
     if _name not in SECTIONS:
         register_section(_name, _model)
+# cross-section validation (robot instances, rates, joint names): `jupp check` = `jupp run`
+register_check(check_composition)
 
 __all__ = ["MujocoBackend", "MujocoWorld", "load_sim"]
 

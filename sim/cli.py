@@ -6,7 +6,8 @@ lowest base height, whether and when it fell, where it ended up, the mean foot f
 number of warning events (servo saturation, tracking errors). By default every robot runs the
 agent hierarchy of its file (:class:`sim.session.Session`); ``--no-agents`` holds the stand pose
 with the servos alone. ``--viewer`` opens MuJoCo's interactive viewer and paces the run in real
-time; without a display (no ``DISPLAY``/``WAYLAND_DISPLAY``) it says so and exits with status 2.
+time; without a display (no ``DISPLAY``/``WAYLAND_DISPLAY``, or one that no server answers:
+GLFW is tried in a child process first) it says so and exits with status 2.
 """
 
 from __future__ import annotations
@@ -27,6 +28,62 @@ def _has_display() -> bool:
     )
 
 
+# GLFW (MuJoCo's viewer) initialised in a child process: a display variable may name a display
+# that no server answers (ssh without X forwarding, WSL, a stale DISPLAY), and in-process the
+# viewer then ends the program with "ERROR: could not initialize GLFW" and nothing else.
+_PROBE = ("import sys, warnings\nwarnings.simplefilter('ignore')\nimport glfw\n"
+          "ok = glfw.init()\nerr = glfw.get_error()[1]\n"
+          "sys.stderr.write(err.decode(errors='replace') if err else '')\n"
+          "sys.exit(0 if ok else 1)\n")
+
+
+def viewer_problem(timeout_s: float = 20.0) -> str | None:
+    """Why MuJoCo's viewer cannot open here (None: it can): no display variable, or a display
+    that does not answer (GLFW cannot initialise)."""
+    import subprocess
+
+    if not _has_display():
+        return ("--viewer needs a display, and this machine has none (DISPLAY and "
+                "WAYLAND_DISPLAY are unset)")
+    shown = os.environ.get("WAYLAND_DISPLAY") or os.environ.get("DISPLAY") or "the desktop"
+    try:
+        res = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
+                             timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return f"--viewer: the display {shown!r} did not answer within {timeout_s:g} s"
+    if res.returncode == 0:
+        return None
+    why = res.stderr.strip().splitlines()[-1:] or ["GLFW could not initialise"]
+    return (f"--viewer: the display {shown!r} is set but cannot be opened ({why[0]}); is an "
+            "X/Wayland server running and reachable (ssh -X, WSLg)?")
+
+
+NO_VIEWER_HINT = ("Run without --viewer for a headless run, or record with `jupp run ... --rrd "
+                  "FILE` and open it in Rerun elsewhere.")
+
+
+def positive_seconds(text: str) -> float:
+    """argparse type: a finite duration > 0 s."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds, e.g. 10, found {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"expected a finite duration > 0 s, found {text}")
+    return v
+
+
+def seed_arg(text: str) -> int:
+    """argparse type: a non-negative integer seed (numpy seeds take no sign)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {v}")
+    return v
+
+
 def summary(session, wall_s: float, duration_s: float) -> dict:
     """The figures ``jupp sim`` prints, as a JSON-able dict."""
     world = session.world
@@ -39,7 +96,6 @@ def summary(session, wall_s: float, duration_s: float) -> dict:
         "robots": [],
     }
     for st in session.stats:
-        n = max(st.samples, 1)
         out["robots"].append({
             "name": st.name,
             "max_tilt_deg": round(st.max_tilt_deg, 3),
@@ -48,7 +104,7 @@ def summary(session, wall_s: float, duration_s: float) -> dict:
             "start_xy_m": [round(float(v), 4) for v in st.start_xy],
             "end_xy_m": [round(float(v), 4) for v in st.end_xy],
             "end_yaw_deg": round(math.degrees(st.end_yaw_rad), 2),
-            "mean_foot_force_n": [round(float(v) / n, 2) for v in st.mean_foot_force_n],
+            "mean_foot_force_n": [round(float(v), 2) for v in st.mean_foot_force_n],
             "warnings": st.warnings,
         })
     b = session.sim.built
@@ -89,19 +145,19 @@ def _run_viewer(session, duration_s: float) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp sim", description=__doc__.split("\n\n")[0])
     ap.add_argument("robot", help="robot file or composition (e.g. robots/jupp.yaml)")
-    ap.add_argument("--duration", type=float, default=None,
+    ap.add_argument("--duration", type=positive_seconds, default=None,
                     help="simulated seconds (default run.duration_s)")
-    ap.add_argument("--seed", type=int, default=None, help="random seed (default run.seed)")
+    ap.add_argument("--seed", type=seed_arg, default=None, help="random seed (default run.seed)")
     ap.add_argument("--no-agents", action="store_true",
                     help="servos hold the stand pose, no agents")
     ap.add_argument("--viewer", action="store_true", help="open MuJoCo's interactive viewer")
     ap.add_argument("--json", action="store_true", help="print the summary as JSON")
     args = ap.parse_args(argv)
-    if args.viewer and not _has_display():
-        print("jupp sim: --viewer needs a display, and this machine has none (DISPLAY and "
-              "WAYLAND_DISPLAY are unset). Run without --viewer for a headless run, or record "
-              "with `jupp run ... --rrd FILE` and open it in Rerun elsewhere.", file=sys.stderr)
-        return 2
+    if args.viewer:
+        problem = viewer_problem()
+        if problem is not None:
+            print(f"jupp sim: {problem}. {NO_VIEWER_HINT}", file=sys.stderr)
+            return 2
     from sim.session import Session
 
     try:

@@ -11,9 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from framework.build import run_checks
 from framework.composition import Composition, load_composition
-from framework.errors import ConfigError
+from framework.errors import ConfigError, Issue
 from sim.backend import MujocoBackend, MujocoWorld
+from sim.check import instances
 from sim.model import BuiltWorld, ModelError, build_world
 from sim.schema import RobotSection
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
@@ -38,60 +40,29 @@ class Sim:
 
 
 def robot_instances(comp: Composition) -> list[tuple[RobotSection, RobotInstance]]:
-    """The (robot section, instance) pairs of a composition's world."""
-    world: WorldSection = comp.section("world") or WorldSection()
-    own: RobotSection | None = comp.section("robot")
-    instances = world.robots or (
-        [RobotInstance(name=own.name)] if own is not None else []
-    )
-    out = []
-    cache: dict[Path, RobotSection] = {}
-    for i, inst in enumerate(instances):
-        if inst.file is None:
-            if own is None:
-                raise ConfigError([comp.source.issue(
-                    ("world", "robots", i, "file"),
-                    "a robot file (this composition has no robot: section)", "nothing")])
-            out.append((own, inst))
-            continue
-        path = (Path(comp.path).parent / inst.file).resolve()
-        if path not in cache:
-            if not path.exists():
-                raise ConfigError([comp.source.issue(
-                    ("world", "robots", i, "file"), "an existing robot file", str(path))])
-            other = load_composition(path)
-            sec = other.section("robot")
-            if sec is None:
-                raise ConfigError([comp.source.issue(
-                    ("world", "robots", i, "file"), "a file with a robot: section", str(path))])
-            cache[path] = sec
-        out.append((cache[path], inst))
-    return out
-
-
-def _check_rates(comp: Composition, robots, physics: PhysicsSection) -> None:
-    """Every servo's control period must be whole physics steps (the servo loop is discrete)."""
-    issues = []
-    seen = set()
-    for section, _inst in robots:
-        for name, st in section.servo_types.items():
-            steps = physics.rate / st.control_rate
-            if (id(section), name) in seen or (abs(steps - round(steps)) < 1e-9 and steps >= 1):
-                continue
-            seen.add((id(section), name))
-            issues.append(comp.source.issue(
-                ("robot", "servo_types", name, "control_rate"),
-                f"a control rate that divides run.physics.rate ({physics.rate:g} Hz) into whole "
-                "physics steps", f"{st.control_rate:g} Hz"))
+    """The (robot section, instance) pairs of a composition's world (ConfigError if invalid)."""
+    issues: list[Issue] = []
+    out = instances(comp, issues)
     if issues:
         raise ConfigError(issues)
+    return [(r.section, r.inst) for r in out]
 
 
 def build_from_composition(comp: Composition) -> BuiltWorld:
+    """Validate across sections (:mod:`sim.check`) and compile the world; ConfigError if the
+    composition is invalid or has no robot."""
+    run_checks(comp)  # every registered composition check, sim.check's among them
+    issues: list[Issue] = []
+    if not instances(comp, issues):
+        issues.append(comp.source.issue(
+            (), "a robot: section (a robot file, or a composition extending one, e.g. "
+            "`extends: ../robots/jupp.yaml`) or world.robots entries with robot files",
+            "no robot" if comp.data else "an empty file"))
+    if issues:
+        raise ConfigError(issues)
     world: WorldSection = comp.section("world") or WorldSection()
     physics: PhysicsSection = comp.section("run.physics") or PhysicsSection()
     robots = robot_instances(comp)
-    _check_rates(comp, robots, physics)
     try:
         return build_world(robots, world, physics)
     except ModelError as exc:
@@ -100,7 +71,13 @@ def build_from_composition(comp: Composition) -> BuiltWorld:
 
 
 def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = True) -> Sim:
-    """Load, validate and build: the world at t = 0 and a backend per robot."""
+    """Load, validate and build: the world at t = 0 and a backend per robot.
+
+    ``seed`` (None: ``run.seed``) must be >= 0; a negative one is reported as a command-line
+    problem, since the composition's own seed is checked with the file."""
+    if seed is not None and seed < 0:
+        raise ConfigError([Issue(("--seed",), "a non-negative integer (numpy seeds take no "
+                                 "sign)", str(seed), file="command line")])
     comp = load_composition(path)
     built = build_from_composition(comp)
     world = MujocoWorld(built, seed=comp.run.seed if seed is None else seed)

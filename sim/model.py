@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from sim.schema import HUMANOID_JOINTS, RobotSection, expand_mirrors
+from sim.schema import RobotSection, expand_mirrors, joint_order
 from sim.world import add_world
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
 
@@ -70,14 +70,6 @@ class RobotLayout:
     camera_site_id: int = 0
     mass_kg: float = 0.0
     height_m: float = 0.0
-
-
-def joint_order(section: RobotSection) -> tuple[str, ...]:
-    """The robot's joint order: the humanoid canonical order, else the file's order."""
-    _, joints = expand_mirrors(section)
-    if section.kind == "humanoid":
-        return HUMANOID_JOINTS + tuple(j for j in joints if j not in HUMANOID_JOINTS)
-    return tuple(joints)
 
 
 def _zero_pose_extent(section: RobotSection) -> tuple[float, float, float]:

@@ -26,18 +26,21 @@ Design choices:
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     ValidationError,
+    WithJsonSchema,
     model_validator,
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from sim.units import quantity_type, vector_type
+from sim.units import UnitError, parse_vector, quantity_type, vector_type
 
 Length = quantity_type("length")
 Mass = quantity_type("mass")
@@ -51,13 +54,44 @@ Inertia = quantity_type("inertia")
 Ratio = quantity_type("ratio")
 Vec3Length = vector_type("length", 3)
 SizeLength = vector_type("length")
-RangeAngle = vector_type("angle", 2)
-Fov = vector_type("angle", 2)
 Vec3AngVel = vector_type("angular_velocity", 3)
 
 
+def _angle_pair(check, expected: str):
+    """Two angles with one unit, checked on the values as written: the error then names the key
+    itself (``...left_knee.range``) and shows the text the user wrote, in the user's unit."""
+    schema = vector_type("angle", 2).__metadata__[-1]  # the WithJsonSchema of a 2-vector
+
+    def parse(raw: object) -> list[float]:
+        values = parse_vector(raw, "angle", 2)
+        if not check(*values):
+            raise UnitError(expected)
+        return values
+
+    return Annotated[list[float], BeforeValidator(parse), schema]
+
+
+RangeAngle = _angle_pair(lambda lo, hi: lo < hi, "a range 'min max' with min < max")
+# a pinhole camera sees less than a half space along each axis
+Fov = _angle_pair(lambda h, v: 0 < h < math.pi and 0 < v < math.pi,
+                  "a field of view 'horizontal vertical', each angle in (0, 180) deg")
+
+
+def _nonzero_axis(axis: list[float]) -> list[float]:
+    if math.sqrt(sum(a * a for a in axis)) < 1e-9:
+        raise ValueError("a non-zero rotation axis [x, y, z]")
+    return axis
+
+
+Axis = Annotated[list[float], Field(min_length=3, max_length=3), AfterValidator(_nonzero_axis),
+                 WithJsonSchema({"type": "array", "items": {"type": "number"}, "minItems": 3,
+                                 "maxItems": 3, "description": "rotation axis, non-zero"})]
+Color = Annotated[list[Annotated[float, Field(ge=0, le=1)]], Field(min_length=4, max_length=4)]
+
+
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=False)
+    # NaN/inf in a robot file is always a mistake (YAML .nan/.inf, a copied overflow)
+    model_config = ConfigDict(extra="forbid", frozen=False, allow_inf_nan=False)
 
 
 class ServoType(Strict):
@@ -85,7 +119,7 @@ class Segment(Strict):
     size: SizeLength
     geom_pos: Vec3Length = Field(default_factory=lambda: [0.0, 0.0, 0.0])
     mass: Mass = Field(gt=0)
-    color: list[float] = Field(default_factory=lambda: [0.6, 0.6, 0.65, 1.0])
+    color: Color = Field(default_factory=lambda: [0.6, 0.6, 0.65, 1.0])
     mirror: bool = False
 
     @model_validator(mode="after")
@@ -99,8 +133,6 @@ class Segment(Strict):
             )
         if any(s <= 0 for s in self.size):
             raise ValueError(f"shape sizes must be positive, found {self.size}")
-        if len(self.color) != 4:
-            raise ValueError(f"color needs 4 values (r g b a), found {len(self.color)}")
         return self
 
 
@@ -108,21 +140,10 @@ class JointSpec(Strict):
     """A hinge between ``segment`` and its parent, at the segment's origin, driven by a servo."""
 
     segment: str
-    axis: list[float] = Field(min_length=3, max_length=3)
+    axis: Axis
     range: RangeAngle
     servo: str
     mirror: bool = False
-
-    @model_validator(mode="after")
-    def _check(self) -> JointSpec:
-        lo, hi = self.range
-        if not lo < hi:
-            raise ValueError(
-                f"range must be 'min max' with min < max, found {lo:.4g} >= {hi:.4g} rad"
-            )
-        if math.sqrt(sum(a * a for a in self.axis)) < 1e-9:
-            raise ValueError("axis must be a non-zero vector")
-        return self
 
 
 class NoisySensor(Strict):
@@ -196,7 +217,7 @@ class RobotSection(Strict):
     joints: dict[str, JointSpec] = Field(min_length=1)
     sensors: Sensors
     stand_pose: dict[str, Angle] = Field(default_factory=dict)
-    color: list[float] = Field(default_factory=lambda: [0.25, 0.25, 0.3, 1.0])
+    color: Color = Field(default_factory=lambda: [0.25, 0.25, 0.3, 1.0])
 
     @model_validator(mode="after")
     def _semantics(self) -> RobotSection:
@@ -254,6 +275,14 @@ def expand_mirrors(section: RobotSection) -> tuple[dict[str, Segment], dict[str,
     return segs, joints
 
 
+def joint_order(section: RobotSection) -> tuple[str, ...]:
+    """The robot's joint order: the humanoid canonical order, else the file's order."""
+    _, joints = expand_mirrors(section)
+    if section.kind == "humanoid":
+        return HUMANOID_JOINTS + tuple(j for j in joints if j not in HUMANOID_JOINTS)
+    return tuple(joints)
+
+
 Problem = tuple[tuple[str | int, ...], str, object]
 
 
@@ -273,41 +302,57 @@ def semantic_issues(section: RobotSection) -> list[Problem]:
                 out.append(((table, name, "mirror"),
                             "mirror: true only on a name starting 'left_'", name))
     segs, joints = expand_mirrors(section)
+    twins: list[tuple[Problem, str]] = []  # problems of generated right_* twins, with the name
+
+    def add(table: str, name: str, key: str, expected: str, found: str) -> None:
+        path = (*_origin(section, table, name), key)
+        items = section.segments if table == "segments" else section.joints
+        if name in items:
+            out.append((path, expected, found))
+        else:
+            twins.append(((path, expected, found), name))
+
+    cycles = _cycles(segs)
     roots = [n for n, s in segs.items() if s.parent is None]
-    if len(roots) != 1:
-        out.append((("segments",), "exactly one root segment (parent: null)", f"roots {roots}"))
+    if len(roots) > 1 or (not roots and not cycles):  # no root at all: the cycle says why
+        out.append((("segments",), "exactly one root segment (parent: null)",
+                    f"roots {roots}" if roots else "none"))
     for name, s in segs.items():
         if s.parent is not None and s.parent not in segs:
-            out.append(((*_origin(section, "segments", name), "parent"),
-                        "the name of a segment in robot.segments" + hint(s.parent, segs), s.parent))
-    for name in segs:  # cycles: walk up from every segment
-        seen = {name}
-        p = segs[name].parent
-        while p is not None and p in segs:
-            if p in seen:
-                out.append((("segments", name, "parent"), "a parent chain that ends at the root",
-                            f"a cycle through {name!r}"))
-                break
-            seen.add(p)
-            p = segs[p].parent
+            add("segments", name, "parent",
+                "the name of a segment in robot.segments" + hint(s.parent, segs), s.parent)
+    for cycle in cycles:  # one problem per cycle, at its first member in file order
+        add("segments", cycle[0], "parent", "a parent chain that ends at the root segment "
+            "(this one loops: " + " -> ".join((*cycle, cycle[0])) + ")",
+            f"{segs[cycle[0]].parent!r}, a cycle of {len(cycle)} segment(s)")
     moved: dict[str, str] = {}
     for name, j in joints.items():
-        path = _origin(section, "joints", name)
         if j.segment not in segs:
-            out.append(((*path, "segment"), "the segment the joint moves, a name in "
-                        "robot.segments" + hint(j.segment, segs), j.segment))
+            add("joints", name, "segment",
+                "the segment the joint moves, a name in robot.segments" + hint(j.segment, segs),
+                j.segment)
         elif segs[j.segment].parent is None:
-            out.append(((*path, "segment"), "a segment with a parent (the root cannot carry a "
-                        "joint)", j.segment))
+            add("joints", name, "segment",
+                "a segment with a parent (the root cannot carry a joint)", j.segment)
         elif j.segment in moved:
-            out.append(((*path, "segment"), f"a segment no other joint moves (joint "
-                        f"{moved[j.segment]!r} already moves it)", j.segment))
+            add("joints", name, "segment",
+                f"a segment no other joint moves (joint {moved[j.segment]!r} already moves it)",
+                j.segment)
         else:
             moved[j.segment] = name
         if j.servo not in section.servo_types:
             known = ", ".join(sorted(section.servo_types))
-            out.append(((*path, "servo"), f"a servo type of robot.servo_types ({known})"
-                        + hint(j.servo, section.servo_types), j.servo))
+            add("joints", name, "servo", f"a servo type of robot.servo_types ({known})"
+                + hint(j.servo, section.servo_types), j.servo)
+    # A twin repeats its left original's mistake (left_shin -> right_shin): that problem is
+    # already reported at the same key. A twin's own problem (its mirrored name is missing) is
+    # reported, saying which twin it is, since the user never wrote that name.
+    reported = {p[0] for p in out}
+    for (path, expected, found), name in twins:
+        if path not in reported:
+            reported.add(path)
+            out.append((path, f"(for {name!r}, the mirrored twin of {path[1]!r}) {expected}",
+                        found))
     if section.kind == "humanoid":
         missing = [n for n in HUMANOID_JOINTS if n not in joints]
         if missing:
@@ -320,7 +365,8 @@ def semantic_issues(section: RobotSection) -> list[Problem]:
             lo, hi = joints[jname].range
             if not lo <= q <= hi:
                 out.append((("stand_pose", jname), f"an angle inside the joint range "
-                            f"[{lo:.3f}, {hi:.3f}] rad", f"{q:.3f} rad"))
+                            f"[{math.degrees(lo):.4g}, {math.degrees(hi):.4g}] deg",
+                            f"{math.degrees(q):.4g} deg"))
     for key in ("accelerometer", "gyro", "compass", "camera"):
         seg = getattr(section.sensors, key).segment
         if seg not in segs:
@@ -331,6 +377,30 @@ def semantic_issues(section: RobotSection) -> list[Problem]:
         out.append((("mass",), f"the sum of the segment masses ({total:.3f} kg) within 2 %",
                     f"{section.mass:.3f} kg"))
     return out
+
+
+def _cycles(segs: dict[str, Segment]) -> list[tuple[str, ...]]:
+    """Each distinct cycle of the parent relation once, members in parent order, starting at the
+    member that comes first in ``segs`` (file order). Segments that merely hang below a cycle
+    are not cycles themselves."""
+    order = {n: i for i, n in enumerate(segs)}
+    found: dict[frozenset[str], tuple[str, ...]] = {}
+    for name in segs:
+        chain: list[str] = []
+        at: dict[str, int] = {}
+        p: str | None = name
+        while p is not None and p in segs and p not in at:
+            at[p] = len(chain)
+            chain.append(p)
+            p = segs[p].parent
+        if p is None or p not in at:
+            continue
+        cyc = chain[at[p]:]
+        key = frozenset(cyc)
+        if key not in found:
+            k = min(range(len(cyc)), key=lambda i: order[cyc[i]])
+            found[key] = tuple(cyc[k:] + cyc[:k])
+    return list(found.values())
 
 
 def _origin(section: RobotSection, table: str, name: str) -> tuple[str, str]:

@@ -40,9 +40,14 @@ class RobotStats:
     start_xy: np.ndarray = field(default_factory=lambda: np.zeros(2))
     end_xy: np.ndarray = field(default_factory=lambda: np.zeros(2))
     end_yaw_rad: float = 0.0
-    mean_foot_force_n: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    foot_force_sum_n: np.ndarray = field(default_factory=lambda: np.zeros(2))  # over samples
     samples: int = 0
     warnings: int = 0
+
+    @property
+    def mean_foot_force_n(self) -> np.ndarray:
+        """Mean normal force on the [left, right] foot over the samples (N)."""
+        return self.foot_force_sum_n / max(self.samples, 1)
 
 
 def tilt_rad(quat_wxyz: np.ndarray) -> float:
@@ -137,7 +142,7 @@ class Session:
             st.min_height_m = min(st.min_height_m, h)
             if st.fallen_at_s is None and (tilt > 60.0 or h < 0.5 * self._h0[i]):
                 st.fallen_at_s = t
-            st.mean_foot_force_n += tr["foot_force"]
+            st.foot_force_sum_n += tr["foot_force"]
             st.samples += 1
 
     def _finish(self) -> None:

@@ -114,7 +114,10 @@ def parse_vector(raw: object, dimension: str, length: int | None = None) -> list
         raise UnitError(f"{_describe(dimension)}{hint}")
     if length is not None and len(numbers) != length:
         raise UnitError(f"{length} numbers then a unit ({dimension}); this has {len(numbers)}")
-    return [_convert(v, dimension, unit) for v in numbers]
+    out = [_convert(v, dimension, unit) for v in numbers]
+    if not all(math.isfinite(v) for v in out):  # "1e999 m" parses as inf
+        raise UnitError(f"finite numbers: {_describe(dimension)}")
+    return out
 
 
 def _json_schema(dimension: str, length: int | None) -> dict[str, object]:

@@ -9,9 +9,10 @@ this composition), a pose on the field and a posture to start in.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from sim.units import quantity_type, vector_type
 
@@ -21,10 +22,12 @@ Angle = quantity_type("angle")
 Time = quantity_type("time")
 Freq = quantity_type("frequency")
 Vec2Length = vector_type("length", 2)
+Color = Annotated[list[Annotated[float, Field(ge=0, le=1)]], Field(min_length=4, max_length=4)]
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # NaN/inf is always a mistake here (YAML .nan/.inf)
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class Carpet(Strict):
@@ -33,7 +36,7 @@ class Carpet(Strict):
     friction: float = Field(default=1.0, gt=0)
     contact_time_constant: Time = Field(default=0.02, gt=0)
     contact_damping_ratio: float = Field(default=1.0, gt=0)
-    color: list[float] = Field(default_factory=lambda: [0.1, 0.45, 0.15, 1.0])
+    color: Color = Field(default_factory=lambda: [0.1, 0.45, 0.15, 1.0])
 
 
 class FieldSpec(Strict):
@@ -52,7 +55,7 @@ class GoalSpec(Strict):
     depth: Length = Field(default=0.5, gt=0)
     post_diameter: Length = Field(default=0.1, gt=0)
     wall_height: Length = Field(default=0.4, gt=0)
-    colors: dict[Literal["yellow", "blue"], list[float]] = Field(
+    colors: dict[Literal["yellow", "blue"], Color] = Field(
         default_factory=lambda: {"yellow": [0.95, 0.85, 0.1, 1.0], "blue": [0.1, 0.3, 0.9, 1.0]}
     )
 
@@ -63,7 +66,7 @@ class BallSpec(Strict):
     pos: Vec2Length = Field(default_factory=lambda: [0.5, 0.0])
     rolling_friction: Length = Field(default=0.0015, ge=0)
     sliding_friction: float = Field(default=0.8, gt=0)
-    color: list[float] = Field(default_factory=lambda: [1.0, 0.45, 0.0, 1.0])
+    color: Color = Field(default_factory=lambda: [1.0, 0.45, 0.0, 1.0])
 
 
 class RobotInstance(Strict):
@@ -75,15 +78,43 @@ class RobotInstance(Strict):
     # welded to the world ``lift`` above its standing height (a test stand: servo step
     # responses without the robot falling over)
     fixed: bool = False
-    lift: Length = 0.3
+    lift: Length = Field(default=0.3, ge=0)
 
 
 class WorldSection(Strict):
+    """The world. It holds a ball only where ``ball:`` is written (``ball: {}`` = the standard
+    tennis ball): absent, ``null`` and ``!delete`` (removing an inherited ball) all mean no ball.
+    Absent means none, not a default ball, so that ``!delete`` -- which removes the key -- does
+    what it says instead of silently bringing the default back."""
+
     field: FieldSpec = Field(default_factory=FieldSpec)
     goals: GoalSpec = Field(default_factory=GoalSpec)
-    ball: BallSpec | None = Field(default_factory=BallSpec)
+    ball: BallSpec | None = None
     robots: list[RobotInstance] = Field(default_factory=list)
     magnetic_north: Angle = 0.0
+
+    @model_validator(mode="after")
+    def _on_the_carpet(self) -> WorldSection:
+        """Robots and ball start on the carpet (inside the lines plus the border)."""
+        fs = self.field
+        hx, hy = fs.length / 2 + fs.border, fs.width / 2 + fs.border
+        where = f"a position on the carpet, |x| <= {hx:g} m and |y| <= {hy:g} m"
+        bad = []
+        for i, r in enumerate(self.robots):
+            if abs(r.pos[0]) > hx or abs(r.pos[1]) > hy:
+                bad.append((("robots", i, "pos"), where, r.pos))
+        if self.ball is not None and (abs(self.ball.pos[0]) > hx or abs(self.ball.pos[1]) > hy):
+            bad.append((("ball", "pos"), where, self.ball.pos))
+        if self.goals.width >= fs.width:
+            bad.append((("goals", "width"), f"a goal narrower than the field ({fs.width:g} m)",
+                        [self.goals.width]))
+        if bad:
+            raise ValidationError.from_exception_data("world", [
+                InitErrorDetails(type=PydanticCustomError("world_bounds", expected), loc=loc,
+                                 input=" ".join(f"{v:g}" for v in value) + " m")
+                for loc, expected, value in bad
+            ])
+        return self
 
 
 class PhysicsSection(Strict):

@@ -35,6 +35,46 @@ def test_viewer_without_display_says_so(capsys, monkeypatch):
     assert "needs a display" in capsys.readouterr().err
 
 
+def test_viewer_with_a_display_nobody_answers_says_so(capsys, monkeypatch):
+    # QA 3: DISPLAY set (stale, ssh without X forwarding) but no X server: a clear message and
+    # status 2 before anything runs, not GLFW's bare "could not initialize GLFW"
+    monkeypatch.setenv("DISPLAY", ":4711")
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert cli.main([JUPP, "--viewer", "--duration", "0.1"]) == 2
+    err = capsys.readouterr().err
+    assert "':4711' is set but cannot be opened" in err and "without --viewer" in err
+
+
+@pytest.mark.parametrize("argv", [["--seed", "-1"], ["--duration", "0"], ["--duration", "-1"],
+                                  ["--duration", "inf"], ["--duration", "nan"]])
+def test_bad_arguments_are_argument_errors(capsys, argv):
+    with pytest.raises(SystemExit) as info:
+        cli.main([JUPP, *argv])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {argv[0]}: expected" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv", [["--duration", "-1"], ["--duration", "0"], ["--repeat", "0"]])
+def test_bench_sim_bad_arguments_are_argument_errors(capsys, argv):
+    with pytest.raises(SystemExit) as info:
+        bench_sim.main(argv)
+    assert info.value.code == 2
+    assert f"argument {argv[0]}: expected" in capsys.readouterr().err
+
+
+def test_robot_stats_mean_foot_force_is_a_mean():
+    # QA 22: the accumulator is a sum over samples; mean_foot_force_n divides by the count
+    from sim.session import Session
+
+    s = Session(JUPP, agents=False)
+    s.run(0.3)
+    (st,) = s.stats
+    assert st.samples == 25
+    assert st.mean_foot_force_n == pytest.approx(st.foot_force_sum_n / 25)
+    assert sum(st.mean_foot_force_n) == pytest.approx(2.3 * 9.81, rel=0.1)
+
+
 def test_invalid_file_is_reported(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("robot:\n  name: x\n")

@@ -25,6 +25,7 @@ from framework import (
     register_behavior,
 )
 from framework.composition import load_composition
+from framework.errors import ConfigError
 from framework.registry import AGENT_KINDS
 from framework.runtime import Runtime
 
@@ -163,9 +164,15 @@ def test_monitoring_logs_saturation_tracking_error_and_nan(tmp_path):
 
 
 def test_unknown_backend_joint_is_a_clear_error(tmp_path):
+    # QA 4: a joint name the backend lacks is a composition error with file, line, key path and
+    # the closest name, not a bare ValueError from setup()
     comp = load_composition(_composition(tmp_path), entry_points=False)
-    with pytest.raises(ValueError, match="joints the robot does not have"):
-        Runtime(comp, KinematicBackend(("j_a", "other")), on_error="raise")
+    with pytest.raises(ConfigError) as info:
+        Runtime(comp, KinematicBackend(("j_a", "j_bb")), on_error="raise")
+    (issue,) = info.value.issues
+    assert issue.file.endswith("joints.yaml") and issue.line == 10  # the j_b line
+    assert issue.path == ("agents", "part", "children", "j_b", "params", "joint")
+    assert issue.found == "'j_b'" and issue.suggestion == "j_bb"
 
 
 @pytest.mark.parametrize("rate_a_hz, n_groups", [(180, 1), (90, 2)])
