@@ -116,6 +116,12 @@ class CircleBall(_NearBall):
 
     Params = CircleParams
 
+    def setup(self) -> None:
+        """Once before t = 0: no way round chosen yet."""
+        super().setup()
+        self._err = 0.0
+        self._dir = 1.0
+
     def activation(self) -> float:
         """Every robot tick: ball near and the robot on the wrong side of it."""
         p = self.params
@@ -128,11 +134,19 @@ class CircleBall(_NearBall):
         return _near(self) * float(np.clip((abs(self._err) - p.align_off_rad)
                                            / (p.align_on_rad - p.align_off_rad), 0.0, 1.0))
 
+    def on_activate(self) -> None:
+        """Circling starts: the way round that is shorter now."""
+        self._dir = -math.copysign(1.0, self._err) if self.params.direction == 0.0 else 0.0
+
     def execute(self) -> None:
-        """Every robot tick while active: sideways around the ball, turning toward it."""
+        """Every robot tick while active: sideways around the ball, turning toward it. The way
+        round is kept while the robot is more than 90 deg off (directly in front of the ball
+        the shorter way flips from tick to tick); closer it follows the error's sign."""
         p = self.params
         # facing the ball, walking right moves a robot left of the line back toward it
-        d = p.direction or -math.copysign(1.0, self._err)
+        if p.direction == 0.0 and abs(self._err) < 0.5 * math.pi:
+            self._dir = -math.copysign(1.0, self._err)
+        d = p.direction or self._dir
         self._walk(circle_command(float(self.sensors["ball_angle_rad"]),
                                   float(self.sensors["ball_distance_m"]), d, p.radius_m,
                                   self.lim_near))
