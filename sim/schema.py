@@ -19,8 +19,9 @@ Design choices:
   image is (-x, y, -z): this is exactly what makes "leg roll > 0 = outward" and "leg yaw > 0 =
   foot points outward" hold on both sides with the same formulas (eqs (1)-(2)).
 - Cross references (a joint's segment, a segment's parent, a servo type, the humanoid's
-  required joints, the totals of mass and height) are checked in :func:`semantic_issues`, which
-  returns key paths so the framework can point at the line.
+  required joints, the totals of mass and height) are checked in
+  :func:`sim.robot_checks.semantic_issues`, which returns key paths so the framework can point
+  at the line.
 """
 
 from __future__ import annotations
@@ -221,6 +222,8 @@ class RobotSection(Strict):
 
     @model_validator(mode="after")
     def _semantics(self) -> RobotSection:
+        from sim.robot_checks import semantic_issues
+
         issues = semantic_issues(self)
         if issues:
             raise ValidationError.from_exception_data("robot", [
@@ -281,132 +284,3 @@ def joint_order(section: RobotSection) -> tuple[str, ...]:
     if section.kind == "humanoid":
         return HUMANOID_JOINTS + tuple(j for j in joints if j not in HUMANOID_JOINTS)
     return tuple(joints)
-
-
-Problem = tuple[tuple[str | int, ...], str, object]
-
-
-def semantic_issues(section: RobotSection) -> list[Problem]:
-    """Cross-reference problems as (key path inside ``robot``, expected, found); empty = valid."""
-    from framework.errors import closest
-
-    out: list[Problem] = []
-
-    def hint(name: str, names: object) -> str:
-        best = closest(name, names)  # type: ignore[arg-type]
-        return f" (did you mean {best!r}?)" if best else ""
-
-    for table, items in (("segments", section.segments), ("joints", section.joints)):
-        for name, item in items.items():
-            if item.mirror and not name.startswith("left_"):
-                out.append(((table, name, "mirror"),
-                            "mirror: true only on a name starting 'left_'", name))
-    segs, joints = expand_mirrors(section)
-    twins: list[tuple[Problem, str]] = []  # problems of generated right_* twins, with the name
-
-    def add(table: str, name: str, key: str, expected: str, found: str) -> None:
-        path = (*_origin(section, table, name), key)
-        items = section.segments if table == "segments" else section.joints
-        if name in items:
-            out.append((path, expected, found))
-        else:
-            twins.append(((path, expected, found), name))
-
-    cycles = _cycles(segs)
-    roots = [n for n, s in segs.items() if s.parent is None]
-    if len(roots) > 1 or (not roots and not cycles):  # no root at all: the cycle says why
-        out.append((("segments",), "exactly one root segment (parent: null)",
-                    f"roots {roots}" if roots else "none"))
-    for name, s in segs.items():
-        if s.parent is not None and s.parent not in segs:
-            add("segments", name, "parent",
-                "the name of a segment in robot.segments" + hint(s.parent, segs), s.parent)
-    for cycle in cycles:  # one problem per cycle, at its first member in file order
-        add("segments", cycle[0], "parent", "a parent chain that ends at the root segment "
-            "(this one loops: " + " -> ".join((*cycle, cycle[0])) + ")",
-            f"{segs[cycle[0]].parent!r}, a cycle of {len(cycle)} segment(s)")
-    moved: dict[str, str] = {}
-    for name, j in joints.items():
-        if j.segment not in segs:
-            add("joints", name, "segment",
-                "the segment the joint moves, a name in robot.segments" + hint(j.segment, segs),
-                j.segment)
-        elif segs[j.segment].parent is None:
-            add("joints", name, "segment",
-                "a segment with a parent (the root cannot carry a joint)", j.segment)
-        elif j.segment in moved:
-            add("joints", name, "segment",
-                f"a segment no other joint moves (joint {moved[j.segment]!r} already moves it)",
-                j.segment)
-        else:
-            moved[j.segment] = name
-        if j.servo not in section.servo_types:
-            known = ", ".join(sorted(section.servo_types))
-            add("joints", name, "servo", f"a servo type of robot.servo_types ({known})"
-                + hint(j.servo, section.servo_types), j.servo)
-    # A twin repeats its left original's mistake (left_shin -> right_shin): that problem is
-    # already reported at the same key. A twin's own problem (its mirrored name is missing) is
-    # reported, saying which twin it is, since the user never wrote that name.
-    reported = {p[0] for p in out}
-    for (path, expected, found), name in twins:
-        if path not in reported:
-            reported.add(path)
-            out.append((path, f"(for {name!r}, the mirrored twin of {path[1]!r}) {expected}",
-                        found))
-    if section.kind == "humanoid":
-        missing = [n for n in HUMANOID_JOINTS if n not in joints]
-        if missing:
-            out.append((("joints",), f"the 19 joints of a humanoid ({', '.join(HUMANOID_JOINTS)})",
-                        f"missing {', '.join(missing)}"))
-    for jname, q in section.stand_pose.items():
-        if jname not in joints:
-            out.append((("stand_pose", jname), "a joint name" + hint(jname, joints), jname))
-        else:
-            lo, hi = joints[jname].range
-            if not lo <= q <= hi:
-                out.append((("stand_pose", jname), f"an angle inside the joint range "
-                            f"[{math.degrees(lo):.4g}, {math.degrees(hi):.4g}] deg",
-                            f"{math.degrees(q):.4g} deg"))
-    for key in ("accelerometer", "gyro", "compass", "camera"):
-        seg = getattr(section.sensors, key).segment
-        if seg not in segs:
-            out.append((("sensors", key, "segment"), "a segment name" + hint(seg, segs), seg))
-    total = sum(s.mass for s in segs.values())
-    out = list(dict.fromkeys(out))  # a mirrored twin repeats its left original's problem
-    if abs(total - section.mass) > 0.02 * section.mass:
-        out.append((("mass",), f"the sum of the segment masses ({total:.3f} kg) within 2 %",
-                    f"{section.mass:.3f} kg"))
-    return out
-
-
-def _cycles(segs: dict[str, Segment]) -> list[tuple[str, ...]]:
-    """Each distinct cycle of the parent relation once, members in parent order, starting at the
-    member that comes first in ``segs`` (file order). Segments that merely hang below a cycle
-    are not cycles themselves."""
-    order = {n: i for i, n in enumerate(segs)}
-    found: dict[frozenset[str], tuple[str, ...]] = {}
-    for name in segs:
-        chain: list[str] = []
-        at: dict[str, int] = {}
-        p: str | None = name
-        while p is not None and p in segs and p not in at:
-            at[p] = len(chain)
-            chain.append(p)
-            p = segs[p].parent
-        if p is None or p not in at:
-            continue
-        cyc = chain[at[p]:]
-        key = frozenset(cyc)
-        if key not in found:
-            k = min(range(len(cyc)), key=lambda i: order[cyc[i]])
-            found[key] = tuple(cyc[k:] + cyc[:k])
-    return list(found.values())
-
-
-def _origin(section: RobotSection, table: str, name: str) -> tuple[str, str]:
-    """The key path a (possibly mirrored) entry was written under."""
-    items = section.segments if table == "segments" else section.joints
-    if name in items:
-        return (table, name)
-    left = "left_" + name[len("right_"):] if name.startswith("right_") else name
-    return (table, left)
