@@ -80,7 +80,11 @@ def pydantic_issues(
             ctx = err.get("ctx") or {}
             if "key" in ctx:
                 path = (*path, ctx["key"])
-            out.append(smap.issue(path, str(ctx["expected"]), str(ctx["found"])))
+            out.append(
+                smap.issue(
+                    path, str(ctx["expected"]), str(ctx["found"]), note=str(ctx.get("note", ""))
+                )
+            )
             continue
         if etype == "extra_forbidden":
             allowed = _fields_at(model, loc[:-1]) if model is not None else []

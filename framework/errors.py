@@ -119,19 +119,23 @@ class SourceMap:
 INVALID = "jupp_invalid"
 
 
-def invalid(expected: str, found: str, key: str | int | None = None) -> Exception:
+def invalid(
+    expected: str, found: str, key: str | int | None = None, note: str = ""
+) -> Exception:
     """An error to raise inside a pydantic validator that states expected and found itself.
 
     ``raise invalid("off_at < on_at", "off_at 0.6 >= on_at 0.3", key="off_at")`` in a model
     validator becomes the issue ``...hysteresis.off_at: expected off_at < on_at, found off_at
-    0.6 >= on_at 0.3`` (``key`` extends the key path so the line is the key's own), instead of
-    pydantic's message with the whole input dict as "found".
+    0.6 >= on_at 0.3`` (``key`` extends the key path so the line is the key's own; ``note`` is
+    printed in brackets after it), instead of pydantic's message with the input dict as "found".
     """
     from pydantic_core import PydanticCustomError
 
     ctx: dict[str, object] = {"expected": expected, "found": found}
     if key is not None:
         ctx["key"] = key
+    if note:
+        ctx["note"] = note
     return PydanticCustomError(INVALID, "{expected} (found {found})", ctx)
 
 

@@ -128,6 +128,9 @@ class AgentDecl(_Strict):
                 f"both (rate_hz {self.rate_hz:g} and period_s {self.period_s:g})"
                 if both
                 else "neither",
+                note="to override a base file's rate, also write the other key as !delete"
+                if both
+                else "",
             )
         return self
 

@@ -463,3 +463,16 @@ def test_params_may_opt_in_to_inf(tmp_path):
         assert rt.layers[0].behaviors[0].params.reach_m == float("inf")
     finally:
         registry.BEHAVIORS.remove("t_open_h1")
+
+
+def test_rate_override_over_a_base_hints_at_delete(tmp_path):
+    write(tmp_path, "base.yaml", "agents:\n  r: {kind: t_node, period_s: 0.01}\n")
+    c = write(tmp_path, "c.yaml", "extends: base.yaml\nagents:\n  r: {rate_hz: 50}\n")
+    with pytest.raises(ConfigError) as ei:
+        load_composition(c, entry_points=False)
+    (issue,) = ei.value.issues
+    assert (issue.file, issue.line) == (str(c), 3)
+    assert issue.found == "both (rate_hz 50 and period_s 0.01)" and "!delete" in issue.note
+    text = "extends: base.yaml\nagents:\n  r:\n    rate_hz: 50\n    period_s: !delete\n"
+    fixed = write(tmp_path, "d.yaml", text)
+    assert load_composition(fixed, entry_points=False).agents["r"].rate_hz == 50
