@@ -75,16 +75,23 @@ class GoalWatch:
 
 
 def falls_and_getups(runtime: Any) -> tuple[list[float], list[float]]:
-    """Times (s) of detected falls and completed get-ups, from the get_up behaviors' edges."""
-    sources = {f"{name}/{b.name}" for name, v in runtime.views.items() for b in v.behaviors
-               if b.type == "get_up"}
+    """Times (s) of detected falls and completed get-ups, from behavior edges: a fall is an
+    activation of the robot file's ``fall_guard`` (of ``get_up`` in a file without one), a
+    get-up a deactivation of ``get_up``."""
+    def of(kind: str) -> set[str]:
+        return {f"{name}/{b.name}" for name, v in runtime.views.items() for b in v.behaviors
+                if b.type == kind}
+
+    getup = of("get_up")
+    fall = of("fall_guard") or getup
     falls, ups = [], []
     for e in runtime.events:
-        if e.source in sources and e.level == "info":
-            if e.text.startswith("activated"):
-                falls.append(e.t_s)
-            elif e.text.startswith("deactivated"):
-                ups.append(e.t_s)
+        if e.level != "info":
+            continue
+        if e.source in fall and e.text.startswith("activated"):
+            falls.append(e.t_s)
+        elif e.source in getup and e.text.startswith("deactivated"):
+            ups.append(e.t_s)
     return falls, ups
 
 
@@ -139,7 +146,7 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
             print("  goals: none", file=out)
     for rt in session.runtimes:
         falls, ups = falls_and_getups(rt)
-        if falls or ups or any(b.type == "get_up" for v in rt.views.values()
+        if falls or ups or any(b.type in ("get_up", "fall_guard") for v in rt.views.values()
                                for b in v.behaviors):
             print(f"  falls detected: {len(falls)}" + (f" ({_times(falls)})" if falls else "")
                   + f"; got up: {len(ups)}" + (f" ({_times(ups)})" if ups else ""), file=out)

@@ -29,6 +29,8 @@ import mujoco
 import numpy as np
 import rerun as rr
 
+from framework.recording.buffers import changed_rows
+
 TIMELINE = "sim_time"  # same name as framework.recording.paths.TIMELINE (duration, ns)
 WORLD = "world"
 
@@ -144,6 +146,10 @@ class MujocoWorldLog:
         self._quat = np.empty((capacity, nb, 4))
         self._n = 0
         self._rec: rr.RecordingStream | None = None
+        # set by the recorder from its detail level: leave out a body's poses that equal both
+        # neighbours *as stored* (float32, Rerun's transform datatype), e.g. a ball at rest,
+        # whose float64 pose still jitters by 1e-14 m
+        self.drop_repeats = False
 
     @staticmethod
     def _focus(model: mujoco.MjModel) -> str | None:
@@ -239,12 +245,18 @@ class MujocoWorldLog:
             return
         times = [rr.TimeColumn(TIMELINE, duration=self._t_ns[:n].astype("timedelta64[ns]"))]
         xyzw = self._quat[:n][:, :, [1, 2, 3, 0]]
+        if self.drop_repeats and n > 2:
+            pose32 = np.concatenate([self._pos[:n], xyzw], axis=2).astype(np.float32)
         for j, path in enumerate(self.body_paths):
+            pos, quat, index = self._pos[:n, j], xyzw[:, j], times
+            if self.drop_repeats and n > 2:
+                keep = changed_rows(pose32[:, j])
+                if not keep.all():
+                    pos, quat = pos[keep], quat[keep]
+                    index = [rr.TimeColumn(TIMELINE, duration=self._t_ns[:n][keep]
+                                           .astype("timedelta64[ns]"))]
             self._rec.send_columns(
-                path,
-                indexes=times,
-                columns=rr.Transform3D.columns(
-                    translation=self._pos[:n, j], quaternion=xyzw[:, j]
-                ),
+                path, indexes=index,
+                columns=rr.Transform3D.columns(translation=pos, quaternion=quat),
             )
         self._n = 0

@@ -14,6 +14,14 @@ viewer (``--serve``/``--viewer``) lags by at most that much; the recorder additi
 a wall-clock interval when streaming live. The same block sizes are used for files and live
 streams so both produce the same recording.
 
+Repeated values (``drop_repeats``, the ``default`` detail level): a row of an entity that equals
+both its neighbours is not sent. This is lossless for everything the viewer shows: a dropped
+row equals the previous row, so the latest-at value at any time is unchanged, and the last row
+of a constant run is kept, so a line plot stays flat up to the next change instead of ramping.
+Activations, flags, percept ages and idle limbs are constant most of the time, so this removes
+about a fifth of the values of a demo at no loss. The comparison runs once per flush on the
+whole block (numpy), never per tick. NaN never equals itself, so gaps are always kept.
+
 ``EventColumns`` does the same for sparse data (text log lines, graph node states): rows are
 appended to Python lists (they happen on changes, not on every tick) and sent in one call.
 """
@@ -58,7 +66,7 @@ class ScalarBlock:
     view) for the caller to fill in place; ``flush(rec)`` sends and empties the block.
     """
 
-    def __init__(self, capacity: int) -> None:
+    def __init__(self, capacity: int, *, drop_repeats: bool = False) -> None:
         if capacity < 1:
             raise ValueError(f"ScalarBlock capacity must be >= 1, got {capacity}")
         self.capacity = int(capacity)
@@ -68,6 +76,8 @@ class ScalarBlock:
         self.values = np.empty((self.capacity, 0))
         self.n = 0
         self.rows_sent = 0
+        self.drop_repeats = bool(drop_repeats)
+        self.values_sent = 0  # scalars actually sent (after dropping repeats): benchmark figure
 
     def add(self, path: str, names: Sequence[str], *, share: Series | None = None) -> Series:
         """Declare an entity with ``len(names)`` series; returns its column slice.
@@ -129,15 +139,34 @@ class ScalarBlock:
         n = self.n
         if n == 0:
             return
-        times = [time_column(self.t_ns[:n])]
+        t = self.t_ns[:n]
+        times = [time_column(t)]
         for s in self.series:
-            rec.send_columns(
-                s.path,
-                indexes=times,
-                columns=rr.Scalars.columns(scalars=self.values[:n, s.start : s.stop]),
-            )
+            values = self.values[:n, s.start : s.stop]
+            index = times
+            if self.drop_repeats and n > 2:
+                keep = changed_rows(values)
+                if not keep.all():
+                    values = values[keep]
+                    index = [time_column(t[keep])]
+            rec.send_columns(s.path, indexes=index, columns=rr.Scalars.columns(scalars=values))
+            self.values_sent += values.size
         self.rows_sent += n
         self.n = 0
+
+
+def changed_rows(values: np.ndarray) -> np.ndarray:
+    """Rows to keep of a ``(n, ...)`` block: all but those equal to both neighbours.
+
+    The first and last rows are always kept (a block's neighbours in the file are unknown).
+    """
+    n = len(values)
+    keep = np.ones(n, dtype=bool)
+    if n > 2:
+        flat = values.reshape(n, -1)
+        same = np.all(flat[1:] == flat[:-1], axis=1)  # same[i]: row i + 1 equals row i
+        keep[1:-1] = ~(same[:-1] & same[1:])
+    return keep
 
 
 class EventColumns:

@@ -5,20 +5,30 @@ same entities (so the blueprint and the tests are the same); they differ only in
 
 | what                                | default                         | full           |
 |-------------------------------------|---------------------------------|----------------|
-| robot layer                         | every own tick                  | every own tick |
-| body-part layer                     | every own tick up to 50 Hz      | every own tick |
-|                                     | (83.3 Hz body parts: every 2nd) |                |
+| robot layer                         | every own tick up to 25 Hz      | every own tick |
+|                                     | (41.7 Hz robot: every 2nd)      |                |
+| body-part layer                     | every own tick up to 30 Hz      | every own tick |
+|                                     | (83.3 Hz body parts: every 3rd) |                |
 | joint layer (joints, sensor agents) | every own tick up to 15 Hz      | every own tick |
 |                                     | (180 Hz joints: every 12th)     |                |
-| 3D world poses                      | 25 Hz                           | every instant  |
+| 3D world poses                      | 20 Hz                           | every instant  |
+| repeated values                     | left out (lossless, below)      | kept           |
 | tick cost per layer                 | mean over 0.1 s windows         | every instant  |
 | text log, hierarchy graph           | every change                    | every change   |
 
 Why these numbers: the file size is dominated by the number of values logged (floats do not
-compress), and the joint layer has most of them (20 joint agents x 6 sensors at 180 Hz). The gait
-lives in the body-part layer, so that layer keeps a rate that resolves a step (about 27 samples
-per step at 1.57 steps/s); joint traces at 15 Hz still show each step's shape; 25 Hz is enough for
-smooth-looking 3D playback. Measured sizes: ``jupp bench logging``.
+compress; Rerun stores scalars as float64 and poses as float32), so the default keeps, per layer,
+the rate at which its signals are still readable. The body-part layer holds the gait: 27.8 Hz is
+about 18 samples per step at 1.57 steps/s, enough to see the shape of every trajectory. Joint
+traces at 15 Hz still show each step's shape (their targets are also in the body parts'
+``actuators_per_child`` at the higher rate). The robot layer decides slowly (percepts, the walk
+command; its behavior switches are in the text log and the graph at their exact times anyway),
+so 20.8 Hz loses nothing one follows a demo by. 20 Hz 3D playback still looks continuous.
+Rows equal to both neighbours are left out at the default level (``drop_repeats``; lossless, see
+``buffers.py``): activations, flags and idle limbs are constant most of the time. On the
+quick-start demo this makes the default about 3.3 MB per simulated minute, against 4.9 MB with
+the previous rates (robot every tick, body parts 50 Hz, 3D 25 Hz, repeats kept), measured with
+``jupp bench logging``.
 
 Why decimate by whole ticks (every k-th own tick, k = ceil(rate / max rate)) and not by time: a
 sample is then always a real tick of the agent, on the agent's exact tick grid, so a sampled value
@@ -51,6 +61,8 @@ class DetailPolicy:
     # makes one chunk per entity, about 1-2 kB of schema and index each, so long blocks keep
     # the file small; live viewers are flushed on a wall-clock interval instead).
     block_s: float = 20.0
+    # Leave out rows equal to both neighbours (lossless for the viewer, see buffers.py).
+    drop_repeats: bool = False
 
     def agent_stride(self, period_s: Fraction, layer: str) -> int:
         """Log every ``stride``-th own tick of an agent with this period in this layer."""
@@ -79,9 +91,10 @@ class DetailPolicy:
 
 POLICIES: dict[Detail, DetailPolicy] = {
     Detail.DEFAULT: DetailPolicy(
-        max_rate_hz={"robot": None, "body part": 50.0, "joint": 15.0},
-        world_rate_hz=25.0,
+        max_rate_hz={"robot": 25.0, "body part": 30.0, "joint": 15.0},
+        world_rate_hz=20.0,
         cost_window_s=0.1,
+        drop_repeats=True,
     ),
     Detail.FULL: DetailPolicy(),
 }

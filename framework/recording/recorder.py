@@ -53,7 +53,9 @@ _LIVE_FLUSH_S = 0.5
 class WorldLog(Protocol):
     """The 3D world logger the recorder drives (sim/rerun_world.MujocoWorldLog).
 
-    It may also have a ``focus_path`` attribute: an entity the blueprint's 3D views follow.
+    It may also have a ``focus_path`` attribute (an entity the blueprint's 3D views follow) and
+    a ``drop_repeats`` attribute, which the recorder sets from the detail level (leave out poses
+    equal to both neighbours, as the scalar blocks do).
     """
 
     def log_static(self, rec: rr.RecordingStream) -> None: ...
@@ -99,6 +101,8 @@ class Recorder:
         self.detail = Detail(detail)
         self.policy: DetailPolicy = policy(detail)
         self.world = world
+        if world is not None and hasattr(world, "drop_repeats"):
+            world.drop_repeats = self.policy.drop_repeats  # type: ignore[attr-defined]
         self.live = live
         self.agents = describe(runtime)
         self.blueprint = build_blueprint(self.agents, focus=getattr(world, "focus_path", None))
@@ -150,7 +154,8 @@ class Recorder:
         n = len(infos)
         period = Fraction(agent.period_s)
         stride = self.policy.agent_stride(period, layer_of(infos[0]))
-        block = ScalarBlock(self.policy.block_rows(period, stride))
+        block = ScalarBlock(self.policy.block_rows(period, stride),
+                            drop_repeats=self.policy.drop_repeats)
         u = _Unit(layer=ly, view=ly.view, infos=infos, stride=stride, block=block)
         group = isinstance(agent, AgentGroup)
         sections = []

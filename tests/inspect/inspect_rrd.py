@@ -62,6 +62,16 @@ def at(series: tuple[np.ndarray | None, list[Any]], t_ns: int) -> Any:
     return vals[i]
 
 
+def latest_at(series: tuple[np.ndarray | None, list[Any]], t_ns: int) -> Any:
+    """The value the viewer shows at ``t_ns``: the last one logged at or before it."""
+    ts, vals = series
+    assert ts is not None, "static component has no time"
+    i = int(np.searchsorted(ts, t_ns, side="right")) - 1
+    if i < 0:
+        raise KeyError(f"nothing logged at or before t_ns={t_ns}")
+    return vals[i]
+
+
 def blueprint_chunks(path: str | Path) -> list[pa.RecordBatch]:
     """Record batches of the file's blueprint store (empty list if there is none)."""
     r = RrdReader(path)

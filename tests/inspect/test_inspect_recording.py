@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import rerun as rr
 from inspect_kinds import JOINTS, write_composition
-from inspect_rrd import at, blueprint_strings, read_recording
+from inspect_rrd import at, blueprint_strings, latest_at, read_recording
 
 from framework import KinematicBackend
 from framework.composition import load_composition
@@ -186,21 +186,48 @@ def test_blueprint_is_present_with_one_tab_per_layer(full):
 
 def test_default_detail_samples_whole_ticks(default, full):
     _, _, snaps, rec, _ = default
-    # robot layer every tick, limbs (83.3 Hz) every 2nd, joints (180 Hz) every 12th
-    robot_ts = rec["agents/bot/sensors"]["Scalars:scalars"][0]
-    limb_ts = rec["agents/bot/limb_a/sensors"]["Scalars:scalars"][0]
-    joint_ts = rec["agents/bot/limb_a/ja1/sensors"]["Scalars:scalars"][0]
-    assert list(robot_ts) == [t_ns(Fraction(24 * k, 1000)) for k in range(50)]
-    assert list(limb_ts) == [t_ns(Fraction(24 * k, 1000)) for k in range(50)]
-    assert list(joint_ts) == [t_ns(Fraction(12 * k, 180)) for k in range(18)]
-    for tn in joint_ts:
-        snap = snaps[("ti_joint_group", int(tn))]
-        got = at(rec["agents/bot/limb_a/ja1/sensors"]["Scalars:scalars"], int(tn))
-        assert got == [float(snap["sensors"][k][0]) for k in ("pos_rad", "err_rad", "limit")]
+    # robot layer (41.7 Hz) every 2nd tick, limbs (83.3 Hz) every 3rd, joints (180 Hz) every
+    # 12th; rows equal to both neighbours are left out, so the file's times are a subset of
+    # that grid holding its first and last tick, and the value the viewer shows (latest-at) at
+    # every tick of the grid is the snapshot's
+    grids = {
+        "agents/bot/sensors": ("bot", [Fraction(48 * k, 1000) for k in range(25)]),
+        "agents/bot/limb_a/sensors": ("bot/limb_a", [Fraction(36 * k, 1000) for k in range(34)]),
+        "agents/bot/limb_a/ja1/sensors": ("ti_joint_group",
+                                          [Fraction(12 * k, 180) for k in range(18)]),
+    }
+    for entity, (layer, grid) in grids.items():
+        series = rec[entity]["Scalars:scalars"]
+        grid_ns = [t_ns(t) for t in grid]
+        logged = [int(t) for t in series[0]]
+        assert set(logged) <= set(grid_ns) and logged[0] == grid_ns[0], entity
+        assert logged[-1] == grid_ns[-1], entity
+        for tn in grid_ns:
+            snap = snaps[(layer, tn)]["sensors"]
+            if layer == "ti_joint_group":
+                want = [float(snap[k][0]) for k in ("pos_rad", "err_rad", "limit")]
+            else:
+                want = _flat(snap, list(snap))
+            assert latest_at(series, tn) == want, (entity, tn)
+    # a constant series is sent as its first and last row only; `hold` switching on once at
+    # 0.25 s: the ends of its two constant runs
+    assert len(rec["agents/bot/limb_a/ja1/actuators"]["Scalars:scalars"][0]) == 2
+    hold = rec["agents/bot/limb_a/ja1/activation"]["Scalars:scalars"]
+    assert [v[0] for v in hold[1]] == [0.0, 0.0, 1.0, 1.0]
+    assert int(hold[0][2]) == t_ns(Fraction(48, 180))  # the first sampled tick after it
     # events are not decimated: the same text log as at full detail
     assert rec["log"]["TextLog:text"][1] == full[3]["log"]["TextLog:text"][1]
     # and the file is smaller
     assert default[4].stat().st_size < full[4].stat().st_size
+
+
+def test_changed_rows_keeps_runs_ends_and_nan():
+    from framework.recording.buffers import changed_rows
+
+    v = np.array([[1, 0], [1, 0], [1, 0], [2, 0], [2, 0], [np.nan, 0], [np.nan, 0], [3, 1]])
+    assert changed_rows(v).tolist() == [True, False, True, True, True, True, True, True]
+    assert changed_rows(np.zeros((2, 3))).tolist() == [True, True]
+    assert changed_rows(np.ones((5, 2, 2))).tolist() == [True, False, False, False, True]
 
 
 def test_recording_is_deterministic(tmp_path, full):

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rerun as rr
-from inspect_rrd import at, blueprint_strings, read_recording
+from inspect_rrd import at, blueprint_strings, latest_at, read_recording
 
 from framework.recording import Recorder, close_recording, open_recording
 from framework.recording.paths import t_ns
@@ -82,20 +82,24 @@ def test_jupp_values_equal_snapshots(jupp_recording):
     legs = rec["agents/jupp/trunk/left_leg/actuators"]["Scalars:scalars"]
     knee = rec["agents/jupp/trunk/left_leg/left_knee/sensors"]
     knee_names = knee["SeriesLines:names"][1][0]
-    compared = 0
-    for tn in legs[0]:
-        snap = snaps[("jupp/trunk/left_leg", int(tn))]["actuators"]
+    # default detail: body parts (83.3 Hz) every 3rd tick, joints (180 Hz) every 12th, rows
+    # equal to both neighbours left out: the latest-at value at every sampled tick is the
+    # snapshot's
+    leg_grid = [t_ns(Fraction(36 * k, 1000)) for k in range(14)]  # [0, 0.5) s
+    assert {int(t) for t in legs[0]} <= set(leg_grid) and int(legs[0][0]) == 0
+    for tn in leg_grid:
+        snap = snaps[("jupp/trunk/left_leg", tn)]["actuators"]
         own = [k for k in snap if k != "joint_target"]
         want = np.concatenate([np.ravel(snap[k]) for k in own]).astype(float).tolist()
-        assert at(legs, int(tn)) == want
-        compared += 1
-    assert compared == 21  # 83.3 Hz every 2nd tick in [0, 0.5) s
-    for tn in knee["Scalars:scalars"][0]:
-        group, i = snaps[("left_knee", int(tn))]
+        assert latest_at(legs, tn) == want, tn
+    knee_grid = [t_ns(Fraction(12 * k, 180)) for k in range(8)]
+    assert [int(t) for t in knee["Scalars:scalars"][0]] == knee_grid  # a moving joint: all kept
+    for tn in knee_grid:
+        group, i = snaps[("left_knee", tn)]
         want = [float(np.asarray(group["sensors"][n.split("[")[0]])[i]) for n in knee_names]
-        assert at(knee["Scalars:scalars"], int(tn)) == want
+        assert at(knee["Scalars:scalars"], tn) == want
     body = rec["world/bodies/jupp.pelvis"]["Transform3D:translation"]
-    assert len(body[0]) >= 12  # 25 Hz over 0.5 s
+    assert len(body[0]) >= 10  # 20 Hz over 0.5 s
     for tn in body[0]:
         assert at(body, int(tn))[0] == pytest.approx(poses[int(tn)], abs=1e-6)
 

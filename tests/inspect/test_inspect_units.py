@@ -70,11 +70,13 @@ def test_block_rejects_bad_declarations():
 def test_detail_strides():
     d, f = policy("default"), policy(Detail.FULL)
     assert d.agent_stride(Fraction(1, 180), "joint") == 12
-    assert d.agent_stride(Fraction(12, 1000), "body part") == 2
-    assert d.agent_stride(Fraction(24, 1000), "robot") == 1
+    assert d.agent_stride(Fraction(12, 1000), "body part") == 3
+    assert d.agent_stride(Fraction(24, 1000), "robot") == 2
+    assert d.agent_stride(Fraction(1, 10), "robot") == 1  # slower than the cap: every tick
     assert d.agent_stride(Fraction(1, 15), "joint") == 1  # the compass: slower than the cap
     assert f.agent_stride(Fraction(1, 180), "joint") == 1
-    assert d.world_period() == Fraction(1, 25) and f.world_period() is None
+    assert d.world_period() == Fraction(1, 20) and f.world_period() is None
+    assert d.drop_repeats and not f.drop_repeats
     with pytest.raises(ValueError, match="default, full"):
         policy("verbose")
 

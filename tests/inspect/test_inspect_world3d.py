@@ -101,3 +101,35 @@ def test_body_poses_equal_mujoco_at_the_same_times(recorded):
     # the ball falls under gravity, so the logged heights really change over time
     zs = [v[0][2] for v in ball["Transform3D:translation"][1]]
     assert zs[-1] < zs[0]
+
+
+def test_resting_bodies_are_not_repeated(tmp_path):
+    """``drop_repeats`` (default detail): a body whose stored (float32) pose does not change is
+    sent as the ends of its constant run; the latest-at pose is unchanged at every sample."""
+    from inspect_rrd import latest_at
+
+    model = small_model()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)  # no stepping: every body rests where it was put
+    path = tmp_path / "rest.rrd"
+    rec = rr.RecordingStream("jupp_test_world_rest")
+    rec.save(str(path))
+    world = MujocoWorldLog(model, data)
+    world.drop_repeats = True
+    world.log_static(rec)
+    times = [t_ns(k * 0.05) for k in range(10)]
+    ball = model.body("ball").id
+    for k, tn in enumerate(times):
+        if k == 6:
+            data.xpos[ball, 0] += 0.1  # the ball moves once
+        world.record(tn)
+    world.flush()
+    rec.flush()
+    rec.disconnect()
+    got = read_recording(path)
+    trunk = got["world/bodies/robot.trunk"]["Transform3D:translation"]
+    assert [int(t) for t in trunk[0]] == [times[0], times[-1]]
+    balls = got["world/bodies/ball"]["Transform3D:translation"]
+    assert [int(t) for t in balls[0]] == [times[0], times[5], times[6], times[-1]]
+    for k, tn in enumerate(times):
+        assert latest_at(balls, tn)[0][0] == pytest.approx(0.5 + (0.1 if k >= 6 else 0.0))
