@@ -19,9 +19,12 @@ This behavior does the rest:
 * **Stop stepping.** While fallen it writes ``gait_enable`` = False, so the trunk's ``stand``
   inhibits the gait: the legs stop swinging on the floor. The value is held after the robot is
   upright again; a skill that walks writes True (the default composition then simply stands).
-  When the soccer layer is present its ``get_up`` writes ``gait_enable`` too, with the same
-  activation and a higher declared priority, so the get-up wins; its trunk-level ``motion``
-  inhibits ``stand`` and ``gait`` while the routine plays either way.
+
+With the soccer layer (behaviors/soccer_layer.yaml) the ``get_up`` skill takes over: it reads
+the same ``fallen`` percept, logs the fall and plays a get-up routine, and the layer disables
+this behavior -- during a routine the trunk passes through upright and tilted again, which a
+guard that knows nothing of the routine would log as new falls. (Were both enabled, get_up
+would still win ``gait_enable``: same activation, higher declared priority.)
 
 Sensors read: ``fallen`` (int: 0 upright, 1 face down, 2 face up) and ``fall_accel_mps2`` (the
 trunk accelerometer's mean over the robot tick, x forward, y left, only for the log text).

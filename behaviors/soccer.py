@@ -300,11 +300,12 @@ class ScriptParams(BehaviorParams):
 class WalkScript(Behavior):
     """Scripted walking directions (omni_walk demo): piecewise constant commands in time.
 
-    Activation: always 1. Writes: ``walk`` (the gait ramps between the pieces).
+    Activation: always 1. Writes: ``walk`` (the gait ramps between the pieces) and
+    ``gait_enable`` = True (the robot agent starts with the gait off, standing).
     """
 
     Params = ScriptParams
-    writes: ClassVar[tuple[str, ...]] = ("walk",)
+    writes: ClassVar[tuple[str, ...]] = ("walk", "gait_enable")
 
     def setup(self) -> None:
         """Once before t = 0: sort the script."""
@@ -320,3 +321,4 @@ class WalkScript(Behavior):
         _, fwd, left, turn = cur
         self._v[0], self._v[1], self._v[2] = -left, fwd, -turn
         self.write("walk", self._v)
+        self.write("gait_enable", True)

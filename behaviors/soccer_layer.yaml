@@ -37,6 +37,9 @@ agents:
       # 0 upright, 1 face down, 2 face up
       fallen: {aggregate: fall_state, dtype: int, source: trunk.accel_mps2}
     behaviors:
+      # get_up detects (same `fallen` percept), logs and handles a fall here: the robot file's
+      # fall_guard would count the tilts of the get-up routine as new falls
+      fall_guard: {enabled: false}
       get_up:
         type: get_up
         priority: 10
