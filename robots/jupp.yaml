@@ -290,7 +290,10 @@ agents:
               leg_bal_r_lateral: 1.0
               leg_bal_r_turn: 0.1
               # chosen: the feasible envelope of a_Robot (rad), well inside what `jupp bench walk`
-              # sustains for 20 s alone (a_r 0.131, a_p 0.525 / -0.544, a_y 0.775) because
+              # sustains for 20 s (5 bisection steps; --quick's 2 steps give coarse lower bounds):
+              # alone a_r 0.131, a_p 0.525 / -0.544, a_y 0.775 (the search cap, no fall); combined
+              # fwd+right 0.112 each, fwd+turn 0.281, all three 0.131 (right+turn 0.15 each:
+              # turning spreads the legs by eq (22), which helps sideways walking), because
               # transitions and combinations are harder; combinations are limited by the diamond
               # |a_r|/a_r_max + |a_p|/a_p_max (a_p_min) + |a_y|/a_y_max <= 1 (600 s of random
               # commands inside it: no fall)
