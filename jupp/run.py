@@ -193,7 +193,7 @@ def main(argv: list[str] | None = None) -> int:
         for msg in opened.messages:
             if msg.startswith("recording saved"):
                 print(msg)
-        if opened.server is not None and status == 0:
+        if opened.server is not None and status != 130:  # a failed run is worth a look too
             _keep_serving(opened, args.serve_seconds)
         opened.close()
     return status

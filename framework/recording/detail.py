@@ -25,10 +25,10 @@ traces at 15 Hz still show each step's shape (their targets are also in the body
 command; its behavior switches are in the text log and the graph at their exact times anyway),
 so 20.8 Hz loses nothing one follows a demo by. 20 Hz 3D playback still looks continuous.
 Rows equal to both neighbours are left out at the default level (``drop_repeats``; lossless, see
-``buffers.py``): activations, flags and idle limbs are constant most of the time. On the
-quick-start demo this makes the default about 3.3 MB per simulated minute, against 4.9 MB with
-the previous rates (robot every tick, body parts 50 Hz, 3D 25 Hz, repeats kept), measured with
-``jupp bench logging``.
+``buffers.py``): activations, flags and idle limbs are constant most of the time. Measured with
+``jupp bench logging --duration 30`` on the quick-start demo: 3.65 MB per simulated minute
+(+0.94 MB fixed), against 5.25 MB with the previous rules (robot every tick, body parts up to
+50 Hz, 3D at 25 Hz, repeats kept); full detail is 33 MB per simulated minute.
 
 Why decimate by whole ticks (every k-th own tick, k = ceil(rate / max rate)) and not by time: a
 sample is then always a real tick of the agent, on the agent's exact tick grid, so a sampled value
