@@ -7,9 +7,20 @@ robot its agent hierarchy as a framework ``Runtime``); if any of ``--rrd``/``--v
 ``--serve`` is given, attach a ``framework.recording.Recorder`` to the (first) runtime with the 3D
 world of ``sim.rerun_world``; run; print a summary and how to open the recording.
 
-Checks come before any work: a missing composition file, ``--viewer`` on a machine without a
-display and an invalid composition each stop with a clear message and exit status 2 (1 for an
-invalid file, as ``jupp check``), before anything is simulated.
+Checks come before any work: a missing composition file (with the repo-relative path suggested
+when the demo was named from another directory), a directory, a non-finite or non-positive
+``--duration``, ``--viewer`` where no display answers (``DISPLAY`` unset, or set with no X
+server behind it) and an invalid composition each stop with a clear message and exit status 2
+(1 for an invalid file, as ``jupp check``), before anything is simulated.
+
+A fault during the run (the physics diverging, ``sim.backend.SimulationError``, or any other
+exception) does not escape as a traceback: it becomes one line on stderr ("jupp run: physics
+diverged at t=... s: ..."), an ``error`` event (so it is in the recording's text log, which is
+flushed with everything buffered before the fault), the summary up to that moment and exit
+status 1. Ctrl-C ends the run the same way with status 130. MuJoCo's warnings are taken by a
+handler for the duration of the run, so MuJoCo writes no MUJOCO_LOG.TXT into the current
+directory. The summary (``jupp.run_summary``) says what happened: seed, falls and get-ups,
+goals, the last distinct warnings and errors.
 
 With ``--serve`` the recording streams to a web viewer served on 127.0.0.1 only; after the run
 the server keeps the recording until Ctrl-C (or ``--serve-seconds`` elapse), so a browser that
