@@ -115,3 +115,22 @@ def test_goal_watch_logs_a_goal_once_per_entry():
     assert 0.2 <= watch.goals_scored[0][0] <= 0.26
     assert [e.text for e in rt.events.of(source="sim/goal_watch")] == ["goal: ball in the "
                                                                         "yellow goal"]
+
+
+def test_close_recording_reports_a_viewer_that_died(tmp_path):
+    import subprocess
+    import sys
+
+    import rerun as rr
+
+    from framework.recording.sinks import Sinks, close_recording
+
+    dead = subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"])
+    dead.wait()
+    rec = rr.RecordingStream("jupp_test_dead_viewer")
+    rec.set_sinks(rr.FileSink(str(tmp_path / "x.rrd")))
+    rec.log("x", rr.TextLog("kept"))
+    problem = close_recording(rec, Sinks(rrd=tmp_path / "x.rrd", viewer_proc=dead), timeout_s=5)
+    assert problem is not None and "viewer exited during the run (code 3)" in problem
+    assert "the .rrd file is complete" in problem
+    assert read_recording(tmp_path / "x.rrd")["x"]["TextLog:text"][1] == [["kept"]]
