@@ -25,6 +25,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from framework import registry
 from framework.actuators import make_port
 from framework.agent import Agent, AgentGroup
@@ -142,7 +144,11 @@ class Builder(Grouping, Wiring):
         for sname, s in node.decl.sensors.items():
             sspecs[sname] = self._sensor_spec(node, sname, s)
         aspecs: dict[str, ActuatorSpec] = dict(cls.actuators_spec)
-        aspecs.update(node.decl.actuators)
+        n_issues = len(self.issues)
+        for aname, decl in node.decl.actuators.items():
+            aspecs[aname] = self._actuator_spec(node, aname, decl, cls.actuators_spec.get(aname))
+        if len(self.issues) > n_issues:
+            return
         node.sensor_specs, node.actuator_specs = sspecs, aspecs
         if group is not None:
             group.sensors = {k: s.allocate(group.n) for k, s in sspecs.items()}
@@ -164,6 +170,26 @@ class Builder(Grouping, Wiring):
             else:
                 acts[k] = s.allocate()
         agent.actuators = acts  # type: ignore[union-attr]
+
+    def _actuator_spec(
+        self, node: Any, name: str, decl: ActuatorSpec, builtin: ActuatorSpec | None
+    ) -> ActuatorSpec:
+        """A YAML actuator declaration; over a kind's built-in one it overrides only the keys
+        it writes (``walk: {initial: [0, 0.1, 0]}`` keeps the kind's shape and unit)."""
+        spec = decl
+        if builtin is not None:
+            spec = builtin.model_copy(update={f: getattr(decl, f) for f in decl.model_fields_set})
+        if spec.initial is not None:
+            try:
+                np.broadcast_to(np.asarray(spec.initial, dtype=spec.np_dtype), spec.shape)
+            except (TypeError, ValueError):
+                shape = list(spec.shape) if spec.shape else "a scalar"
+                self.fail(
+                    (*node.path, "actuators", name, "initial"),
+                    f"an initial value of shape {shape} ({spec.dtype})",
+                    repr(spec.initial),
+                )
+        return spec
 
     # ------------------------------------------------------------------ layers
     def _layer_owners(self) -> list[Any]:
