@@ -26,7 +26,7 @@ def _tracked_yaml() -> list[Path]:
 
 
 FILES = _tracked_yaml()
-COMPOSITION_DIRS = ("robots", "demos")
+COMPOSITION_DIRS = ("robots", "demos", "benchmarks")
 
 
 def test_the_repository_has_compositions() -> None:

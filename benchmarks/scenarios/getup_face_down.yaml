@@ -1,4 +1,5 @@
-# Test fixture: the robot starts lying (posture overridden per test), gets up, then stands.
+# Scenario (tests and `jupp bench soccer`): the robot starts lying and must get up, then stand;
+# the soccer layer with every ball skill disabled. Seeded joint perturbations: soccer_trials.py.
 extends: [../../robots/jupp.yaml, ../../behaviors/soccer_layer.yaml]
 agents:
   jupp:

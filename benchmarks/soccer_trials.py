@@ -1,0 +1,91 @@
+"""Seeded soccer-skill trials, shared by the scenario tests (tests/soccer) and
+``jupp bench soccer``: each runs one composition through the whole hierarchy in MuJoCo and judges
+success on ground truth, never on the robot's own percepts.
+
+* :func:`scoring_trial`: the whole ball behind the yellow goal line between the posts within the
+  time limit, the robot never leaving the field (penalty, striker demos).
+* :func:`get_up_trial`: the robot starts lying (benchmarks/scenarios/getup_face_*.yaml), every
+  joint of the lying pose perturbed by up to +-0.08 rad (seeded); after 9 s it must stand (tilt
+  < 20 deg, pelvis above 85 % of its standing height).
+* :func:`push_trial`: demos/get_up.yaml, walking, pushed over twice (seeded directions).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = Path(__file__).resolve().parent / "scenarios"
+BALL_R = 0.033  # m, robots/jupp.yaml world.ball.radius
+STANDING_PELVIS_M = 0.27  # m, 85 % of the standing pelvis height of robots/jupp.yaml
+
+
+def scoring_trial(path: Path, seed: int, duration_s: float) -> tuple[bool, float, str]:
+    """Run until the ball is in the yellow goal; (scored, time s, why it ended)."""
+    from sim.session import Session
+
+    s = Session(path, seed=seed, on_error="log")
+    b = s.controlled[0]
+    t = 0.0
+    while t < duration_s:
+        s.run(0.5)
+        t += 0.5
+        bx, by = b.frame.truth["ball_pos"][:2]
+        rx, ry = b.frame.truth["base_pos"][:2]
+        if abs(rx) > 3.0 or abs(ry) > 2.0:
+            return False, t, "robot left the field"
+        # the whole ball behind the goal line between the posts (0.75 m either side) scores
+        if bx > 3.0 + BALL_R and abs(by) < 0.75:
+            return True, t, "goal"
+        if (abs(bx) > 3.0 and abs(by) >= 0.75) or bx < -3.0 - BALL_R or abs(by) > 2.0 + BALL_R:
+            return False, t, "ball out"
+    return False, t, "time"
+
+
+def _standing(truth: dict) -> bool:
+    from sim.session import tilt_rad
+
+    tilt_deg = math.degrees(tilt_rad(truth["base_quat"]))
+    return bool(tilt_deg < 20.0 and truth["base_pos"][2] > STANDING_PELVIS_M)
+
+
+def get_up_trial(path: Path, seed: int, duration_s: float = 9.0) -> tuple[bool, list[str]]:
+    """One seeded get-up; returns (standing at the end, the motions that were started)."""
+    import mujoco
+    import numpy as np
+
+    from sim.session import Session
+
+    s = Session(path, seed=seed, on_error="raise")
+    rng = np.random.default_rng(seed)
+    d, b = s.sim.world.data, s.controlled[0]
+    for i in range(len(b.joint_names)):
+        d.qpos[b.layout.qpos_adr[i]] += rng.uniform(-0.08, 0.08)
+    mujoco.mj_forward(s.sim.world.model, d)
+    started: list[str] = []
+    s.runtimes[0].events.subscribe(
+        lambda ev: started.append(ev.text.split()[1])
+        if ev.text.startswith("motion ") and "starts" in ev.text
+        else None
+    )
+    s.run(duration_s)
+    return _standing(b.frame.truth), started
+
+
+def push_trial(seed: int) -> tuple[bool, list[str], float]:
+    """demos/get_up.yaml: walking, pushed from behind at 3 s and from the front at 14 s (seeded
+    push directions); (standing at 25 s, fall events, distance walked after the second fall)."""
+    from sim.session import Session
+
+    s = Session(ROOT / "demos" / "get_up.yaml", seed=seed, on_error="raise")
+    falls: list[str] = []
+    s.runtimes[0].events.subscribe(
+        lambda ev: falls.append(ev.text.split(": ")[1]) if ev.text.startswith("fallen") else None
+    )
+    b = s.controlled[0]
+    s.run(22.0)
+    x_up = float(b.frame.truth["base_pos"][0])
+    s.run(3.0)
+    tr = b.frame.truth
+    return _standing(tr), falls, float(tr["base_pos"][0]) - x_up
