@@ -179,13 +179,12 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             sp = (*path, "sensors", sname)
             if s.aggregate is not None:
                 aggs = [*BUILTIN_AGGREGATES, *registry.AGGREGATORS.names()]
-                if not registered(aggs, s.aggregate, (*sp, "aggregate"), "an aggregate"):
-                    pass
-                elif s.aggregate in registry.AGGREGATORS:
+                known = registered(aggs, s.aggregate, (*sp, "aggregate"), "an aggregate")
+                if known and s.aggregate in registry.AGGREGATORS:
                     params_issues(
                         registry.AGGREGATORS.get(s.aggregate).Params, s.params, (*sp, "params")
                     )
-                elif s.params:
+                elif known and s.params:
                     issues.append(
                         smap.issue(
                             (*sp, "params"), f"no params for {s.aggregate!r}", describe(s.params)
