@@ -23,12 +23,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
+
+from framework import argtypes
 
 MODES = ("none", "default", "full")
 
@@ -130,35 +131,15 @@ def _default_composition() -> str:
     raise SystemExit("jupp bench logging: neither demos/striker.yaml nor robots/jupp.yaml found")
 
 
-def _seconds(text: str) -> float:
-    """argparse type: finite seconds > 0 (0 s would divide the figures by zero)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected seconds, found {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a finite number of seconds > 0, found {text}")
-    return value
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, found {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, found {value}")
-    return value
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench logging", description=__doc__.split("\n\n")[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--composition", default=None,
                     help="composition to run (default demos/striker.yaml)")
-    ap.add_argument("--duration", type=_seconds, default=30.0,
+    ap.add_argument("--duration", type=argtypes.seconds, default=30.0,
                     help="simulated seconds per run (finite, > 0)")
-    ap.add_argument("--repeat", type=_count, default=3, help="runs per mode; the best counts")
+    ap.add_argument("--repeat", type=argtypes.count, default=3,
+                    help="runs per mode; the best counts")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     comp = args.composition or _default_composition()

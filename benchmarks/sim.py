@@ -32,8 +32,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from framework import argtypes
 from framework.errors import ConfigError
-from sim.cli import positive_seconds
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -126,22 +126,12 @@ def measure(robot: str, duration_s: float, repeat: int) -> dict:
     }
 
 
-def _positive_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, found {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, found {v}")
-    return v
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench sim", description=__doc__.split("\n\n")[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
-    ap.add_argument("--duration", type=positive_seconds, default=10.0,
+    ap.add_argument("--duration", type=argtypes.seconds, default=10.0,
                     help="simulated seconds per run (> 0)")
-    ap.add_argument("--repeat", type=_positive_int, default=3,
+    ap.add_argument("--repeat", type=argtypes.count, default=3,
                     help="runs per row, best is reported (>= 1)")
     ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"))
     args = ap.parse_args(argv)

@@ -31,12 +31,12 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import math
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
+from framework import argtypes
 from framework.errors import ConfigError
 from jupp.run_summary import GoalWatch, print_summary
 
@@ -44,9 +44,10 @@ from jupp.run_summary import GoalWatch, print_summary
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="jupp run", description=__doc__.split("\n\n")[0])
     ap.add_argument("composition", help="composition or robot file (e.g. demos/striker.yaml)")
-    ap.add_argument("--duration", type=_duration, default=None,
+    ap.add_argument("--duration", type=argtypes.seconds, default=None,
                     help="simulated seconds (default: the composition's run.duration_s)")
-    ap.add_argument("--seed", type=_seed, default=None, help="random seed (default: run.seed)")
+    ap.add_argument("--seed", type=argtypes.seed, default=None,
+                    help="random seed (default: run.seed)")
     ap.add_argument("--rrd", default=None, metavar="FILE", help="save a Rerun recording to FILE")
     ap.add_argument("--viewer", action="store_true",
                     help="stream to a native Rerun viewer (needs a display)")
@@ -82,27 +83,6 @@ def _path_problem(path: Path) -> str | None:
         rel = ROOT / path
         return f"{msg} (relative to {Path.cwd()}); did you mean {rel}?"
     return msg
-
-
-def _duration(text: str) -> float:
-    """argparse type of ``--duration``: a finite number of seconds > 0 (inf would never end)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected seconds, found {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a finite number of seconds > 0, found {text}")
-    return value
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, found {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {value}")
-    return value
 
 
 @contextlib.contextmanager

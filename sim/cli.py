@@ -19,6 +19,7 @@ import os
 import sys
 import time
 
+from framework import argtypes
 from framework.errors import ConfigError
 
 
@@ -60,28 +61,6 @@ def viewer_problem(timeout_s: float = 20.0) -> str | None:
 
 NO_VIEWER_HINT = ("Run without --viewer for a headless run, or record with `jupp run ... --rrd "
                   "FILE` and open it in Rerun elsewhere.")
-
-
-def positive_seconds(text: str) -> float:
-    """argparse type: a finite duration > 0 s."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected seconds, e.g. 10, found {text!r}") from None
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"expected a finite duration > 0 s, found {text}")
-    return v
-
-
-def seed_arg(text: str) -> int:
-    """argparse type: a non-negative integer seed (numpy seeds take no sign)."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {v}")
-    return v
 
 
 def summary(session, wall_s: float, duration_s: float) -> dict:
@@ -145,9 +124,10 @@ def _run_viewer(session, duration_s: float) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp sim", description=__doc__.split("\n\n")[0])
     ap.add_argument("robot", help="robot file or composition (e.g. robots/jupp.yaml)")
-    ap.add_argument("--duration", type=positive_seconds, default=None,
+    ap.add_argument("--duration", type=argtypes.seconds, default=None,
                     help="simulated seconds (default run.duration_s)")
-    ap.add_argument("--seed", type=seed_arg, default=None, help="random seed (default run.seed)")
+    ap.add_argument("--seed", type=argtypes.seed, default=None,
+                    help="random seed (default run.seed)")
     ap.add_argument("--no-agents", action="store_true",
                     help="servos hold the stand pose, no agents")
     ap.add_argument("--viewer", action="store_true", help="open MuJoCo's interactive viewer")
