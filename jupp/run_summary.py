@@ -123,14 +123,14 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
     """
     import sys
 
-    from sim.cli import summary
+    from sim.cli import fall_text, summary
 
     out = out or sys.stdout
     s = summary(session, wall_s, duration_s)
     print(f"simulated {s['sim_s']:.3f} s in {s['wall_s']:.3f} s wall "
           f"({s['realtime_factor']}x real time), seed {session.seed}", file=out)
     for r in s["robots"]:
-        fell = f"FELL at {r['fallen_at_s']:.2f} s" if r["fallen_at_s"] is not None else "upright"
+        fell = fall_text(r)
         where = (f"moved {r['start_xy_m']} -> {r['end_xy_m']} m, yaw {r['end_yaw_deg']:.1f} deg"
                  if end_known else
                  f"started at {r['start_xy_m']} m, end pose lost with the diverged physics")

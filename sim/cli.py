@@ -80,6 +80,7 @@ def summary(session, wall_s: float, duration_s: float) -> dict:
             "max_tilt_deg": round(st.max_tilt_deg, 3),
             "min_base_height_m": round(st.min_height_m, 4),
             "fallen_at_s": st.fallen_at_s,
+            "upright_at_end": st.upright_at_end,
             "start_xy_m": [round(float(v), 4) for v in st.start_xy],
             "end_xy_m": [round(float(v), 4) for v in st.end_xy],
             "end_yaw_deg": round(math.degrees(st.end_yaw_rad), 2),
@@ -93,13 +94,20 @@ def summary(session, wall_s: float, duration_s: float) -> dict:
     return out
 
 
+def fall_text(r: dict) -> str:
+    """'upright', or when the robot first fell and whether it was up again at the end."""
+    if r["fallen_at_s"] is None:
+        return "upright"
+    end = "upright again at the end" if r["upright_at_end"] else "lying at the end"
+    return f"FELL at {r['fallen_at_s']:.2f} s, {end}"
+
+
 def _print(s: dict) -> None:
     print(f"simulated {s['sim_s']:.3f} s in {s['wall_s']:.3f} s wall "
           f"({s['realtime_factor']}x real time, {s['physics_steps']} steps at "
           f"{s['physics_rate_hz']:g} Hz)")
     for r in s["robots"]:
-        fell = f"FELL at {r['fallen_at_s']:.2f} s" if r["fallen_at_s"] is not None else "upright"
-        print(f"  {r['name']}: {fell}; max trunk tilt {r['max_tilt_deg']:.2f} deg, "
+        print(f"  {r['name']}: {fall_text(r)}; max trunk tilt {r['max_tilt_deg']:.2f} deg, "
               f"min base height {r['min_base_height_m']:.3f} m, "
               f"moved {r['start_xy_m']} -> {r['end_xy_m']} m, yaw {r['end_yaw_deg']:.1f} deg, "
               f"mean foot force L/R {r['mean_foot_force_n']} N, warnings {r['warnings']}")

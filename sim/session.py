@@ -40,6 +40,7 @@ class RobotStats:
     start_xy: np.ndarray = field(default_factory=lambda: np.zeros(2))
     end_xy: np.ndarray = field(default_factory=lambda: np.zeros(2))
     end_yaw_rad: float = 0.0
+    upright_at_end: bool = True  # tilt < 60 deg and the pelvis above half its start height
     foot_force_sum_n: np.ndarray = field(default_factory=lambda: np.zeros(2))  # over samples
     samples: int = 0
     warnings: int = 0
@@ -150,6 +151,11 @@ class Session:
             tr = b.frame.truth
             st.end_xy[:] = tr["base_pos"][:2]
             st.end_yaw_rad = float(tr["base_rpy"][2])
+            i = self.stats.index(st)
+            st.upright_at_end = bool(
+                math.degrees(tilt_rad(tr["base_quat"])) <= 60.0
+                and float(tr["base_pos"][2]) >= 0.5 * self._h0[i]
+            )
         for rt, b in zip(self.runtimes, self.controlled, strict=True):
             st = self.stats[self.sim.backends.index(b)]
             st.warnings = len(rt.events.of(level="warning"))
