@@ -86,8 +86,9 @@ def register_behavior(name: str) -> Callable[[type[T]], type[T]]:
 def register_agent_kind(name: str) -> Callable[[type[T]], type[T]]:
     """Class decorator: make an :class:`framework.agent.Agent` subclass usable as ``kind: name``.
 
-    Subclasses of :class:`framework.agent.AgentGroup` are batched: all YAML agents of that kind
-    with the same period and depth become members of one group that ticks in one call.
+    Subclasses of :class:`framework.agent.AgentGroup` are batched: YAML agents of that kind with
+    the same period (and depth, except leaves) become members of one group that ticks in one
+    call (framework/grouping.py).
     """
 
     def deco(cls: type[T]) -> type[T]:
