@@ -130,23 +130,11 @@ class RobotSensors:
                 s.acc.slot(step)[:] = imu[:3]
                 s.gyro.slot(step)[:] = imu[3:]
         elif step % s.acc.period == 0:
-            row = s.acc.slot(step)
-            row[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
-            nb = s.noise_3
-            s.rng_acc.standard_normal(out=nb)
-            nb *= spec.accelerometer.noise
-            row += nb
-            np.minimum(row, s.acc_hi, out=row)
-            np.maximum(row, s.acc_lo, out=row)
+            _sample_axes(s.acc.slot(step), d.sensordata, lay.accel_adr, s.rng_acc, s.noise_3,
+                         spec.accelerometer.noise, s.acc_lo, s.acc_hi)
         if not s._imu_fused and step % s.gyro.period == 0:
-            row = s.gyro.slot(step)
-            row[:] = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
-            nb = s.noise_3
-            s.rng_gyro.standard_normal(out=nb)
-            nb *= spec.gyro.noise
-            row += nb
-            np.minimum(row, s.gyro_range, out=row)
-            np.maximum(row, s.neg_gyro_range, out=row)
+            _sample_axes(s.gyro.slot(step), d.sensordata, lay.gyro_adr, s.rng_gyro, s.noise_3,
+                         spec.gyro.noise, s.neg_gyro_range, s.gyro_range)
         if s.compass.due(step):
             row = s.compass.slot(step)
             R = d.xmat[lay.compass_body_id]
@@ -158,3 +146,15 @@ class RobotSensors:
             heading = math.atan2(R[3], R[0])
             s.camera.capture(step, dt, d.site_xpos[lay.camera_site_id],
                              d.site_xmat[lay.camera_site_id], heading, objects)
+
+
+def _sample_axes(row: np.ndarray, sensordata: np.ndarray, adr: int, rng: np.random.Generator,
+                 noise_buf: np.ndarray, noise: float, lo: np.ndarray, hi: np.ndarray) -> None:
+    """One 3-axis inertial reading into ``row`` in place: model value + seeded Gaussian noise,
+    saturated at the sensor's range (accelerometer and gyro when they are not fused)."""
+    row[:] = sensordata[adr:adr + 3]
+    rng.standard_normal(out=noise_buf)
+    noise_buf *= noise
+    row += noise_buf
+    np.minimum(row, hi, out=row)
+    np.maximum(row, lo, out=row)
