@@ -58,17 +58,29 @@ def test_unreachable_display_fails_fast(monkeypatch, capsys):
     assert "DISPLAY='127.0.0.1:93' is set but no display server answers" in err
 
 
-def test_viewer_that_dies_is_reported(monkeypatch, capsys):
+def test_viewer_that_dies_is_reported(monkeypatch, capsys, tmp_path):
     """The check passes (as for a display that answers but refuses us): the spawned viewer
-    exits, and the run says so with the viewer's own error instead of hanging."""
+    exits, and the run says so with the viewer's own error instead of hanging.
+
+    The viewer is a stand-in that fails the way rerun does without an X server: the real
+    binary binds its port before it opens the window, so whether it dies before or after
+    `jupp run` sees it listen depends on machine load; the stand-in never listens."""
+    import sys
+
     from framework.recording import sinks
 
+    fake = tmp_path / "rerun"
+    fake.write_text(f"#!{sys.executable}\nimport sys\n"
+                    "sys.stderr.write('Error: Failed to open connection to X server\\n')\n"
+                    "sys.exit(1)\n")
+    fake.chmod(0o755)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     monkeypatch.setenv("DISPLAY", "127.0.0.1:93")
     monkeypatch.setattr(sinks, "display_problem", lambda: None)
+    monkeypatch.setattr(sinks, "rerun_executable", lambda: str(fake))
     assert run_main([JUPP, "--viewer", "--duration", "0.1"]) == 2
     err = capsys.readouterr().err
-    assert "the native Rerun viewer exited" in err and "X server" in err
+    assert "the native Rerun viewer exited (code 1)" in err and "X server" in err
 
 
 def test_problem_kinds_deduplicate_by_text_without_numbers():
