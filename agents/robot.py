@@ -3,11 +3,12 @@
 Its layer holds the robot-level behaviors (soccer skills, behaviors/) and their abstract
 sensors; its actuators configure the body-part layer below:
 
-* ``walk`` (3,) = v_Robot = (v_x m/s to the right, v_y m/s forward, v_theta rad/s clockwise),
-  the paper's walking-direction actuator (section V-C), with the paper's signs: with the leg
-  sign ls = +1 on the right leg, eqs (14) and (16) make positive lateral and turning amplitudes
-  step and turn to the right (behaviors/gait_equations.py). Arbitration: activation-weighted mean,
-  so two skills blending their walking directions blend smoothly. The gait engine in the trunk
+* ``walk`` (3,) = (forward m/s, left m/s, counter-clockwise rad/s): the paper's
+  walking-direction actuator v_Robot (section V-C) in the robot's REP-103 frame, like every
+  other interface. The paper's v_Robot has v_x to the right and v_theta clockwise; the gait
+  engine converts once, at its boundary (behaviors/gait_engine.py ``rep103_to_paper``), so skills
+  write their egocentric command as it is. Arbitration: activation-weighted mean, so two skills
+  blending their walking directions blend smoothly. The gait engine in the trunk
   (behaviors/gait.py) turns it into swing amplitudes by eqs (3)-(4), limits and ramps it.
 * ``gait_enable`` bool: True = step (walking, possibly with zero speed, as the paper's gait does
   at v = 0); False = the trunk's ``stand`` behavior takes over and the gait is inhibited.
@@ -37,6 +38,6 @@ class Robot(Agent):
     Params = RobotParams
     actuators_spec: ClassVar[dict] = {
         "walk": Actuator(shape=(3,), unit="m/s|m/s|rad/s",
-                         doc="v_Robot = (v_x right, v_y forward, v_theta clockwise)"),
+                         doc="walking direction (forward, left, ccw)"),
         "gait_enable": Actuator(dtype="bool", initial=False, doc="True: step; False: stand"),
     }

@@ -14,9 +14,9 @@ Actuators (written by trunk-layer behaviors: ``gait``, ``stand``, whole-body mot
 * ``leg_targets`` (2, 6): per leg (left, right) leg roll, pitch, yaw, foot roll, pitch, gamma,
 * ``arm_targets`` (2, 3): per arm arm roll, pitch, extension,
 * ``trunk_pitch`` rad: the trunk joint (applied by ``actuate()`` to the child joint),
-* ``phi_trunk`` rad and ``gait_velocity`` (3,) (m/s, m/s, rad/s): the gait's clock and the
-  walking velocity its amplitudes command; ``sense()`` copies them into same-named sensors so
-  the robot layer can aggregate them (odometry) and the recording shows them.
+* ``phi_trunk`` rad and ``gait_velocity`` (3,) (forward m/s, left m/s, ccw rad/s): the gait's
+  clock and the walking velocity its amplitudes command; ``sense()`` copies them into same-named
+  sensors so the robot layer can aggregate them (odometry) and the recording shows them.
 """
 
 from __future__ import annotations
@@ -46,12 +46,13 @@ class Trunk(Agent):
         "trunk_pitch": Actuator(unit="rad", doc="trunk joint target"),
         "phi_trunk": Actuator(unit="rad", doc="central clock, [-pi, pi)"),
         "gait_velocity": Actuator(shape=(3,), unit="m/s|rad/s",
-                                  doc="velocity the gait amplitudes command (v_x, v_y, v_theta)"),
+                                  doc="velocity the gait amplitudes command (forward, left, ccw)"),
         JOINT_TARGET: Actuator(per_child=True, unit="rad", doc="row of the trunk joint"),
     }
     sensors_spec: ClassVar[dict] = {
         "phi_trunk": Sensor(unit="rad", doc="central clock at the last tick"),
-        "gait_velocity": Sensor(shape=(3,), unit="m/s|rad/s", doc="gait's commanded velocity"),
+        "gait_velocity": Sensor(shape=(3,), unit="m/s|rad/s",
+                                doc="gait's commanded velocity (forward, left, ccw)"),
     }
 
     def setup(self) -> None:

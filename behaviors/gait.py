@@ -6,8 +6,10 @@ How the paper's central clock fits an architecture where siblings never read eac
 * ``gait`` (trunk layer) owns one :class:`behaviors.gait_engine.GaitEngine`. Every trunk tick it
   reads the robot's ``walk`` actuator (held value), ramps and limits it, evaluates the clock and
   eqs (5)-(28) for both legs and both arms once, and writes the trunk's ``leg_targets``,
-  ``arm_targets``, ``trunk_pitch``, ``phi_trunk`` and ``gait_velocity``. All gait constants are
-  this behavior's params, under the paper's names (robots/jupp.yaml).
+  ``arm_targets``, ``trunk_pitch``, ``phi_trunk`` and ``gait_velocity``. ``walk`` and
+  ``gait_velocity`` are REP-103 (forward m/s, left m/s, ccw rad/s); the engine converts to and
+  from the paper's signs at its boundary. All gait constants are this behavior's params, under
+  the paper's names (robots/jupp.yaml).
 * ``leg_gait`` / ``arm_gait`` (limb layers) copy their row of the trunk's targets into the
   limb's own interface actuators. They are what a limb-level motion (a kick in the leg layer)
   inhibits; on release they blend from wherever the motion left the limb back into the running

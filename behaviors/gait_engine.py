@@ -20,6 +20,14 @@ Design decisions:
   (the standing pose, or the end of a kick) and blends from them to the gait's output with a
   weight that rises smoothly (a raised cosine) from 0 to 1 over ``fade_s``; a_Robot restarts at
   0 so the first steps are steps in place. Nothing jumps when the gait takes over.
+* **One sign convention outside, the paper's inside.** The engine's command and its reported
+  velocity are REP-103, like every other interface of the robot: (forward m/s, left m/s,
+  counter-clockwise rad/s). The paper's v_Robot = (v_x, v_y, v_theta) and a_Robot =
+  (a_r, a_p, a_y) have v_x and a_r to the right and v_theta and a_y clockwise (with the leg sign
+  ls = +1 on the right leg, eqs (14) and (16) step and turn that way; behaviors/gait_equations.py).
+  The equations keep those signs and names; :func:`rep103_to_paper` and :func:`paper_to_rep103`
+  are the only places where the two meet. Both are pure negations and a swap, so no value
+  changes but its sign.
 """
 
 from __future__ import annotations
@@ -31,6 +39,22 @@ import numpy as np
 
 from behaviors.gait_equations import GaitConstants, limit_amplitudes, swing_amplitudes
 from behaviors.gait_tick import body_targets
+
+
+def rep103_to_paper(v: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """(forward m/s, left m/s, ccw rad/s) -> the paper's v_Robot = (v_x right, v_y forward,
+    v_theta clockwise), written into ``out``."""
+    fwd, left, ccw = v.tolist()
+    out[0], out[1], out[2] = -left, fwd, -ccw
+    return out
+
+
+def paper_to_rep103(v_robot: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """The paper's v_Robot = (v_x right, v_y forward, v_theta clockwise) -> (forward m/s,
+    left m/s, ccw rad/s), written into ``out``. Inverse of :func:`rep103_to_paper`."""
+    v_x, v_y, v_theta = v_robot.tolist()
+    out[0], out[1], out[2] = v_y, -v_x, -v_theta
+    return out
 
 
 @dataclass(frozen=True)
@@ -50,7 +74,8 @@ class GaitEngine:
     Outputs (preallocated, updated in place by :meth:`step`):
     ``legs[2, 6]`` = (leg roll, pitch, yaw, foot roll, pitch, gamma) for (left, right),
     ``arms[2, 3]`` = (arm roll, pitch, extension), ``trunk_pitch`` (rad), ``phi_trunk`` (rad),
-    ``a`` (ramped a_Robot), ``velocity`` (the walking velocity a commands, times the fade).
+    ``a`` (ramped a_Robot, the paper's signs), ``velocity`` (the walking velocity a commands,
+    times the fade, REP-103: forward m/s, left m/s, ccw rad/s).
     """
 
     def __init__(self, c: GaitConstants, ramp: RampLimits | None = None):
@@ -64,6 +89,8 @@ class GaitEngine:
         self.a = np.zeros(3)
         self.a_target = np.zeros(3)
         self.velocity = np.zeros(3)
+        self.v_robot = np.zeros(3)  # the command in the paper's signs
+        self._v_paper = np.zeros(3)  # the reported velocity in the paper's signs
         self.fade = 0.0
         self._fade_t = 0.0
         self._start_legs = np.zeros((2, 6))
@@ -80,14 +107,14 @@ class GaitEngine:
         self.fade = 0.0
         self._fade_t = 0.0
 
-    def step(self, t_s: float, dt_s: float, v_robot: np.ndarray) -> None:
-        """Advance by one body-part tick at time ``t_s`` toward the command ``v_robot``.
+    def step(self, t_s: float, dt_s: float, walk: np.ndarray) -> None:
+        """Advance by one body-part tick at time ``t_s`` toward the command ``walk``.
 
-        ``v_robot`` = (v_x m/s to the right, v_y m/s forward, v_theta rad/s clockwise).
+        ``walk`` = (forward m/s, left m/s, ccw rad/s), REP-103.
         Non-finite commands raise ``ValueError`` (from :func:`limit_amplitudes`).
         """
         c = self.c
-        swing_amplitudes(v_robot, c, out=self.a_target)
+        swing_amplitudes(rep103_to_paper(walk, self.v_robot), c, out=self.a_target)
         a, rate = self.a, self._rate_list
         cur, target = a.tolist(), self.a_target.tolist()
         for i in (0, 1, 2):  # per-axis rate limit (plain floats: three values per tick)
@@ -116,7 +143,8 @@ class GaitEngine:
             trunk = f * trunk + (1.0 - f) * self._start_trunk
         self.trunk_pitch = trunk
         scale = c.psi * c.leg_length_m * f
-        vel = self.velocity
+        vel = self._v_paper
         vel[0] = scale * math.sin(a[0])  # inverse of eqs (3)-(4), see velocity_of
         vel[1] = scale * math.sin(a[1])
         vel[2] = c.psi * a[2] * f
+        paper_to_rep103(vel, self.velocity)

@@ -23,9 +23,8 @@ Aggregators (all sampled at the first source's ticks; ``value()`` runs every rob
 Sensor functions: ``pick`` (one element of an array sensor), ``goal_ego`` (the target goal's
 (angle, distance) egocentric from the pose), ``ball_goal_alignment`` (percepts' alignment angle).
 
-The gait's velocity uses the paper's signs (v_x to the right, v_y forward, v_theta clockwise:
-agents/robot.py); the conversion to the egocentric (forward, left, ccw) frame happens in
-``_ego_velocity`` and nowhere else.
+The gait's velocity (``trunk.gait_velocity``) is already egocentric, (forward m/s, left m/s,
+ccw rad/s) like every interface (agents/trunk.py), so the filters take it as it is.
 
 Each aggregator keeps its own clock: ``value()`` is called exactly once per consumer tick from
 t = 0, so the consumer time is ``k * dt_s`` without being passed in (deterministic, exact).
@@ -46,11 +45,6 @@ from framework import Aggregator, register_aggregator, register_sensor_function
 
 class _P(BaseModel):
     model_config = ConfigDict(extra="forbid")
-
-
-def _ego_velocity(v: np.ndarray) -> tuple[float, float, float]:
-    """Gait velocity (v_x right, v_y forward, v_theta cw) -> (forward, left, ccw)."""
-    return float(v[1]), float(-v[0]), float(-v[2])
 
 
 class _Clocked(Aggregator):
@@ -88,7 +82,7 @@ class BallFilterAggregator(_Clocked):
     def add(self, sample: Any, t_s: float) -> None:
         seen, angle, dist, t_img, vel = sample
         dt = self._dt_add(t_s)
-        fwd, left, turn = _ego_velocity(vel)
+        fwd, left, turn = vel.tolist()
         self.f.predict(fwd * dt, left * dt, turn * dt)
         if seen and t_img != self._last_image:
             self._last_image = t_img
@@ -131,7 +125,7 @@ class SelfLocalizationAggregator(_Clocked):
     def add(self, sample: Any, t_s: float) -> None:
         ys, ya, yd, yt, bs, ba, bd, bt, heading, vel = sample
         dt = self._dt_add(t_s)
-        fwd, left, _ = _ego_velocity(vel)
+        fwd, left, _ = vel.tolist()
         self.loc.predict(fwd * dt, left * dt)
         self.loc.set_heading(float(heading))
         goals = (("goal_yellow", ys, ya, yd, yt), ("goal_blue", bs, ba, bd, bt))
@@ -159,7 +153,7 @@ class OdometryAggregator(_Clocked):
 
     def add(self, sample: Any, t_s: float) -> None:
         dt = self._dt_add(t_s)
-        self.od.step(*_ego_velocity(sample), dt)
+        self.od.step(*sample.tolist(), dt)
 
     def value(self) -> np.ndarray:
         self._k += 1

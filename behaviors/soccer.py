@@ -3,11 +3,10 @@
 Each behavior computes an activation from the robot layer's percepts (behaviors/perception.py)
 and, while active, writes the robot agent's actuators:
 
-* ``walk`` (3,) = v_Robot in the paper's signs (v_x right, v_y forward, v_theta clockwise,
-  agents/robot.py). Arbitration is activation-weighted, so two skills with partial activations
-  blend their walking directions (approaching fades into positioning as the ball gets near).
-  The geometry is computed egocentrically (forward, left, ccw; soccer_geometry.py) and converted
-  once, in ``_walk``.
+* ``walk`` (3,) = (forward m/s, left m/s, ccw rad/s), the egocentric command the geometry
+  computes (soccer_geometry.py), written as it is (agents/robot.py). Arbitration is
+  activation-weighted, so two skills with partial activations blend their walking directions
+  (approaching fades into positioning as the ball gets near).
 * ``motion`` (int, priority): a whole-body motion request (behaviors/motions/library.py ids),
   read by the trunk's ``motion`` behavior. Requests are pulses: the id for ``request_s``, then 0.
 * ``gait_enable`` (bool, priority): False lets the trunk's ``stand`` hold still (around a
@@ -52,7 +51,7 @@ class WalkParams(BehaviorParams):
 
 
 class _Skill(Behavior):
-    """Common helpers: the walking limits and the egocentric -> paper-sign conversion."""
+    """Common helpers: the walking limits and writing a walking command."""
 
     Params: ClassVar = WalkParams
     writes: ClassVar[tuple[str, ...]] = ("walk", "gait_enable")
@@ -64,8 +63,7 @@ class _Skill(Behavior):
         self._v = np.zeros(3)
 
     def _walk(self, v: tuple[float, float, float]) -> None:
-        fwd, left, turn = v
-        self._v[0], self._v[1], self._v[2] = -left, fwd, -turn
+        self._v[:] = v
         self.write("walk", self._v)
         # a skill that walks wants the gait (a kick leaves gait_enable False behind it)
         self.write("gait_enable", True)
@@ -318,7 +316,6 @@ class WalkScript(Behavior):
         for row in self._script:
             if row[0] <= self.t:
                 cur = row
-        _, fwd, left, turn = cur
-        self._v[0], self._v[1], self._v[2] = -left, fwd, -turn
+        self._v[:] = cur[1:]
         self.write("walk", self._v)
         self.write("gait_enable", True)

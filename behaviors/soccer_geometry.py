@@ -8,9 +8,9 @@ Conventions (used by perception.py and soccer.py too):
 - The egocentric frame has x forward, y to the left, angles counter-clockwise from x (rad).
 - The field frame has its origin at the centre spot, x toward the *target* goal's side as declared
   in the composition, y to the left of that; the heading is the robot's x axis in that frame.
-- A walking command is (v_forward_mps, v_left_mps, v_turn_rps) in the egocentric frame. The paper's
-  v_Robot = (v^x lateral, v^y forward, v^theta) is the same vector with the first two swapped; the
-  adaptation happens once, where soccer.py writes the gait's actuator.
+- A walking command is (v_forward_mps, v_left_mps, v_turn_rps) in the egocentric frame, turn
+  counter-clockwise positive: exactly the robot's ``walk`` actuator (agents/robot.py). The paper's
+  signs (lateral to the right, turning clockwise) exist only inside the gait engine.
 """
 
 from __future__ import annotations

@@ -5,9 +5,9 @@ benchmarks/walk_sim.py) with the gait constants of the robot file (the paper's, 
 steps/s). Sections, in order:
 
 1. **Rows**: one command a_Robot per row, 60 s each, measured over whole gait cycles after 4 s of
-   start-up: forward and lateral speed in the robot frame, step length (speed / psi), turning
+   start-up: forward and left speed in the robot frame, step length (speed / psi), ccw turning
    rate and turn per step, trunk roll and pitch RMS, falls. The paper's three commands and their
-   opposites are checked against the paper's figures (+-20 %).
+   opposites are checked against the paper's figures (+-20 %) by magnitude.
 2. **Envelope**: per direction alone and combined, the largest amplitude (bisection on a scale of
    the direction, 20 s runs, the robot file's envelope lifted for the search) that walks without
    a fall, and the speed measured there.
@@ -19,6 +19,13 @@ steps/s). Sections, in order:
    falls and speeds beside ours (shared/docs/paper-notes.md).
 
 ``--quick`` shortens every run (smoke test of the benchmark itself, not the figures).
+
+Signs: every measured speed is REP-103 like the rest of the robot (forward cm/s, left cm/s, ccw
+deg/s). The commands are the paper's a_Robot = (a_r, a_p, a_y) with the paper's signs (a_r > 0
+steps to the right, a_y > 0 turns clockwise), because the paper states its rows that way
+(forward a_p = 0.25, sideways a_r = 0.0625 to the right, turning a_y = 0.25 clockwise); so the
+paper's sideways and turning rows measure negative left and ccw speeds, and every comparison
+with the paper is by magnitude. The report says so (``conventions`` in the JSON).
 """
 
 from __future__ import annotations
@@ -60,6 +67,13 @@ ROWS: tuple[tuple[str, tuple[float, float, float], str | None], ...] = (
     ("right+turn", (0.04, 0.0, 0.15), None),
     ("all three", (0.03, 0.12, 0.1), None),
 )
+CONVENTIONS = {
+    "speeds": "REP-103: forward cm/s, left cm/s, ccw deg/s (robot frame)",
+    "a": "the paper's a_Robot = (a_r, a_p, a_y), its signs: a_r > 0 steps right, "
+         "a_y > 0 turns clockwise",
+    "paper": "the paper's rows (forward a_p = 0.25, sideways a_r = 0.0625 to the right, turning "
+             "a_y = 0.25 clockwise) are compared by magnitude: speed_ratio = |measured| / paper",
+}
 ENVELOPE_DIRS: tuple[tuple[str, tuple[float, float, float]], ...] = (
     ("forward", (0.0, 1.0, 0.0)),
     ("backward", (0.0, -1.0, 0.0)),
@@ -82,17 +96,17 @@ EVIDENCE_CMDS = (("in place", (0.0, 0.0, 0.0)), ("forward", (0.0, 0.25, 0.0)),
 def _row(name: str, m: Measured, ref: str | None) -> dict[str, Any]:
     d: dict[str, Any] = {
         "row": name, "a": list(m.a), "fell": m.fell, "falls": int(m.fell), "t_fall_s": m.t_fall_s,
-        "forward_cm_s": 100 * m.forward_mps, "right_cm_s": 100 * m.right_mps,
-        "turn_cw_deg_s": math.degrees(m.cw_rps),
-        "forward_cm_step": 100 * m.forward_step_m, "right_cm_step": 100 * m.right_step_m,
-        "turn_cw_deg_step": math.degrees(m.cw_step_rad),
+        "forward_cm_s": 100 * m.forward_mps, "left_cm_s": 100 * m.left_mps,
+        "turn_ccw_deg_s": math.degrees(m.ccw_rps),
+        "forward_cm_step": 100 * m.forward_step_m, "left_cm_step": 100 * m.left_step_m,
+        "turn_ccw_deg_step": math.degrees(m.ccw_step_rad),
         "roll_rms_deg": math.degrees(m.roll_rms_rad),
         "pitch_rms_deg": math.degrees(m.pitch_rms_rad),
     }
     if ref is not None:
         measured = {"forward": (m.forward_mps, m.forward_step_m),
-                    "sideways": (m.right_mps, m.right_step_m),
-                    "turning": (m.cw_rps, m.cw_step_rad)}[ref]
+                    "sideways": (m.left_mps, m.left_step_m),
+                    "turning": (m.ccw_rps, m.ccw_step_rad)}[ref]
         p = PAPER[ref]
         speed_ratio = abs(measured[0]) / p["speed"]
         step_ratio = abs(measured[1]) / p["step"]
@@ -133,8 +147,8 @@ def envelope(robot: Path, duration_s: float, seed: int, iters: int, log) -> list
         row = {"direction": name, "a_max": list(a),
                "a_fell": None if s_fell is None else [float(x) for x in s_fell * direction]}
         if best is not None:
-            row.update({"forward_cm_s": 100 * best.forward_mps, "right_cm_s": 100 * best.right_mps,
-                        "turn_cw_deg_s": math.degrees(best.cw_rps)})
+            row.update({"forward_cm_s": 100 * best.forward_mps, "left_cm_s": 100 * best.left_mps,
+                        "turn_ccw_deg_s": math.degrees(best.ccw_rps)})
         out.append(row)
         log(f"  envelope {name:<11} a = {np.round(a, 3).tolist()}")
     return out
@@ -224,10 +238,12 @@ def _fmt(x: Any, nd: int = 1) -> str:
 def print_report(r: dict[str, Any]) -> None:
     print(f"jupp bench walk: {r['robot']}, psi = {r['psi']:g} steps/s, leg length "
           f"{r['leg_length_m']:.4g} m, {r['row_duration_s']:.0f} s per row, seed {r['seed']}")
+    print("speeds REP-103 (forward, left, ccw); commands a_Robot in the paper's signs "
+          "(a_r > 0 right, a_y > 0 clockwise)")
     print()
     head = (f"{'row':<11} {'a_Robot (r, p, y)':<24} {'fwd cm/s':>8} {'cm/step':>7} "
-            f"{'right cm/s':>10} {'cm/step':>7} {'cw deg/s':>8} {'deg/step':>8} "
-            f"{'roll RMS':>8} {'pitch RMS':>9} {'falls':>5}  paper +-20 %")
+            f"{'left cm/s':>10} {'cm/step':>7} {'ccw deg/s':>9} {'deg/step':>8} "
+            f"{'roll RMS':>8} {'pitch RMS':>9} {'falls':>5}  |measured| / paper, +-20 %")
     print(head)
     print("-" * len(head))
     for d in r["rows"]:
@@ -238,12 +254,12 @@ def print_report(r: dict[str, Any]) -> None:
                      f"{'ok' if d['within_20pct'] else 'FAIL'}")
         print(f"{d['row']:<11} {a:<24} {_fmt(d['forward_cm_s']):>8} "
               f"{_fmt(d['forward_cm_step']):>7} "
-              f"{_fmt(d['right_cm_s']):>10} {_fmt(d['right_cm_step']):>7} "
-              f"{_fmt(d['turn_cw_deg_s']):>8} {_fmt(d['turn_cw_deg_step']):>8} "
+              f"{_fmt(d['left_cm_s']):>10} {_fmt(d['left_cm_step']):>7} "
+              f"{_fmt(d['turn_ccw_deg_s']):>9} {_fmt(d['turn_ccw_deg_step']):>8} "
               f"{_fmt(d['roll_rms_deg'], 2):>7}° {_fmt(d['pitch_rms_deg'], 2):>8}° "
               f"{d['falls']:>5}  {check}")
-    print("paper: forward 14.4 cm/s, 9.14 cm/step; sideways 3.8 cm/s, 2.41 cm/step; "
-          "turning 23.6 deg/s, 15 deg/step")
+    print("paper (compared by magnitude): forward 14.4 cm/s, 9.14 cm/step; sideways (right) "
+          "3.8 cm/s, 2.41 cm/step; turning (clockwise) 23.6 deg/s, 15 deg/step")
     if r.get("envelope"):
         print()
         print("sustained envelope (largest amplitude without a fall in "
@@ -255,8 +271,8 @@ def print_report(r: dict[str, Any]) -> None:
                     "(" + ", ".join(f"{x:.3f}" for x in e["a_fell"]) + ")")
             print(f"  {e['direction']:<11} a = ({a}), fell at {fell}; "
                   f"fwd {_fmt(e.get('forward_cm_s', math.nan))} "
-                  f"cm/s, right {_fmt(e.get('right_cm_s', math.nan))} cm/s, "
-                  f"cw {_fmt(e.get('turn_cw_deg_s', math.nan))} deg/s")
+                  f"cm/s, left {_fmt(e.get('left_cm_s', math.nan))} cm/s, "
+                  f"ccw {_fmt(e.get('turn_ccw_deg_s', math.nan))} deg/s")
     if r.get("transitions"):
         tr = r["transitions"]
         print()
@@ -312,6 +328,7 @@ def main(argv: list[str] | None = None) -> int:
                      else args.robot),
         "psi": rig.constants.psi, "leg_length_m": rig.constants.leg_length_m,
         "row_duration_s": row_s, "seed": args.seed, "quick": quick,
+        "conventions": CONVENTIONS,
     }
     log("walk bench: rows")
     report["rows"] = rows(rig, row_s, args.seed, log)

@@ -3,12 +3,15 @@
 Used by ``jupp bench walk`` and the gait scenario tests. A run builds the composition of a robot
 file with a few overrides (written as a small YAML file that ``extends:`` it, so the real
 composition mechanism is exercised): a world without ball and goals within reach (60 s of
-walking covers 9 m), and optionally other gait params. The walking command is the robot agent's
-``walk`` actuator (v_Robot); no robot-layer behavior writes it in these runs, so the value set
-here is held, exactly as if a skill had written it.
+walking covers 9 m), and optionally other gait params. A run is specified by the paper's
+amplitudes a_Robot = (a_r, a_p, a_y) (the paper's signs: a_r > 0 steps right, a_y > 0 turns
+clockwise), because the paper states its results that way; the rig turns them into the robot
+agent's ``walk`` actuator, REP-103 (forward, left, ccw), that commands them. No robot-layer
+behavior writes it in these runs, so the value set here is held, exactly as if a skill had
+written it.
 
 Measurements use ground truth (``frame.truth``), sampled at every body-part tick: the base
-position and heading give forward / lateral speed in the robot's own frame and the turning rate,
+position and heading give forward / left speed in the robot's own frame and the ccw turning rate,
 over whole gait cycles after the start-up (ramp and fade-in), so the lateral sway averages out.
 A fall is a trunk roll or pitch beyond 45 degrees or the pelvis below 60 % of its start height.
 """
@@ -28,6 +31,7 @@ import yaml
 
 from behaviors.gait import GaitParams, split_params
 from behaviors.gait_config import find_gait_params
+from behaviors.gait_engine import paper_to_rep103
 from behaviors.gait_equations import GaitConstants, velocity_of
 
 FALL_TILT_RAD = math.radians(45.0)
@@ -36,15 +40,16 @@ BODY_PART_DT = 0.012
 
 @dataclass
 class Measured:
-    """What one run measured (SI units; speeds in the robot frame, + = forward / right / cw)."""
+    """What one run measured: SI, REP-103 (speeds in the robot frame, + = forward / left / ccw);
+    ``a`` is the commanded a_Robot in the paper's signs."""
 
     a: tuple[float, float, float]
     duration_s: float
     fell: bool
     t_fall_s: float | None
     forward_mps: float
-    right_mps: float
-    cw_rps: float
+    left_mps: float
+    ccw_rps: float
     roll_rms_rad: float
     pitch_rms_rad: float
     psi: float
@@ -54,12 +59,12 @@ class Measured:
         return self.forward_mps / self.psi
 
     @property
-    def right_step_m(self) -> float:
-        return self.right_mps / self.psi
+    def left_step_m(self) -> float:
+        return self.left_mps / self.psi
 
     @property
-    def cw_step_rad(self) -> float:
-        return self.cw_rps / self.psi
+    def ccw_step_rad(self) -> float:
+        return self.ccw_rps / self.psi
 
 
 def _gait_path(agents: dict[str, Any], prefix: tuple[str, ...] = ()) -> tuple[str, ...] | None:
@@ -113,8 +118,9 @@ class WalkRig:
         self.constants, self.ramp = split_params(GaitParams(**params), self.composition)
 
     def velocity(self, a: Sequence[float]) -> np.ndarray:
-        """v_Robot that commands the amplitudes ``a`` (inverse of eqs (3)-(4))."""
-        return velocity_of(np.asarray(a, float), self.constants)
+        """The ``walk`` command (forward m/s, left m/s, ccw rad/s) that asks for the paper's
+        amplitudes ``a`` (inverse of eqs (3)-(4), then the paper's signs to REP-103)."""
+        return paper_to_rep103(velocity_of(np.asarray(a, float), self.constants), np.zeros(3))
 
     def run(self, schedule: Callable[[float], Sequence[float]] | Sequence[float], duration_s: float,
             seed: int = 0, t_measure_s: float = 4.0, stop_on_fall: bool = True,
@@ -187,7 +193,7 @@ class WalkRig:
         ccw = float((yaw[i1] - yaw[i0]) / span)
         roll = float(np.sqrt(np.mean(log[i0:i1, 4] ** 2)))
         pitch = float(np.sqrt(np.mean(log[i0:i1, 5] ** 2)))
-        return Measured(a, duration_s, fell, t_fall, fwd, -left, -ccw, roll, pitch, psi)
+        return Measured(a, duration_s, fell, t_fall, fwd, left, ccw, roll, pitch, psi)
 
 
 def _merge(dst: dict, src: dict) -> None:

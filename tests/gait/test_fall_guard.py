@@ -52,7 +52,7 @@ def test_walking_robot_pushed_over_stops_stepping(tmp_path):
     s = Session(_pushed(tmp_path, -40.0, 0.0, 2.0), seed=1, on_error="raise")
     robot = s.runtimes[0].agents["jupp"]
     robot.actuators["gait_enable"] = True
-    robot.actuators["walk"][:] = (0.0, 0.1, 0.0)  # 10 cm/s forward, paper signs
+    robot.actuators["walk"][:] = (0.1, 0.0, 0.0)  # 10 cm/s forward
     s.run(1.5)
     assert _activations(s, "trunk")["gait"] == 1.0 and not _falls(s)
     s.run(3.5)

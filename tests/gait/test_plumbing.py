@@ -71,12 +71,12 @@ def test_walking_targets_are_the_engine_output_at_that_instant(runtime):
     rt, _ = runtime
     robot = rt.agents["jupp"]
     robot.actuators["gait_enable"] = True
-    robot.actuators["walk"][:] = (0.0, 0.05, 0.0)
+    robot.actuators["walk"][:] = (0.05, 0.0, 0.0)  # forward, left, ccw
     rt.run(3.0)
     trunk = rt.agents["trunk"]
     gait = next(b for b in trunk.layer.behaviors if b.name == "gait")
     np.testing.assert_array_equal(trunk.actuators["leg_targets"], gait.engine.legs)
-    assert trunk.sensors["gait_velocity"][1] > 0.0  # the commanded forward speed, for odometry
+    assert trunk.sensors["gait_velocity"][0] > 0.0  # the commanded forward speed, for odometry
     # l of eq (3) comes from the robot file when the gait params do not set it
     assert gait.engine.c.leg_length_m == rt.composition.section("robot").leg_length == 0.28
     assert trunk.actuators["phi_trunk"] == pytest.approx(
