@@ -290,7 +290,8 @@ class Dribble(_Skill):
 
 # ----------------------------------------------------------------------------- scripted
 class ScriptParams(BehaviorParams):
-    #: [t_s, forward m/s, left m/s, turn ccw rad/s]: from t_s on, walk with that command
+    #: [t_s, forward m/s, left m/s, turn ccw rad/s]: from t_s on, write that ``walk`` command
+    #: (the actuator's own order and signs)
     script: list[tuple[float, float, float, float]] = Field(min_length=1)
 
 

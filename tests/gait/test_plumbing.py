@@ -88,6 +88,21 @@ def test_walking_targets_are_the_engine_output_at_that_instant(runtime):
         assert leg.actuators["leg_extension"] == pytest.approx(target[5])
 
 
+def test_walk_and_gait_velocity_share_one_sign_convention(runtime):
+    # walking left while turning ccw (REP-103) is a_r < 0 and a_y < 0 in the paper's signs,
+    # and the trunk reports the velocity in the command's signs again (odometry reads it as is)
+    rt, _ = runtime
+    robot = rt.agents["jupp"]
+    robot.actuators["gait_enable"] = True
+    robot.actuators["walk"][:] = (0.0, 0.03, 0.2)
+    rt.run(3.0)
+    trunk = rt.agents["trunk"]
+    gait = next(b for b in trunk.layer.behaviors if b.name == "gait")
+    assert gait.engine.a[0] < 0.0 and gait.engine.a[2] < 0.0
+    v = trunk.sensors["gait_velocity"]
+    assert v[1] > 0.0 and v[2] > 0.0 and abs(v[0]) < 1e-9
+
+
 @pytest.mark.parametrize("variant", ["foot_swing", "leg_bal"])
 def test_printed_forms_break_the_mirror_symmetry(variant):
     phi = np.linspace(-math.pi, math.pi, 2001)[:-1]

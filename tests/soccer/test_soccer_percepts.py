@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from behaviors.percepts import (
@@ -110,3 +111,17 @@ def test_self_localizer_doubts_a_far_fix_until_it_repeats():
     assert loc.x_m == pytest.approx(0.0)
     loc.observe_goal("goal_yellow", 0.0, 1.0)  # the fifth in a row is believed
     assert loc.x_m == pytest.approx(0.3 * 2.0)
+
+
+def test_odometry_aggregator_integrates_the_gait_velocity_as_it_is():
+    # trunk.gait_velocity is (forward, left, ccw) like the odometry percept: no sign flips
+    from behaviors.perception import OdometryAggregator
+
+    agg = OdometryAggregator(OdometryAggregator.Params(), None, 0.024)
+    agg.reset()
+    for k in range(3):
+        agg.add(np.array([0.1, 0.05, 0.0]), 0.012 * k)
+    x, y, theta = agg.value()
+    assert x == pytest.approx(0.1 * 0.024) and y == pytest.approx(0.05 * 0.024) and theta == 0
+    agg.add(np.array([0.0, 0.0, 0.5]), 0.036)
+    assert agg.value()[2] == pytest.approx(0.5 * 0.012)
