@@ -71,12 +71,12 @@ def test_walking_targets_are_the_engine_output_at_that_instant(runtime):
     rt, _ = runtime
     robot = rt.agents["jupp"]
     robot.actuators["gait_enable"] = True
-    robot.actuators["walk"][:] = (0.0, 0.05, 0.0)
+    robot.actuators["walk"][:] = (0.05, 0.0, 0.0)  # forward, left, ccw
     rt.run(3.0)
     trunk = rt.agents["trunk"]
     gait = next(b for b in trunk.layer.behaviors if b.name == "gait")
     np.testing.assert_array_equal(trunk.actuators["leg_targets"], gait.engine.legs)
-    assert trunk.sensors["gait_velocity"][1] > 0.0  # the commanded forward speed, for odometry
+    assert trunk.sensors["gait_velocity"][0] > 0.0  # the commanded forward speed, for odometry
     # l of eq (3) comes from the robot file when the gait params do not set it
     assert gait.engine.c.leg_length_m == rt.composition.section("robot").leg_length == 0.28
     assert trunk.actuators["phi_trunk"] == pytest.approx(
@@ -86,6 +86,21 @@ def test_walking_targets_are_the_engine_output_at_that_instant(runtime):
         leg, target = rt.agents[name], trunk.actuators["leg_targets"][row]
         np.testing.assert_allclose(leg.actuators["leg_angle"], target[:3])
         assert leg.actuators["leg_extension"] == pytest.approx(target[5])
+
+
+def test_walk_and_gait_velocity_share_one_sign_convention(runtime):
+    # walking left while turning ccw (REP-103) is a_r < 0 and a_y < 0 in the paper's signs,
+    # and the trunk reports the velocity in the command's signs again (odometry reads it as is)
+    rt, _ = runtime
+    robot = rt.agents["jupp"]
+    robot.actuators["gait_enable"] = True
+    robot.actuators["walk"][:] = (0.0, 0.03, 0.2)
+    rt.run(3.0)
+    trunk = rt.agents["trunk"]
+    gait = next(b for b in trunk.layer.behaviors if b.name == "gait")
+    assert gait.engine.a[0] < 0.0 and gait.engine.a[2] < 0.0
+    v = trunk.sensors["gait_velocity"]
+    assert v[1] > 0.0 and v[2] > 0.0 and abs(v[0]) < 1e-9
 
 
 @pytest.mark.parametrize("variant", ["foot_swing", "leg_bal"])
