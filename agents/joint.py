@@ -34,13 +34,20 @@ never propagated: a non-finite reading holds the previous value.
 from __future__ import annotations
 
 import math
-import weakref
 from typing import ClassVar
 
 import numpy as np
 
 from agents.limb import JOINT_TARGET
-from framework import Actuator, AgentGroup, AgentParams, Sensor, ValueSpec, register_agent_kind
+from framework import (
+    Actuator,
+    AgentGroup,
+    AgentParams,
+    Read,
+    Sensor,
+    ValueSpec,
+    register_agent_kind,
+)
 
 RELAX = "joint_relax"  # optional per-child bool actuator of the body-part parent
 
@@ -51,29 +58,20 @@ class _JointBus:
     The backend takes whole vectors (``write_joint_targets``, ``set_relaxed``) while joints of
     different rates form different groups (joints of one rate form one group whatever their
     depth, framework/build.py). Each group updates only its own entries here and writes the
-    shared vectors, so one group's write never resets another group's joints to stale values
-    (found by H5).
+    shared vectors, so one group's write never resets another group's joints to stale values.
+    One bus per run: ``Runtime.resource`` (a rebuild starts a new one).
     """
 
-    def __init__(self, backend, token: object):
+    def __init__(self, backend):
         n = len(backend.joint_names)
-        self.token = token
         self.targets = np.zeros(n)
-        cur = getattr(backend, "targets", None)  # MujocoBackend: the servos' current targets
-        self.targets[:] = cur if cur is not None else backend.frame.joint_pos_rad
+        self.targets[:] = backend.joint_targets()  # the servos' current targets
         self.relax = np.zeros(n, dtype=bool)
 
 
-_BUSES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 def _bus(group: AgentGroup) -> _JointBus:
-    """The bus of this group's backend for the current build (a rebuild starts a new one)."""
-    token = group.runtime.groups  # rebuilt by every Runtime.reset
-    bus = _BUSES.get(group.backend)
-    if bus is None or bus.token is not token:
-        bus = _BUSES[group.backend] = _JointBus(group.backend, token)
-    return bus
+    """The bus of this group's backend for the current run."""
+    return group.runtime.resource(_JointBus, lambda: _JointBus(group.backend))
 
 
 def _decl_paths(agents, path=("agents",)) -> dict[str, tuple]:
@@ -114,7 +112,10 @@ class Joints(AgentGroup):
     actuators_spec: ClassVar[dict] = {
         "relax": Actuator(dtype="bool", doc="True: this joint's servo is unpowered"),
     }
-    config_spec: ClassVar[dict] = {JOINT_TARGET: ValueSpec(unit="rad")}
+    config_reads: ClassVar[dict] = {
+        JOINT_TARGET: ValueSpec(unit="rad"),
+        RELAX: Read(dtype="bool", optional=True),  # gives this joint a row if the parent has it
+    }
 
     def _check_joint_names(self, names) -> None:
         """A ``joint:`` the backend lacks is a composition error: file, line, closest name.
@@ -142,10 +143,7 @@ class Joints(AgentGroup):
         self._check_joint_names(names)
         n = self.n
         self.idx = np.array([names.index(p.joint) for p in self.member_params], np.int64)
-        lim = getattr(self.backend, "joint_limits", None)
-        lo, hi, vmax = (lim() if callable(lim) else
-                        (np.full(len(names), -np.inf), np.full(len(names), np.inf),
-                         np.full(len(names), np.inf)))
+        lo, hi, vmax = self.backend.joint_limits()
         self.q_min = np.array([p.min_rad if p.min_rad is not None else lo[i]
                                for p, i in zip(self.member_params, self.idx, strict=True)])
         self.q_max = np.array([p.max_rad if p.max_rad is not None else hi[i]
@@ -169,7 +167,8 @@ class Joints(AgentGroup):
             self._parent_period[rows] = float(parent.period_s)
             relax = parent.actuators.get(RELAX) if hasattr(parent, "actuators") else None
             if relax is not None:
-                child_rows = np.array([parent.children.index(self.members[i]) for i in rows])
+                child_rows = np.array([parent.slot_index(RELAX, self.members[i].name)
+                                       for i in rows])
                 self._parents.append((relax, np.array(rows), child_rows))
         self._periods = np.unique(self._parent_period)
         self._seg_index = np.full(n, -1, np.int64)  # parent tick index of the current segment
@@ -211,6 +210,7 @@ class Joints(AgentGroup):
         self._relaxed_any = False
         # one parent period for all members (the usual case): the segment logic runs on scalars
         self._single_period = float(self._periods[0]) if len(self._periods) == 1 else None
+        self._single_units = self.parent_period_units  # exact parent period (scheduler units)
         self._seg_k = -1
         self._seg_t0 = 0.0
 
@@ -284,8 +284,7 @@ class Joints(AgentGroup):
             goal[bad] = self._out[bad]
         P = self._single_period
         if P is not None:
-            # index of the parent's latest tick (1e-9 guards float rounding of t = k * dt)
-            k = math.floor((t + 1e-9) / P)
+            k = self.tick_units // self._single_units  # the parent's latest tick, exact
             if k != self._seg_k:
                 self._seg_k, self._seg_t0 = k, k * P
                 self._start[:] = self._out
@@ -296,9 +295,8 @@ class Joints(AgentGroup):
                 goal *= alpha
                 goal += self._start
         else:  # members with parents of different rates: the same per member, as arrays
-            np.floor_divide(t + 1e-9, self._parent_period, out=self._tmp)
             k_arr = self._k
-            k_arr[:] = self._tmp
+            np.floor_divide(self.tick_units, self.member_parent_period_units, out=k_arr)
             new = k_arr != self._seg_index
             if new.any():
                 self._seg_index[new] = k_arr[new]

@@ -2,8 +2,10 @@
 
 A body-part agent hands each of its joint agents a target through one per-child actuator,
 ``JOINT_TARGET`` (shape ``(n_children,)``, rad). The joint agents read their row as
-``config[JOINT_TARGET]`` (agents/joint.py). Children are matched to a kind's joint roles by
-name suffix, so a robot file may name them ``left_knee`` or ``l_knee`` and order them freely.
+``config[JOINT_TARGET]`` (agents/joint.py); only children that read it have a row
+(``Agent.slots``), so the trunk's actuator has one row, its trunk joint's. Children are matched
+to a kind's joint roles by name suffix, so a robot file may name them ``left_knee`` or
+``l_knee`` and order them freely.
 """
 
 from __future__ import annotations
@@ -17,8 +19,10 @@ JOINT_TARGET = "joint_target"
 
 
 def match_children(agent: Agent, roles: tuple[str, ...]) -> np.ndarray:
-    """Child index for each role (by name suffix); a clear error names what is missing."""
-    names = [c.name for c in agent.children]
+    """Row of ``JOINT_TARGET`` for each role (by child name suffix); a clear error names what
+    is missing."""
+    slots = agent.slots(JOINT_TARGET)
+    names = list(slots)
     rows = []
     for role in roles:
         hits = [i for i, n in enumerate(names) if n == role or n.endswith("_" + role)]
@@ -28,5 +32,5 @@ def match_children(agent: Agent, roles: tuple[str, ...]) -> np.ndarray:
                 f"agent {agent.path!r} ({agent.kind_name}) needs exactly one child joint named "
                 f"'*_{role}'; found {found} among children {names}"
             )
-        rows.append(hits[0])
+        rows.append(slots[names[hits[0]]])
     return np.array(rows, dtype=np.int64)

@@ -55,11 +55,7 @@ def _ego_velocity(v: np.ndarray) -> tuple[float, float, float]:
 
 class _Clocked(Aggregator):
     def reset(self) -> None:
-        self._k = 0
         self._t_add = None
-
-    def _now(self) -> float:
-        return self._k * self.dt_s
 
     def _dt_add(self, t_s: float) -> float:
         dt = 0.0 if self._t_add is None else t_s - self._t_add
@@ -94,9 +90,8 @@ class BallFilterAggregator(_Clocked):
             self._last_image = t_img
             self.f.observe(float(t_img), float(angle), float(dist))
 
-    def value(self) -> np.ndarray:
-        t = self._now()
-        self._k += 1
+    def value(self, t_s: float) -> np.ndarray:
+        t = t_s
         f, o = self.f, self._out
         o[0] = 1.0 if f.seen(t) else 0.0
         o[1], o[2] = f.angle_rad, f.distance_m
@@ -140,8 +135,7 @@ class SelfLocalizationAggregator(_Clocked):
                 self._last[kind] = ti
                 self.loc.observe_goal(kind, float(a), float(d))
 
-    def value(self) -> np.ndarray:
-        self._k += 1
+    def value(self, t_s: float) -> np.ndarray:
         o = self._out
         o[0], o[1], o[2] = self.loc.pose
         o[3] = self.loc.fixes
@@ -161,8 +155,7 @@ class OdometryAggregator(_Clocked):
         dt = self._dt_add(t_s)
         self.od.step(*_ego_velocity(sample), dt)
 
-    def value(self) -> np.ndarray:
-        self._k += 1
+    def value(self, t_s: float) -> np.ndarray:
         self._out[:] = (self.od.x_m, self.od.y_m, self.od.theta_rad)
         return self._out
 
@@ -188,9 +181,8 @@ class FallStateAggregator(_Clocked):
             self._acc += sample[:2]
             self._n += 1
 
-    def value(self) -> int:
-        t = self._now()
-        self._k += 1
+    def value(self, t_s: float) -> int:
+        t = t_s
         if self._n:
             self._acc /= self._n
             self.fd.update(t, float(self._acc[0]), float(self._acc[1]))

@@ -41,6 +41,7 @@ class Scenario(Agent):
     """Places the ball and pushes the robot as the composition says (see module docstring)."""
 
     Params = ScenarioParams
+    requires_capabilities: ClassVar[tuple] = ("world", "push")  # backend.world, backend.push
     sensors_spec: ClassVar[dict] = {
         "pushes_done": Sensor(dtype="int", doc="pushes applied so far"),
         "ball_start": Sensor(shape=(2,), unit="m", doc="where the ball was put at t = 0"),
@@ -50,10 +51,8 @@ class Scenario(Agent):
         """Once before t = 0 (after the backend reset): place the ball, plan the pushes."""
         p = self.params
         rng = np.random.default_rng([int(self.runtime.seed), 7919, p.seed_offset])
-        world = getattr(self.backend, "world", None)
         if p.ball_box is not None:
-            if world is None or not hasattr(world, "set_ball"):
-                raise TypeError("scenario.ball_box needs a simulation backend with a ball")
+            world = self.backend.world  # type: ignore[attr-defined]  # capability "world"
             (x0, y0), (x1, y1) = p.ball_box
             xy = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1)])
             world.set_ball(xy)
@@ -63,8 +62,6 @@ class Scenario(Agent):
             a = rng.uniform(-p.push_random_yaw, p.push_random_yaw) if p.push_random_yaw else 0.0
             c, s = math.cos(a), math.sin(a)
             self._pushes.append((t, np.array([c * fx - s * fy, s * fx + c * fy, fz]), dur))
-        if self._pushes and not hasattr(self.backend, "push"):
-            raise TypeError("scenario.pushes needs a simulation backend (backend.push)")
         self._next = 0
 
     def sense(self) -> None:

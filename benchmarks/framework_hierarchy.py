@@ -63,7 +63,7 @@ class BenchJoints(AgentGroup):
     Params = _JointParams
     sensors_spec: ClassVar = {"pos_rad": Sensor(unit="rad"), "error_rad": Sensor(unit="rad")}
     actuators_spec: ClassVar = {"target_rad": Actuator(unit="rad")}
-    config_spec: ClassVar = {"q_target_rad": ValueSpec(unit="rad")}
+    config_reads: ClassVar = {"q_target_rad": ValueSpec(unit="rad")}
 
     def setup(self) -> None:
         self.idx = np.array([self.backend.joint_names.index(p.joint) for p in self.member_params])

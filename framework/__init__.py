@@ -8,6 +8,7 @@ and framework/README.md for the how-to. Public names are re-exported here.
 This package never imports a simulator, nor the ``agents``/``behaviors``/``sim`` packages.
 """
 
+import framework.functions  # noqa: F401  (registers the built-in sensor function `field`)
 from framework.agent import Agent, AgentGroup, AgentParams, Member
 from framework.backend import Backend, Detection, KinematicBackend, SensorFrame
 from framework.behavior import Behavior, BehaviorParams
@@ -21,7 +22,7 @@ from framework.registry import (
     register_sensor_function,
 )
 from framework.sensors import Aggregator
-from framework.values import Actuator, ActuatorSpec, Sensor, ValueSpec
+from framework.values import Actuator, ActuatorSpec, Fields, Read, ReadSpec, Sensor, ValueSpec
 
 __all__ = [
     "Actuator",
@@ -36,9 +37,12 @@ __all__ = [
     "Composition",
     "ConfigError",
     "Detection",
+    "Fields",
     "Issue",
     "KinematicBackend",
     "Member",
+    "Read",
+    "ReadSpec",
     "Runtime",
     "Sensor",
     "SensorFrame",

@@ -4,7 +4,8 @@ Each actuator of a layer that at least one behavior may write gets a port. ``wri
 activation, priority)`` is called from ``Behavior.write`` during ``execute``; after all executes
 the layer calls ``resolve()``, which stores the arbitrated value into the layer's actuator dict
 and clears the port. A port nobody wrote leaves the value unchanged (an actuator keeps its last
-value).
+value), unless the actuator is declared ``hold: false``: then it returns to its ``initial``
+(safe) value. That variant is a subclass chosen at build time, so held actuators pay nothing.
 
 Writes made with activation 0 (from ``on_deactivate``) weigh nothing in a weighted mean; if
 every write of a tick has weight 0, the first one is taken.
@@ -157,10 +158,61 @@ class PriorityArrayPort:
             self.n = 0
 
 
+class _ReleaseWeightedScalar(WeightedScalarPort):
+    __slots__ = ("safe",)
+
+    def resolve(self) -> None:
+        if self.n:
+            WeightedScalarPort.resolve(self)
+        else:
+            self.values[self.name] = self.safe
+
+
+class _ReleasePriorityScalar(PriorityScalarPort):
+    __slots__ = ("safe",)
+
+    def resolve(self) -> None:
+        if self.n:
+            PriorityScalarPort.resolve(self)
+        else:
+            self.values[self.name] = self.safe
+
+
+class _ReleaseWeightedArray(WeightedArrayPort):
+    __slots__ = ("safe",)
+
+    def resolve(self) -> None:
+        if self.n:
+            WeightedArrayPort.resolve(self)
+        else:
+            self.target[...] = self.safe
+
+
+class _ReleasePriorityArray(PriorityArrayPort):
+    __slots__ = ("safe",)
+
+    def resolve(self) -> None:
+        if self.n:
+            PriorityArrayPort.resolve(self)
+        else:
+            self.target[...] = self.safe
+
+
 def make_port(values: dict[str, Any], name: str, spec: ActuatorSpec) -> Any:
     """The port for one actuator of a layer (storage ``values[name]`` already allocated)."""
     cur = values[name]
     weighted = spec.resolved_arbitration() == "weighted"
+    hold = spec.hold
+    port: Any
     if isinstance(cur, np.ndarray):
-        return WeightedArrayPort(cur) if weighted else PriorityArrayPort(cur)
-    return WeightedScalarPort(values, name) if weighted else PriorityScalarPort(values, name)
+        if hold:
+            return WeightedArrayPort(cur) if weighted else PriorityArrayPort(cur)
+        port = _ReleaseWeightedArray(cur) if weighted else _ReleasePriorityArray(cur)
+        port.safe = cur.copy()  # the initial value, allocated before any write
+        return port
+    if hold:
+        return WeightedScalarPort(values, name) if weighted else PriorityScalarPort(values, name)
+    cls = _ReleaseWeightedScalar if weighted else _ReleasePriorityScalar
+    port = cls(values, name)
+    port.safe = cur
+    return port

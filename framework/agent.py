@@ -22,8 +22,25 @@ value of the group is stacked over its members (shape ``(n, *spec.shape)``), and
 call). All YAML agents of such a kind with equal period and depth form one group, members in
 depth-first YAML order. Each member stays addressable as an agent (:class:`Member`: name,
 parent, params, row views of the group's values) so the architecture stays visible; the
-group's ``config`` gathers, per member, the parent's actuators named in ``config_spec``
+group's ``config`` gathers, per member, the parent's actuators named in ``config_reads``
 (zero-copy when a parent's per-child actuator maps onto contiguous members).
+
+Declared reads. A kind (and a behavior, :mod:`framework.behavior`) declares what it reads:
+``config_reads`` (the parent's actuators, held, ``self.config[name]``) and ``sensor_reads``
+(its own layer's sensors: the kind's defaults or YAML-declared aggregated/function sensors,
+which is how children's values reach a layer). Each is a :class:`ValueSpec` (shape, dtype,
+unit, frame, fields) or a :class:`framework.values.ReadSpec` with ``optional=True``. The
+builder resolves every declared read once at build time (``jupp check`` too) and reports a
+missing or mismatched one as a ConfigError at the YAML declaration of the reader; nothing is
+checked per tick. ``per_child`` actuators of a parent have rows only for the children that
+read them; :meth:`Agent.slot_index` / :meth:`Agent.slots` give a parent its children's rows.
+
+Time. ``self.t`` is the float time of the tick; ``parent_tick`` is the exact index of the
+parent's latest tick at this instant (from the scheduler's integer units, no float rounding),
+``parent_ticked`` whether the parent ticks at this very instant.
+
+Backend. What a kind needs beyond the :class:`framework.backend.Backend` contract it names in
+``requires_capabilities``; the builder checks the backend's ``capabilities`` at build.
 """
 
 from __future__ import annotations
@@ -36,6 +53,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from framework.values import ActuatorSpec, ValueSpec
+
+_NO_SLOTS: dict[str, int] = {}
 
 if TYPE_CHECKING:
     from framework.backend import Backend, SensorFrame
@@ -59,6 +78,12 @@ class Agent:
     sensors_spec: ClassVar[dict[str, ValueSpec]] = {}
     #: default actuators every agent of this kind has
     actuators_spec: ClassVar[dict[str, ActuatorSpec]] = {}
+    #: parent actuators this kind reads as ``self.config[name]`` (checked at build)
+    config_reads: ClassVar[dict[str, ValueSpec]] = {}
+    #: sensors of its own layer this kind reads (defaults or YAML-declared; checked at build)
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {}
+    #: optional backend capabilities this kind uses (checked against ``Backend.capabilities``)
+    requires_capabilities: ClassVar[tuple[str, ...]] = ()
     kind_name: ClassVar[str] = ""
 
     # ---- set by the framework at build (read-only for subclasses) ----
@@ -77,9 +102,15 @@ class Agent:
     backend: Backend
     frame: SensorFrame
     depth: int
+    #: specs of this agent's layer values as built (kind defaults + YAML), by name
+    sensor_specs: dict[str, ValueSpec]
+    actuator_specs: dict[str, ActuatorSpec]
+    #: the parent's period in scheduler units (None for a root); set by the runtime
+    parent_period_units: int | None = None
 
     def __init__(self) -> None:
         self.t = 0.0
+        self._slots: dict[str, dict[str, int]] = {}
 
     # ---- hooks ----
     def setup(self) -> None:
@@ -90,6 +121,39 @@ class Agent:
 
     def actuate(self) -> None:
         """Act phase, last step of every tick (after arbitration): kinematic interface."""
+
+    # ---- per-child rows ----
+    def slots(self, actuator: str) -> dict[str, int]:
+        """Child name -> row of the per-child ``actuator`` (only children that read it, in
+        YAML order); empty for an actuator that is not per-child."""
+        return self._slots.get(actuator, _NO_SLOTS)
+
+    def slot_index(self, actuator: str, child_name: str) -> int:
+        """Row of ``child_name`` in the per-child ``actuator`` (KeyError names who has one)."""
+        rows = self._slots.get(actuator, _NO_SLOTS)
+        try:
+            return rows[child_name]
+        except KeyError:
+            raise KeyError(
+                f"agent {self.name!r} has no row for child {child_name!r} in {actuator!r} "
+                f"(rows: {', '.join(rows) or 'none; not a per-child actuator'})"
+            ) from None
+
+    # ---- exact time ----
+    @property
+    def tick_units(self) -> int:
+        """The current instant in the scheduler's integer units (exact)."""
+        return self.runtime.scheduler.tick
+
+    @property
+    def parent_tick(self) -> int:
+        """Index k of the parent's latest tick (at k * parent period) at this instant, exact."""
+        return self.runtime.scheduler.tick // self.parent_period_units  # type: ignore[operator]
+
+    @property
+    def parent_ticked(self) -> bool:
+        """True when the parent ticks at this instant (its act phase ran just before ours)."""
+        return self.runtime.scheduler.tick % self.parent_period_units == 0  # type: ignore[operator]
 
     # ---- services ----
     def log(self, level: str, text: str, source: str | None = None) -> None:
@@ -161,18 +225,20 @@ class AgentGroup(Agent):
     """A batched agent kind: one instance ticks all members in one call.
 
     Subclass like :class:`Agent`; ``Params`` validates each member's YAML ``params`` and
-    ``member_params`` holds them in member order. ``config_spec`` names the parent actuators
-    the group reads, per member: ``self.config[name]`` is stacked ``(n, *shape)``; a parent
-    actuator declared ``per_child`` gives each member its own row, any other is broadcast.
-    """
+    ``member_params`` holds them in member order. ``config_reads`` (of the kind and of the
+    group layer's behaviors) names the parent actuators the group reads, per member:
+    ``self.config[name]`` is stacked ``(n, *shape)``; a parent actuator declared ``per_child``
+    gives each member its own row, any other is broadcast. An optional read is in
+    ``self.config`` when at least one member's parent has it; members whose parent lacks it
+    read the read's ``initial`` value.
 
-    #: parent actuators each member reads (stacked into ``self.config``)
-    config_spec: ClassVar[dict[str, ValueSpec]] = {}
+    ``parent_period_units`` is the members' common parent period (None when they differ or a
+    member is a root); ``member_parent_period_units`` has it per member (0 for a root), so
+    ``tick_units // member_parent_period_units`` is each member's parent tick index.
+    """
 
     members: list[Member]
     member_names: tuple[str, ...]
     member_params: list[Any]
+    member_parent_period_units: np.ndarray
     n: int
-
-    def index_of(self, member_name: str) -> int:
-        return self.member_names.index(member_name)

@@ -6,6 +6,13 @@ targets, relax joints. ``sim.MujocoBackend`` implements it for MuJoCo; a serial 
 real robot would implement the same five methods (``advance_to`` then waits for the wall clock
 instead of stepping physics).
 
+Beyond those, the contract has two queries with defaults: ``joint_limits()`` (range and speed
+per joint; default unlimited) and ``joint_targets()`` (the servos' current targets; default the
+measured positions). Anything else a backend offers (a world to place objects in, pushes) is a
+declared optional capability: ``capabilities`` names them, an agent kind or behavior that uses
+one lists it in ``requires_capabilities`` and the builder refuses a composition whose backend
+lacks it, naming the agent, the capability and the backend class.
+
 The runner calls, for every scheduler instant ``t``: ``advance_to(t)``, ``read()``, then the
 sense and act phases of the agents due at ``t``; joint agents call ``write_joint_targets`` /
 ``set_relaxed`` during the act phase, and the backend applies them from ``t`` on.
@@ -18,7 +25,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -65,6 +72,8 @@ class Backend(ABC):
 
     joint_names: tuple[str, ...]
     frame: SensorFrame
+    #: optional features beyond this contract (checked against ``requires_capabilities``)
+    capabilities: ClassVar[frozenset[str]] = frozenset()
 
     @abstractmethod
     def reset(self, seed: int) -> None:
@@ -91,6 +100,17 @@ class Backend(ABC):
     @abstractmethod
     def set_relaxed(self, mask: np.ndarray) -> None:
         """``mask[i]`` True switches joint i's torque off (relaxed), False on again."""
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(min rad, max rad, max speed rad/s) per joint, in ``joint_names`` order. Default:
+        unlimited (infinite arrays)."""
+        n = len(self.joint_names)
+        return np.full(n, -np.inf), np.full(n, np.inf), np.full(n, np.inf)
+
+    def joint_targets(self) -> np.ndarray:
+        """The servos' current position targets (rad, ``joint_names`` order), a copy. Default:
+        the measured positions (a servo holds where it is)."""
+        return self.frame.joint_pos_rad.copy()
 
     def close(self) -> None:  # noqa: B027 - optional hook, default does nothing
         """Release resources (viewer, serial port). Called by ``Runtime.close``."""

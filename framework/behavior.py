@@ -31,6 +31,13 @@ What a behavior sees: ``self.t`` (s), ``self.dt`` (s, the agent's period), ``sel
 parent wrote at its last tick), ``self.actuators`` (its own layer's actuators as arbitrated at
 the previous tick, i.e. current values), ``self.agent``, ``self.params`` (validated ``Params``)
 and ``self.log(level, text)`` for the text event log.
+
+Declarations checked at build (never per tick): ``writes`` (actuators of its layer),
+``config_reads`` (the parent's actuators it reads, :class:`framework.values.ValueSpec` or an
+optional :class:`framework.values.ReadSpec`), ``sensor_reads`` (its layer's sensors) and
+``requires_capabilities`` (optional backend capabilities). A per-child actuator of the parent
+named in ``config_reads`` gets a row for this behavior's agent. The parent's row of a child is
+``self.agent.slot_index(actuator, child)``.
 """
 
 from __future__ import annotations
@@ -39,6 +46,8 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict
+
+from framework.values import ValueSpec
 
 if TYPE_CHECKING:
     from framework.agent import Agent
@@ -59,6 +68,12 @@ class Behavior:
     interruptible: ClassVar[bool] = True
     #: actuator names this behavior may write (checked against the layer at load time).
     writes: ClassVar[tuple[str, ...]] = ()
+    #: the parent agent's actuators it reads as ``self.config[name]`` (checked at build)
+    config_reads: ClassVar[dict[str, ValueSpec]] = {}
+    #: sensors of its layer it reads as ``self.sensors[name]`` (checked at build)
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {}
+    #: optional backend capabilities it uses (checked against ``Backend.capabilities``)
+    requires_capabilities: ClassVar[tuple[str, ...]] = ()
     #: set by @register_behavior
     type_name: ClassVar[str] = ""
 
@@ -109,11 +124,6 @@ class Behavior:
     def t(self) -> float:
         """Simulated time of the current tick, s."""
         return self.agent.t
-
-    @property
-    def activation_value(self) -> float:
-        """Final activation of the current tick (what weights this behavior's writes)."""
-        return self.a
 
     def write(self, name: str, value: Any) -> None:
         """Propose ``value`` for the layer actuator ``name`` (arbitrated after all executes).

@@ -7,9 +7,11 @@ Everything the tick needs is decided here, so the tick only follows precomputed 
   its member rows);
 * value storage: kind defaults + YAML declarations; aggregated sensors take shape and dtype from
   their source (``*.x`` stacks over the children that have ``x``); per-child actuators get one
-  row per child;
+  row per child that reads them (``config_reads``), the rows named by :meth:`Agent.slots`;
+* declared reads and backend capabilities (:mod:`framework.reads`), checked against those
+  specs before anything is wired;
 * configs and sensor sources (:mod:`framework.wiring`): a single agent reads its parent's
-  actuator dict (per-child actuators: its own row); a group gathers its ``config_spec`` from
+  actuator dict (per-child actuators: its own row); a group gathers its ``config_reads`` from
   each member's parent, sharing memory where it can; aggregated sensors get getters matched to
   their source's storage;
 * behaviors in topological order of the inhibition DAG (YAML order among independent ones),
@@ -21,6 +23,7 @@ Everything the tick needs is decided here, so the tick only follows precomputed 
 from __future__ import annotations
 
 import heapq
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -33,6 +36,7 @@ from framework.agent import Agent, AgentGroup
 from framework.errors import ConfigError, Issue, KeyPath
 from framework.grouping import Grouping
 from framework.layer import Layer
+from framework.reads import Reads
 from framework.schema import AgentDecl
 from framework.sensors import AggregatedSensor, SharedWindow
 from framework.validate import toposort
@@ -61,9 +65,10 @@ class Node:
     post_act: list[Callable[[], None]] = field(default_factory=list)  # config copies to groups
 
 
-class Builder(Grouping, Wiring):
-    def __init__(self, comp: Composition, runtime: Runtime):
+class Builder(Grouping, Reads, Wiring):
+    def __init__(self, comp: Composition, runtime: Runtime, *, check_capabilities: bool = True):
         self.comp, self.rt = comp, runtime
+        self.check_capabilities = check_capabilities
         self.smap = comp.source
         self.nodes: list[Node] = []  # depth-first YAML order
         self.by_name: dict[str, Node] = {}
@@ -83,8 +88,11 @@ class Builder(Grouping, Wiring):
             self._collect(root, decl, ("agents", root), None, 0)
         self._make_agents()
         self._check()
+        self._period_units()
         for node in reversed(self.nodes):  # post-order-ish: children before parents
             self._values(node)
+        self._check()
+        self._check_reads()
         self._check()
         self._configs()
         self._check()
@@ -112,6 +120,21 @@ class Builder(Grouping, Wiring):
         if self.issues:
             raise ConfigError(self.issues)
 
+    def _period_units(self) -> None:
+        """Each agent's parent period in the scheduler's integer units (``Agent.parent_tick``);
+        the unit is the one :class:`framework.scheduler.Scheduler` derives from the same
+        periods (lcm of their denominators)."""
+        periods = {n.agent.period_s for n in self.nodes}  # type: ignore[union-attr]
+        per_s = math.lcm(*[p.denominator for p in periods]) if periods else 1
+        for node in self.nodes:
+            p = node.parent
+            units = int(p.agent.period_s * per_s) if p is not None else None  # type: ignore[union-attr]
+            node.agent.parent_period_units = units  # type: ignore[union-attr]
+        for g in self.groups.values():
+            per = [m.parent_period_units or 0 for m in g.members]
+            g.member_parent_period_units = np.array(per, dtype=np.int64)
+            g.parent_period_units = per[0] if len(set(per)) == 1 and per[0] else None
+
     def _collect(
         self, name: str, decl: AgentDecl, path: KeyPath, parent: Node | None, depth: int
     ) -> None:
@@ -137,6 +160,8 @@ class Builder(Grouping, Wiring):
                     self._values(first)
                 node.sensor_specs = first.sensor_specs
                 node.actuator_specs = first.actuator_specs
+                node.agent.sensor_specs = first.sensor_specs  # type: ignore[union-attr]
+                node.agent.actuator_specs = first.actuator_specs  # type: ignore[union-attr]
                 return
             if hasattr(group, "sensors"):
                 return
@@ -150,23 +175,28 @@ class Builder(Grouping, Wiring):
         if len(self.issues) > n_issues:
             return
         node.sensor_specs, node.actuator_specs = sspecs, aspecs
+        node.agent.sensor_specs, node.agent.actuator_specs = sspecs, aspecs  # type: ignore[union-attr]
         if group is not None:
+            group.sensor_specs, group.actuator_specs = sspecs, aspecs
             group.sensors = {k: s.allocate(group.n) for k, s in sspecs.items()}
             group.actuators = {k: s.allocate(group.n) for k, s in aspecs.items()}
             return
         agent = node.agent
         agent.sensors = {k: s.allocate() for k, s in sspecs.items()}  # type: ignore[union-attr]
-        nchild = len(node.children)
         acts: dict[str, Any] = {}
+        child_reads = [(c.name, self.config_reads_of(c)) for c in node.children]
         for k, s in aspecs.items():
             if s.per_child:
-                if nchild == 0:
+                if not node.children:
                     self.fail(
                         (*node.path, "actuators", k),
                         "an agent with children for a per_child actuator",
                         "no children",
                     )
-                acts[k] = s.allocate(max(nchild, 1))
+                # rows only for the children that read it, in YAML order
+                readers = [name for name, reads in child_reads if k in reads]
+                agent._slots[k] = {name: i for i, name in enumerate(readers)}  # type: ignore[union-attr]
+                acts[k] = s.allocate(len(readers))
             else:
                 acts[k] = s.allocate()
         agent.actuators = acts  # type: ignore[union-attr]
@@ -351,8 +381,8 @@ def check_build(comp: Composition) -> None:
 
     issues: list[Issue] = []
     stub = SimpleNamespace(backend=KinematicBackend(()), on_error="raise", events=EventLog())
-    try:
-        Builder(comp, stub).build()  # type: ignore[arg-type]
+    try:  # no robot: capabilities are checked when a run builds against its backend
+        Builder(comp, stub, check_capabilities=False).build()  # type: ignore[arg-type]
     except ConfigError as exc:
         issues += exc.issues
     try:

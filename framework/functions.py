@@ -6,6 +6,15 @@ params model) in the layer's sense phase, after the aggregated sensors and in de
 of the function sensors (a cycle is a load-time error). The closure that runs per tick is
 specialised at build time for the number of inputs and the storage; a non-finite result is held
 and logged like an aggregated sensor's (:mod:`framework.sensors`).
+
+A function may carry a ``bind(input_specs, params) -> params`` hook (``register_sensor_function(
+name, params=Model, bind=fn)``): the builder calls it once with the inputs' value specs, so
+what depends on them (a field name -> an index) is resolved at build time, and a bad name is a
+:class:`BindError` reported at its YAML line, not a fault per tick.
+
+Built-in: ``field`` picks one named component of its input (``{function: field, inputs: [ball],
+params: {name: distance_m}}``, the input's spec declaring ``fields``); the result has the
+input's shape without its last axis (a scalar for a vector input).
 """
 
 from __future__ import annotations
@@ -14,6 +23,11 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from framework.errors import closest
+from framework.registry import register_sensor_function
+from framework.values import ValueSpec
 
 _sum = np.add.reduce  # one sum tells whether any element is NaN or infinite
 
@@ -103,3 +117,53 @@ class FunctionSensor:
                 f"sensor {self.name!r} = {self.fn.__name__}(...) is non-finite "
                 f"({out!r}); holding {self.values[self.name]!r}"
             )
+
+
+class BindError(Exception):
+    """A sensor function's ``bind`` hook refuses its inputs or params (reported with a line)."""
+
+    def __init__(
+        self, key: tuple[str, ...], expected: str, found: str, suggestion: str | None = None
+    ):
+        super().__init__(f"expected {expected}, found {found}")
+        self.key, self.expected, self.found, self.suggestion = key, expected, found, suggestion
+
+
+class FieldParams(BaseModel):
+    """``field``: the name of the component to pick (one of the input's ``fields``)."""
+
+    model_config = ConfigDict(extra="forbid")
+    name: str
+
+
+class _FieldIndex:
+    __slots__ = ("index", "vector")
+
+    def __init__(self, index: int, vector: bool):
+        self.index, self.vector = index, vector
+
+
+def _bind_field(specs: list[ValueSpec], params: FieldParams) -> _FieldIndex:
+    if len(specs) != 1:
+        raise BindError(("name",), "exactly one input for `field`", f"{len(specs)} inputs")
+    spec = specs[0]
+    names = list(spec.fields or ())
+    if params.name not in names:
+        raise BindError(
+            ("name",),
+            "a field of the input (" + (", ".join(names) or "it declares no `fields`") + ")",
+            repr(params.name),
+            closest(params.name, names),
+        )
+    return _FieldIndex(names.index(params.name), len(spec.shape) == 1)
+
+
+def field(v: Any, params: _FieldIndex) -> Any:
+    """One named component of the input's last axis (index resolved at build time)."""
+    if params.vector:
+        return v.item(params.index)
+    return v[..., params.index]
+
+
+field.bind = _bind_field  # type: ignore[attr-defined]
+register_sensor_function("field", params=FieldParams)(field)

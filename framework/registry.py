@@ -17,6 +17,7 @@ import importlib
 import importlib.metadata
 import sys
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -118,16 +119,22 @@ def register_aggregator(name: str) -> Callable[[type[T]], type[T]]:
 
 
 def register_sensor_function(
-    name: str, params: type[BaseModel] | None = None
+    name: str,
+    params: type[BaseModel] | None = None,
+    bind: Callable[[list[Any], Any], Any] | None = None,
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Function decorator: ``function: name`` computes a sensor from other sensors of its layer.
 
     The function is called as ``fn(*inputs)``, or ``fn(*inputs, params=p)`` when a pydantic
     ``params`` model is given (the YAML ``params:`` are validated against it at load time).
+    ``bind(input_specs, params) -> params`` runs once at build time (see
+    :mod:`framework.functions`); it may raise :class:`framework.functions.BindError`.
     """
 
     def deco(fn: Callable[..., Any]) -> Callable[..., Any]:
         fn.params_model = params  # type: ignore[attr-defined]
+        if bind is not None:
+            fn.bind = bind  # type: ignore[attr-defined]
         SENSOR_FUNCTIONS.add(name, fn)
         return fn
 
@@ -211,3 +218,32 @@ def load_entry_point_plugins() -> list[str]:
         _loaded_plugins.add(ep.value)
         loaded.append(ep.value)
     return loaded
+
+
+@dataclass(frozen=True)
+class Declaration:
+    """What one registered agent kind or behavior declares it reads, writes and requires."""
+
+    what: str  # "agent kind" | "behavior"
+    name: str
+    cls: type
+    config_reads: dict[str, Any]
+    sensor_reads: dict[str, Any]
+    writes: tuple[str, ...]  # behaviors: ``writes``; agent kinds: their default actuators
+    requires_capabilities: tuple[str, ...]
+
+
+def declarations() -> list[Declaration]:
+    """Every registered agent kind and behavior with its declared reads and writes (kinds
+    first, each sorted by name): lets a test walk all of them, e.g. to check that what one
+    layer reads is what another declares."""
+    out = []
+    for name, cls in AGENT_KINDS.items():
+        out.append(Declaration("agent kind", name, cls, dict(cls.config_reads),
+                               dict(cls.sensor_reads), tuple(cls.actuators_spec),
+                               tuple(cls.requires_capabilities)))
+    for name, cls in BEHAVIORS.items():
+        out.append(Declaration("behavior", name, cls, dict(cls.config_reads),
+                               dict(cls.sensor_reads), tuple(cls.writes),
+                               tuple(cls.requires_capabilities)))
+    return out

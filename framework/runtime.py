@@ -11,6 +11,11 @@ fired; ``step()`` fires exactly one instant. Per instant:
 ``reset(seed)`` rebuilds everything from the composition, so a reset run is bit-for-bit the
 same as a fresh one (same composition, robot and seed). Observers and event subscribers stay
 attached across resets.
+
+Run-scoped resources. What agents share within one run (e.g. the full joint-target vector that
+joint groups of different rates write together) is ``runtime.resource(key, factory)``: one
+object per build, created on first use, dropped by ``reset``. A module global keyed by the
+backend would outlive the run and tie two runtimes on one backend together.
 """
 
 from __future__ import annotations
@@ -57,6 +62,7 @@ class Runtime:
         """Rebuild the hierarchy, reset the backend with ``seed``, run all ``setup()`` hooks."""
         self.seed = seed
         self.events.events.clear()
+        self._resources: dict[Any, Any] = {}
         builder = Builder(self.composition, self)
         order, agents, groups = builder.build()
         self.layers: list[Layer] = order  # sense order: children first
@@ -90,9 +96,14 @@ class Runtime:
     def remove_observer(self, fn: Observer) -> None:
         self._observers.remove(fn)
 
-    def agent(self, name: str) -> Agent:
-        """An agent by name (group members included)."""
-        return self.agents[name]
+    def resource(self, key: Any, factory: Callable[[], Any]) -> Any:
+        """The object shared under ``key`` in this run: ``factory()`` on first use, then the
+        same object until the next ``reset`` (agents call it from ``setup``)."""
+        try:
+            return self._resources[key]
+        except KeyError:
+            obj = self._resources[key] = factory()
+            return obj
 
     # ------------------------------------------------------------------ running
     def step(self) -> float:
@@ -154,11 +165,6 @@ class Runtime:
     def peek_s(self) -> float:
         """Time of the next instant (s): lets several runtimes share one world in lockstep."""
         return self.scheduler.next_units / self.scheduler.units_per_s
-
-    @property
-    def time_exact(self) -> Fraction:
-        """Exact time of the last fired instant (s)."""
-        return self.scheduler.exact(max(self.scheduler.tick, 0))
 
     def describe(self) -> str:
         """The hierarchy as indented text: agent, kind, rate, behaviors."""

@@ -1,6 +1,6 @@
 """The deterministic multi-rate scheduler: exact simulated time, one process.
 
-Semantics (tested in tests/framework/test_scheduler.py):
+Semantics (tested in tests/framework/test_fw_scheduler.py):
 
 * **Exact time.** Each layer's period ``P`` is a ``fractions.Fraction`` of seconds taken from
   the YAML decimal as written (``rate_hz: 83.3`` means exactly 833/10 Hz, ``period_s: 0.012``

@@ -49,9 +49,10 @@ class Aggregator:
 
     The framework constructs it with the validated ``params``, the consumer sensor's ``spec``
     and the consumer's period ``dt_s``. ``reset()`` runs before t = 0; ``add(sample, t_s)`` at
-    every source tick (``sample`` is live storage: copy it if you keep it); ``value()`` at
-    every consumer tick, returning the aggregated value for the window that just closed (and
-    starting the next window).
+    every source tick, ``t_s`` the source's tick time (``sample`` is live storage: copy it if
+    you keep it); ``value(t_s)`` at every consumer tick, ``t_s`` the consumer's tick time,
+    returning the aggregated value for the window that just closed (and starting the next
+    window).
     """
 
     Params: ClassVar[type[BaseModel]] = AggregatorParams
@@ -66,8 +67,9 @@ class Aggregator:
         """Every tick of the source agent (after it sensed)."""
         raise NotImplementedError
 
-    def value(self) -> Any:
-        """Every tick of the consumer agent: the window's result (then a new window starts)."""
+    def value(self, t_s: float) -> Any:
+        """Every tick of the consumer agent (at ``t_s``): the window's result (then a new
+        window starts)."""
         raise NotImplementedError
 
 
@@ -89,6 +91,7 @@ class AggregatedSensor:
         "log",
         "n",
         "name",
+        "owner",
         "scalar_t",
         "shared",
         "shared_view",
@@ -106,9 +109,11 @@ class AggregatedSensor:
         agg: Aggregator | None,
         log: Callable[[str], None],
         clock: Callable[[], float],
+        owner: Any = None,
     ):
         self.values, self.name, self.kind, self.get, self.agg = values, name, kind, get, agg
         self.log, self.clock = log, clock
+        self.owner = owner  # the consumer agent: ``owner.t`` is the time passed to value()
         self.n = 0
         self._bad = False
         cur = values[name]
@@ -223,7 +228,7 @@ class AggregatedSensor:
         self._store_a(self.get())
 
     def update_custom(self) -> None:
-        v = self.agg.value()  # type: ignore[union-attr]
+        v = self.agg.value(self.owner.t)  # type: ignore[union-attr]
         if self.cur is not None:
             self._store_a(v)
         else:

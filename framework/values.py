@@ -22,7 +22,9 @@ from collections.abc import Iterator, Mapping
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from framework.errors import invalid
 
 DType = Literal["float", "int", "bool"]
 _NP = {"float": np.float64, "int": np.int64, "bool": np.bool_}
@@ -38,6 +40,12 @@ class ValueSpec(BaseModel):
     dtype: DType = Field(default="float", description="element type")
     initial: Any = Field(default=None, description="value before the first write (default 0)")
     unit: str = Field(default="", description="SI unit, for documentation and plots")
+    frame: str = Field(default="", description="coordinate frame of a vector value, e.g. robot")
+    fields: dict[str, str] | None = Field(
+        default=None,
+        description="names of the components of the last axis, each with its unit "
+        "({name: unit}, or a list of names)",
+    )
     doc: str = Field(default="", description="one-line description")
 
     @field_validator("shape")
@@ -46,6 +54,32 @@ class ValueSpec(BaseModel):
         if any(d < 1 for d in v):
             raise ValueError("every dimension must be >= 1")
         return v
+
+    @field_validator("fields", mode="before")
+    @classmethod
+    def _fields_list(cls, v: Any) -> Any:
+        if isinstance(v, (list, tuple)):  # a list of names: components without units
+            return {str(n): "" for n in v}
+        return v
+
+    @model_validator(mode="after")
+    def _fields_fit(self) -> ValueSpec:
+        f = self.fields
+        if f is not None:
+            if not self.shape:
+                raise invalid("no `fields` on a scalar (fields name the last axis)",
+                              f"fields {list(f)}", key="fields")
+            if len(f) != self.shape[-1]:
+                raise invalid(
+                    f"one field per component of the last axis ({self.shape[-1]})",
+                    f"{len(f)} fields {list(f)}", key="fields")
+        return self
+
+    def field_index(self, name: str) -> int:
+        """Index of the named component of the last axis (KeyError if there is none)."""
+        if self.fields is None or name not in self.fields:
+            raise KeyError(name)
+        return list(self.fields).index(name)
 
     def allocate(self, batch: int | None = None) -> Any:
         """Initial storage: a Python scalar, or an array (stacked if ``batch`` is given)."""
@@ -71,15 +105,26 @@ class ActuatorSpec(ValueSpec):
     ``weighted`` (default for float): the activation-weighted mean of this tick's writes.
     ``priority`` (default for int/bool): the write of the behavior with the highest activation;
     ties go to the higher declared behavior ``priority``, then to the earlier behavior in
-    execution order. Nobody writing keeps the previous value.
+    execution order. Nobody writing keeps the previous value (``hold=True``, the default) or,
+    with ``hold=False``, returns the actuator to its ``initial`` value: a safe value for a
+    command that must not outlive the behavior that wrote it.
 
-    ``per_child``: the value is stacked over the agent's children (shape
-    ``(n_children, *shape)``, children in YAML order); each child sees its own row as
-    ``self.config[name]``. This is how a body part hands each joint its target.
+    ``per_child``: the value is stacked over the agent's children that read it (one row per
+    child whose kind or behaviors declare ``name`` in ``config_reads``, in YAML order: shape
+    ``(n_readers, *shape)``); each of them sees its own row as ``self.config[name]``, the
+    parent finds a child's row with :meth:`framework.agent.Agent.slot_index`. This is how a
+    body part hands each joint its target.
     """
 
     arbitration: Arbitration | None = Field(default=None, description="weighted | priority")
-    per_child: bool = Field(default=False, description="one row per child agent")
+    per_child: bool = Field(
+        default=False, description="one row per child agent that reads it (config_reads)"
+    )
+    hold: bool = Field(
+        default=True,
+        description="true: a tick nobody writes keeps the last value; false: it returns to "
+        "`initial` (a safe value)",
+    )
 
     def resolved_arbitration(self) -> Arbitration:
         if self.arbitration is not None:
@@ -87,9 +132,90 @@ class ActuatorSpec(ValueSpec):
         return "weighted" if self.dtype == "float" else "priority"
 
 
+class ReadSpec(ValueSpec):
+    """A declared read (``config_reads`` / ``sensor_reads``) that may be ``optional``.
+
+    A required read (a plain :class:`ValueSpec`, or ``optional=False``) that the layer does not
+    provide is a load error; an optional one may be absent: the code tests presence once in
+    ``setup`` (``if "joint_relax" in self.config``) and must not read it otherwise. Present, it
+    is checked like a required read."""
+
+    optional: bool = Field(default=False, description="the value may be absent")
+
+
 # Short aliases for kind declarations: ``sensors = {"pos_rad": Sensor(unit="rad")}``.
 Sensor = ValueSpec
 Actuator = ActuatorSpec
+Read = ReadSpec
+
+
+class Fields:
+    """Named components of a vector value, for code: one declaration, zero-cost indexing.
+
+    ``BALL = Fields(seen="1", angle_rad="rad", distance_m="m")`` (keyword order = component
+    order); ``BALL.distance_m == 2`` is a plain int, so ``b[BALL.distance_m]`` costs what
+    ``b[2]`` costs. ``BALL.spec(...)``, ``BALL.actuator(...)`` and ``BALL.read(...)`` declare a
+    value of shape ``(len(BALL),)`` carrying these fields (extra keywords go to the spec)."""
+
+    __slots__ = ("_index", "_units")
+
+    def __init__(self, **units: str):
+        object.__setattr__(self, "_units", dict(units))
+        object.__setattr__(self, "_index", {n: i for i, n in enumerate(units)})
+
+    def __getattr__(self, name: str) -> int:
+        try:
+            return self._index[name]
+        except KeyError:
+            raise AttributeError(f"no field {name!r} (fields: {', '.join(self._index)})") from None
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Fields is immutable")
+
+    def __len__(self) -> int:
+        return len(self._units)
+
+    def __repr__(self) -> str:
+        return "Fields(" + ", ".join(f"{n}={u!r}" for n, u in self._units.items()) + ")"
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(self._units)
+
+    @property
+    def units(self) -> tuple[str, ...]:
+        return tuple(self._units.values())
+
+    def _kw(self, kw: dict[str, Any]) -> dict[str, Any]:
+        return {"shape": (len(self),), "fields": dict(self._units), **kw}
+
+    def spec(self, **kw: Any) -> ValueSpec:
+        """A :class:`ValueSpec` of shape ``(n,)`` with these fields (``doc=``, ``initial=``...)."""
+        return ValueSpec(**self._kw(kw))
+
+    def actuator(self, **kw: Any) -> ActuatorSpec:
+        """An :class:`ActuatorSpec` of shape ``(n,)`` with these fields."""
+        return ActuatorSpec(**self._kw(kw))
+
+    def read(self, **kw: Any) -> ReadSpec:
+        """A :class:`ReadSpec` (``config_reads``/``sensor_reads``) with these fields."""
+        return ReadSpec(**self._kw(kw))
+
+
+def component_names(name: str, spec: ValueSpec | None, shape: tuple[int, ...]) -> tuple[str, ...]:
+    """Series names of a value's scalar components, row-major: ``name[i,j]``; where ``spec``
+    names fields, the last index is the field with its unit: ``ball/distance_m [m]``."""
+    if not shape:
+        return (name,)
+    fields = spec.fields if spec is not None else None
+    if fields is None or len(fields) != shape[-1]:
+        return tuple(f"{name}[{','.join(map(str, i))}]" for i in np.ndindex(*shape))
+    labels = [f"{f} [{u}]" if u else f for f, u in fields.items()]
+    if len(shape) == 1:
+        return tuple(f"{name}/{lab}" for lab in labels)
+    return tuple(
+        f"{name}[{','.join(map(str, i))}]/{lab}" for i in np.ndindex(*shape[:-1]) for lab in labels
+    )
 
 
 class ReadOnlyValues(Mapping[str, Any]):

@@ -3,10 +3,11 @@
 Two directions, both without copies where memory can be shared:
 
 * **down (configs)**: a single agent's ``config`` is its parent's actuator dict, or a
-  :class:`ConfigView` giving each child its own row of the parent's per-child actuators; a
-  group gathers its ``config_spec`` per member, as a view of the group's stacked array when a
-  parent's per-child actuator covers contiguous member rows (the leg -> its six joints), or by
-  a copy after the parent's act phase otherwise;
+  :class:`ConfigView` giving each child its own row of the parent's per-child actuators (a
+  child without a row, one that does not read that actuator, does not see it at all); a
+  group gathers its ``config_reads`` (kind and behaviors) per member, as a view of the
+  group's stacked array when a parent's per-child actuator covers contiguous member rows (the
+  leg -> its six joints), or by a copy after the parent's act phase otherwise;
 * **up (sensor sources)**: an aggregated sensor reads its source through a getter chosen for
   the source's storage (a dict entry, a group member's scalar read with ``item``, a contiguous
   slice of a group array as a fixed view). Aggregates over rows of one group array with the
@@ -26,7 +27,8 @@ import numpy as np
 from framework import registry
 from framework.agent import Agent, AgentGroup, Member, RowValues
 from framework.errors import KeyPath
-from framework.functions import FunctionSensor
+from framework.functions import BindError, FunctionSensor
+from framework.reads import is_optional
 from framework.schema import BUILTIN_AGGREGATES, SensorDecl
 from framework.sensors import AggregatedSensor, SharedWindow
 from framework.validate import toposort
@@ -38,15 +40,21 @@ if TYPE_CHECKING:
 
 
 class ConfigView(Mapping[str, Any]):
-    """A child's read-only view of its parent's actuators (per-child ones: its own row)."""
+    """A child's read-only view of its parent's actuators (per-child ones: its own row; the
+    per-child actuators it has no row in are hidden)."""
 
-    __slots__ = ("_live", "_rows", "_scalar_rows")
+    __slots__ = ("_hidden", "_live", "_rows", "_scalar_rows")
 
-    def __init__(self, live: Mapping[str, Any], per_child: dict[str, np.ndarray], k: int):
+    def __init__(
+        self, live: Mapping[str, Any], per_child: dict[str, tuple[np.ndarray, int | None]]
+    ):
         self._live = live
         self._rows: dict[str, Any] = {}
         self._scalar_rows: dict[str, tuple[np.ndarray, int]] = {}
-        for name, arr in per_child.items():
+        self._hidden = frozenset(n for n, (_, k) in per_child.items() if k is None)
+        for name, (arr, k) in per_child.items():
+            if k is None:
+                continue
             if arr.ndim == 1:
                 self._scalar_rows[name] = (arr, k)
             else:
@@ -59,13 +67,20 @@ class ConfigView(Mapping[str, Any]):
         if sr is not None:
             return sr[0].item(sr[1])
         r = self._rows.get(key)
-        return r if r is not None else self._live[key]
+        if r is not None:
+            return r
+        if key in self._hidden:
+            raise KeyError(key)
+        return self._live[key]
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._live and key not in self._hidden
 
     def __iter__(self):
-        return iter(self._live)
+        return (k for k in self._live if k not in self._hidden)
 
     def __len__(self) -> int:
-        return len(self._live)
+        return len(self._live) - len(self._hidden)
 
 
 _EMPTY: dict[str, Any] = {}
@@ -83,6 +98,9 @@ class Wiring:
     windows: dict[tuple[int, str, Any], SharedWindow]
 
     fail: Callable[[KeyPath, str, str], None]
+    config_reads_of: Callable[[Node], dict[str, ValueSpec]]
+    issues: list[Any]
+    smap: Any
 
     def _source_spec(self, node: Node, ref: str, path: KeyPath) -> ValueSpec | None:
         child, sname = ref.split(".", 1)
@@ -137,22 +155,32 @@ class Wiring:
             if p is None:
                 a.config = _EMPTY  # type: ignore[union-attr]
                 continue
-            k = p.children.index(node)
             pa = p.agent
             if isinstance(pa, Member):
                 a.config = pa.actuators  # type: ignore[union-attr]
                 continue
-            per_child = {n: pa.actuators[n] for n, s in p.actuator_specs.items() if s.per_child}
+            per_child = {
+                n: (pa.actuators[n], pa.slots(n).get(node.name))  # type: ignore[union-attr]
+                for n, s in p.actuator_specs.items()
+                if s.per_child
+            }
             # no per-child actuators: the parent's dict itself (one lookup per read)
             a.config = (  # type: ignore[union-attr]
-                ConfigView(pa.actuators, per_child, k) if per_child else pa.actuators
+                ConfigView(pa.actuators, per_child) if per_child else pa.actuators
             )
 
     def _group_config(self, group: AgentGroup) -> None:
         cls = type(group)
-        group.config = {k: s.allocate(group.n) for k, s in cls.config_spec.items()}
+        reads = self.config_reads_of(self.by_name[group.members[0].name])
+        parents = {self.by_name[m.name].parent for m in group.members} - {None}
+        # an optional read none of the parents has is left out (absent, as for a single agent)
+        reads = {
+            k: s for k, s in reads.items()
+            if not is_optional(s) or any(k in p.actuator_specs for p in parents)
+        }
+        group.config = {k: s.allocate(group.n) for k, s in reads.items()}
         for m in group.members:
-            m.config = RowValues(group.config, m.index, cls.config_spec)  # type: ignore[assignment]
+            m.config = RowValues(group.config, m.index, reads)  # type: ignore[assignment]
         by_parent: dict[str, list[int]] = {}
         for m in group.members:
             node = self.by_name[m.name]
@@ -167,23 +195,17 @@ class Wiring:
                     pnode.path, "a non-batched parent for batched members", "a batched parent"
                 )
                 continue
-            for cname in cls.config_spec:
+            for cname in reads:
                 if cname not in pa.actuators:  # type: ignore[union-attr]
-                    self.fail(
-                        (*pnode.path, "actuators"),
-                        f"an actuator {cname!r} (the {cls.kind_name!r} children read it as config)",
-                        "actuators " + ", ".join(sorted(pa.actuators)),
-                    )  # type: ignore[union-attr]
-                    continue
+                    continue  # an optional read this parent lacks (checked in _check_reads)
                 spec = pnode.actuator_specs[cname]
                 dst = group.config[cname]
-                child_idx = [
-                    pnode.children.index(self.by_name[group.members[r].name]) for r in rows
-                ]
+                slots = pa.slots(cname)  # type: ignore[union-attr]
+                child_idx = [slots.get(group.members[r].name, -1) for r in rows]
                 src = pa.actuators[cname]  # type: ignore[union-attr]
                 if spec.per_child:
                     if src.shape[1:] != dst.shape[1:] or src.dtype != dst.dtype:
-                        want = cls.config_spec[cname]
+                        want = reads[cname]
                         self.fail(
                             (*pnode.path, "actuators", cname),
                             f"per-child shape {list(want.shape)} and dtype {want.dtype} (what "
@@ -192,7 +214,7 @@ class Wiring:
                         )
                         continue
                     contiguous = rows == list(range(rows[0], rows[0] + len(rows)))
-                    if contiguous and child_idx == list(range(len(pnode.children))):
+                    if contiguous and child_idx == list(range(len(slots))):
                         view = dst[rows[0] : rows[0] + len(rows)]
                         view[...] = src
                         pa.actuators[cname] = view  # type: ignore[union-attr]  # zero-copy share
@@ -201,7 +223,7 @@ class Wiring:
                     copy = _copier(dst, r, pa.actuators, cname, c)
                 else:
                     if tuple(spec.shape) != dst.shape[1:]:
-                        want = cls.config_spec[cname]
+                        want = reads[cname]
                         self.fail(
                             (*pnode.path, "actuators", cname),
                             f"shape {list(want.shape)} (what {cls.kind_name!r} reads), or "
@@ -241,6 +263,7 @@ class Wiring:
                 agg,  # type: ignore[arg-type]
                 lambda text, src=source, ag=agent: ag.log("warning", text, source=src),
                 lambda f=feed_at: f[0].agent.t,
+                agent,
             )
             if agg is None and len(refs) == 1 and rows is not None:
                 arr, where = rows
@@ -267,6 +290,20 @@ class Wiring:
             fn = registry.SENSOR_FUNCTIONS.get(s.function)
             model = fn.params_model
             params = model.model_validate(s.params) if model is not None else None
+            bind = getattr(fn, "bind", None)
+            if bind is not None:  # resolved once against the inputs' specs (e.g. a field name)
+                try:
+                    params = bind([node.sensor_specs[i] for i in s.inputs], params)
+                except BindError as exc:
+                    self.issues.append(
+                        self.smap.issue(
+                            (*node.path, "sensors", sname, "params", *exc.key),
+                            exc.expected,
+                            exc.found,
+                            exc.suggestion,
+                        )
+                    )
+                    continue
             source = f"{agent.name}.{sname}"
             fs = FunctionSensor(
                 agent.sensors,

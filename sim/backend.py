@@ -23,6 +23,7 @@ base pose and velocity, CoM, foot forces, ball pose, exact joint angles, compute
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -215,7 +216,12 @@ class MujocoWorld:
 
 
 class MujocoBackend(Backend):
-    """One robot of a :class:`MujocoWorld` behind the framework's Backend interface."""
+    """One robot of a :class:`MujocoWorld` behind the framework's Backend interface.
+
+    Capabilities beyond the contract: ``world`` (``self.world``, the shared MujocoWorld: ball
+    placement) and ``push`` (:meth:`push`, an external force on the trunk)."""
+
+    capabilities: ClassVar[frozenset[str]] = frozenset({"world", "push"})
 
     def __init__(self, world: MujocoWorld, robot: int | str = 0, truth_contacts: bool = True):
         self.world = world
@@ -308,6 +314,10 @@ class MujocoBackend(Backend):
     @property
     def targets(self) -> np.ndarray:
         return self.world.servos.target[self._sl]
+
+    def joint_targets(self) -> np.ndarray:
+        """The servos' current targets (a copy, joint order)."""
+        return self.targets.copy()
 
     @property
     def duty(self) -> np.ndarray:

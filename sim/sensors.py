@@ -71,12 +71,6 @@ class SampledSignal:
         i = (s // self.period) % self.size
         return self.buf[i] if self.step[i] >= 0 else None
 
-    def latest_step(self, step_now: int) -> int:
-        s = step_now - self.latency
-        if s < 0:
-            return -1
-        return int(self.step[(s // self.period) % self.size])
-
 
 def steps_for(rate_hz: float, physics_rate_hz: float) -> int:
     """A sensor period in whole physics steps (at least one)."""

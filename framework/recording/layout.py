@@ -5,7 +5,7 @@ framework's runtime before t = 0 (``describe`` at the end of this module). Keepi
 description separate from the runtime's live objects means the blueprint can be built and tested
 without running anything, and that the entity paths depend only on names in the composition.
 
-Layers: the issue's tabs are "one per layer (robot, body part, joint)", named as in
+Layers: the tabs are "one per layer (robot, body part, joint)", named as in
 Behnke–Rojas. Depth alone does not give these layers for Jupp's tree (robot -> trunk -> legs ->
 joints, with the trunk joint and the IMU one level higher than the leg joints), nor do rates
 (the compass ticks at 15 Hz, slower than the robot). The rule is structural and robot-agnostic:
@@ -29,6 +29,7 @@ from framework.recording.paths import (
     per_child_path,
     sensor_path,
 )
+from framework.values import component_names
 
 LAYER_NAMES = ("robot", "body part", "joint")
 
@@ -129,8 +130,12 @@ def layers(agents: list[AgentInfo]) -> dict[str, list[AgentInfo]]:
 
 # ---------------------------------------------------------------- from a built runtime
 
-def _components(name: str, value: Any, child_names: list[str] | None) -> tuple[str, ...]:
-    """Series names of a value's scalar components (row-major for arrays)."""
+def _components(
+    name: str, value: Any, child_names: list[str] | None, spec: Any = None
+) -> tuple[str, ...]:
+    """Series names of a value's scalar components (row-major for arrays); a per-child value
+    names its rows by child, a value whose spec declares ``fields`` names the last axis by
+    field with its unit (``ball/distance_m [m]``)."""
     arr = np.asarray(value)
     if arr.ndim == 0:
         return (name,)
@@ -138,15 +143,32 @@ def _components(name: str, value: Any, child_names: list[str] | None) -> tuple[s
         rest = arr.shape[1:]
         if not rest:
             return tuple(f"{name}[{c}]" for c in child_names)
+        if spec is None or spec.fields is None:
+            return tuple(
+                f"{name}[{c},{','.join(map(str, i))}]"
+                for c in child_names
+                for i in np.ndindex(*rest)
+            )
         return tuple(
-            f"{name}[{c},{','.join(map(str, i))}]" for c in child_names for i in np.ndindex(*rest)
+            f"{name}[{c}]{sub[len(name):]}"
+            for c in child_names
+            for sub in component_names(name, spec, rest)
         )
-    return tuple(f"{name}[{','.join(map(str, i))}]" for i in np.ndindex(*arr.shape))
+    return component_names(name, spec, arr.shape)
 
 
 def _per_child(agent: Any, name: str) -> bool:
-    spec = type(agent).actuators_spec.get(name)
+    spec = _specs(agent, "actuator_specs").get(name)
     return bool(spec is not None and getattr(spec, "per_child", False))
+
+
+def _specs(agent: Any, which: str) -> dict[str, Any]:
+    """The agent's value specs as built (kind defaults + YAML), or the kind's defaults."""
+    specs = getattr(agent, which, None)
+    if specs is None:
+        cls = type(agent)
+        specs = cls.actuators_spec if which == "actuator_specs" else cls.sensors_spec
+    return specs
 
 
 def describe(runtime: Any) -> list[AgentInfo]:
@@ -172,17 +194,26 @@ def unit_infos(ly: Any) -> list[AgentInfo]:
         members = agent.members
         stacked_s, stacked_a = agent.sensors, agent.actuators
         out = []
+        ss, aspecs = _specs(agent, "sensor_specs"), _specs(agent, "actuator_specs")
         for m in members:
-            sensors = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_s.items()]
-            actuators = [ValueInfo(k, _components(k, v[0], None)) for k, v in stacked_a.items()]
+            sensors = [
+                ValueInfo(k, _components(k, v[0], None, ss.get(k))) for k, v in stacked_s.items()
+            ]
+            actuators = [
+                ValueInfo(k, _components(k, v[0], None, aspecs.get(k)))
+                for k, v in stacked_a.items()
+            ]
             out.append(_info(m, sensors, actuators, behaviors, inhibits))
         return out
-    kids = [c.name for c in agent.children]
-    sensors = [ValueInfo(k, _components(k, v, None)) for k, v in agent.sensors.items()]
+    ss, aspecs = _specs(agent, "sensor_specs"), _specs(agent, "actuator_specs")
+    sensors = [ValueInfo(k, _components(k, v, None, ss.get(k))) for k, v in agent.sensors.items()]
     actuators = []
     for k, v in agent.actuators.items():
         pc = _per_child(agent, k)
-        actuators.append(ValueInfo(k, _components(k, v, kids if pc else None), per_child=pc))
+        kids = list(agent.slots(k)) if pc else None  # rows: the children that read it
+        actuators.append(
+            ValueInfo(k, _components(k, v, kids, aspecs.get(k)), per_child=pc)
+        )
     return [_info(agent, sensors, actuators, behaviors, inhibits)]
 
 

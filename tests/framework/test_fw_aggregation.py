@@ -37,7 +37,7 @@ class Count(Aggregator):
     def add(self, sample, t_s):
         self.n += 1
 
-    def value(self):
+    def value(self, t_s):
         n, self.n = self.n, 0
         return n * self.params.scale
 
@@ -174,7 +174,7 @@ class Pair(Aggregator):
         self.last = (float(sample[0]), int(sample[1]))
         Pair.seen.append((t_s, self.last))
 
-    def value(self):
+    def value(self, t_s):
         return self.last[0] * 10 + self.last[1]
 
 

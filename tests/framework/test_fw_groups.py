@@ -32,7 +32,7 @@ class TJoints(AgentGroup):
     Params = JParams
     sensors_spec: ClassVar = {"pos": Sensor(unit="rad"), "vel": Sensor(shape=(2,))}
     actuators_spec: ClassVar = {"target": Actuator(unit="rad")}
-    config_spec: ClassVar = {"q": ValueSpec(unit="rad"), "gain": ValueSpec()}
+    config_reads: ClassVar = {"q": ValueSpec(unit="rad"), "gain": ValueSpec()}
     ticks: ClassVar[list] = []
 
     def setup(self) -> None:
@@ -62,12 +62,19 @@ class TFollow(Behavior):
         self.write("target", self.config["q"] * self.config["gain"])
 
 
+@register_behavior("t_readq")
+class TReadQ(Behavior):
+    """Gives a non-member child a row of its parent's per-child ``q``."""
+
+    config_reads: ClassVar = {"q": ValueSpec()}
+
+
 @register_behavior("t_pose")
 class TPose(Behavior):
     writes = ("q",)
 
     def setup(self) -> None:
-        self.pose = np.arange(1, len(self.agent.children) + 1) * 0.1
+        self.pose = np.arange(1, len(self.agent.slots("q")) + 1) * 0.1
 
     def execute(self) -> None:
         self.write("q", self.pose + self.t)
@@ -97,7 +104,7 @@ agents:
         behaviors: {pose: {type: t_pose}}
         children:
           elbow: {kind: t_joint, rate_hz: 180, params: {joint: elbow}, behaviors: *f}
-          hand: {kind: t_node, rate_hz: 180}
+          hand: {kind: t_node, rate_hz: 180, behaviors: {r: {type: t_readq}}}
           wrist: {kind: t_joint, rate_hz: 180, params: {joint: wrist}, behaviors: *f}
 """
 JOINTS = ("elbow", "hip", "knee", "wrist")
@@ -134,7 +141,8 @@ def test_per_child_config_is_shared_or_gathered(tmp_path):
     leg, arm = rt.agents["leg"], rt.agents["arm"]
     # the leg's children are exactly the members hip, knee: zero-copy
     assert np.shares_memory(leg.actuators["q"], g.config["q"])
-    # the arm has a non-member child between its joints: gathered after the arm acts
+    # the arm has a non-member child that reads q between its joints: gathered after the arm
+    # acts
     assert not np.shares_memory(arm.actuators["q"], g.config["q"])
     rt.run(0.03)
     t_part = 0.024  # last body-part tick
@@ -180,14 +188,18 @@ def test_parent_without_config_actuator_is_an_error(tmp_path):
             children:
               j: {kind: t_joint, rate_hz: 180, params: {joint: j}}
     """)
-    with pytest.raises(ConfigError, match=r"agents\.body\.actuators: expected an actuator 'q'"):
+    with pytest.raises(ConfigError, match=r"agents\.body\.children\.j: expected the parent "
+                       r"agent 'body' to have actuator 'q' \(a scalar, rad\) that kind 't_joint' "
+                       r"reads, found no such actuator \(parent actuators: out, vec, mode\)"):
         runtime(comp, ("j",))
 
 
 @pytest.mark.parametrize(("decl", "message"), [
     ("q: {per_child: true, dtype: int, arbitration: priority}",
-     r"agents\.body\.actuators\.q: expected per-child shape \[\] and dtype float"),
-    ("q: {shape: [2]}", r"agents\.body\.actuators\.q: expected shape \[\] .*found shape \[2\]"),
+     r"agents\.body\.children\.j: expected per-child rows 'q' of the parent 'body' to be a "
+     r"scalar, rad \(what kind 't_joint' reads\), found dtype int"),
+    ("q: {shape: [2]}", r"agents\.body\.children\.j: expected actuator 'q' of the parent 'body' "
+     r"to be a scalar, rad .*found shape \(2,\)"),
 ])
 def test_parent_config_actuator_must_match_what_members_read(tmp_path, decl, message):
     comp = compose(tmp_path, f"""

@@ -77,7 +77,7 @@ class TiJoints(AgentGroup):
         "limit": Sensor(dtype="bool"),
     }
     actuators_spec: ClassVar = {"relax": Actuator(dtype="bool")}
-    config_spec: ClassVar = {"target": ValueSpec(unit="rad")}
+    config_reads: ClassVar = {"target": ValueSpec(unit="rad")}
 
     def setup(self) -> None:
         self.idx = np.array([self.backend.joint_names.index(p.joint) for p in self.member_params])
