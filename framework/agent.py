@@ -37,7 +37,7 @@ read them; :meth:`Agent.slot_index` / :meth:`Agent.slots` give a parent its chil
 
 Time. ``self.t`` is the float time of the tick; ``parent_tick`` is the exact index of the
 parent's latest tick at this instant (from the scheduler's integer units, no float rounding),
-``parent_ticked`` whether the parent ticks at this very instant.
+``parent_ticked`` whether the parent ticked since this agent's previous tick (a new config).
 
 Backend. What a kind needs beyond the :class:`framework.backend.Backend` contract it names in
 ``requires_capabilities``; the builder checks the backend's ``capabilities`` at build.
@@ -105,7 +105,8 @@ class Agent:
     #: specs of this agent's layer values as built (kind defaults + YAML), by name
     sensor_specs: dict[str, ValueSpec]
     actuator_specs: dict[str, ActuatorSpec]
-    #: the parent's period in scheduler units (None for a root); set by the runtime
+    #: this agent's and its parent's period in scheduler units (parent: None for a root)
+    period_units: int = 0
     parent_period_units: int | None = None
 
     def __init__(self) -> None:
@@ -152,8 +153,10 @@ class Agent:
 
     @property
     def parent_ticked(self) -> bool:
-        """True when the parent ticks at this instant (its act phase ran just before ours)."""
-        return self.runtime.scheduler.tick % self.parent_period_units == 0  # type: ignore[operator]
+        """True when the parent ticked since this agent's previous tick, i.e. in
+        ``(t - dt, t]`` (always at t = 0): its config holds values new to this tick."""
+        u, p = self.runtime.scheduler.tick, self.parent_period_units
+        return u == 0 or u // p != (u - self.period_units) // p  # type: ignore[operator]
 
     # ---- services ----
     def log(self, level: str, text: str, source: str | None = None) -> None:

@@ -130,7 +130,9 @@ class Builder(Grouping, Reads, Wiring):
             p = node.parent
             units = int(p.agent.period_s * per_s) if p is not None else None  # type: ignore[union-attr]
             node.agent.parent_period_units = units  # type: ignore[union-attr]
+            node.agent.period_units = int(node.agent.period_s * per_s)  # type: ignore[union-attr]
         for g in self.groups.values():
+            g.period_units = int(g.period_s * per_s)
             per = [m.parent_period_units or 0 for m in g.members]
             g.member_parent_period_units = np.array(per, dtype=np.int64)
             g.parent_period_units = per[0] if len(set(per)) == 1 and per[0] else None

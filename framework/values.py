@@ -11,6 +11,13 @@ stay valid for the whole run.
 In an :class:`framework.agent.AgentGroup` every value is stacked over the members: shape
 ``(n_members, *spec.shape)``, always an array.
 
+Metadata that costs nothing per tick: ``unit`` and ``frame`` (documentation, plots, and
+checked between a declared read and the value it reads, :mod:`framework.reads`) and ``fields``,
+names (with units) of the components of the last axis. Code indexes fields through
+:class:`Fields` constants (plain ints, resolved when the module loads); recordings name the
+series ``value/field [unit]`` (:func:`component_names`). :class:`ReadSpec` adds ``optional`` for
+declared reads.
+
 :class:`ReadOnlyValues` is the read-only mapping the introspection snapshots expose: it reads
 through to the live dict, arrays come back as non-writeable views; creating it costs nothing
 per tick.

@@ -49,8 +49,15 @@ if "simtest_part" not in AGENT_KINDS:
         }
 
         def actuate(self) -> None:
-            self.actuators[JOINT_TARGET][:] = self.actuators["q"]
-            self.actuators["joint_relax"][0] = self.actuators["relax_a"]
+            # q[i] is meant for child i; only the joint children have rows (Agent.slots)
+            q, target = self.actuators["q"], self.actuators[JOINT_TARGET]
+            for i, c in enumerate(self.children):
+                row = self.slots(JOINT_TARGET).get(c.name)
+                if row is not None:
+                    target[row] = q[i]
+            first = self.slots("joint_relax").get(self.children[0].name)
+            if first is not None:
+                self.actuators["joint_relax"][first] = self.actuators["relax_a"]
 
     class _ScriptParams(BehaviorParams):
         step_at_s: float = 0.024
