@@ -131,6 +131,7 @@ class Grouping:
         agent.runtime = self.rt
         agent.backend = self.rt.backend
         agent.frame = self.rt.backend.frame
+        agent._slots = {}  # per-child rows, filled by the builder (also if __init__ was overridden)
         node.agent = agent
 
     def _group_of(self, node: Node) -> AgentGroup | None:

@@ -82,6 +82,12 @@ class ValueSpec(BaseModel):
                     f"{len(f)} fields {list(f)}", key="fields")
         return self
 
+    def __hash__(self) -> int:  # ``fields`` is a dict: hash it as its items
+        return hash(
+            (type(self), self.shape, self.dtype, self.unit, self.frame, self.doc,
+             tuple(self.fields.items()) if self.fields else None, repr(self.initial))
+        )
+
     def field_index(self, name: str) -> int:
         """Index of the named component of the last axis (KeyError if there is none)."""
         if self.fields is None or name not in self.fields:

@@ -106,8 +106,7 @@ class Wiring:
         child, sname = ref.split(".", 1)
         if child == "*":
             have = [c for c in node.children if sname in c.sensor_specs]
-            specs = {c.sensor_specs[sname] for c in have}
-            if len({(s.shape, s.dtype) for s in specs}) > 1:
+            if len({(c.sensor_specs[sname].shape, c.sensor_specs[sname].dtype) for c in have}) > 1:
                 self.fail(
                     path,
                     f"children whose {sname!r} have one shape and dtype",
@@ -115,12 +114,19 @@ class Wiring:
                 )
                 return None
             s = have[0].sensor_specs[sname]
-            return ValueSpec(shape=(len(have), *s.shape), dtype=s.dtype, unit=s.unit)
+            return ValueSpec(
+                shape=(len(have), *s.shape),
+                dtype=s.dtype,
+                unit=s.unit,
+                frame=s.frame,
+                fields=s.fields if s.shape else None,
+            )
         c = self.by_name[child]
         return c.sensor_specs[sname]
 
     def _sensor_spec(self, node: Node, sname: str, s: SensorDecl) -> ValueSpec:
-        base = ValueSpec(**{k: getattr(s, k) for k in ("shape", "dtype", "initial", "unit", "doc")})
+        keys = ("shape", "dtype", "initial", "unit", "frame", "fields", "doc")
+        base = ValueSpec(**{k: getattr(s, k) for k in keys})
         if s.aggregate not in BUILTIN_AGGREGATES:
             return base
         src = s.source if isinstance(s.source, str) else s.source[0]  # type: ignore[index]
@@ -135,7 +141,13 @@ class Wiring:
                 str(list(s.shape)),
             )
         return ValueSpec(
-            shape=sp.shape, dtype=dtype, initial=s.initial, unit=s.unit or sp.unit, doc=s.doc
+            shape=sp.shape,
+            dtype=dtype,
+            initial=s.initial,
+            unit=s.unit or sp.unit,
+            frame=s.frame or sp.frame,
+            fields=s.fields or sp.fields,
+            doc=s.doc,
         )
 
     # ------------------------------------------------------------------ configs

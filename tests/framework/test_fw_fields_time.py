@@ -255,3 +255,23 @@ def test_backend_contract_defaults():
     t[:] = 9
     assert be.frame.joint_pos_rad[0] == 0.5  # a copy
     assert be.capabilities == frozenset()
+
+
+def test_aggregated_sensors_carry_the_source_fields(tmp_path):
+    rt = runtime(compose(tmp_path, """
+        agents:
+          p:
+            kind: t_node
+            period_s: 0.02
+            sensors:
+              ball: {aggregate: last, source: c.ball}
+              d: {function: field, inputs: [ball], params: {name: distance_m}}
+              balls: {aggregate: last, source: "*.ball"}
+            children:
+              c: {kind: t_ball, period_s: 0.01}
+    """))
+    p = rt.agents["p"]
+    assert p.sensor_specs["ball"].fields == BALL.spec().fields
+    assert p.sensor_specs["balls"].shape == (1, 3) and p.sensor_specs["balls"].fields
+    rt.run(0.05)
+    assert p.sensors["d"] == pytest.approx(0.04)
