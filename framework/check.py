@@ -79,6 +79,25 @@ def print_registries(entry_points: bool = True) -> None:
             doc = (obj.__doc__ or "").strip().splitlines()
             where = getattr(obj, "__module__", "?")
             print(f"  {name:<22} {doc[0] if doc else ''}  [{where}]")
+            decl = _declared(obj)
+            if decl:
+                print(f"  {'':<22}   {decl}")
+
+
+def _declared(obj: object) -> str:
+    """``reads config: walk; reads sensors: ball, gyro?; needs: push`` (? = optional)."""
+    from framework.reads import is_optional
+
+    parts = []
+    for label, attr in (("reads config", "config_reads"), ("reads sensors", "sensor_reads")):
+        reads = getattr(obj, attr, None)
+        if isinstance(reads, dict) and reads:
+            names = [k + ("?" if is_optional(v) else "") for k, v in reads.items()]
+            parts.append(f"{label}: {', '.join(names)}")
+    caps = getattr(obj, "requires_capabilities", ())
+    if isinstance(caps, tuple) and caps:
+        parts.append(f"needs: {', '.join(caps)}")
+    return "; ".join(parts)
 
 
 def _count(agents: dict) -> int:

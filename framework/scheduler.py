@@ -18,7 +18,9 @@ Semantics (tested in tests/framework/test_fw_scheduler.py):
   aggregated sensors (:mod:`framework.sensors`).
 * **What a fast layer sees** of a slower parent: ``self.config`` reads the parent's actuators,
   which change only in the parent's act phase: the value written at the parent's last tick
-  (held), fresh at instants where both tick.
+  (held), fresh at instants where both tick. Which parent tick that was is integer arithmetic
+  on the units: ``Agent.parent_tick = units // parent_period_units`` (and ``parent_ticked``),
+  never a float guess from ``t``.
 * The runner alternates ``backend.advance_to(t_next)`` and firing the instant.
 
 Which layers are due at an instant is a bit mask over the distinct periods; the ordered
