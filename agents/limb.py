@@ -1,7 +1,7 @@
 """What the limb agent kinds (leg, arm, trunk) share: the joint-target actuator and child matching.
 
 A body-part agent hands each of its joint agents a target through one per-child actuator,
-``JOINT_TARGET`` (shape ``(n_children,)``, rad). The joint agents read their row as
+``JOINT_TARGET`` (rad, one row per joint child). The joint agents read their row as
 ``config[JOINT_TARGET]`` (agents/joint.py); only children that read it have a row
 (``Agent.slots``), so the trunk's actuator has one row, its trunk joint's. Children are matched
 to a kind's joint roles by name suffix, so a robot file may name them ``left_knee`` or
