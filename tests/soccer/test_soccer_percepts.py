@@ -121,7 +121,7 @@ def test_odometry_aggregator_integrates_the_gait_velocity_as_it_is():
     agg.reset()
     for k in range(3):
         agg.add(np.array([0.1, 0.05, 0.0]), 0.012 * k)
-    x, y, theta = agg.value()
+    x, y, theta = agg.value(0.024)
     assert x == pytest.approx(0.1 * 0.024) and y == pytest.approx(0.05 * 0.024) and theta == 0
     agg.add(np.array([0.0, 0.0, 0.5]), 0.036)
-    assert agg.value()[2] == pytest.approx(0.5 * 0.012)
+    assert agg.value(0.048)[2] == pytest.approx(0.5 * 0.012)
