@@ -1,6 +1,6 @@
 """The ``leg`` agent kind: a body-part agent whose actuators are the leg interface.
 
-Actuators (written by the leg layer's behaviors, e.g. ``limb_gait`` or a kick):
+Actuators (written by the leg layer's behaviors, e.g. ``leg_gait`` or a kick):
 
 * ``leg_angle`` (3,) rad: roll (> 0 outward), pitch (> 0 forward), yaw (> 0 foot outward),
 * ``foot_angle`` (2,) rad: roll, pitch (> 0 toe up), relative to the pelvis plate,
@@ -21,7 +21,7 @@ from typing import ClassVar, Literal
 
 import numpy as np
 
-from agents.leg_interface import ETA_MIN, LEG_JOINTS, gamma_limit, leg_interface_to_joints_one
+from agents.leg_interface import ETA_MIN, LEG_JOINTS, gamma_limit, leg_to_joints
 from agents.limb import JOINT_TARGET, match_children
 from framework import Actuator, Agent, AgentParams, register_agent_kind
 
@@ -54,6 +54,7 @@ class Leg(Agent):
     def actuate(self) -> None:
         """Act phase, after arbitration: eqs (1)-(2) -> the children's joint targets."""
         a = self.actuators
-        leg_interface_to_joints_one(a["leg_angle"], a["foot_angle"], a["leg_extension"],
-                                    self.params.eta_min, self._gamma_min, self._q)
+        self._q[:] = leg_to_joints(*a["leg_angle"].tolist(), *a["foot_angle"].tolist(),
+                                   float(a["leg_extension"]), self.params.eta_min,
+                                   self._gamma_min)
         a[JOINT_TARGET][self._rows] = self._q

@@ -24,10 +24,10 @@ Eqs (1)-(2) as printed, with R = [[cos, sin], [-sin, cos]] of theta_Thigh = thet
     theta_Hip   = (leg_r, leg_p) + R (0, -0.5 theta_Knee)
     theta_Ankle = (0, -0.5 theta_Knee) + R^-1 ((foot_r, foot_p) - (leg_r, leg_p))
 
-Everything is vectorised over leading axes (one row per leg, or a whole trajectory for plots):
-the per-tick path calls it with preallocated ``out`` arrays, so nothing is allocated per tick
-beyond numpy's small temporaries. The inverse (joints -> interface) is exact for knee angles in
-[-pi, 0]; keyframe motions (kick, get up) designed in joint space convert through it.
+Eqs (1)-(2) are written once, on plain floats (:func:`leg_to_joints`, the per-tick path of the
+leg agent); :func:`leg_interface_to_joints` loops it over leading axes (one row per leg, or a
+whole trajectory). The inverse (joints -> interface) is exact for knee angles in [-pi, 0];
+keyframe motions (kick, get up) designed in joint space convert through it.
 """
 
 from __future__ import annotations
@@ -68,64 +68,48 @@ def leg_interface_to_joints(
     """Eqs (1)-(2): leg interface -> joint angles (rad), columns in ``LEG_JOINTS`` order.
 
     ``leg_angle[..., 3]`` (roll, pitch, yaw), ``foot_angle[..., 2]`` (roll, pitch) and
-    ``leg_extension[...]`` broadcast over their leading axes. ``leg_extension`` is clipped to
-    [gamma_min, 0] (a leg cannot be longer than straight, and not shorter than the knee allows)
-    so that acos never sees a value outside [-1, 1]; NaN input raises instead of propagating.
+    ``leg_extension[...]`` broadcast over their leading axes; :func:`leg_to_joints` on each leg.
     """
     leg_angle = np.asarray(leg_angle, dtype=float)
     foot_angle = np.asarray(foot_angle, dtype=float)
     gamma = np.asarray(leg_extension, dtype=float)
-    if not (np.isfinite(leg_angle).all() and np.isfinite(foot_angle).all()
-            and np.isfinite(gamma).all()):
-        raise ValueError("leg interface received a non-finite value (NaN or inf)")
     shape = np.broadcast_shapes(leg_angle.shape[:-1], foot_angle.shape[:-1], gamma.shape)
     if out is None:
         out = np.empty((*shape, 6))
-    eta = 1.0 + (1.0 - eta_min) * np.clip(gamma, gamma_min, 0.0)
-    half = np.arccos(np.clip(eta, -1.0, 1.0))  # = -0.5 * theta_Knee >= 0
-    yaw = leg_angle[..., 2]
-    c, s = np.cos(yaw), np.sin(yaw)
-    leg_r, leg_p = leg_angle[..., 0], leg_angle[..., 1]
-    d_r, d_p = foot_angle[..., 0] - leg_r, foot_angle[..., 1] - leg_p
-    out[..., THIGH] = yaw
-    # eq (1): R (0, h) = (s h, c h)
-    out[..., HIP_ROLL] = leg_r + s * half
-    out[..., HIP_PITCH] = leg_p + c * half
-    out[..., KNEE] = -2.0 * half
-    # eq (2): R^-1 = R^T = [[c, -s], [s, c]]
-    out[..., ANKLE_PITCH] = half + s * d_r + c * d_p
-    out[..., ANKLE_ROLL] = c * d_r - s * d_p
+    legs = np.broadcast_to(leg_angle, (*shape, 3)).reshape(-1, 3).tolist()
+    feet = np.broadcast_to(foot_angle, (*shape, 2)).reshape(-1, 2).tolist()
+    gammas = np.broadcast_to(gamma, shape).ravel().tolist()
+    flat = out.reshape(-1, 6)
+    for k, (leg, foot, g) in enumerate(zip(legs, feet, gammas, strict=True)):
+        flat[k] = leg_to_joints(*leg, *foot, g, eta_min, gamma_min)
+    if not np.shares_memory(flat, out):
+        out[...] = flat.reshape(out.shape)
     return out
 
 
-def leg_interface_to_joints_one(
-    leg_angle: np.ndarray,
-    foot_angle: np.ndarray,
-    leg_extension: float,
-    eta_min: float,
-    gamma_min: float,
-    out: np.ndarray,
-) -> np.ndarray:
-    """:func:`leg_interface_to_joints` for one leg (the per-tick path of agents/leg.py).
+def leg_to_joints(leg_r: float, leg_p: float, yaw: float, foot_r: float, foot_p: float,
+                  gamma: float, eta_min: float, gamma_min: float
+                  ) -> tuple[float, float, float, float, float, float]:
+    """Eqs (1)-(2) for one leg: the joint angles in ``LEG_JOINTS`` order.
 
-    The same operations in the same order on Python floats: a dozen numpy calls on 0-d arrays
-    cost ~20 us per leg and tick, this ~3 us. Bit-identical to the array version: ``math.cos``
-    and ``math.sin`` give numpy's results, and ``acos`` stays ``np.arccos`` (numpy's own
-    arccos differs from libm's in the last bit for ~10 % of arguments).
+    ``gamma`` is clipped to [gamma_min, 0] (a leg cannot be longer than straight, and not
+    shorter than the knee allows) so that acos never sees a value outside [-1, 1]; NaN input
+    raises instead of propagating. Written on plain floats because the leg agent converts one
+    leg per tick: measured per call, 1.6 us against 18 us for the same operations as numpy
+    expressions on one leg's arrays. ``acos`` is numpy's (``np.arccos``), which differs from
+    libm's in the last bit for ~10 % of arguments; keeping it keeps the joint targets of every
+    earlier run bit for bit.
     """
-    leg_r, leg_p, yaw = leg_angle.tolist()
-    foot_r, foot_p = foot_angle.tolist()
-    gamma = float(leg_extension)
     if not (math.isfinite(leg_r) and math.isfinite(leg_p) and math.isfinite(yaw)
             and math.isfinite(foot_r) and math.isfinite(foot_p) and math.isfinite(gamma)):
         raise ValueError("leg interface received a non-finite value (NaN or inf)")
     eta = 1.0 + (1.0 - eta_min) * min(max(gamma, gamma_min), 0.0)
-    half = float(np.arccos(min(max(eta, -1.0), 1.0)))
+    half = float(np.arccos(min(max(eta, -1.0), 1.0)))  # = -0.5 * theta_Knee >= 0
     c, s = math.cos(yaw), math.sin(yaw)
     d_r, d_p = foot_r - leg_r, foot_p - leg_p
-    out[:] = (yaw, leg_r + s * half, leg_p + c * half, -2.0 * half,
-              half + s * d_r + c * d_p, c * d_r - s * d_p)
-    return out
+    # eq (1): theta_Hip = leg + R (0, h) = leg + (s h, c h); eq (2) with R^-1 = R^T
+    return (yaw, leg_r + s * half, leg_p + c * half, -2.0 * half,
+            half + s * d_r + c * d_p, c * d_r - s * d_p)
 
 
 def joints_to_leg_interface(

@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import fields
-from typing import ClassVar
+from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field, create_model
 
 from behaviors.gait_engine import GaitEngine, RampLimits
-from behaviors.gait_equations import GaitConstants
+from behaviors.gait_equations import PRINTED_VARIANTS, GaitConstants
 from framework import Behavior, BehaviorParams, register_behavior
 
 _PI = math.pi
@@ -69,7 +69,12 @@ def _field(name: str, default: float | None) -> object:
 
 
 def _params_model() -> type[BehaviorParams]:
-    spec: dict = {f.name: (float, _field(f.name, f.default)) for f in fields(GaitConstants)}
+    spec: dict = {f.name: (float, _field(f.name, f.default)) for f in fields(GaitConstants)
+                  if f.name != "printed"}
+    # departures from the paper to undo (docs/paper-notes.md); a list of PRINTED_VARIANTS names
+    spec["printed"] = (list[Literal[tuple(PRINTED_VARIANTS)]], Field(  # type: ignore[valid-type]
+        default_factory=list, description="names of departures from the printed equations to "
+        "undo (evidence runs): " + ", ".join(PRINTED_VARIANTS)))
     # l of eq (3): by default the robot file's robot.leg_length (see resolve_leg_length)
     spec["leg_length_m"] = (float | None, _field("leg_length_m", None))
     spec.update({f.name: (float, _field(f.name, f.default)) for f in fields(RampLimits)})
@@ -99,6 +104,7 @@ def split_params(p: BehaviorParams, composition: object | None = None
     """The engine's constants and ramp limits from validated params (+ the robot's leg length)."""
     d = p.model_dump()
     d["leg_length_m"] = resolve_leg_length(p, composition)
+    d["printed"] = frozenset(d["printed"])
     return (GaitConstants(**{f.name: d[f.name] for f in fields(GaitConstants)}),
             RampLimits(**{f.name: d[f.name] for f in fields(RampLimits)}))
 

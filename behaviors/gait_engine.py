@@ -29,8 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from behaviors.gait_equations import GaitConstants, limit_amplitudes, swing_amplitudes
-from behaviors.gait_tick import body_targets
+from behaviors.gait_equations import (
+    GaitConstants,
+    body_targets,
+    limit_amplitudes,
+    swing_amplitudes,
+)
 
 
 @dataclass(frozen=True)
@@ -102,7 +106,7 @@ class GaitEngine:
         self.fade = f
         self._fade_t = min(self._fade_t + dt_s, self.ramp.fade_s)
 
-        # the central clock, phi_Trunk = piCut(phi_0 + pi psi t) (paper-notes item 1)
+        # the central clock, phi_Trunk = piCut(phi_0 + pi psi t) (docs/paper-notes.md item 1)
         phi = (self.ramp.phi0 + math.pi * c.psi * t_s + math.pi) % (2.0 * math.pi) - math.pi
         self.phi_trunk = phi
         legs = self.legs

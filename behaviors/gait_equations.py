@@ -1,8 +1,10 @@
-"""The omnidirectional gait of Behnke (ICRA 2006), eqs (3)-(28), as pure numpy functions.
+"""The omnidirectional gait of Behnke (ICRA 2006), eqs (3)-(28), as pure functions.
 
 Nothing here knows about agents, layers or simulation: every function maps a gait phase and the
-swing amplitudes a_Robot = (a_r, a_p, a_y) to leg-interface values, vectorised over any leading
-shape (two legs per tick, or a thousand phases for a plot). The behavior wrapper
+swing amplitudes a_Robot = (a_r, a_p, a_y) to leg-interface values. The equations are written
+once, on plain floats (:func:`leg_row`), because the gait evaluates just two legs per tick, where
+numpy's per-call overhead would dominate; :func:`leg_trajectories` and :func:`arm_trajectories`
+loop that one implementation over arrays for the plots and the tests. The behavior wrapper
 (behaviors/gait.py) adds the clock, the command ramp, the fade-in and the framework plumbing.
 
 Conventions (those of the leg interface, agents/leg_interface.py): per-leg roll and yaw are
@@ -11,8 +13,8 @@ the left leg and +1 for the right leg, as printed; with it, eqs (14) and (16) ma
 to the **right** and a_y > 0 turn **clockwise** (to the right, seen from above), and a_p > 0
 walk forward. v_Robot = (v_x, v_y, v_theta) has the same signs (eqs (3)-(4)).
 
-Where this code departs from the printed equations (each pinned in tests/gait/test_paper_notes.py,
-numbers refer to shared/docs/paper-notes.md):
+Where this code departs from the printed equations (numbers are the items of docs/paper-notes.md,
+which gives the reasons, the variant name that restores the printed form and the test of each):
 
 1. Clock rate: phi_Trunk advances by pi * psi rad/s (two steps per 2 pi cycle), see
    :func:`trunk_phase`.
@@ -26,8 +28,7 @@ numbers refer to shared/docs/paper-notes.md):
 6. theta_FootShort: **+** a_p * c_FootShort (cos(phi_Short) + 1): the toe goes up during the
    forward swing with our foot-pitch convention (printed sign: toe down), and c_FootShort =
    **0.125** (printed 1.25): 1.25 lifts the toe by 0.62 rad (36 deg) at a_p = 0.25, so the heel
-   hits the carpet mid-swing; in simulation the printed size falls walking backward at
-   a_p = -0.25 within 4 s, 0.125 walks both ways (``jupp bench walk --evidence``).
+   hits the carpet mid-swing.
 7. Eq (5): theta_Shift = **-** a_Shift sin(phi_Leg): with roll > 0 = outward, the printed sign
    puts the trunk over the leg that is being shortened; the negated sign puts it over the stance
    leg (at phi_Leg = -pi/2, the middle of the shortening, the swing leg is rolled outward and the
@@ -41,25 +42,36 @@ numbers refer to shared/docs/paper-notes.md):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
 LEFT, RIGHT = 0, 1
-#: Evidence runs only (``jupp bench walk --evidence``): names of departures to undo, so that the
-#: printed form of an equation can be simulated beside ours. Empty in normal use. Keys:
-#: "shift" (item 7), "swing" (3), "load" (4), "foot_swing" (5), "foot_short" (6: sign and 1.25),
-#: "leg_bal" (8).
-PRINTED: set[str] = set()
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+#: The departures that can be undone, by name: ``GaitConstants.printed`` (the gait param
+#: ``printed``) lists those to compute as printed, for the evidence runs of
+#: ``jupp bench walk --evidence`` and the tests. Empty in normal use.
+PRINTED_VARIANTS: dict[str, str] = {
+    "shift": "eq (5): the printed sign of theta_Shift (item 7)",
+    "swing": "eq (13): the printed - 1 on the phi_Swing >= pi/2 branch (item 3)",
+    "load": "eq (11): gamma_Load without a_Load, i.e. a_Load = 1 (item 4)",
+    "foot_swing": "eqs (17)/(18): the leg sign on the foot pitch instead of the roll (item 5)",
+    "foot_short": "theta_FootShort: the printed sign and c_FootShort = 1.25 (item 6)",
+    "leg_bal": "eq (22): the printed a_y instead of |a_y| (item 8)",
+}
 #: ls per leg index (LEFT, RIGHT), as printed below eq (18).
 LEG_SIGN = np.array([-1.0, 1.0])
-#: Phase offset of each leg against the trunk clock (paper-notes item 2).
+#: Phase offset of each leg against the trunk clock (item 2).
 LEG_PHASE_OFFSET = np.array([math.pi / 2, -math.pi / 2])
+_LEG_SIGN = tuple(LEG_SIGN.tolist())
+_LEG_OFFSET = (_PI / 2, -_PI / 2)
 
 
 @dataclass(frozen=True)
 class GaitConstants:
-    """Every constant of eqs (3)-(28), named after the paper (defaults = the printed values).
+    """Every constant of eqs (3)-(28), named after the paper (defaults = the printed values,
+    except where docs/paper-notes.md says otherwise).
 
     The gait behavior's pydantic ``Params`` is generated from these fields, so robots/jupp.yaml
     sets them under exactly these names.
@@ -113,10 +125,15 @@ class GaitConstants:
     arm_roll_0: float = 0.15      # rad outward, keeps the arms clear of the swaying hips
     arm_extension_0: float = -0.3  # slight elbow bend
     trunk_pitch_0: float = 0.0    # rad, trunk joint while walking
+    # names of PRINTED_VARIANTS to compute as printed instead of as corrected (evidence runs)
+    printed: frozenset[str] = frozenset()
 
-    @classmethod
-    def names(cls) -> tuple[str, ...]:
-        return tuple(f.name for f in fields(cls))
+    def __post_init__(self) -> None:
+        unknown = sorted(set(self.printed) - set(PRINTED_VARIANTS))
+        if unknown:
+            raise ValueError(f"unknown printed variant(s) {unknown}; "
+                             f"known: {sorted(PRINTED_VARIANTS)}")
+        object.__setattr__(self, "printed", frozenset(self.printed))
 
 
 def pi_cut(x: np.ndarray | float) -> np.ndarray:
@@ -125,12 +142,12 @@ def pi_cut(x: np.ndarray | float) -> np.ndarray:
 
 
 def trunk_phase(t_s: np.ndarray | float, psi: float, phi0: float = 0.0) -> np.ndarray:
-    """The central clock phi_Trunk in [-pi, pi) at time t (paper-notes item 1: pi * psi rad/s)."""
+    """The central clock phi_Trunk in [-pi, pi) at time t (pi * psi rad/s, paper-notes item 1)."""
     return pi_cut(phi0 + math.pi * psi * np.asarray(t_s))
 
 
 def leg_phases(phi_trunk: np.ndarray | float) -> np.ndarray:
-    """phi_Leg for (left, right): shape (..., 2) (paper-notes item 2)."""
+    """phi_Leg for (left, right): shape (..., 2) (docs/paper-notes.md item 2)."""
     return pi_cut(np.asarray(phi_trunk)[..., None] + LEG_PHASE_OFFSET)
 
 
@@ -180,26 +197,108 @@ def limit_amplitudes(a: np.ndarray, c: GaitConstants, out: np.ndarray | None = N
     return out
 
 
-def _wrap_from(x: np.ndarray, lo: float) -> np.ndarray:
+def _wrap_scalar(x: float, lo: float) -> float:
     """Map a phase to [lo, lo + 2 pi): eqs (8) and (12) read phi_Leg on the cycle that starts
     where their window opens, so the windows are periodic in phi_Leg for any constants (with the
     printed constants this equals the printed, unwrapped formula wherever the window is open)."""
-    return np.mod(np.asarray(x) - lo, 2.0 * math.pi) + lo
+    return (x - lo) % _TWO_PI + lo
 
 
-def swing(phi_swing: np.ndarray, v_swing: float) -> np.ndarray:
-    """Eq (13) with the +1 fix on the phi_Swing >= pi/2 branch (paper-notes item 3).
+def _swing(phi: float, b: float) -> float:
+    """Eq (13) on one phase with b = -2 / (2 pi v_Swing - pi), the +1 fix included (item 3)."""
+    if phi >= _PI / 2:
+        return b * (phi - _PI / 2) + 1.0  # printed: ... - 1
+    if phi >= -_PI / 2:
+        return math.sin(phi)
+    return b * (phi + _PI / 2) - 1.0
+
+
+def swing(phi_swing: np.ndarray | float, v_swing: float) -> np.ndarray | float:
+    """Eq (13) with the +1 fix on the phi_Swing >= pi/2 branch (docs/paper-notes.md, item 3).
 
     b = -2 / (2 pi v_Swing - pi) makes the linear return cover -2 over the remaining
     2 pi v_Swing - pi of swing phase, so the curve is continuous at +-pi/2 and over the cycle.
+    Elementwise on arrays (plots, tests); the gait itself calls the scalar form.
     """
-    b = -2.0 / (2.0 * math.pi * v_swing - math.pi)
-    phi = np.asarray(phi_swing, dtype=float)
-    return np.where(
-        phi >= math.pi / 2,
-        b * (phi - math.pi / 2) + 1.0,  # printed: ... - 1
-        np.where(phi >= -math.pi / 2, np.sin(phi), b * (phi + math.pi / 2) - 1.0),
-    )
+    b = -2.0 / (2.0 * _PI * v_swing - _PI)
+    if np.ndim(phi_swing) == 0:
+        return _swing(float(phi_swing), b)
+    return np.vectorize(_swing, otypes=[float])(phi_swing, b)
+
+
+def leg_row(phi: float, ls: float, a_r: float, a_p: float, a_y: float, c: GaitConstants,
+            row: np.ndarray) -> float:
+    """Eqs (5)-(28) for one leg at phase ``phi`` (= phi_Leg) with leg sign ``ls``.
+
+    Fills ``row[0:6]`` = (leg roll, pitch, yaw, foot roll, pitch, gamma) and returns the leg's
+    theta_LegSwing (before any printed variant), which the contralateral arm follows. This is
+    the only implementation of the equations: the gait calls it twice per tick on plain floats
+    (numpy's per-call overhead on two legs would cost ten times as much, see :func:`body_targets`),
+    and :func:`leg_trajectories` loops it over arrays for plots and tests.
+    """
+    printed = c.printed
+    speed = math.hypot(a_r, a_p)
+    # Shifting, eqs (5)-(7); the sign departs from the print (item 7).
+    a_shift = c.a_shift_0 + c.a_shift_speed * speed + c.a_shift_lateral * abs(a_r)
+    shift = (1.0 if "shift" in printed else -1.0) * a_shift * math.sin(phi)
+    # Shortening, eq (8) and gamma_Short, in the window -pi <= phi_Short < pi; theta_FootShort
+    # lifts the toe during the forward swing (item 6).
+    a_short = c.a_short_0 + c.a_short_speed * speed
+    c_fs = -1.25 if "foot_short" in printed else c.c_foot_short
+    ps = c.v_short * _wrap_scalar(phi + _PI / 2 + c.o_short, -_PI / c.v_short)
+    bump = 0.5 * (math.cos(ps) + 1.0) if -_PI <= ps < _PI else 0.0
+    # Loading, eqs (9)-(11), a_Load included (item 4).
+    a_load = 1.0 if "load" in printed else c.a_load_0 + c.a_load_speed * (1.0 - math.cos(abs(a_p)))
+    pl = c.v_load * ((phi + _PI / 2 - _PI / c.v_short + c.o_short + _PI) % _TWO_PI - _PI) - _PI
+    load = -a_load * 0.5 * (math.cos(pl) + 1.0) if -_PI <= pl < _PI else 0.0
+    # Swinging, eqs (12)-(18); ls on the foot roll, not on the foot pitch (item 5).
+    pw = c.v_swing * _wrap_scalar(phi + _PI / 2 + c.o_swing, -_PI / (2 * c.v_swing))
+    th0 = th = _swing(pw, -2.0 / (2.0 * _PI * c.v_swing - _PI))
+    if "swing" in printed and pw >= _PI / 2:
+        th -= 2.0
+    if "foot_swing" in printed:
+        fsw_r, fsw_p = c.foot_swing_r * a_r * th, ls * c.foot_swing_p * a_p * th
+    else:
+        fsw_r, fsw_p = ls * c.foot_swing_r * a_r * th, c.foot_swing_p * a_p * th
+    # Balance, eqs (19)-(22); |a_y| in (22) (item 8). Output, eqs (23)-(28).
+    turn = a_y if "leg_bal" in printed else abs(a_y)
+    row[0] = (ls * a_r * th + shift + c.leg_bal_r_0
+              + c.leg_bal_r_lateral * (ls * a_r + abs(a_r)) + c.leg_bal_r_turn * turn)
+    row[1] = a_p * th
+    row[2] = ls * a_y * th
+    row[3] = fsw_r + c.foot_shift * shift + c.foot_bal_r * ls * a_r * math.cos(
+        phi + c.foot_bal_r_phase)
+    row[4] = (fsw_p + a_p * c_fs * 2.0 * bump + c.foot_bal_p_0 + c.foot_bal_p_speed * a_p
+              - c.foot_bal_p_osc * a_p * math.cos(2.0 * phi + c.foot_bal_p_phase))
+    row[5] = -a_short * bump + load
+    return th0
+
+
+def _arm_row(th_contra: float, a_p: float, c: GaitConstants, arm: np.ndarray) -> None:
+    """Section V-C, "an arm moves synchronously with its contralateral leg": the arm's pitch
+    follows that leg's sagittal swing theta_LegSwing^p scaled by ``arm_swing``; roll and
+    extension hold ``arm_roll_0`` / ``arm_extension_0``. (The paper gives no arm equations;
+    this is the minimal reading of that sentence.)"""
+    arm[0] = c.arm_roll_0
+    arm[1] = c.arm_swing * a_p * th_contra
+    arm[2] = c.arm_extension_0
+
+
+def body_targets(phi_trunk: float, a: np.ndarray, c: GaitConstants, legs: np.ndarray,
+                 arms: np.ndarray) -> None:
+    """The gait's tick: fill ``legs[2, 6]`` (see :func:`leg_row`) and ``arms[2, 3]`` (roll, pitch,
+    extension) for (left, right) at trunk phase ``phi_trunk``.
+
+    Plain floats on purpose: measured per call at this size (two legs, two arms), 4.5 us here
+    against 60 us for the same equations as numpy expressions on shape-(2,) arrays.
+    """
+    a_r, a_p, a_y = float(a[0]), float(a[1]), float(a[2])
+    th = [0.0, 0.0]
+    for i in (LEFT, RIGHT):
+        phi = (phi_trunk + _LEG_OFFSET[i] + _PI) % _TWO_PI - _PI  # leg_phases, on one float
+        th[i] = leg_row(phi, _LEG_SIGN[i], a_r, a_p, a_y, c, legs[i])
+    _arm_row(th[RIGHT], a_p, c, arms[LEFT])
+    _arm_row(th[LEFT], a_p, c, arms[RIGHT])
 
 
 def leg_trajectories(
@@ -208,89 +307,30 @@ def leg_trajectories(
     c: GaitConstants,
     ls: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eqs (5)-(28): leg-interface targets of legs with phase ``phi_leg`` and sign ``ls``.
+    """:func:`leg_row` over arrays: legs of phase ``phi_leg`` and sign ``ls`` (broadcast, shape S).
 
-    ``phi_leg`` and ``ls`` broadcast (shape S); ``a`` is (a_r, a_p, a_y), scalars.
-    Returns ``(leg_angle[S, 3], foot_angle[S, 2], leg_extension[S])``.
+    ``a`` is (a_r, a_p, a_y), scalars. Returns ``(leg_angle[S, 3], foot_angle[S, 2],
+    leg_extension[S])``.
     """
-    phi = np.asarray(phi_leg, dtype=float)
-    ls = np.asarray(ls, dtype=float)
+    phi, sign = np.broadcast_arrays(np.asarray(phi_leg, dtype=float), np.asarray(ls, dtype=float))
     a_r, a_p, a_y = float(a[0]), float(a[1]), float(a[2])
-    speed = math.hypot(a_r, a_p)
-
-    # Shifting, eqs (5)-(7); sign departs from the print (module docstring, item 7).
-    a_shift = c.a_shift_0 + c.a_shift_speed * speed + c.a_shift_lateral * abs(a_r)
-    shift = (1.0 if "shift" in PRINTED else -1.0) * a_shift * np.sin(phi)
-    leg_shift = shift
-    foot_shift = c.foot_shift * shift
-
-    # Shortening, eq (8) and gamma_Short; the window -pi <= phi_Short < pi.
-    phi_short = c.v_short * _wrap_from(phi + math.pi / 2 + c.o_short, -math.pi / c.v_short)
-    in_short = (phi_short >= -math.pi) & (phi_short < math.pi)
-    bump_short = np.where(in_short, 0.5 * (np.cos(phi_short) + 1.0), 0.0)
-    a_short = c.a_short_0 + c.a_short_speed * speed
-    gamma_short = -a_short * bump_short
-    # theta_FootShort: toe up during the forward swing (item 6).
-    foot_short = a_p * c.c_foot_short * 2.0 * bump_short
-    if "foot_short" in PRINTED:
-        foot_short = -a_p * 1.25 * 2.0 * bump_short
-
-    # Loading, eqs (9)-(11), a_Load included (item 4).
-    phi_load = c.v_load * pi_cut(phi + math.pi / 2 - math.pi / c.v_short + c.o_short) - math.pi
-    in_load = (phi_load >= -math.pi) & (phi_load < math.pi)
-    a_load = c.a_load_0 + c.a_load_speed * (1.0 - math.cos(abs(a_p)))
-    if "load" in PRINTED:
-        a_load = 1.0
-    gamma_load = np.where(in_load, -a_load * 0.5 * (np.cos(phi_load) + 1.0), 0.0)
-
-    # Swinging, eqs (12)-(18); ls on foot roll, not foot pitch (item 5).
-    phi_swing = c.v_swing * _wrap_from(phi + math.pi / 2 + c.o_swing, -math.pi / (2 * c.v_swing))
-    th_swing = swing(phi_swing, c.v_swing)
-    if "swing" in PRINTED:  # the printed -1 on the phi_Swing >= pi/2 branch
-        th_swing = np.where(phi_swing >= math.pi / 2, th_swing - 2.0, th_swing)
-    leg_swing_r = ls * a_r * th_swing
-    leg_swing_p = a_p * th_swing
-    leg_swing_y = ls * a_y * th_swing
-    foot_swing_r = ls * c.foot_swing_r * a_r * th_swing
-    foot_swing_p = c.foot_swing_p * a_p * th_swing
-    if "foot_swing" in PRINTED:
-        foot_swing_r = c.foot_swing_r * a_r * th_swing
-        foot_swing_p = ls * c.foot_swing_p * a_p * th_swing
-
-    # Balance, eqs (19)-(22); |a_y| in (22) (item 8).
-    foot_bal_r = c.foot_bal_r * ls * a_r * np.cos(phi + c.foot_bal_r_phase)
-    foot_bal_p = (c.foot_bal_p_0 + c.foot_bal_p_speed * a_p
-                  - c.foot_bal_p_osc * a_p * np.cos(2.0 * phi + c.foot_bal_p_phase))
-    leg_bal_r = (c.leg_bal_r_0 + c.leg_bal_r_lateral * (ls * a_r + abs(a_r))
-                 + c.leg_bal_r_turn * (a_y if "leg_bal" in PRINTED else abs(a_y)))
-
-    # Output, eqs (23)-(28).
-    shape = np.broadcast_shapes(phi.shape, ls.shape)
-    leg = np.empty((*shape, 3))
-    foot = np.empty((*shape, 2))
-    leg[..., 0] = leg_swing_r + leg_shift + leg_bal_r
-    leg[..., 1] = leg_swing_p
-    leg[..., 2] = leg_swing_y
-    foot[..., 0] = foot_swing_r + foot_shift + foot_bal_r
-    foot[..., 1] = foot_swing_p + foot_short + foot_bal_p
-    gamma = np.broadcast_to(gamma_short + gamma_load, shape).copy()
-    return leg, foot, gamma
+    out = np.empty((phi.size, 6))
+    for k, (p, s) in enumerate(zip(phi.ravel().tolist(), sign.ravel().tolist(), strict=True)):
+        leg_row(p, s, a_r, a_p, a_y, c, out[k])
+    out = out.reshape((*phi.shape, 6))
+    return out[..., :3], out[..., 3:5], out[..., 5]
 
 
 def arm_trajectories(phi_legs: np.ndarray, a: np.ndarray, c: GaitConstants) -> np.ndarray:
-    """Arm interface targets (left, right) x (roll, pitch, extension) from the legs' phases.
-
-    Section V-C: "an arm moves synchronously with its contralateral leg": the left arm's pitch
-    follows the right leg's sagittal swing theta_LegSwing^p and vice versa, scaled by
-    ``arm_swing``; roll and extension hold the ``arm_roll_0`` / ``arm_extension_0`` posture.
-    (The paper gives no arm equations; these are the minimal reading of that sentence.)
-    """
+    """Arm targets (left, right) x (roll, pitch, extension) from the legs' phases ``[..., 2]``,
+    as :func:`body_targets` computes them."""
     phi = np.asarray(phi_legs, dtype=float)
-    contra = phi[..., ::-1]
-    phi_swing = c.v_swing * _wrap_from(contra + math.pi / 2 + c.o_swing,
-                                       -math.pi / (2 * c.v_swing))
-    out = np.empty((*phi.shape, 3))
-    out[..., 0] = c.arm_roll_0
-    out[..., 1] = c.arm_swing * float(a[1]) * swing(phi_swing, c.v_swing)
-    out[..., 2] = c.arm_extension_0
-    return out
+    a_r, a_p, a_y = float(a[0]), float(a[1]), float(a[2])
+    flat = phi.reshape(-1, 2).tolist()
+    out = np.empty((len(flat), 2, 3))
+    row = np.empty(6)
+    for k, pair in enumerate(flat):
+        th = [leg_row(pair[i], _LEG_SIGN[i], a_r, a_p, a_y, c, row) for i in (LEFT, RIGHT)]
+        _arm_row(th[RIGHT], a_p, c, out[k, LEFT])
+        _arm_row(th[LEFT], a_p, c, out[k, RIGHT])
+    return out.reshape((*phi.shape, 3))

@@ -16,7 +16,7 @@ steps/s). Sections, in order:
    set up anew and the sequence continues).
 4. **Second robot**: robots/max.yaml walking forward at a_p = 0.25 for 60 s.
 5. ``--evidence``: each departure from the printed equations undone alone, 20 s per command,
-   falls and speeds beside ours (shared/docs/paper-notes.md).
+   falls and speeds beside ours (docs/paper-notes.md).
 
 ``--quick`` shortens every run (smoke test of the benchmark itself, not the figures).
 """
@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from behaviors.gait_equations import PRINTED_VARIANTS
 from benchmarks.walk_sim import Measured, WalkRig
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -73,7 +74,7 @@ ENVELOPE_DIRS: tuple[tuple[str, tuple[float, float, float]], ...] = (
 # Search caps per axis (rad of a_Robot) and the envelope lifted during the search.
 CAPS = np.array([0.3, 0.6, 0.8])
 LIFTED = {"a_r_max": 0.3, "a_p_max": 0.6, "a_p_min": -0.6, "a_y_max": 0.8}
-EVIDENCE = ("shift", "swing", "load", "foot_swing", "foot_short", "leg_bal")
+EVIDENCE = tuple(PRINTED_VARIANTS)
 EVIDENCE_CMDS = (("in place", (0.0, 0.0, 0.0)), ("forward", (0.0, 0.25, 0.0)),
                  ("backward", (0.0, -0.25, 0.0)), ("right", (0.0625, 0.0, 0.0)),
                  ("turn cw", (0.0, 0.0, 0.25)))
@@ -195,22 +196,15 @@ def second_robot(duration_s: float, seed: int) -> dict[str, Any]:
 
 
 def evidence(duration_s: float, seed: int, log) -> list[dict[str, Any]]:
-    from behaviors import gait_equations as ge
-
-    rig = WalkRig(JUPP)
     out = []
     for variant in ("ours", *EVIDENCE):
-        ge.PRINTED.clear()
-        if variant != "ours":
-            ge.PRINTED.add(variant)
-        try:
-            for name, a in EVIDENCE_CMDS:
-                m = rig.run(a, duration_s, seed=seed)
-                out.append({"variant": variant, "command": name, "fell": m.fell,
-                            "t_fall_s": m.t_fall_s, **{k: v for k, v in _row(name, m, None).items()
-                                                      if k.endswith("_s") and k != "t_fall_s"}})
-        finally:
-            ge.PRINTED.clear()
+        # the gait param ``printed`` undoes one departure (behaviors.gait_equations)
+        rig = WalkRig(JUPP, None if variant == "ours" else {"printed": [variant]})
+        for name, a in EVIDENCE_CMDS:
+            m = rig.run(a, duration_s, seed=seed)
+            out.append({"variant": variant, "command": name, "fell": m.fell,
+                        "t_fall_s": m.t_fall_s, **{k: v for k, v in _row(name, m, None).items()
+                                                  if k.endswith("_s") and k != "t_fall_s"}})
         log(f"  evidence {variant} done")
     return out
 

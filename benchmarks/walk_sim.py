@@ -78,7 +78,7 @@ def _gait_path(agents: dict[str, Any], prefix: tuple[str, ...] = ()) -> tuple[st
 class WalkRig:
     """Build-once description of a robot file plus overrides; ``run`` makes a fresh world."""
 
-    def __init__(self, robot_file: str | Path, gait_overrides: dict[str, float] | None = None,
+    def __init__(self, robot_file: str | Path, gait_overrides: dict[str, Any] | None = None,
                  extra: dict[str, Any] | None = None):
         from framework.composition import load_composition
         from framework.yamlio import load_yaml

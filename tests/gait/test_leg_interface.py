@@ -123,16 +123,18 @@ def test_nan_is_an_error_not_a_joint_target():
         gamma_limit(1.2, -2.0)
 
 
-def test_one_leg_fast_path_is_bit_identical_to_the_array_version():
-    """agents/leg.py uses the scalar version per tick; it must give the same bits."""
-    from agents.leg_interface import leg_interface_to_joints_one
+def test_arguments_broadcast_and_a_strided_out_is_filled():
+    """One gamma for many legs, one foot for all, an ``out`` that is a column slice."""
+    from agents.leg_interface import leg_to_joints
 
     rng = np.random.default_rng(7)
-    out = np.zeros(6)
-    for _ in range(2000):
-        la, fa, g = rng.uniform(-1, 1, 3), rng.uniform(-1, 1, 2), rng.uniform(-1.5, 0.3)
-        ref = leg_interface_to_joints(la, fa, g, 0.875, -1.2)
-        assert np.array_equal(leg_interface_to_joints_one(la, fa, g, 0.875, -1.2, out), ref)
+    leg = rng.uniform(-1, 1, (4, 3))
+    foot = rng.uniform(-1, 1, 2)
+    big = np.zeros((4, 8))
+    res = leg_interface_to_joints(leg, foot, -0.4, 0.875, -1.2, out=big[:, 1:7])
+    assert res.base is big
+    for i in range(4):
+        assert big[i, 1:7].tolist() == list(leg_to_joints(*leg[i], *foot, -0.4, 0.875, -1.2))
+    np.testing.assert_array_equal(big[:, [0, 7]], 0.0)
     with pytest.raises(ValueError, match="non-finite"):
-        leg_interface_to_joints_one(np.array([0.0, np.nan, 0.0]), np.zeros(2), 0.0, 0.875, -1.0,
-                                    out)
+        leg_to_joints(0.0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.875, -1.0)

@@ -93,29 +93,20 @@ def test_printed_forms_break_the_mirror_symmetry(variant):
     phi = np.linspace(-math.pi, math.pi, 2001)[:-1]
     a = (0.0625, 0.1, 0.25)
     m = (-a[0], a[1], -a[2])
-    c = ge.GaitConstants()
 
-    def mirror_error():
+    def mirror_error(c):
         x = ge.leg_trajectories(ge.leg_phases(phi), np.array(a), c, ge.LEG_SIGN)
         y = ge.leg_trajectories(ge.leg_phases(phi + math.pi), np.array(m), c, ge.LEG_SIGN)
         return max(np.abs(p[:, 0] - q[:, 1]).max() for p, q in zip(x, y, strict=True))
 
-    assert mirror_error() < 1e-12
-    ge.PRINTED.add(variant)
-    try:
-        assert mirror_error() > 0.01
-    finally:
-        ge.PRINTED.clear()
+    assert mirror_error(ge.GaitConstants()) < 1e-12
+    assert mirror_error(ge.GaitConstants(printed=frozenset({variant}))) > 0.01
 
 
 def test_printed_swing_jumps_and_printed_load_is_full_depth():
     phi = np.linspace(-math.pi, math.pi, 20001)[:-1]
-    c = ge.GaitConstants()
-    ge.PRINTED.update({"swing", "load"})
-    try:
-        leg, _foot, gamma = ge.leg_trajectories(ge.leg_phases(phi), np.array([0, 0.25, 0]), c,
-                                                ge.LEG_SIGN)
-    finally:
-        ge.PRINTED.clear()
+    c = ge.GaitConstants(printed=frozenset({"swing", "load"}))
+    leg, _foot, gamma = ge.leg_trajectories(ge.leg_phases(phi), np.array([0, 0.25, 0]), c,
+                                            ge.LEG_SIGN)
     assert np.abs(np.diff(leg[:, 0, 1])).max() > 0.4  # 2 * a_p jump in the leg pitch
     assert gamma[:, 0].min() < -0.99                  # second shortening of the full gamma = -1
