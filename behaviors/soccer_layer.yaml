@@ -63,4 +63,9 @@ agents:
         sensors:
           accel_mps2: {aggregate: mean, source: imu.accel_mps2}
         behaviors:
-          motion: {type: motion, inhibits: [gait, stand]}
+          # the limb kinematics of robots/jupp.yaml's legs and arms (eta_min, knee_min_rad,
+          # elbow_flex_sign): the motion converts joint angles to the limbs' interfaces with them
+          motion:
+            type: motion
+            inhibits: [gait, stand]
+            params: {leg_eta_min: 0.875, knee_min_rad: -2.6, arm_eta_min: 0.5, elbow_flex_sign: 1.0}

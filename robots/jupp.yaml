@@ -321,7 +321,9 @@ agents:
             kind: leg
             period_s: 0.012
             behaviors: {gait: {type: leg_gait}}   # follows the trunk's gait; motions inhibit it
-            params: {side: left, knee_min_rad: -2.6}     # knee range -150 deg (robot.joints)
+            # knee range -150 deg (robot.joints); the whole-body motion's params repeat it
+            # (behaviors/soccer_layer.yaml)
+            params: {side: left, knee_min_rad: -2.6}
             children:
               left_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: left_thigh_yaw}}
               left_hip_roll:    {kind: joint, rate_hz: 180, params: {joint: left_hip_roll}}

@@ -31,18 +31,17 @@ import math
 from typing import ClassVar
 
 import numpy as np
+from pydantic import Field
 
 from agents.arm import ARM_JOINTS, arm_interface_to_joints
-from agents.leg_interface import LEG_JOINTS, gamma_limit, joints_to_leg_interface
+from agents.leg_interface import ETA_MIN, LEG_JOINTS, gamma_limit, joints_to_leg_interface
 from agents.leg_interface import leg_interface_to_joints as _leg_fwd
 from behaviors.motions import library
 from behaviors.motions.keyframes import Motion, MotionPlayer
 from framework import Behavior, BehaviorParams, register_behavior
 
 SIDES = ("left", "right")
-LEG_NAMES = tuple(
-    tuple(f"{s}_{'thigh_yaw' if r == 'thigh' else r}" for r in LEG_JOINTS) for s in SIDES
-)
+LEG_NAMES = tuple(tuple(f"{s}_{r}" for r in LEG_JOINTS) for s in SIDES)
 ARM_NAMES = tuple(tuple(f"{s}_{r}" for r in ARM_JOINTS) for s in SIDES)
 JOINT_NAMES: tuple[str, ...] = (*LEG_NAMES[0], *LEG_NAMES[1], *ARM_NAMES[0], *ARM_NAMES[1],
                                 "trunk_pitch")
@@ -65,7 +64,23 @@ def arm_joints_to_interface(q: np.ndarray, eta_min: float, elbow_flex_sign: floa
 
 
 class MotionParams(BehaviorParams):
+    """The robot-layer request, and the limb kinematics the conversions need.
+
+    The kinematic constants must be those of the leg and arm agents (their ``eta_min``,
+    ``knee_min_rad``, ``elbow_flex_sign``), or a motion would not start from the pose the limbs
+    hold. They are this behavior's own params, not read from the limb agents: a behavior sees
+    its agent's sensors and actuators, never other agents' configuration. The defaults are
+    robots/jupp.yaml's limbs; tests/soccer/test_motion_library.py checks every composition of
+    the repository for agreement.
+    """
+
     request: str = "motion"  # the robot-layer actuator that selects the motion
+    leg_eta_min: float = Field(default=ETA_MIN, gt=0.0, lt=1.0,
+                               description="the legs' eta_min (eqs (1)-(2))")
+    knee_min_rad: float = Field(default=-2.6, ge=-math.pi, lt=0.0,
+                                description="the legs' knee_min_rad (bounds the leg extension)")
+    arm_eta_min: float = Field(default=0.5, gt=0.0, lt=1.0, description="the arms' eta_min")
+    elbow_flex_sign: float = Field(default=1.0, description="the arms' elbow_flex_sign")
 
 
 @register_behavior("motion")
@@ -78,13 +93,11 @@ class WholeBodyMotion(Behavior):
                                          "gait_velocity")
 
     def setup(self) -> None:
-        """Once before t = 0: players for every library motion, limb parameters from the tree."""
-        legs = {c.params.side: c for c in self.agent.children if c.kind_name == "leg"}
-        arms = {c.params.side: c for c in self.agent.children if c.kind_name == "arm"}
-        self._leg_eta = [legs[s].params.eta_min for s in SIDES]
-        self._leg_gmin = [gamma_limit(legs[s].params.eta_min, legs[s].params.knee_min_rad)
-                          for s in SIDES]
-        self._arm = [(arms[s].params.eta_min, arms[s].params.elbow_flex_sign) for s in SIDES]
+        """Once before t = 0: players for every library motion, the limb kinematics."""
+        p = self.params
+        self._leg_eta = p.leg_eta_min
+        self._leg_gmin = gamma_limit(p.leg_eta_min, p.knee_min_rad)
+        self._arm = (p.arm_eta_min, p.elbow_flex_sign)
         self.players: dict[int, MotionPlayer] = {
             mid: MotionPlayer(m, JOINT_NAMES) for mid, m in motions().items()
         }
@@ -127,9 +140,9 @@ class WholeBodyMotion(Behavior):
         a, q = self.actuators, self._q0
         for i in range(2):
             lt = a["leg_targets"][i]
-            q[_L[i]] = _leg_fwd(lt[:3], lt[3:5], lt[5], self._leg_eta[i], self._leg_gmin[i])
+            q[_L[i]] = _leg_fwd(lt[:3], lt[3:5], lt[5], self._leg_eta, self._leg_gmin)
             at = a["arm_targets"][i]
-            arm_interface_to_joints(at[:2], at[2], *self._arm[i], q[_A[i]])
+            arm_interface_to_joints(at[:2], at[2], *self._arm, q[_A[i]])
         q[_T] = a["trunk_pitch"]
         assert self._player is not None
         self._player.start(q)
@@ -143,11 +156,11 @@ class WholeBodyMotion(Behavior):
         assert self._player is not None
         q = self._player.sample(self.t - self._t0)
         for i in range(2):
-            leg, foot, gamma = joints_to_leg_interface(q[_L[i]], self._leg_eta[i])
+            leg, foot, gamma = joints_to_leg_interface(q[_L[i]], self._leg_eta)
             self._legs[i, :3] = leg
             self._legs[i, 3:5] = foot
             self._legs[i, 5] = gamma
-            arm_joints_to_interface(q[_A[i]], *self._arm[i], self._arms[i])
+            arm_joints_to_interface(q[_A[i]], *self._arm, self._arms[i])
         self.write("leg_targets", self._legs)
         self.write("arm_targets", self._arms)
         self.write("trunk_pitch", float(q[_T]))

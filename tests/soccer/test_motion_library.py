@@ -60,3 +60,41 @@ def test_interface_round_trip_reproduces_the_joint_angles(mid):
             arm_interface_to_joints(a[:2], a[2], 0.5, 1.0, qa)
             assert qa == pytest.approx(q[_A[i]], abs=1e-9)
         assert -0.6 < q[_T] < 1.6  # trunk joint range -30..90 deg
+
+
+def _motion_and_limbs(agents):
+    """(motion params, [leg params], [arm params]) of every agent with a ``motion`` behavior."""
+    from agents.arm import ArmParams
+    from agents.leg import LegParams
+    from behaviors.motions.whole_body import MotionParams
+
+    for decl in agents.values():
+        for b in decl.behaviors.values():
+            if b.type == "motion":
+                kids = decl.children.values()
+                yield (MotionParams(**b.params),
+                       [LegParams(**c.params) for c in kids if c.kind == "leg"],
+                       [ArmParams(**c.params) for c in kids if c.kind == "arm"])
+        yield from _motion_and_limbs(decl.children)
+
+
+def test_every_composition_gives_the_motion_its_limbs_kinematics():
+    """The motion converts with its own params; they must be the limbs' (whole_body.py)."""
+    from pathlib import Path
+
+    from framework.composition import load_composition
+
+    root = Path(__file__).resolve().parents[2]
+    files = [*sorted((root / "demos").glob("*.yaml")), root / "tests/soccer/kick.yaml"]
+    seen = 0
+    for path in files:
+        for motion, legs, arms in _motion_and_limbs(load_composition(path).agents):
+            assert len(legs) == len(arms) == 2, path
+            for leg in legs:
+                assert (leg.eta_min, leg.knee_min_rad) == (motion.leg_eta_min,
+                                                           motion.knee_min_rad), path
+            for arm in arms:
+                assert (arm.eta_min, arm.elbow_flex_sign) == (motion.arm_eta_min,
+                                                              motion.elbow_flex_sign), path
+            seen += 1
+    assert seen >= 5
