@@ -1,6 +1,6 @@
 """The ``trunk`` agent kind: the body part that carries the central clock and the limbs.
 
-Hierarchy decision (issue 4): the paper's central clock "runs in the trunk" and both legs and
+Hierarchy decision: the paper's central clock "runs in the trunk" and both legs and
 the arms derive their phases from it, while in this framework sibling agents never read each
 other. So the limbs are the trunk's *children* (robot -> trunk -> legs, arms, trunk joint): the
 gait engine is one behavior in the trunk's layer (behaviors/gait.py), it computes the clock, the

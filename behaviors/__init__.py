@@ -3,7 +3,7 @@
 Gait: gait_equations.py (eqs (3)-(28), pure numpy), gait_engine.py (clock, ramp, fade),
 gait.py (the trunk-layer ``gait`` and the limb followers ``leg_gait``/``arm_gait``), stand.py,
 fall.py (``fall_guard``: log a fall, stop the gait).
-Soccer (issue 6): perception.py (robot-layer percepts), soccer.py and soccer_ball.py (skills),
+Soccer: perception.py (robot-layer percepts), soccer.py and soccer_ball.py (skills),
 motions/ (kicks, get-ups), scenario.py (pushes and ball placement for demos and tests).
 """
 

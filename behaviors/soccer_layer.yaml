@@ -1,4 +1,4 @@
-# The soccer robot layer (issue 6), merged over robots/jupp.yaml by the demos:
+# The soccer robot layer, merged over robots/jupp.yaml by the demos:
 #   extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
 # It adds the robot layer's percepts (behaviors/perception.py), the motion request actuator, the
 # soccer skills (behaviors/soccer.py, each documents its activation and what it writes) with

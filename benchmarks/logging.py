@@ -11,7 +11,7 @@ Figures:
 
 - simulated seconds per wall second for each mode (best of ``--repeat`` runs, modes interleaved
   so that load from other processes hits all of them alike), and the slowdown of each logging
-  mode against no logging (issue 5: full logging may slow a run by at most 2x);
+  mode against no logging (the budget: full logging may slow a run by at most 2x);
 - file size per simulated minute for default and full: (size after the run - size of the same
   recording with nothing run) / simulated minutes, i.e. the growth rate without the fixed part
   (blueprint, shapes, series names), which is reported separately.

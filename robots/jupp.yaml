@@ -18,11 +18,11 @@ robot:
   kind: humanoid
   height: 60 cm             # paper
   mass: 2.3 kg              # paper (the segment masses below sum to it)
-  # hip-to-ankle length l of eq (3), thigh = shank (paper). chosen (H3, walking): the gait's
+  # hip-to-ankle length l of eq (3), thigh = shank (paper). chosen (walking): the gait's
   # stance leg sweeps 2 a_p in 1.5 steps, so one step covers (4/3) l sin(a_p); the measured
   # 9.14 cm at a_p = 0.25 then gives l = 0.277 m, and 2.41 cm at a_r = 0.0625 gives 0.29 m.
   # 28 cm also gives human-like proportions (hip at 53 % of the height). Was 37 cm (from eq (3)
-  # alone), which walked 30 % too fast. See /work/notes/robot-changes.md.
+  # alone), which walked 30 % too fast.
   leg_length: 28 cm
   color: [0.22, 0.22, 0.26, 1.0]
 
@@ -65,7 +65,7 @@ robot:
   # `pos` = the segment's origin (its joint) in the parent's frame at the zero pose, `geom_pos` =
   # the shape's centre in the segment frame; the mass sits at the shape's centre. Masses are
   # chosen so that servo masses (paper) sit where the servos are and the total is 2.3 kg; the upper
-  # body is kept low and light (chosen: walking stability, see paper-notes). Sizes and positions
+  # body is kept low and light (chosen: walking stability). Sizes and positions
   # are chosen unless a line says otherwise: they give the paper's 60 cm, thigh = shank, and
   # servo-sized blocks where the paper puts servos. The builder checks the model's height and mass
   # against robot.height and robot.mass (±2 %).
@@ -79,7 +79,7 @@ robot:
       mass: 250 g           # chosen: two hip roll servos (2 x 85 g, paper) + pelvis plate
     left_hip_block:         # between hip roll and hip pitch: the hip pitch servo
       parent: pelvis
-      pos: 0 7 0 cm         # chosen (H3, walking): hip spacing 14 cm; with a_Shift = 0.12 rad on
+      pos: 0 7 0 cm         # chosen (walking): hip spacing 14 cm; with a_Shift = 0.12 rad on
                             # a 28 cm leg the trunk then sways over the stance foot's centre
                             # (10 cm spacing fell sideways within 2 s)
       shape: box
@@ -123,7 +123,7 @@ robot:
       parent: left_ankle_block
       pos: 0 0 0 m
       shape: box
-      size: 14 10 1.2 cm    # chosen: long enough for 9 cm steps; 10 cm wide (H3, walking: 7.5 cm
+      size: 14 10 1.2 cm    # chosen: long enough for 9 cm steps; 10 cm wide (walking: 7.5 cm
                             # tipped over the outer edge at the end of the sway, 9 cm fell in 3 of
                             # 8 runs forward + sideways + turning), gap between the feet 5 cm
       geom_pos: 2 0.5 -2.9 cm   # sole 3.5 cm below the ankle axis, 2 cm more toe than heel
@@ -133,7 +133,7 @@ robot:
       parent: pelvis
       pos: 0 0 4.5 cm
       shape: box
-      size: 8 15 17 cm      # chosen (H3): taller chest keeps the 60 cm with the 28 cm legs
+      size: 8 15 17 cm      # chosen: taller chest keeps the 60 cm with the 28 cm legs
       geom_pos: 0 0 8.5 cm
       mass: 470 g           # chosen: makes 2.3 kg in total
     head:                   # lightweight foam (paper), with the compass module
@@ -230,7 +230,7 @@ robot:
       detection_probability: 0.95  # chosen
 
 
-# The default agent hierarchy (framework/, issue 2): robot (41.7 Hz) -> trunk (83.3 Hz, the
+# The default agent hierarchy (framework/): robot (41.7 Hz) -> trunk (83.3 Hz, the
 # central clock of the gait) -> legs, arms (83.3 Hz) -> joint agents (180 Hz, the HCS12 boards'
 # cycle, paper IV), plus the sensor agents. Rates: paper ("every 12 ms", "180 Hz"); the robot
 # layer at half the body-part rate is chosen. Joint agents take their limits from the robot
@@ -272,7 +272,7 @@ agents:
               o_short: -0.05
               a_short_0: 0.2         # a_Short = 0.2 + 2 |(a_r, a_p)|
               a_short_speed: 2.0
-              c_foot_short: 0.125    # theta_FootShort; printed 1.25 (paper-notes 6: heel strikes)
+              c_foot_short: 0.125    # theta_FootShort; printed 1.25 (docs/paper-notes.md 6)
               v_load: 3.0            # eq (9)
               a_load_0: 0.025        # eq (10)
               a_load_speed: 0.5

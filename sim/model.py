@@ -18,7 +18,7 @@ Modelling choices:
   collisions: geoms of one robot that touch each other at the zero pose, and bodies at most three
   joints apart in the tree (the servo blocks of the 3-DOF hip around the pelvis hub, shoulder
   blocks and arms against the chest), are one compact servo assembly on the real robot and are
-  excluded (H5: otherwise the pelvis box stops the hip at ~37 deg of its 110 deg range); the legs
+  excluded (otherwise the pelvis box stops the hip at ~37 deg of its 110 deg range); the legs
   collide with each other, the thighs with the chest, robots with robots.
 - Model height and mass are checked against the robot file's stated totals (±2 %).
 """
@@ -318,7 +318,7 @@ def build_world(
         n1, n2 = model.body(b1).name, model.body(b2).name
         if n1 and n2 and n1.split("/")[0] == n2.split("/")[0] and "/" in n1 and "/" in n2:
             pairs.add((n1, n2))
-    # (H5, issue 6) Bodies at most three joints apart in the tree (the hip blocks and the chest
+    # Bodies at most three joints apart in the tree (the hip blocks and the chest
     # around the pelvis hub, the pelvis and the thigh across the three hip axes that meet in one
     # point) are one compact servo assembly on the robot: left to collide, the pelvis stops the
     # hip at ~37 deg of its 110 deg range and the chest hits the hip blocks when bending forward,

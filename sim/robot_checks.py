@@ -2,7 +2,7 @@
 
 :func:`semantic_issues` runs as the last validator of :class:`sim.schema.RobotSection` and
 returns (key path inside ``robot``, expected, found) triples, which the framework turns into
-issues with file and line. Rules for readable reports (QA 16):
+issues with file and line. Rules for readable reports:
 
 - one problem per mistake: a segment cycle is one problem (at its first member in file order,
   listing the loop), not one per segment above it; a missing root is not reported when a cycle

@@ -76,12 +76,6 @@ class RobotSensors:
         self._imu_hi = np.concatenate([self.acc_hi, self.gyro_range])
         self._imu_lo = -self._imu_hi
 
-    def reset(self) -> None:
-        """Empty the buffers (the world's reset builds new RobotSensors; kept for reuse)."""
-        for sig in (self.joints, self.acc, self.gyro, self.compass):
-            sig.reset()
-        self.camera.reset()
-
     def sample(self, step: int, d: mujoco.MjData, duty: np.ndarray, dt: float, north: float,
                objects: list[tuple[str, np.ndarray]]) -> None:
         """Take the samples due at physics step ``step`` (``duty``: this robot's servo duties;

@@ -48,11 +48,6 @@ class SampledSignal:
         self.step = np.full(self.size, -1, np.int64)
         self.count = 0
 
-    def reset(self) -> None:
-        self.buf[:] = 0.0
-        self.step[:] = -1
-        self.count = 0
-
     def due(self, step: int) -> bool:
         return step % self.period == 0
 
@@ -107,10 +102,6 @@ class Camera:
         self.delivered: list[Detection] = []
         self._d = np.zeros(3)
         self._ds = np.zeros(3)
-
-    def reset(self) -> None:
-        self._frames.clear()
-        self.delivered = []
 
     def capture(self, step: int, dt: float, cam_pos: np.ndarray, cam_mat: np.ndarray,
                 heading: float, objects: list[tuple[str, np.ndarray]]) -> None:

@@ -1,9 +1,9 @@
 """Jupp's whole-body motions as keyframes in joint space (degrees here, radians in the Motion).
 
 Each motion was designed in simulation by driving the MuJoCo backend directly with the keyframe
-player (the design loop of H5's notes: film the motion, read the contact and duty diagnostics,
-then refine the keyframes with a small (1+lambda) evolution strategy over the angles and
-durations, scored on perturbed seeds). The constraints they respect: 19 position servos limited
+player (the design loop: film the motion, read the contact and duty diagnostics, then refine
+the keyframes with a small (1+lambda) evolution strategy over the angles and durations, scored
+on perturbed seeds). The constraints they respect: 19 position servos limited
 to 2 Nm (legs, trunk) and 0.64 Nm (arms), so the weak arms only ever support load when straight
 and near vertical, and every stand-up ends through the same statically stable deep squat (feet
 flat, hips over the ankles) from which the legs can extend.

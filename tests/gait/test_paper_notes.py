@@ -1,4 +1,4 @@
-"""Each item of shared/docs/paper-notes.md, settled and pinned (see behaviors/gait_equations.py).
+"""Each item of docs/paper-notes.md, settled and pinned (see behaviors/gait_equations.py).
 
 The mirror tests compare interface values directly: roll and yaw are per-leg mirrored in the leg
 interface (> 0 = outward on both legs), so the mirror image of the left leg walking with

@@ -1,10 +1,10 @@
 """What ``jupp run`` rejects, ``jupp check`` reports too, with one clear message per mistake.
 
-Each case is a small composition extending robots/jupp.yaml with one mistake from the QA report
-(/work/notes/qa-report.md items 4, 6, 7, 16, 18): it must fail in ``jupp check``
-(``framework.check.main``, which runs the registered composition checks after its robot-less
-build) and in the run path (:func:`sim.loader.load_sim`) with the same issue: file and line of
-the user's own file, the key path ending at the offending key, one "found", no dict dumps.
+Each case is a small composition extending robots/jupp.yaml with one mistake a user made: it
+must fail in ``jupp check`` (``framework.check.main``, which runs the registered composition
+checks after its robot-less build) and in the run path (:func:`sim.loader.load_sim`) with the
+same issue: file and line of the user's own file, the key path ending at the offending key, one
+"found", no dict dumps.
 """
 
 from __future__ import annotations
@@ -142,7 +142,7 @@ def test_a_composition_without_robot_is_a_clear_error(tmp_path, text, found):
 
 
 def test_ball_delete_removes_the_ball(tmp_path):
-    # decision (QA 18): `!delete` removes the inherited ball, like `ball: null`; a world holds a
+    # decision: `!delete` removes the inherited ball, like `ball: null`; a world holds a
     # ball only where `ball:` is written, so the deletion cannot bring a default ball back
     gone = load_composition(_file(tmp_path, "world:\n  ball: !delete\n", "gone.yaml"))
     assert gone.section("world").ball is None

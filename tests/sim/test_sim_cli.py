@@ -36,7 +36,7 @@ def test_viewer_without_display_says_so(capsys, monkeypatch):
 
 
 def test_viewer_with_a_display_nobody_answers_says_so(capsys, monkeypatch):
-    # QA 3: DISPLAY set (stale, ssh without X forwarding) but no X server: a clear message and
+    # DISPLAY set (stale, ssh without X forwarding) but no X server: a clear message and
     # status 2 before anything runs, not GLFW's bare "could not initialize GLFW"
     monkeypatch.setenv("DISPLAY", ":4711")
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
@@ -64,7 +64,7 @@ def test_bench_sim_bad_arguments_are_argument_errors(capsys, argv):
 
 
 def test_robot_stats_mean_foot_force_is_a_mean():
-    # QA 22: the accumulator is a sum over samples; mean_foot_force_n divides by the count
+    # the accumulator is a sum over samples; mean_foot_force_n divides by the count
     from sim.session import Session
 
     s = Session(JUPP, agents=False)

@@ -1,6 +1,6 @@
 """The joint sign conventions of robots/jupp.yaml match the paper's leg interface, eqs (1)-(2).
 
-Each case puts a leg-interface command through H3's forward function
+Each case puts a leg-interface command through the forward function
 (:func:`agents.leg_interface.leg_interface_to_joints`), sets the joints of the built MuJoCo model
 and checks the geometry: where the ankle is relative to the hip (leg angle, leg extension) and
 how the foot plate is oriented relative to the pelvis plate (foot angle). Left and right legs

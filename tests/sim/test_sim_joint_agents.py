@@ -164,7 +164,7 @@ def test_monitoring_logs_saturation_tracking_error_and_nan(tmp_path):
 
 
 def test_unknown_backend_joint_is_a_clear_error(tmp_path):
-    # QA 4: a joint name the backend lacks is a composition error with file, line, key path and
+    # a joint name the backend lacks is a composition error with file, line, key path and
     # the closest name, not a bare ValueError from setup()
     comp = load_composition(_composition(tmp_path), entry_points=False)
     with pytest.raises(ConfigError) as info:
