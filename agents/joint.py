@@ -311,7 +311,8 @@ class Joints(AgentGroup):
             np.subtract(goal, self._start, out=goal)
             goal *= alpha_arr
             goal += self._start
-        # speed limit per tick, then range
+        # speed limit per tick, then range: the only clip of the range on the way to the
+        # servo (the backend takes targets as they are; the MuJoCo joint stop is physics)
         np.subtract(goal, self._out, out=goal)
         np.minimum(goal, self.step_max, out=goal)
         np.maximum(goal, self._neg_step_max, out=goal)

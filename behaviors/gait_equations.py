@@ -21,7 +21,8 @@ which gives the reasons, the variant name that restores the printed form and the
 2. Which leg leads: phi_Leg = phi_Trunk + pi/2 for the left leg and - pi/2 for the right leg
    (the left leg is shortened around phi_Trunk = -pi, the right one around phi_Trunk = 0).
 3. Eq (13): the branch for phi_Swing >= pi/2 is b (phi_Swing - pi/2) **+ 1** (printed: - 1, which
-   jumps by 2); the "otherwise" branch is continuous as printed.
+   jumps by 2); the branch below -pi/2 is written continuous too (**- 1**, printed + 1), though
+   the phase window of eq (12) never reaches it.
 4. Eq (11): gamma_Load = **-a_Load** * 0.5 (cos(phi_Load) + 1); the printed form drops a_Load.
 5. Eqs (17)/(18): the leg sign multiplies the foot *roll* (17), not the foot *pitch* (18) -- the
    printed placement breaks left/right mirror symmetry of sideways and of forward walking.

@@ -281,16 +281,19 @@ class MujocoBackend(Backend):
         return f
 
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
-        """Servo targets (rad, joint order), clipped to the joint range.
+        """Servo targets (rad, joint order), taken as they are.
 
         They act from the next servo control tick on. A non-finite target is refused (ValueError
-        naming the joints): it would turn into a NaN torque and a diverged simulation."""
+        naming the joints): it would turn into a NaN torque and a diverged simulation. The range
+        is not clipped here: the joint agents own it (agents/joint.py clips every target to
+        :meth:`joint_limits` or to their own narrower limits), and a target beyond the range
+        from any other writer does what it does to a real servo, which drives into the joint's
+        stop (the MuJoCo joint range) with at most its stall torque (the actuator's force range).
+        """
         if not math.isfinite(q_rad.dot(self._ones)):  # one dot product (NaN/inf propagate)
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
             raise ValueError(f"non-finite joint targets for {bad}")
-        out = self._target_view
-        np.minimum(q_rad, self.joint_max, out=out)
-        np.maximum(out, self.joint_min, out=out)
+        self._target_view[:] = q_rad
 
     def set_relaxed(self, mask: np.ndarray) -> None:
         """True = servo unpowered: no torque and no back-EMF braking."""

@@ -8,8 +8,11 @@ What a hobby digital servo does, and how each part is modelled:
   ``Kp = 1 / full_duty_error``: the error at which the servo drives full duty (a few degrees on
   digital servos, which is what makes them stiff). ``Kd = Kp * derivative_time``. The duty is
   held (zero-order hold) until the next control tick; MuJoCo steps ``nstep`` times in between.
-- **Torque limit**: motor torque ``u * stall_torque`` (datasheet stall torque), clamped again by
-  the actuator's force range.
+- **Torque limit**: motor torque ``u * stall_torque`` (datasheet stall torque). The actuator's
+  force range in the MuJoCo model (sim/model.py) states the same limit as physics, so that no
+  control written by anything else can exceed the motor either; with the duty clipped to
+  [-1, 1] it never binds here. The joint *range* is not a servo matter: the joint agents clip
+  their targets to it (agents/joint.py), the MuJoCo joint stop limits the motion.
 - **Speed limit from back-EMF**: a DC motor's torque falls linearly with speed,
   ``tau = stall * (u - qdot / no_load_speed)``. The ``- stall / no_load_speed * qdot`` part is a
   viscous term that exists continuously (it is electrical, not part of the digital loop), so it
