@@ -66,7 +66,7 @@ LEG_SIGN = np.array([-1.0, 1.0])
 #: Phase offset of each leg against the trunk clock (item 2).
 LEG_PHASE_OFFSET = np.array([math.pi / 2, -math.pi / 2])
 _LEG_SIGN = tuple(LEG_SIGN.tolist())
-_LEG_OFFSET = (_PI / 2, -_PI / 2)
+_LEG_OFFSET = tuple(LEG_PHASE_OFFSET.tolist())
 
 
 @dataclass(frozen=True)
