@@ -232,10 +232,10 @@ def leg_row(phi: float, ls: float, a_r: float, a_p: float, a_y: float, c: GaitCo
     """Eqs (5)-(28) for one leg at phase ``phi`` (= phi_Leg) with leg sign ``ls``.
 
     Fills ``row[0:6]`` = (leg roll, pitch, yaw, foot roll, pitch, gamma) and returns the leg's
-    theta_LegSwing (before any printed variant), which the contralateral arm follows. This is
-    the only implementation of the equations: the gait calls it twice per tick on plain floats
-    (numpy's per-call overhead on two legs would cost ten times as much, see :func:`body_targets`),
-    and :func:`leg_trajectories` loops it over arrays for plots and tests.
+    theta_Swing of eq (13) (before any printed variant), which the contralateral arm follows.
+    This is the only implementation of the equations: the gait calls it twice per tick on plain
+    floats (numpy's per-call overhead on two legs would cost ten times as much, see
+    :func:`body_targets`), and :func:`leg_trajectories` loops it over arrays for plots and tests.
     """
     printed = c.printed
     speed = math.hypot(a_r, a_p)

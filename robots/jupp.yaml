@@ -311,6 +311,9 @@ agents:
               ramp_p: 0.25
               ramp_y: 0.4
               fade_s: 1.0
+              # departures from the printed equations to undo, by name (docs/paper-notes.md;
+              # `jupp bench walk --evidence`): none, the robot walks with the corrected forms
+              printed: []
           # holds the pose while the robot layer's gait_enable is False: the default (the robot
           # stands until a skill walks) and while fallen
           stand: {type: stand, inhibits: [gait]}
