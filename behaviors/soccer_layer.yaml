@@ -1,4 +1,4 @@
-# The soccer robot layer (issue 6), merged over robots/jupp.yaml by the demos:
+# The soccer robot layer, merged over robots/jupp.yaml by the demos:
 #   extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
 # It adds the robot layer's percepts (behaviors/perception.py), the motion request actuator, the
 # soccer skills (behaviors/soccer.py, each documents its activation and what it writes) with
@@ -63,4 +63,9 @@ agents:
         sensors:
           accel_mps2: {aggregate: mean, source: imu.accel_mps2}
         behaviors:
-          motion: {type: motion, inhibits: [gait, stand]}
+          # the limb kinematics of robots/jupp.yaml's legs and arms (eta_min, knee_min_rad,
+          # elbow_flex_sign): the motion converts joint angles to the limbs' interfaces with them
+          motion:
+            type: motion
+            inhibits: [gait, stand]
+            params: {leg_eta_min: 0.875, knee_min_rad: -2.6, arm_eta_min: 0.5, elbow_flex_sign: 1.0}
