@@ -1,4 +1,6 @@
-"""``jupp bench sim [--json] [--duration S] [--repeat N] [--robot FILE]``: simulation speed.
+"""``jupp bench sim [--json] [--duration S] [--repeat N] [--robot FILE] [--composition FILE]``.
+
+Simulation speed, in two parts.
 
 Simulated seconds per wall second of robots/jupp.yaml (900 Hz physics) at four levels, each
 measured with ``time.perf_counter`` as the best of ``--repeat`` runs of ``--duration`` simulated
@@ -19,12 +21,22 @@ The machine is shared: the variants are run interleaved (one of each per round, 
 rounds) so that a load change hits all of them alike, and each row reports the best round by wall
 time and by process CPU time (``time.process_time``, less sensitive to other processes on a
 shared machine). ``sim_s_per_cpu_s`` is the figure to compare between machines states.
+
+The second part, ``composition``, is a whole soccer composition (``--composition``, default
+demos/striker.yaml: perception, skills, gait, joints, sensor and servo models; no recording) on
+the MuJoCo backend beside bare ``mj_step`` of the same world (its model with ball and field, the
+same number of physics steps per simulated second, torques of a settled stand). The two are run
+interleaved ``--repeat`` times; both the best and the median run are reported, and
+``cpu_cost_ratio`` = CPU time of the composition / CPU time of bare physics (median runs). CPU
+time, not wall time, because the machine may be shared: another process taking the core
+lengthens the wall time of whichever variant it hits, not the CPU time.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -126,6 +138,57 @@ def measure(robot: str, duration_s: float, repeat: int) -> dict:
     }
 
 
+def measure_composition(path: str, duration_s: float, repeat: int) -> dict:
+    """Whole composition against bare ``mj_step`` of its world (see the module docstring)."""
+    from framework.runtime import Runtime
+    from sim.loader import load_sim
+
+    sim = load_sim(path)
+    world, backend = sim.world, sim.backend()
+    model, data = world.model, world.data
+    n_steps = round(duration_s * world.rate)
+    world.reset(0)
+    world.advance_to(1.0)
+    ctrl_stand = data.ctrl.copy()
+
+    def bare_setup() -> None:
+        world.reset(0)
+        data.ctrl[:] = ctrl_stand
+
+    def bare() -> None:
+        mujoco.mj_step(model, data, nstep=n_steps)
+
+    rt = Runtime(sim.composition, backend, on_error="raise")
+    variants = (("bare_mj_step", bare_setup, bare),
+                ("composition", lambda: rt.reset(sim.composition.run.seed),
+                 lambda: rt.run(duration_s)))
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name, _, _ in variants}
+    for _ in range(repeat):
+        for name, setup, fn in variants:
+            setup()
+            runs[name].append(_timed(fn))
+    rows = {}
+    for name, rs in runs.items():
+        walls, cpus = [w for w, _ in rs], [c for _, c in rs]
+        rows[name] = {
+            "sim_s_per_wall_s": round(duration_s / min(walls), 2),
+            "sim_s_per_cpu_s": round(duration_s / min(cpus), 2),
+            "median_sim_s_per_wall_s": round(duration_s / statistics.median(walls), 2),
+            "median_sim_s_per_cpu_s": round(duration_s / statistics.median(cpus), 2),
+            "cpu_s": [round(c, 4) for c in cpus],
+        }
+    med = {name: statistics.median(c for _, c in rs) for name, rs in runs.items()}
+    best = {name: min(c for _, c in rs) for name, rs in runs.items()}
+    return {
+        "composition": str(path),
+        "duration_s": duration_s,
+        "repeat": repeat,
+        "rows": rows,
+        "cpu_cost_ratio": round(med["composition"] / med["bare_mj_step"], 3),
+        "cpu_cost_ratio_best": round(best["composition"] / best["bare_mj_step"], 3),
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench sim", description=__doc__.split("\n\n")[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -134,12 +197,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=argtypes.count, default=3,
                     help="runs per row, best is reported (>= 1)")
     ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"))
+    ap.add_argument("--composition", default=str(ROOT / "demos" / "striker.yaml"),
+                    help="composition of the whole-composition rows ('' to skip them)")
     args = ap.parse_args(argv)
     try:
         res = measure(args.robot, args.duration, args.repeat)
     except ConfigError as exc:
         print(f"jupp bench sim: {args.robot} is invalid:\n{exc}", file=sys.stderr)
         return 1
+    if args.composition:
+        try:
+            res["composition"] = measure_composition(args.composition, args.duration,
+                                                     args.repeat)
+        except ConfigError as exc:
+            print(f"jupp bench sim: {args.composition} is invalid:\n{exc}", file=sys.stderr)
+            return 1
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
@@ -152,4 +224,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {name:<16} {r['sim_s_per_wall_s']:>13.1f} {r['wall_ms_per_sim_s']:>14.2f} "
               f"{r['sim_s_per_cpu_s']:>12.1f} {r['cpu_ms_per_sim_s']:>13.2f} "
               f"{r['cpu_cost_vs_bare']:>11.2f}")
+    c = res.get("composition")
+    if c:
+        print(f"\n{c['composition']} against bare mj_step of its world, {c['duration_s']:g} s "
+              f"simulated, {c['repeat']} interleaved runs (best / median)")
+        print(f"  {'level':<16} {'sim s/wall s':>15} {'sim s/cpu s':>15}")
+        for name, r in c["rows"].items():
+            print(f"  {name:<16} {r['sim_s_per_wall_s']:>7.1f} /"
+                  f"{r['median_sim_s_per_wall_s']:>6.1f} {r['sim_s_per_cpu_s']:>7.1f} /"
+                  f"{r['median_sim_s_per_cpu_s']:>6.1f}")
+        print(f"  CPU cost composition / bare physics: {c['cpu_cost_ratio']:.2f} (median runs), "
+              f"{c['cpu_cost_ratio_best']:.2f} (best runs); CPU time, since the machine may "
+              "be shared")
     return 0

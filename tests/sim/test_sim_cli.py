@@ -86,4 +86,6 @@ def test_bench_sim_json(capsys):
     assert bench_sim.main(["--json", "--duration", "0.3", "--repeat", "1"]) == 0
     res = json.loads(capsys.readouterr().out)
     assert set(res["rows"]) == {"bare_mj_step", "servos", "servos_sensors", "full_hierarchy"}
+    c = res["composition"]
+    assert set(c["rows"]) == {"bare_mj_step", "composition"} and c["cpu_cost_ratio"] > 1.0
     assert all(r["sim_s_per_wall_s"] > 0 for r in res["rows"].values())
