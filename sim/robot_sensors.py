@@ -17,6 +17,7 @@ import numpy as np
 
 from sim.model import RobotLayout
 from sim.sensors import Camera, SampledSignal, steps_for, wrap_angle
+from sim.servo import clip_ufunc
 
 
 class RobotSensors:
@@ -75,6 +76,21 @@ class RobotSensors:
                                           np.full(3, s.gyro.noise)])
         self._imu_hi = np.concatenate([self.acc_hi, self.gyro_range])
         self._imu_lo = -self._imu_hi
+        self._imu_a, self._imu_g = self._imu[:3], self._imu[3:]
+        self._joint_period, self._acc_period = self.joints.period, self.acc.period
+        self._gyro_period, self._cam_period = self.gyro.period, self.camera.period
+        self._d: mujoco.MjData | None = None
+
+    def _bind(self, d: mujoco.MjData) -> None:
+        """Views of the MjData arrays sample() reads (each ``d.qpos`` access builds an object)."""
+        lay = self.layout
+        self._d = d
+        self._qpos, self._sensordata = d.qpos, d.sensordata
+        self._imu_src = d.sensordata[lay.accel_adr:lay.accel_adr + 6]
+        self._compass_R = d.xmat[lay.compass_body_id]
+        self._root_R = d.xmat[lay.root_body_id]
+        self._cam_pos = d.site_xpos[lay.camera_site_id]
+        self._cam_mat = d.site_xmat[lay.camera_site_id]
 
     def reset(self) -> None:
         """Empty the buffers (the world's reset builds new RobotSensors; kept for reuse)."""
@@ -88,12 +104,14 @@ class RobotSensors:
         ``objects``: what the camera can see, (kind, world position))."""
         if not self.due_table[step % self.lcm]:
             return
+        if d is not self._d:
+            self._bind(d)
         s, lay, spec = self, self.layout, self.spec
-        if step % s.joints.period == 0:
+        if step % s._joint_period == 0:
             row = s.joints.slot(step)
             n = s.n
             pos = row[:n]
-            d.qpos.take(lay.qpos_adr, out=pos)
+            s._qpos.take(lay.qpos_adr, out=pos)
             row[n:] = duty
             js = spec.joints
             if s._joint_fused:
@@ -115,37 +133,33 @@ class RobotSensors:
                 s.rng_joint.standard_normal(out=nb)
                 nb *= js.duty_noise
                 row[n:] += nb
-            np.minimum(row, s.joint_hi, out=row)
-            np.maximum(row, s.joint_lo, out=row)
+            clip_ufunc(row, s.joint_lo, s.joint_hi, out=row)
         if s._imu_fused:
-            if step % s.acc.period == 0:
+            if step % s._acc_period == 0:
                 imu, nb = s._imu, s._imu_noise
-                imu[:] = d.sensordata[lay.accel_adr:lay.accel_adr + 6]
                 s.rng_acc.standard_normal(out=s._imu_noise_a)
                 s.rng_gyro.standard_normal(out=s._imu_noise_g)
                 nb *= s._imu_scale
-                imu += nb
-                np.minimum(imu, s._imu_hi, out=imu)
-                np.maximum(imu, s._imu_lo, out=imu)
-                s.acc.slot(step)[:] = imu[:3]
-                s.gyro.slot(step)[:] = imu[3:]
-        elif step % s.acc.period == 0:
-            _sample_axes(s.acc.slot(step), d.sensordata, lay.accel_adr, s.rng_acc, s.noise_3,
+                np.add(s._imu_src, nb, out=imu)
+                clip_ufunc(imu, s._imu_lo, s._imu_hi, out=imu)
+                s.acc.slot(step)[:] = s._imu_a
+                s.gyro.slot(step)[:] = s._imu_g
+        elif step % s._acc_period == 0:
+            _sample_axes(s.acc.slot(step), s._sensordata, lay.accel_adr, s.rng_acc, s.noise_3,
                          spec.accelerometer.noise, s.acc_lo, s.acc_hi)
-        if not s._imu_fused and step % s.gyro.period == 0:
-            _sample_axes(s.gyro.slot(step), d.sensordata, lay.gyro_adr, s.rng_gyro, s.noise_3,
+        if not s._imu_fused and step % s._gyro_period == 0:
+            _sample_axes(s.gyro.slot(step), s._sensordata, lay.gyro_adr, s.rng_gyro, s.noise_3,
                          spec.gyro.noise, s.neg_gyro_range, s.gyro_range)
         if s.compass.due(step):
             row = s.compass.slot(step)
-            R = d.xmat[lay.compass_body_id]
+            R = s._compass_R
             heading = math.atan2(R[3], R[0])  # forward axis (column x) in the plane
             row[0] = wrap_angle(heading - north
                                 + spec.compass.noise * float(s.rng_comp.standard_normal()))
-        if step % s.camera.period == 0:
-            R = d.xmat[lay.root_body_id]
+        if step % s._cam_period == 0:
+            R = s._root_R
             heading = math.atan2(R[3], R[0])
-            s.camera.capture(step, dt, d.site_xpos[lay.camera_site_id],
-                             d.site_xmat[lay.camera_site_id], heading, objects)
+            s.camera.capture(step, dt, s._cam_pos, s._cam_mat, heading, objects)
 
 
 def _sample_axes(row: np.ndarray, sensordata: np.ndarray, adr: int, rng: np.random.Generator,

@@ -37,6 +37,11 @@ import numpy as np
 
 from sim.model import BuiltWorld
 
+try:  # the ufunc behind np.clip, without np.clip's Python wrapper (a third of its cost)
+    from numpy._core.umath import clip as clip_ufunc
+except ImportError:  # numpy < 2
+    from numpy.core.umath import clip as clip_ufunc  # type: ignore[no-redef]
+
 
 @dataclass
 class _Group:
@@ -112,7 +117,15 @@ class ServoBank:
         self._tmp = np.zeros(self.n)
         self._one = np.ones(self.n)
         self._neg_one = -self._one
-        self._zero = np.zeros(self.n)
+        self._neg_deadband = -self.deadband
+        self._data: mujoco.MjData | None = None
+        self._qpos = self._qvel = self._ctrl = np.zeros(0)
+
+    def _bind(self, data: mujoco.MjData) -> None:
+        """Keep views of ``data``'s arrays: each ``data.qpos`` access builds a new array object."""
+        self._data = data
+        self._qpos, self._qvel = data.qpos, data.qvel
+        self._ctrl = data.ctrl[self._ctrl_slice] if self._ctrl_slice is not None else data.ctrl
 
     def reset(self, data: mujoco.MjData, targets: np.ndarray) -> None:
         """Targets = given pose, duty 0, all servos powered; back-EMF damping restored."""
@@ -135,39 +148,43 @@ class ServoBank:
 
     def update(self, data: mujoco.MjData, step: int) -> None:
         """Run the controllers due at physics step ``step`` and write the held torques."""
+        if data is not self._data:
+            self._bind(data)
         q, v, e, tmp = self._q, self._v, self._e, self._tmp
-        data.qpos.take(self.qpos_adr, out=q)
-        data.qvel.take(self.dof_adr, out=v)
+        self._qpos.take(self.qpos_adr, out=q)
+        self._qvel.take(self.dof_adr, out=v)
         if self.has_play:
             # play operator: the controller's position follows the output only beyond the play
+            # (clip = max with the lower bound, then min with the upper one)
             np.subtract(q, self.half_play, out=tmp)
-            np.maximum(self.motor_pos, tmp, out=self.motor_pos)
-            np.add(q, self.half_play, out=tmp)
-            np.minimum(self.motor_pos, tmp, out=self.motor_pos)
+            np.add(q, self.half_play, out=e)
+            clip_ufunc(self.motor_pos, tmp, e, out=self.motor_pos)
             np.subtract(self.target, self.motor_pos, out=e)
         else:
             np.subtract(self.target, q, out=e)
-        if self.has_deadband:  # no reaction to errors smaller than the band
-            np.abs(e, out=tmp)
-            np.subtract(tmp, self.deadband, out=tmp)
-            np.maximum(tmp, self._zero, out=tmp)
-            np.copysign(tmp, e, out=e)
+        if self.has_deadband:
+            # no reaction to errors smaller than the band: e - clip(e, -band, band) is
+            # sign(e) (|e| - band) outside it, bit for bit (rounding is symmetric), and 0 inside
+            clip_ufunc(e, self._neg_deadband, self.deadband, out=tmp)
+            np.subtract(e, tmp, out=e)
         np.multiply(self.kp, e, out=tmp)
         np.multiply(self.kd, v, out=e)
         np.subtract(tmp, e, out=tmp)
-        np.minimum(tmp, self._one, out=tmp)  # = np.clip(tmp, -1, 1) without its wrapper
-        np.maximum(tmp, self._neg_one, out=tmp)
-        if self.any_relaxed:
-            tmp[self.relaxed] = 0.0
-        if self.single_group:
-            self.duty[:] = tmp
-        else:
-            for g in self.groups:
-                if step % g.period_steps == 0:
-                    self.duty[g.idx] = tmp[g.idx]
+        duty = self.duty
+        whole = self.single_group and not self.any_relaxed
+        clip_ufunc(tmp, self._neg_one, self._one, out=duty if whole else tmp)
+        if not whole:
+            if self.any_relaxed:
+                tmp[self.relaxed] = 0.0
+            if self.single_group:
+                duty[:] = tmp
+            else:
+                for g in self.groups:
+                    if step % g.period_steps == 0:
+                        duty[g.idx] = tmp[g.idx]
         if self._ctrl_slice is not None:
-            np.multiply(self.duty, self.stall, out=data.ctrl[self._ctrl_slice])
+            np.multiply(duty, self.stall, out=self._ctrl)
         else:
-            np.multiply(self.duty, self.stall, out=tmp)
-            data.ctrl[self.act_id] = tmp
+            np.multiply(duty, self.stall, out=tmp)
+            self._ctrl[self.act_id] = tmp
         self.updates += 1
