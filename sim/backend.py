@@ -99,6 +99,9 @@ class MujocoWorld:
                 if o != r:
                     objs.append(("robot", d.xpos[other.root_body_id]))
             self._cam_objects.append(objs)
+        duty, offs = self.servos.duty, self.servos.offsets
+        self._sample_args = [(s.sample, duty[offs[r]:offs[r] + s.n], self._cam_objects[r])
+                             for r, s in enumerate(self.sensors)]
         self._sample(0)
         self.servos.update(d, 0)
 
@@ -175,10 +178,9 @@ class MujocoWorld:
     # -- sensors ---------------------------------------------------------------------------
     def _sample(self, step: int) -> None:
         """Every robot's sensors due at ``step`` take their samples (see sim.robot_sensors)."""
-        d, duty, offs = self.data, self.servos.duty, self.servos.offsets
-        for r, s in enumerate(self.sensors):
-            s.sample(step, d, duty[offs[r]:offs[r] + s.n], self.dt, self._north,
-                     self._cam_objects[r])
+        d, dt, north = self.data, self.dt, self._north
+        for sample, duty, objects in self._sample_args:
+            sample(step, d, duty, dt, north, objects)
 
     # -- external actions (scenarios, tests) ------------------------------------------------
     def push(self, body: str, force_n: np.ndarray, duration_s: float) -> None:

@@ -38,19 +38,23 @@ from framework.backend import Detection
 
 
 class SampledSignal:
-    """A vector sampled every ``period_steps`` and delivered ``latency_steps`` later."""
+    """A vector sampled every ``period_steps`` and delivered ``latency_steps`` later.
+
+    A ring of ``size`` rows; the row views and the capture steps are kept in Python lists, since
+    a list index is several times cheaper than indexing a numpy array for a row or a scalar."""
 
     def __init__(self, dim: int, period_steps: int, latency_steps: int):
         self.period = max(1, int(period_steps))
         self.latency = max(0, int(latency_steps))
         self.size = self.latency // self.period + 2
         self.buf = np.zeros((self.size, dim))
-        self.step = np.full(self.size, -1, np.int64)
+        self.rows = list(self.buf)
+        self.step = [-1] * self.size
         self.count = 0
 
     def reset(self) -> None:
         self.buf[:] = 0.0
-        self.step[:] = -1
+        self.step[:] = [-1] * self.size
         self.count = 0
 
     def due(self, step: int) -> bool:
@@ -61,7 +65,14 @@ class SampledSignal:
         i = (step // self.period) % self.size
         self.step[i] = step
         self.count += 1
-        return self.buf[i]
+        return self.rows[i]
+
+    def slot_index(self, step: int) -> int:
+        """As :meth:`slot`, but the row's index in ``rows``."""
+        i = (step // self.period) % self.size
+        self.step[i] = step
+        self.count += 1
+        return i
 
     def latest(self, step_now: int) -> np.ndarray | None:
         """The newest sample taken at or before ``step_now - latency`` (None before the first)."""
@@ -69,13 +80,38 @@ class SampledSignal:
         if s < 0:
             return None
         i = (s // self.period) % self.size
-        return self.buf[i] if self.step[i] >= 0 else None
+        return self.rows[i] if self.step[i] >= 0 else None
 
     def latest_step(self, step_now: int) -> int:
         s = step_now - self.latency
         if s < 0:
             return -1
-        return int(self.step[(s // self.period) % self.size])
+        return self.step[(s // self.period) % self.size]
+
+
+class NoiseBlock:
+    """Scaled Gaussian noise rows of one generator, drawn ``rows`` samples at a time.
+
+    A generator fills an array with the same values one call or many calls produce (the
+    normals are taken in sequence from the bit stream), so drawing ahead changes no value; it
+    saves the per-call cost of the generator and of the scaling, both done once per block."""
+
+    def __init__(self, rng: np.random.Generator, scale: np.ndarray, rows: int = 256):
+        self.rng = rng
+        self.scale = np.asarray(scale, float)
+        self.block = np.zeros((rows, self.scale.size))
+        self.rows = list(self.block)
+        self.i = rows
+
+    def next(self) -> np.ndarray:
+        """The next noise vector (a row of the block; valid until the block is refilled)."""
+        i = self.i
+        if i == len(self.rows):
+            self.rng.standard_normal(out=self.block)
+            self.block *= self.scale
+            i = 0
+        self.i = i + 1
+        return self.rows[i]
 
 
 def steps_for(rate_hz: float, physics_rate_hz: float) -> int:
