@@ -138,25 +138,28 @@ class MujocoWorld:
     def advance_to(self, t_s: float) -> None:
         """Step physics to the step nearest ``t_s`` (never backwards)."""
         target = round(t_s * self.rate)
-        m, d = self.model, self.data
-        cycle, nxt_tab, servo_due, sense_due = (
-            self._cycle, self._next, self._servo_due, self._sense_due)
         step = self.step
-        while step < target:
-            nxt = step + nxt_tab[step % cycle]
-            if self._pushes:
-                nxt = min(nxt, min(end for end, _, _ in self._pushes))
-            n = min(nxt, target) - step
-            mujoco.mj_step(m, d, nstep=n)
-            step += n
-            self.step = step
-            if self._pushes:
-                self._expire_pushes()
-            r = step % cycle
-            if sense_due[r]:
-                self._sample(step)
-            if servo_due[r]:
-                self.servos.update(d, step)
+        if step < target:
+            m, d, dt, north = self.model, self.data, self.dt, self._north
+            cycle, nxt_tab, servo_due, sense_due = (
+                self._cycle, self._next, self._servo_due, self._sense_due)
+            samplers, servo_update, mj_step = self._sample_args, self.servos.update, mujoco.mj_step
+            while step < target:
+                nxt = step + nxt_tab[step % cycle]
+                if self._pushes:
+                    nxt = min(nxt, min(end for end, _, _ in self._pushes))
+                n = min(nxt, target) - step
+                mj_step(m, d, nstep=n)
+                step += n
+                self.step = step
+                if self._pushes:
+                    self._expire_pushes()
+                r = step % cycle
+                if sense_due[r]:  # = self._sample(step), inlined
+                    for sample, duty, objects in samplers:
+                        sample(step, d, duty, dt, north, objects)
+                if servo_due[r]:
+                    servo_update(d, step)
         warn = self._warn_number
         for w in _BAD:  # numpy indexing of the counters' view; d.warning[w] builds an object
             if warn[w]:
@@ -243,6 +246,7 @@ class MujocoBackend(Backend):
         self.joint_speed = np.array(
             [sec.servo_types[st].no_load_speed for st in self.layout.servo_types])
         self._truth = TruthSource(world.built, world.data, self.layout, truth_contacts)
+        self._read_cache: tuple = ()
         self.frame.truth = self._truth.truth
         self.frame.accel_available[:] = world.sensors[robot].acc_available
 
@@ -263,20 +267,46 @@ class MujocoBackend(Backend):
         s = w.sensors[self.index]
         step = w.step
         f.t_s = step * w.dt
-        n = s.n
-        row = s.joints.latest(step)
-        if row is not None:
-            f.joint_pos_rad[:] = row[:n]
-            f.joint_duty[:] = row[n:]
-        row = s.acc.latest(step)
-        if row is not None:
-            f.accel_mps2[:] = row
-        row = s.gyro.latest(step)
-        if row is not None:
-            f.gyro_rps[:] = row
-        row = s.compass.latest(step)
-        if row is not None:
-            f.compass_rad = float(row[0])
+        # SampledSignal.latest inlined, and a sample already copied at an earlier read is not
+        # copied again (``last``: capture step of the sample in the frame, per signal)
+        cache = self._read_cache
+        if not cache or cache[0] is not s or cache[1] != s.epoch:
+            cache = self._read_cache = (s, s.epoch, [-1, -1, -1, -1])
+        last = cache[2]
+        sig = s.joints
+        k = step - sig.latency
+        if k >= 0:
+            i = (k // sig.period) % sig.size
+            taken = sig.step[i]
+            if taken >= 0 and taken != last[0]:
+                row, n = sig.rows[i], s.n
+                f.joint_pos_rad[:] = row[:n]
+                f.joint_duty[:] = row[n:]
+                last[0] = taken
+        sig = s.acc
+        k = step - sig.latency
+        if k >= 0:
+            i = (k // sig.period) % sig.size
+            taken = sig.step[i]
+            if taken >= 0 and taken != last[1]:
+                f.accel_mps2[:] = sig.rows[i]
+                last[1] = taken
+        sig = s.gyro
+        k = step - sig.latency
+        if k >= 0:
+            i = (k // sig.period) % sig.size
+            taken = sig.step[i]
+            if taken >= 0 and taken != last[2]:
+                f.gyro_rps[:] = sig.rows[i]
+                last[2] = taken
+        sig = s.compass
+        k = step - sig.latency
+        if k >= 0:
+            i = (k // sig.period) % sig.size
+            taken = sig.step[i]
+            if taken >= 0 and taken != last[3]:
+                f.compass_rad = sig.rows[i].item(0)
+                last[3] = taken
         dets = s.camera.deliver(step)
         if f.detections is not dets:
             f.detections = dets

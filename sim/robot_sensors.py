@@ -75,6 +75,7 @@ class RobotSensors:
         self._joint_period, self._acc_period = self.joints.period, self.acc.period
         self._gyro_period, self._cam_period = self.gyro.period, self.camera.period
         self._d: mujoco.MjData | None = None
+        self.epoch = 0  # counts reset(): MujocoBackend.read's copy cache is per epoch
 
     def _bind(self, d: mujoco.MjData) -> None:
         """Views of the MjData arrays sample() reads (each ``d.qpos`` access builds an object)."""
@@ -93,6 +94,7 @@ class RobotSensors:
         for sig in (self.joints, self.acc, self.gyro, self.compass):
             sig.reset()
         self.camera.reset()
+        self.epoch += 1
 
     def sample(self, step: int, d: mujoco.MjData, duty: np.ndarray, dt: float, north: float,
                objects: list[tuple[str, np.ndarray]]) -> None:

@@ -154,25 +154,28 @@ class Camera:
         sp = self.spec
         dets: list[Detection] = []
         t = step * dt
-        R = cam_mat.reshape(3, 3)
+        RT = cam_mat.reshape(3, 3).T
+        d, ds, axis, up = self._d, self._ds, self.axis, self.up
+        max_dist, half_h, half_v = sp.max_distance, self.half_h, self.half_v
         for kind, pos in objects:
-            np.subtract(pos, cam_pos, out=self._d)
-            ground = math.hypot(self._d[0], self._d[1])
-            if ground > sp.max_distance:
+            np.subtract(pos, cam_pos, out=d)
+            dx, dy, _ = d.tolist()  # Python floats: the same values, cheaper than np scalars
+            ground = math.hypot(dx, dy)
+            if ground > max_dist:
                 continue
-            np.dot(R.T, self._d, out=self._ds)
-            fwd = float(self.axis @ self._ds)
+            np.dot(RT, d, out=ds)
+            fwd = float(axis @ ds)
             if fwd <= 0.0:
                 continue
-            h = math.atan2(self._ds[1], fwd)
-            v = math.atan2(float(self.up @ self._ds), fwd)
-            if abs(h) > self.half_h or abs(v) > self.half_v:
+            h = math.atan2(ds.item(1), fwd)
+            v = math.atan2(float(up @ ds), fwd)
+            if abs(h) > half_h or abs(v) > half_v:
                 continue
             # draw noise for every visible object in a fixed order (determinism)
             u, na, nd = self.rng.random(), self.rng.standard_normal(), self.rng.standard_normal()
             if u >= sp.detection_probability:
                 continue
-            bearing = wrap_angle(math.atan2(self._d[1], self._d[0]) - heading + sp.angle_noise * na)
+            bearing = wrap_angle(math.atan2(dy, dx) - heading + sp.angle_noise * na)
             dist = max(0.0, ground * (1.0 + sp.distance_noise * nd))
             dets.append(Detection(kind=kind, angle_rad=bearing, distance_m=dist, t_s=t))
         self._frames.append((step, dets))
