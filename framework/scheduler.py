@@ -23,7 +23,9 @@ Semantics (tested in tests/framework/test_scheduler.py):
 
 Which layers are due at an instant is a bit mask over the distinct periods; the ordered
 sense/act lists per mask are computed once and cached, so an instant costs a ``min`` over the
-distinct periods and one dict lookup.
+distinct periods and one dict lookup. When the pattern of instants repeats within a short cycle
+(the least common multiple of the periods; Jupp's 180/83.3/41.7/25/15 Hz repeat every 0.6 s in
+164 instants), the whole cycle is tabulated once and an instant is one table lookup.
 """
 
 from __future__ import annotations
@@ -32,6 +34,8 @@ import math
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
+
+_MAX_TABLE = 1 << 14  # instants per cycle beyond which pop() computes each instant
 
 
 def exact_period(rate_hz: float | None = None, period_s: float | None = None) -> Fraction:
@@ -57,12 +61,28 @@ class Scheduler:
         self.group_of = [self.distinct.index(i) for i in ints]
         self.period_units = ints
         self._plans: dict[int, tuple[list[Any], list[Any]]] = {}
+        self._table: list[tuple[int, list[Any], list[Any]]] = []
+        self._cycle = 0
+        if self.distinct:
+            cycle = math.lcm(*self.distinct)
+            if sum(cycle // p for p in self.distinct) <= _MAX_TABLE:
+                self._tabulate(cycle)
         self.reset()  # units of the last fired instant
+
+    def _tabulate(self, cycle: int) -> None:
+        """One cycle of (offset units, sense, act) instants, by the general pop() itself."""
+        self.reset()
+        table = []
+        while self.next_units < cycle:
+            table.append(self._pop_general())
+        self._table, self._cycle = table, cycle
 
     def reset(self) -> None:
         self._next = [0] * len(self.distinct)
         self.next_units = 0 if self._next else math.inf  # the next instant, kept by pop()
         self.tick = -1
+        self._j = 0  # index into the cycle table
+        self._base = 0  # units at which the current cycle started
 
     def seconds(self, tick: int) -> float:
         return tick / self.units_per_s
@@ -76,6 +96,22 @@ class Scheduler:
 
     def pop(self) -> tuple[int, list[Any], list[Any]]:
         """Consume the next instant: (units, layers to sense in order, layers to act in order)."""
+        table = self._table
+        if not table:
+            return self._pop_general()
+        j = self._j
+        off, sense, act = table[j]
+        t = self._base + off
+        j += 1
+        if j == len(table):
+            j = 0
+            self._base += self._cycle
+        self._j = j
+        self.next_units = self._base + table[j][0]
+        self.tick = t
+        return t, sense, act
+
+    def _pop_general(self) -> tuple[int, list[Any], list[Any]]:
         nxt = self._next
         t = self.next_units
         mask = 0

@@ -161,3 +161,20 @@ def test_run_after_steps_continues_from_the_last_instant(tmp_path):
     b.run(0.2)
     end = (Fraction(2, 180) + Fraction(1, 10)) * b.scheduler.units_per_s
     assert ta == [u for u in tb if u < end]
+
+
+def test_tabulated_cycle_fires_the_instants_of_the_general_rule():
+    """Jupp's rates repeat every 0.6 s: the cycle table gives the instants, layer lists and
+    next_units of the instant-by-instant computation, across many cycles."""
+    periods = [Fraction(1, 180), Fraction(12, 1000), Fraction(24, 1000), Fraction(1, 25),
+               Fraction(1, 15)]
+    layers = ["joint", "part", "robot", "camera", "compass"]
+    table, general = Scheduler(layers, periods), Scheduler(layers, periods)
+    general._table = []  # the instant-by-instant rule
+    assert len(table._table) == 164
+    for _ in range(5000):  # 30 cycles
+        assert table.pop() == general.pop()
+        assert table.next_units == general.next_units and table.tick == general.tick
+    table.reset()
+    general.reset()
+    assert table.pop() == general.pop() and table.next_units == general.next_units
