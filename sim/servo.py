@@ -112,12 +112,23 @@ class ServoBank:
         self.motor_pos = np.zeros(self.n)  # controller-side position (differs by the play)
         self.updates = 0
         self._q = np.zeros(self.n)
-        self._v = np.zeros(self.n)
-        self._e = np.zeros(self.n)
         self._tmp = np.zeros(self.n)
         self._one = np.ones(self.n)
         self._neg_one = -self._one
         self._neg_deadband = -self.deadband
+        # stacked operands, so that one ufunc call does what two would on n-vectors:
+        # (q - play/2, q + play/2) from one take of q twice, and (kp e, -kd v) from one
+        # multiply; a + (-b) is a - b exactly, so the results are the same bits
+        n = self.n
+        self._qpos_adr2 = np.concatenate([self.qpos_adr, self.qpos_adr])
+        self._play_pm = np.concatenate([-self.half_play, self.half_play])
+        self._qq = np.zeros(2 * n)
+        self._qq_lo, self._qq_hi = self._qq[:n], self._qq[n:]
+        self._gains = np.concatenate([self.kp, -self.kd])
+        self._ev = np.zeros(2 * n)
+        self._ev_e, self._ev_v = self._ev[:n], self._ev[n:]
+        self._ev2 = np.zeros(2 * n)
+        self._ev2_p, self._ev2_d = self._ev2[:n], self._ev2[n:]
         self._data: mujoco.MjData | None = None
         self._qpos = self._qvel = self._ctrl = np.zeros(0)
 
@@ -150,26 +161,26 @@ class ServoBank:
         """Run the controllers due at physics step ``step`` and write the held torques."""
         if data is not self._data:
             self._bind(data)
-        q, v, e, tmp = self._q, self._v, self._e, self._tmp
-        self._qpos.take(self.qpos_adr, out=q)
-        self._qvel.take(self.dof_adr, out=v)
+        e, tmp = self._ev_e, self._tmp
+        self._qvel.take(self.dof_adr, out=self._ev_v)
         if self.has_play:
             # play operator: the controller's position follows the output only beyond the play
             # (clip = max with the lower bound, then min with the upper one)
-            np.subtract(q, self.half_play, out=tmp)
-            np.add(q, self.half_play, out=e)
-            clip_ufunc(self.motor_pos, tmp, e, out=self.motor_pos)
+            qq = self._qq
+            self._qpos.take(self._qpos_adr2, out=qq)
+            np.add(qq, self._play_pm, out=qq)
+            clip_ufunc(self.motor_pos, self._qq_lo, self._qq_hi, out=self.motor_pos)
             np.subtract(self.target, self.motor_pos, out=e)
         else:
-            np.subtract(self.target, q, out=e)
+            self._qpos.take(self.qpos_adr, out=self._q)
+            np.subtract(self.target, self._q, out=e)
         if self.has_deadband:
             # no reaction to errors smaller than the band: e - clip(e, -band, band) is
             # sign(e) (|e| - band) outside it, bit for bit (rounding is symmetric), and 0 inside
             clip_ufunc(e, self._neg_deadband, self.deadband, out=tmp)
             np.subtract(e, tmp, out=e)
-        np.multiply(self.kp, e, out=tmp)
-        np.multiply(self.kd, v, out=e)
-        np.subtract(tmp, e, out=tmp)
+        np.multiply(self._gains, self._ev, out=self._ev2)  # (kp e, -kd v)
+        np.add(self._ev2_p, self._ev2_d, out=tmp)  # kp e - kd v
         duty = self.duty
         whole = self.single_group and not self.any_relaxed
         clip_ufunc(tmp, self._neg_one, self._one, out=duty if whole else tmp)
