@@ -41,6 +41,7 @@ import numpy as np
 
 from agents.limb import JOINT_TARGET
 from framework import Actuator, AgentGroup, AgentParams, Sensor, ValueSpec, register_agent_kind
+from framework.ufuncs import clip_ufunc
 
 RELAX = "joint_relax"  # optional per-child bool actuator of the body-part parent
 
@@ -313,11 +314,9 @@ class Joints(AgentGroup):
             goal += self._start
         # speed limit per tick, then range
         np.subtract(goal, self._out, out=goal)
-        np.minimum(goal, self.step_max, out=goal)
-        np.maximum(goal, self._neg_step_max, out=goal)
+        clip_ufunc(goal, self._neg_step_max, self.step_max, out=goal)
         self._out += goal
-        np.minimum(self._out, self.q_max, out=self._out)
-        np.maximum(self._out, self.q_min, out=self._out)
+        clip_ufunc(self._out, self.q_min, self.q_max, out=self._out)
         # relaxed joints follow their measured position (no jump when powered again)
         bus = self._bus
         own = self.actuators["relax"]

@@ -76,20 +76,25 @@ class WeightedArrayPort:
         self.n, self.sw, self.a0 = 0, 0.0, 0.0
 
     def write(self, value: Any, a: float, priority: int) -> bool:
+        if self.n == 0:  # the tick's first write: `first` holds nothing yet, no staging copy
+            first = self.first
+            first[...] = value
+            total = float(_sum(first, None))  # Python float: inf - inf warns nothing
+            if total - total != 0.0:
+                return False
+            self.a0 = self.sw = a
+            self.n = 1
+            return True
         tmp = self.tmp
         tmp[...] = value  # into the buffer first: a rejected write must leave `first` intact
-        total = float(_sum(tmp, None))  # Python float: inf - inf warns nothing
+        total = float(_sum(tmp, None))
         if total - total != 0.0:
             return False
-        if self.n == 0:
-            self.first[...] = tmp
-            self.a0 = self.sw = a
-        else:
-            if self.n == 1:
-                np.multiply(self.first, self.a0, out=self.acc)
-            tmp *= a
-            self.acc += tmp
-            self.sw += a
+        if self.n == 1:
+            np.multiply(self.first, self.a0, out=self.acc)
+        tmp *= a
+        self.acc += tmp
+        self.sw += a
         self.n += 1
         return True
 

@@ -28,6 +28,7 @@ import mujoco
 import numpy as np
 
 from framework.backend import Backend, SensorFrame
+from framework.ufuncs import clip_ufunc
 from sim.model import BuiltWorld
 from sim.robot_sensors import RobotSensors
 from sim.servo import ServoBank
@@ -320,9 +321,7 @@ class MujocoBackend(Backend):
         if not math.isfinite(q_rad.dot(self._ones)):  # one dot product (NaN/inf propagate)
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
             raise ValueError(f"non-finite joint targets for {bad}")
-        out = self._target_view
-        np.minimum(q_rad, self.joint_max, out=out)
-        np.maximum(out, self.joint_min, out=out)
+        clip_ufunc(q_rad, self.joint_min, self.joint_max, out=self._target_view)
 
     def set_relaxed(self, mask: np.ndarray) -> None:
         """True = servo unpowered: no torque and no back-EMF braking."""

@@ -16,9 +16,9 @@ import math
 import mujoco
 import numpy as np
 
+from framework.ufuncs import clip_ufunc
 from sim.model import RobotLayout
 from sim.sensors import Camera, NoiseBlock, SampledSignal, steps_for, wrap_angle
-from sim.servo import clip_ufunc
 
 
 class RobotSensors:

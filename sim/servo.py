@@ -35,12 +35,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from framework.ufuncs import clip_ufunc
 from sim.model import BuiltWorld
-
-try:  # the ufunc behind np.clip, without np.clip's Python wrapper (a third of its cost)
-    from numpy._core.umath import clip as clip_ufunc
-except ImportError:  # numpy < 2
-    from numpy.core.umath import clip as clip_ufunc  # type: ignore[no-redef]
 
 
 @dataclass
