@@ -138,7 +138,7 @@ class Session:
         for i, (b, st) in enumerate(zip(self.sim.backends, self.stats, strict=True)):
             tr = b.frame.truth
             tilt = math.degrees(tilt_rad(tr["base_quat"]))
-            h = float(tr["base_pos"][2])
+            h = float(tr.peek("base_pos")[2])  # refreshed with base_quat
             st.max_tilt_deg = max(st.max_tilt_deg, tilt)
             st.min_height_m = min(st.min_height_m, h)
             if st.fallen_at_s is None and (tilt > 60.0 or h < 0.5 * self._h0[i]):

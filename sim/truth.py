@@ -52,6 +52,11 @@ class Truth(dict):
             return default
         return self[key]
 
+    def peek(self, key: str) -> np.ndarray:
+        """The array as of its last refresh, without refreshing (keys refreshed together:
+        ``base_pos``, ``base_quat``, ``base_rpy``, ``base_vel``; ``ball_pos``, ``ball_vel``)."""
+        return super().__getitem__(key)
+
     def values(self):  # type: ignore[override]
         return [self[k] for k in self]
 
