@@ -38,14 +38,18 @@ from framework.backend import Detection
 
 
 class SampledSignal:
-    """A vector sampled every ``period_steps`` and delivered ``latency_steps`` later."""
+    """A vector sampled every ``period_steps`` and delivered ``latency_steps`` later.
+
+    A ring of ``size`` rows; the row views and the capture steps are kept in Python lists, since
+    a list index is several times cheaper than indexing a numpy array for a row or a scalar."""
 
     def __init__(self, dim: int, period_steps: int, latency_steps: int):
         self.period = max(1, int(period_steps))
         self.latency = max(0, int(latency_steps))
         self.size = self.latency // self.period + 2
         self.buf = np.zeros((self.size, dim))
-        self.step = np.full(self.size, -1, np.int64)
+        self.rows = list(self.buf)
+        self.step = [-1] * self.size
         self.count = 0
 
     def due(self, step: int) -> bool:
@@ -56,7 +60,14 @@ class SampledSignal:
         i = (step // self.period) % self.size
         self.step[i] = step
         self.count += 1
-        return self.buf[i]
+        return self.rows[i]
+
+    def slot_index(self, step: int) -> int:
+        """As :meth:`slot`, but the row's index in ``rows``."""
+        i = (step // self.period) % self.size
+        self.step[i] = step
+        self.count += 1
+        return i
 
     def latest(self, step_now: int) -> np.ndarray | None:
         """The newest sample taken at or before ``step_now - latency`` (None before the first)."""
@@ -64,7 +75,32 @@ class SampledSignal:
         if s < 0:
             return None
         i = (s // self.period) % self.size
-        return self.buf[i] if self.step[i] >= 0 else None
+        return self.rows[i] if self.step[i] >= 0 else None
+
+
+class NoiseBlock:
+    """Scaled Gaussian noise rows of one generator, drawn ``rows`` samples at a time.
+
+    A generator fills an array with the same values one call or many calls produce (the
+    normals are taken in sequence from the bit stream), so drawing ahead changes no value; it
+    saves the per-call cost of the generator and of the scaling, both done once per block."""
+
+    def __init__(self, rng: np.random.Generator, scale: np.ndarray, rows: int = 256):
+        self.rng = rng
+        self.scale = np.asarray(scale, float)
+        self.block = np.zeros((rows, self.scale.size))
+        self.rows = list(self.block)
+        self.i = rows
+
+    def next(self) -> np.ndarray:
+        """The next noise vector (a row of the block; valid until the block is refilled)."""
+        i = self.i
+        if i == len(self.rows):
+            self.rng.standard_normal(out=self.block)
+            self.block *= self.scale
+            i = 0
+        self.i = i + 1
+        return self.rows[i]
 
 
 def steps_for(rate_hz: float, physics_rate_hz: float) -> int:
@@ -103,25 +139,28 @@ class Camera:
         sp = self.spec
         dets: list[Detection] = []
         t = step * dt
-        R = cam_mat.reshape(3, 3)
+        RT = cam_mat.reshape(3, 3).T
+        d, ds, axis, up = self._d, self._ds, self.axis, self.up
+        max_dist, half_h, half_v = sp.max_distance, self.half_h, self.half_v
         for kind, pos in objects:
-            np.subtract(pos, cam_pos, out=self._d)
-            ground = math.hypot(self._d[0], self._d[1])
-            if ground > sp.max_distance:
+            np.subtract(pos, cam_pos, out=d)
+            dx, dy, _ = d.tolist()  # Python floats: the same values, cheaper than np scalars
+            ground = math.hypot(dx, dy)
+            if ground > max_dist:
                 continue
-            np.dot(R.T, self._d, out=self._ds)
-            fwd = float(self.axis @ self._ds)
+            np.dot(RT, d, out=ds)
+            fwd = float(axis @ ds)
             if fwd <= 0.0:
                 continue
-            h = math.atan2(self._ds[1], fwd)
-            v = math.atan2(float(self.up @ self._ds), fwd)
-            if abs(h) > self.half_h or abs(v) > self.half_v:
+            h = math.atan2(ds.item(1), fwd)
+            v = math.atan2(float(up @ ds), fwd)
+            if abs(h) > half_h or abs(v) > half_v:
                 continue
             # draw noise for every visible object in a fixed order (determinism)
             u, na, nd = self.rng.random(), self.rng.standard_normal(), self.rng.standard_normal()
             if u >= sp.detection_probability:
                 continue
-            bearing = wrap_angle(math.atan2(self._d[1], self._d[0]) - heading + sp.angle_noise * na)
+            bearing = wrap_angle(math.atan2(dy, dx) - heading + sp.angle_noise * na)
             dist = max(0.0, ground * (1.0 + sp.distance_noise * nd))
             dets.append(Detection(kind=kind, angle_rad=bearing, distance_m=dist, t_s=t))
         self._frames.append((step, dets))
