@@ -5,11 +5,15 @@ rate and offers the reading as sensors of its layer, so that body-part and robot
 aggregate them like any other child sensor (``source: imu.attitude_rad``). They have no
 actuators; they never read ``frame.truth``.
 
-- ``imu`` (in the trunk, 180 Hz on Jupp's board cycle): ``accel_mps2`` (3), ``gyro_rps`` (3) and
-  ``attitude_rad`` = (roll, pitch), a complementary filter of the gyro rates with the tilt that
-  the dual-axis accelerometer measures (roll = asin(a_y / g), pitch = asin(-a_x / g); x forward,
-  y left, z up: roll > 0 = left side up, pitch > 0 = nose down), time constant ``tau_s``. The
-  accelerometer's magnitude is clipped to g so that asin stays defined under shocks.
+- ``imu`` (in the trunk, 180 Hz on Jupp's board cycle): ``accel_mps2`` (3), ``gyro_rps`` (3),
+  ``attitude_rad`` = (roll, pitch) and its rate ``attitude_rate_rad_s`` (the x and y gyros).
+  The attitude is the robot's one tilt sensor (agents/attitude.py has the conventions: roll > 0
+  = left side up, pitch > 0 = nose down): a complementary filter, time constant ``tau_s``, of
+  the integrated gyro rates with the tilt the dual-axis accelerometer measures
+  (``attitude.tilt_from_accel``). The gyros carry the fast part, so a fall shows at once; the
+  accelerometer the slow part, so the drift of integrating body rates as angle rates (exact
+  only for small tilts) and the gyro bias decay within a few ``tau_s``, while the dynamic
+  accelerations of walking are averaged out.
 - ``compass`` (in the head): ``heading_rad`` from magnetic north, counter-clockwise.
 - ``camera`` (at the larynx): for each object kind (ball, goal_yellow, goal_blue, robot) a
   ``<kind>_seen`` flag, ``<kind>_angle_rad`` (bearing, counter-clockwise from straight ahead),
@@ -23,16 +27,29 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-import numpy as np
+from pydantic import Field, PositiveFloat
 
+from agents.attitude import tilt_from_accel
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 from framework.backend import DETECTION_KINDS
 
-G = 9.80665
-
 
 class ImuParams(AgentParams):
-    tau_s: float = 0.5  # chosen: gyro trusted below ~0.3 Hz, accelerometer above
+    # chosen: 1 s halves the walking error of 0.5 s (the accelerometer also measures the
+    # trunk's sway: roll error rms 1.0 deg instead of 2.0 deg stepping in place) and keeps the
+    # error of a gyro bias at 1 s times the bias (0.5 deg for 0.5 deg/s)
+    tau_s: float = Field(1.0, gt=0)
+    # For recover_s after a gyro was at its range, the filter follows the accelerometer within
+    # recover_tau_s: the integrated angle lags by an unknown amount (a fall turns the trunk
+    # faster than Jupp's 150 / 300 deg/s gyros measure), and the trunk that stopped turning
+    # that hard has typically hit the floor, where the accelerometer reads the lying tilt
+    # (chosen: 0.3 s, 0.05 s: long enough that the bounces after the impact, when the
+    # accelerometer reads near free fall for a few ms, average out; the robot layer's fall
+    # detector holds 0.25 s anyway)
+    recover_s: float = Field(0.3, ge=0)
+    recover_tau_s: float = Field(0.05, gt=0)
+    # the x and y gyros' range (robot.sensors.gyro.range); unset: never saturates
+    gyro_range_rps: tuple[PositiveFloat, PositiveFloat] | None = None
 
 
 @register_agent_kind("imu")
@@ -44,12 +61,19 @@ class Imu(Agent):
         "accel_mps2": Sensor(shape=(3,), unit="m/s2", doc="specific force, trunk frame"),
         "gyro_rps": Sensor(shape=(3,), unit="rad/s", doc="angular rate, trunk frame"),
         "attitude_rad": Sensor(shape=(2,), unit="rad", doc="roll (left up), pitch (nose down)"),
+        "attitude_rate_rad_s": Sensor(shape=(2,), unit="rad/s",
+                                      doc="roll and pitch rate (x, y gyros)"),
     }
 
     def setup(self) -> None:
         """Once before t = 0: start the filter at the accelerometer's tilt."""
-        self._alpha = self.params.tau_s / (self.params.tau_s + self.dt)
-        self._acc_tilt = np.zeros(2)
+        p = self.params
+        self._alpha = p.tau_s / (p.tau_s + self.dt)
+        self._alpha_recover = p.recover_tau_s / (p.recover_tau_s + self.dt)
+        lim = p.gyro_range_rps or (math.inf, math.inf)
+        self._sat_x, self._sat_y = 0.99 * lim[0], 0.99 * lim[1]  # noise reaches the range
+        self._recover_ticks = math.ceil(p.recover_s / self.dt - 1e-9)
+        self._recover = 0  # ticks left in which the accelerometer re-anchors the attitude
         self._started = False
 
     def sense(self) -> None:
@@ -57,7 +81,8 @@ class Imu(Agent):
         # Python floats (tolist) instead of numpy scalar indexing: the same IEEE operations,
         # at a fraction of the per-call cost (this runs at 180 Hz)
         f, s = self.frame, self.sensors
-        acc, gyro, att = s["accel_mps2"], s["gyro_rps"], s["attitude_rad"]
+        acc, gyro, att, rate = (s["accel_mps2"], s["gyro_rps"], s["attitude_rad"],
+                                s["attitude_rate_rad_s"])
         av = f.accel_mps2.tolist()
         if math.isfinite(av[0]) and math.isfinite(av[1]) and math.isfinite(av[2]):
             acc[:] = f.accel_mps2
@@ -68,16 +93,21 @@ class Imu(Agent):
             gyro[:] = f.gyro_rps
         else:
             gv = gyro.tolist()
-        tilt_r = math.asin(max(-1.0, min(1.0, av[1] / G)))
-        tilt_p = math.asin(max(-1.0, min(1.0, -av[0] / G)))
-        tilt = self._acc_tilt
-        tilt[0] = tilt_r
-        tilt[1] = tilt_p
+        rate[0], rate[1] = gv[0], gv[1]
+        tilt_r, tilt_p = tilt_from_accel(av)
         if not self._started:
-            att[:] = tilt
+            att[0], att[1] = tilt_r, tilt_p
             self._started = True
             return
-        a, dt = self._alpha, self.dt
+        a = self._alpha
+        if abs(gv[0]) >= self._sat_x or abs(gv[1]) >= self._sat_y:
+            # while saturated the gyro is still the better guess (a falling trunk's
+            # accelerometer reads nearly free fall); afterwards the accelerometer re-anchors
+            self._recover = self._recover_ticks
+        elif self._recover:
+            self._recover -= 1
+            a = self._alpha_recover
+        dt = self.dt
         r, p = att.tolist()
         att[0] = a * (r + gv[0] * dt) + (1 - a) * tilt_r
         att[1] = a * (p + gv[1] * dt) + (1 - a) * tilt_p

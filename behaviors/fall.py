@@ -3,11 +3,11 @@
 A fall is a runtime fault like a NaN sensor value: it must be noticed, logged and handled by the
 hierarchy, not only seen in the simulator's ground truth. The detection itself is the robot
 layer's ``fallen`` percept (aggregator ``fall_state``, behaviors/perception.py and
-percepts.FallDetector: the tilt of gravity in the trunk frame from the trunk's mean
-accelerometer, with an entry threshold held for a while and a lower exit threshold, so a
-wobble does not toggle it). robots/jupp.yaml declares that percept on the robot agent, so the
-default hierarchy has it; the soccer layer (behaviors/soccer_layer.yaml) uses the same sensor
-for its ``get_up`` skill.
+percepts.FallDetector: the tilt of the trunk from its fused attitude, the imu agent's
+``attitude_rad`` aggregated by the trunk, with an entry threshold held for a while and a lower
+exit threshold, so a wobble does not toggle it). robots/jupp.yaml declares that percept on the
+robot agent, so the default hierarchy has it; the soccer layer (behaviors/soccer_layer.yaml)
+uses the same sensor for its ``get_up`` skill.
 
 This behavior does the rest:
 
@@ -26,8 +26,8 @@ this behavior -- during a routine the trunk passes through upright and tilted ag
 guard that knows nothing of the routine would log as new falls. (Were both enabled, get_up
 would still win ``gait_enable``: same activation, higher declared priority.)
 
-Sensors read: ``fallen`` (int: 0 upright, 1 face down, 2 face up) and ``fall_accel_mps2`` (the
-trunk accelerometer's mean over the robot tick, x forward, y left, only for the log text).
+Sensors read: ``fallen`` (int: 0 upright, 1 face down, 2 face up) and ``attitude_rad`` (the
+trunk's (roll, pitch), the same attitude the detector used; only for the log text).
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from behaviors.percepts import GRAVITY_MPS2, UPRIGHT
+from behaviors.percepts import UPRIGHT
 from framework import Behavior, BehaviorParams, register_behavior
 
 
@@ -43,24 +43,20 @@ class FallGuardParams(BehaviorParams):
     pass
 
 
-def describe_fall(state: int, accel_x_mps2: float, accel_y_mps2: float) -> tuple[str, float,
-                                                                                   float]:
-    """(side text, pitch deg, roll deg) for the log, from the state and the accelerometer.
+def describe_fall(state: int, roll_rad: float, pitch_rad: float) -> tuple[str, float, float]:
+    """(side text, roll deg, pitch deg) for the log, from the state and the trunk's attitude.
 
-    Resting, the accelerometer measures the support force (up): leaning forward by p it reads
-    a_x = -g sin p, so pitch = asin(-a_x / g) (nose down > 0); rolled by r (left side up > 0)
-    it reads a_y = g sin r, so roll = asin(a_y / g) (the imu agent's conventions).
+    agents/attitude.py conventions: roll > 0 = left side up, so a dominant positive roll is
+    lying on the right side; pitch > 0 = nose down.
     """
-    if not math.isfinite(accel_x_mps2 + accel_y_mps2):  # a sensor fault: the state decides
+    if not math.isfinite(roll_rad + pitch_rad):  # a sensor fault: the state decides
         return ("face down" if state == 1 else "face up"), math.nan, math.nan
-    sx = max(-1.0, min(1.0, -accel_x_mps2 / GRAVITY_MPS2))
-    sy = max(-1.0, min(1.0, accel_y_mps2 / GRAVITY_MPS2))
-    pitch, roll = math.degrees(math.asin(sx)), math.degrees(math.asin(sy))
+    roll, pitch = math.degrees(roll_rad), math.degrees(pitch_rad)
     if abs(roll) > abs(pitch):
         side = "on its right side" if roll > 0 else "on its left side"
     else:
         side = "face down" if state == 1 else "face up"
-    return side, pitch, roll
+    return side, roll, pitch
 
 
 @register_behavior("fall_guard")
@@ -84,9 +80,9 @@ class FallGuard(Behavior):
     def on_activate(self) -> None:
         """The tick the fall is detected: one warning naming the side and the time."""
         self.falls += 1
-        acc = self.sensors.get("fall_accel_mps2")
-        ax, ay = (float(acc[0]), float(acc[1])) if acc is not None else (math.nan, math.nan)
-        side, pitch, roll = describe_fall(int(self.sensors["fallen"]), ax, ay)
+        att = self.sensors.get("attitude_rad")
+        r, p = (float(att[0]), float(att[1])) if att is not None else (math.nan, math.nan)
+        side, roll, pitch = describe_fall(int(self.sensors["fallen"]), r, p)
         self.log("warning", f"fall detected: {side} at t = {self.t:.2f} s "
                             f"(pitch {pitch:.0f} deg, roll {roll:.0f} deg; fall {self.falls}); "
                             "gait stopped")

@@ -18,7 +18,7 @@ Aggregators (all sampled at the first source's ticks; ``value()`` runs every rob
   yellow goal): compass heading, goal sightings, odometry (percepts.SelfLocalizer).
 - ``odometry`` -> (x m, y m, theta rad) of the gait's velocity integrated in the start frame.
 - ``fall_state`` -> 0 upright, 1 face down, 2 face up, with hysteresis (percepts.FallDetector),
-  from the trunk's (mean) accelerometer.
+  from the trunk's fused attitude (``trunk.attitude_rad``, the imu agent's filter).
 
 Sensor functions: ``pick`` (one element of an array sensor), ``goal_ego`` (the target goal's
 (angle, distance) egocentric from the pose), ``ball_goal_alignment`` (percepts' alignment angle).
@@ -169,7 +169,11 @@ class OdometryAggregator(_Clocked):
 
 @register_aggregator("fall_state")
 class FallStateAggregator(_Clocked):
-    """Fallen state from the trunk's accelerometer (source: trunk.accel_mps2, x/y used)."""
+    """Fallen state from the trunk's fused attitude (source: trunk.attitude_rad, roll, pitch).
+
+    The latest finite sample of the window enters the detector: the attitude is already
+    filtered, so averaging the window again would only add latency.
+    """
 
     class Params(_P):
         enter_rad: float = 1.0
@@ -180,22 +184,20 @@ class FallStateAggregator(_Clocked):
         super().reset()
         p = self.params
         self.fd = FallDetector(enter_rad=p.enter_rad, exit_rad=p.exit_rad, hold_s=p.hold_s)
-        self._acc = np.zeros(2)
-        self._n = 0
+        self._att = np.zeros(2)
+        self._fresh = False
 
     def add(self, sample: Any, t_s: float) -> None:
         if np.isfinite(sample[0]) and np.isfinite(sample[1]):
-            self._acc += sample[:2]
-            self._n += 1
+            self._att[:] = sample[:2]
+            self._fresh = True
 
     def value(self) -> int:
         t = self._now()
         self._k += 1
-        if self._n:
-            self._acc /= self._n
-            self.fd.update(t, float(self._acc[0]), float(self._acc[1]))
-            self._acc[:] = 0.0
-            self._n = 0
+        if self._fresh:
+            self.fd.update(t, float(self._att[0]), float(self._att[1]))
+            self._fresh = False
         return self.fd.state
 
 

@@ -11,10 +11,13 @@ mathematics here makes each filter testable with hand-made sample streams.
   (angle, distance) then fixes the position: p = goal - d * (cos(h + a), sin(h + a)). Between goal
   sightings the pose is dead-reckoned from the gait's walking velocity; sightings pull it back with
   a gain. This is enough for "stay inside the field" and for a world-frame ball.
-- `FallDetector`: the gravity direction in the trunk frame (accelerometer x/y, low-passed) gives
-  the tilt; fallen when it exceeds `enter_rad` for `hold_s`, upright again below `exit_rad`
-  (hysteresis, so a wobble near the threshold does not toggle the get-up). The side comes from the
-  sign of the forward tilt: lying face down the trunk's x axis points at the ground.
+- `FallDetector`: the trunk's fused attitude (roll, pitch; the imu agent's filter, conventions
+  in agents/attitude.py) gives the tilt of the trunk's z axis from vertical; fallen when it
+  exceeds `enter_rad` for `hold_s`, upright again below `exit_rad` (hysteresis, so a wobble near
+  the threshold does not toggle the get-up). The side comes from the sign of the pitch: lying face
+  down the trunk's x axis points at the ground. The attitude, not the raw accelerometer: the
+  gyros follow the fall without the accelerometer's impact spikes and free-fall dips, and every
+  consumer of "how tilted is the robot" then agrees.
 """
 
 from __future__ import annotations
@@ -22,9 +25,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from agents.attitude import tilt_angle
 from behaviors.soccer_geometry import wrap_angle
-
-GRAVITY_MPS2 = 9.81
 
 UPRIGHT, FACE_DOWN, FACE_UP = 0, 1, 2
 
@@ -132,43 +134,36 @@ class SelfLocalizer:
 
 @dataclass
 class FallDetector:
-    """Fallen state with hysteresis from the gravity direction in the trunk frame."""
+    """Fallen state with hysteresis from the trunk's attitude (roll, pitch)."""
 
     enter_rad: float = 1.0  # 57 deg: beyond this the gait cannot recover (chosen)
     exit_rad: float = 0.35  # 20 deg: the get-up ends upright well inside this
     hold_s: float = 0.25  # the tilt must persist this long (a kick swings the trunk briefly)
     state: int = UPRIGHT
     _over_since_s: float | None = field(default=None, repr=False)
-    pitch_rad: float = 0.0  # forward lean (nose down) > 0
-    roll_rad: float = 0.0  # lean to the right > 0
+    pitch_rad: float = 0.0  # nose down > 0 (the latest finite input)
+    roll_rad: float = 0.0  # left side up > 0
 
-    def update(self, t_s: float, accel_x_mps2: float, accel_y_mps2: float) -> int:
-        """Feed one low-passed accelerometer reading (x forward, y left, m/s^2); returns the state.
-
-        A resting accelerometer measures the support force: upright it reads +g on z; leaning
-        forward by pitch p it reads a_x = -g sin p, so p = asin(-a_x / g).
-        """
-        if not math.isfinite(accel_x_mps2 + accel_y_mps2):
+    def update(self, t_s: float, roll_rad: float, pitch_rad: float) -> int:
+        """Feed one attitude reading (agents/attitude.py conventions); returns the state."""
+        if not math.isfinite(roll_rad + pitch_rad):
             return self.state  # keep the last state on a sensor fault; the caller logs it
-        sx = max(-1.0, min(1.0, -accel_x_mps2 / GRAVITY_MPS2))
-        sy = max(-1.0, min(1.0, -accel_y_mps2 / GRAVITY_MPS2))
-        self.pitch_rad, self.roll_rad = math.asin(sx), -math.asin(sy)
-        # tilt of the trunk's z axis from vertical, from the two horizontal components
-        tilt = math.asin(min(1.0, math.hypot(sx, sy)))
+        self.roll_rad, self.pitch_rad = roll_rad, pitch_rad
+        tilt = tilt_angle(roll_rad, pitch_rad)
         if self.state == UPRIGHT:
             if tilt > self.enter_rad:
                 if self._over_since_s is None:
                     self._over_since_s = t_s
                 if t_s - self._over_since_s >= self.hold_s:
-                    self.state = FACE_DOWN if self.pitch_rad >= 0.0 else FACE_UP
+                    self.state = FACE_DOWN if pitch_rad >= 0.0 else FACE_UP
             else:
                 self._over_since_s = None
         elif tilt < self.exit_rad:
             self.state, self._over_since_s = UPRIGHT, None
         elif tilt > self.enter_rad:
             # lying: keep the side current (a get-up that rolls the robot over changes it)
-            side = FACE_DOWN if self.pitch_rad >= 0.0 else FACE_UP
-            if abs(self.pitch_rad) > 0.5 * self.enter_rad:
+            side = FACE_DOWN if pitch_rad >= 0.0 else FACE_UP
+            if abs(pitch_rad) > 0.5 * self.enter_rad:
                 self.state = side
         return self.state
 

@@ -34,8 +34,6 @@ agents:
       # the target goal (yellow, +x): (angle, distance) egocentric
       goal: {function: goal_ego, shape: [2], inputs: [pose], params: {goal_x_m: 3.0}}
       alignment_rad: {function: ball_goal_alignment, unit: rad, inputs: [ball, goal]}
-      # 0 upright, 1 face down, 2 face up
-      fallen: {aggregate: fall_state, dtype: int, source: trunk.accel_mps2}
     behaviors:
       # get_up detects (same `fallen` percept), logs and handles a fall here: the robot file's
       # fall_guard would count the tilts of the get-up routine as new falls
@@ -60,7 +58,5 @@ agents:
       position_for_kick: {type: position_for_kick}
     children:
       trunk:
-        sensors:
-          accel_mps2: {aggregate: mean, source: imu.accel_mps2}
         behaviors:
           motion: {type: motion, inhibits: [gait, stand]}

@@ -240,10 +240,11 @@ agents:
     kind: robot
     period_s: 0.024               # chosen: 41.7 Hz, every second body-part tick
     sensors:
-      # 0 upright, 1 face down, 2 face up: tilt of gravity in the trunk frame, with hysteresis
+      # the trunk's fused attitude (roll > 0 left side up, pitch > 0 nose down; agents/attitude.py)
+      attitude_rad: {aggregate: last, shape: [2], unit: rad, source: trunk.attitude_rad}
+      # 0 upright, 1 face down, 2 face up: tilt of the trunk's attitude, with hysteresis
       # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too
-      fallen: {aggregate: fall_state, dtype: int, source: trunk.accel_mps2}
-      fall_accel_mps2: {aggregate: mean, shape: [3], source: trunk.accel_mps2}  # for the log
+      fallen: {aggregate: fall_state, dtype: int, source: trunk.attitude_rad}
     behaviors:
       # a fall is logged once and stops the gait (the trunk's stand takes over) while fallen
       fall_guard: {type: fall_guard}
@@ -254,7 +255,9 @@ agents:
         kind: trunk
         period_s: 0.012           # paper: targets every 12 ms
         sensors:
-          accel_mps2: {aggregate: mean, source: imu.accel_mps2}   # for the robot's `fallen`
+          # the robot's one tilt sensor: the imu's fused attitude and its rate, latest sample
+          attitude_rad: {aggregate: last, source: imu.attitude_rad}
+          attitude_rate_rad_s: {aggregate: last, source: imu.attitude_rate_rad_s}
         behaviors:
           # The omnidirectional gait engine (behaviors/gait.py): the central clock runs in the
           # trunk (paper V-B) and configures the limbs below. Every constant of eqs (3)-(28)
@@ -315,7 +318,9 @@ agents:
           # stands until a skill walks) and while fallen
           stand: {type: stand, inhibits: [gait]}
         children:
-          imu: {kind: imu, rate_hz: 180, params: {tau_s: 0.5}}
+          # gyro_range_rps: robot.sensors.gyro.range x, y (150, 300 deg/s), for the filter's
+          # saturation handling (agents/sensors.py)
+          imu: {kind: imu, rate_hz: 180, params: {tau_s: 1.0, gyro_range_rps: [2.618, 5.236]}}
           trunk_pitch: {kind: joint, rate_hz: 180, params: {joint: trunk_pitch}}
           left_leg:
             kind: leg

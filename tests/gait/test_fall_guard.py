@@ -3,6 +3,7 @@ gait stops stepping on the floor (behaviors/fall.py), standing or walking; seede
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -71,12 +72,14 @@ def test_unperturbed_default_composition_never_reports_a_fall():
     assert not _falls(s) and _activations(s, "jupp")["fall_guard"] == 0.0
 
 
-def test_describe_fall_side_from_the_accelerometer():
-    g = 9.81
-    assert describe_fall(1, -g, 0.0)[0] == "face down"       # nose down: a_x = -g
-    assert describe_fall(2, g, 0.0)[0] == "face up"
-    assert describe_fall(1, -0.2, g)[0] == "on its right side"  # left side up: a_y = +g
-    assert describe_fall(2, 0.2, -g)[0] == "on its left side"
+def test_describe_fall_side_from_the_attitude():
+    down = math.pi / 2  # lying: |pitch| or |roll| ~ 90 deg
+    assert describe_fall(1, 0.0, down)[0] == "face down"       # nose down: pitch > 0
+    assert describe_fall(2, 0.0, -down)[0] == "face up"
+    assert describe_fall(1, down, 0.02)[0] == "on its right side"  # left side up: roll > 0
+    assert describe_fall(2, -down, -0.02)[0] == "on its left side"
+    side, roll, pitch = describe_fall(1, 0.05, 1.4)
+    assert side == "face down" and (roll, pitch) == pytest.approx((2.865, 80.214), abs=1e-3)
     # a sensor fault: the state decides, the angles say nan
-    side, pitch, _ = describe_fall(1, float("nan"), 0.0)
-    assert side == "face down" and pitch != pitch
+    side, roll, pitch = describe_fall(1, float("nan"), 0.0)
+    assert side == "face down" and math.isnan(pitch) and math.isnan(roll)

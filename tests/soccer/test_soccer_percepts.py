@@ -14,7 +14,7 @@ from behaviors.percepts import (
     SelfLocalizer,
 )
 
-G = 9.81
+DEG = math.pi / 180
 
 
 def test_ball_filter_smooths_and_ages():
@@ -69,27 +69,37 @@ def test_self_localizer_fixes_position_from_one_goal():
 def test_fall_detector_hysteresis_and_side():
     fd = FallDetector(enter_rad=1.0, exit_rad=0.35, hold_s=0.25)
     assert fd.update(0.0, 0.0, 0.0) == UPRIGHT
-    # lying face down: the trunk's x axis points at the ground, a_x = -g
-    assert fd.update(0.1, -G, 0.0) == UPRIGHT  # not yet held long enough
-    assert fd.update(0.4, -G, 0.0) == FACE_DOWN
+    # lying face down: pitch +90 deg (attitude as (roll, pitch))
+    assert fd.update(0.1, 0.0, 90 * DEG) == UPRIGHT  # not yet held long enough
+    assert fd.update(0.4, 0.0, 90 * DEG) == FACE_DOWN
     # half-way up (40 deg): still fallen (hysteresis)
-    s = math.sin(math.radians(40))
-    assert fd.update(0.5, -G * s, 0.0) == FACE_DOWN
-    assert fd.update(0.6, -G * math.sin(0.2), 0.0) == UPRIGHT
+    assert fd.update(0.5, 0.0, 40 * DEG) == FACE_DOWN
+    assert fd.update(0.6, 0.0, 0.2) == UPRIGHT
     # face up
-    fd.update(1.0, G, 0.0)
-    assert fd.update(1.3, G, 0.0) == FACE_UP
+    fd.update(1.0, 0.0, -90 * DEG)
+    assert fd.update(1.3, 0.0, -90 * DEG) == FACE_UP
     # a brief swing past the threshold does not count
     fd2 = FallDetector()
-    fd2.update(0.0, -G, 0.0)
+    fd2.update(0.0, 0.0, 90 * DEG)
     assert fd2.update(0.1, 0.0, 0.0) == UPRIGHT
-    assert fd2.update(0.5, -G, 0.0) == UPRIGHT
+    assert fd2.update(0.5, 0.0, 90 * DEG) == UPRIGHT
 
 
-def test_fall_detector_nan_keeps_state():
+def test_fall_detector_tilt_combines_roll_and_pitch():
+    # 45 deg of roll and of pitch each stay below the 57 deg threshold, but together the trunk's
+    # up axis is 90 deg from vertical (sin^2 45 + sin^2 45 = 1): fallen
+    fd = FallDetector(enter_rad=1.0, exit_rad=0.35, hold_s=0.0)
+    assert fd.update(0.0, 45 * DEG, 0.0) == UPRIGHT
+    assert fd.update(0.1, 0.0, 45 * DEG) == UPRIGHT
+    assert fd.update(0.2, 45 * DEG, 45 * DEG) == FACE_DOWN
+    # lying on the right side (roll +90 deg), nose slightly up: the sign of the pitch decides
     fd = FallDetector(hold_s=0.0)
-    fd.update(0.0, -G, 0.0)
-    assert fd.update(0.1, float("nan"), 0.0) == FACE_DOWN
+    assert fd.update(0.0, 90 * DEG, -5 * DEG) == FACE_UP
+    # a get-up that rolls the robot over changes the side while it is lying
+    assert fd.update(0.1, 0.0, 80 * DEG) == FACE_DOWN
+    # a side fall with a small pitch keeps the side it had (|pitch| < enter / 2)
+    assert fd.update(0.2, 90 * DEG, -10 * DEG) == FACE_DOWN
+    assert (fd.roll_rad, fd.pitch_rad) == (90 * DEG, -10 * DEG)
 
 
 def test_odometry_integrates_circle():
