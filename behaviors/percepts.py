@@ -15,9 +15,9 @@ mathematics here makes each filter testable with hand-made sample streams.
   in agents/attitude.py) gives the tilt of the trunk's z axis from vertical; fallen when it
   exceeds `enter_rad` for `hold_s`, upright again below `exit_rad` (hysteresis, so a wobble near
   the threshold does not toggle the get-up). The side comes from the sign of the pitch: lying face
-  down the trunk's x axis points at the ground. The attitude, not the raw accelerometer: the
-  gyros follow the fall without the accelerometer's impact spikes and free-fall dips, and every
-  consumer of "how tilted is the robot" then agrees.
+  down the trunk's x axis points at the ground. The attitude, not the raw accelerometer, so that
+  every consumer of "how tilted is the robot" agrees; the imu's filter deals with the
+  accelerometer's impact spikes and free-fall dips and with the gyros' saturation in a fall.
 """
 
 from __future__ import annotations

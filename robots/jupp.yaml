@@ -241,7 +241,7 @@ agents:
     period_s: 0.024               # chosen: 41.7 Hz, every second body-part tick
     sensors:
       # the trunk's fused attitude (roll > 0 left side up, pitch > 0 nose down; agents/attitude.py)
-      attitude_rad: {aggregate: last, shape: [2], unit: rad, source: trunk.attitude_rad}
+      attitude_rad: {aggregate: last, source: trunk.attitude_rad}
       # 0 upright, 1 face down, 2 face up: tilt of the trunk's attitude, with hysteresis
       # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too
       fallen: {aggregate: fall_state, dtype: int, source: trunk.attitude_rad}
