@@ -10,10 +10,14 @@ actuators; they never read ``frame.truth``.
   The attitude is the robot's one tilt sensor (agents/attitude.py has the conventions: roll > 0
   = left side up, pitch > 0 = nose down): a complementary filter, time constant ``tau_s``, of
   the integrated gyro rates with the tilt the dual-axis accelerometer measures
-  (``attitude.tilt_from_accel``). The gyros carry the fast part, so a fall shows at once; the
-  accelerometer the slow part, so the drift of integrating body rates as angle rates (exact
-  only for small tilts) and the gyro bias decay within a few ``tau_s``, while the dynamic
-  accelerations of walking are averaged out.
+  (``attitude.tilt_from_accel``). The gyros carry the fast part; the accelerometer the slow
+  part, so the drift of integrating body rates as angle rates (exact only for small tilts) and
+  the gyro bias decay within a few ``tau_s``, while the dynamic accelerations of walking are
+  averaged out. One exception: a fall turns the trunk faster than the gyros' range, so after a
+  gyro was saturated the accelerometer re-anchors the attitude for ``recover_s`` with the much
+  shorter ``recover_tau_s`` (by then the trunk lies, and the accelerometer reads its tilt);
+  without that the fall detector above would see the fall up to 0.35 s late (docs/design.md,
+  Attitude). ``attitude_rate_rad_s`` is the gyros' x, y: the attitude's rate for small tilts.
 - ``compass`` (in the head): ``heading_rad`` from magnetic north, counter-clockwise.
 - ``camera`` (at the larynx): for each object kind (ball, goal_yellow, goal_blue, robot) a
   ``<kind>_seen`` flag, ``<kind>_angle_rad`` (bearing, counter-clockwise from straight ahead),

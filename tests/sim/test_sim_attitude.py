@@ -87,4 +87,6 @@ def test_attitude_after_a_fall_agrees_with_the_lying_trunk(tmp_path):
     truth = _truth(s)
     assert truth[1] > math.radians(80)  # lying face down
     att = s.runtimes[0].agents["imu"].sensors["attitude_rad"]
-    assert np.degrees(np.abs(att - truth)).max() < 6.0
+    # measured 5 deg (near 90 deg asin magnifies the accelerometer's noise and the legs'
+    # motion); without the re-anchoring (gyro_range_rps unset) 22 deg
+    assert np.degrees(np.abs(att - truth)).max() < 8.0
