@@ -44,6 +44,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from framework.behavior import Behavior
+from framework.strict_reads import UndeclaredReadError
 
 if TYPE_CHECKING:
     from framework.agent import Agent
@@ -103,6 +104,8 @@ class Layer:
         if self.sense_hook is not None:
             try:
                 self.sense_hook()
+            except UndeclaredReadError:
+                raise  # a defect of the code, never contained
             except Exception as exc:
                 if self.on_error == "raise":
                     raise
@@ -163,6 +166,8 @@ class Layer:
                     b.executed = b.running = False
                     b.log("info", "deactivated")
                     b.on_deactivate()
+            except UndeclaredReadError:
+                raise  # a defect of the code, never contained
             except Exception as exc:
                 if self.on_error == "raise":
                     raise
@@ -172,6 +177,8 @@ class Layer:
         if self.actuate_hook is not None:
             try:
                 self.actuate_hook()
+            except UndeclaredReadError:
+                raise  # a defect of the code, never contained
             except Exception as exc:
                 if self.on_error == "raise":
                     raise

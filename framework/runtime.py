@@ -33,6 +33,7 @@ from framework.events import EventLog
 from framework.layer import Layer
 from framework.scheduler import Scheduler
 from framework.snapshot import Instant, LayerView
+from framework.strict_reads import restrict, strict_by_default
 
 Observer = Callable[[Instant], None]
 
@@ -48,11 +49,14 @@ class Runtime:
         seed: int | None = None,
         on_error: str | None = None,
         timing: bool = False,
+        strict_reads: bool | None = None,
     ):
         self.composition = composition
         self.backend = backend
         self.on_error = on_error or composition.run.on_error
         self.timing = timing
+        #: undeclared reads raise (framework.strict_reads); default: $JUPP_STRICT_READS
+        self.strict_reads = strict_by_default() if strict_reads is None else strict_reads
         self.events = EventLog()
         self._observers: list[Observer] = []
         self.reset(composition.run.seed if seed is None else seed)
@@ -66,6 +70,8 @@ class Runtime:
         builder = Builder(self.composition, self)
         order, agents, groups = builder.build()
         self.layers: list[Layer] = order  # sense order: children first
+        if self.strict_reads:
+            restrict(order)
         self.agents: dict[str, Agent] = agents
         self.groups: dict[str, AgentGroup] = groups
         self.scheduler = Scheduler(order, [ly.agent.period_s for ly in order])
