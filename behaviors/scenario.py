@@ -1,11 +1,20 @@
 """``scenario``: the referee of a demo or test -- ball placement and pushes, from the composition.
 
-Not part of the robot's control: an agent of kind ``scenario`` acts on the *world* through the
-simulation backend (``backend.world.set_ball``, ``backend.push``), so that a demo file says
-everything about its run (where the ball lies for this seed, when the robot is pushed) and
-``jupp run demos/get_up.yaml`` needs no scenario code in the runner. It is a leaf agent beside
-the body parts; it has no behaviors and no actuators, and its sensor ``pushes_done`` shows the
-pushes in the recording.
+Not part of a robot's control: ``scenario`` is a world-level kind (``world_level = True``), so
+its agents are declared under the top-level ``world_agents:``, beside the robots, and run in the
+world's own runtime on the simulator's world backend (:mod:`sim.world_backend`:
+``backend.world.set_ball``, ``backend.push(force, duration, robot)``). A demo file thus says
+everything about its run (where the ball lies for this seed, when which robot is pushed) and
+``jupp run demos/get_up.yaml`` needs no scenario code in the runner::
+
+    world_agents:
+      referee:
+        kind: scenario
+        rate_hz: 25
+        params: {ball_box: [[-2.0, -1.5], [2.4, 1.5]], pushes: [[3.0, 40.0, 0.0, 0.0, 0.15]]}
+
+It has no behaviors and no actuators; its sensors ``pushes_done`` and ``ball_start`` show what
+it did in the recording (entity ``world/<name>``).
 
 Determinism: the random ball position is drawn in ``setup()`` from a generator seeded with the
 run's seed (``runtime.seed``) and the agent's ``seed_offset``, so the same seed gives the same
@@ -14,7 +23,9 @@ ball, and ``Runtime.reset(seed)`` draws again.
 Params:
 - ``ball_box`` [[x_min, y_min], [x_max, y_max]] m (field frame): put the ball at a uniform
   random point of the box at t = 0 (omit: keep ``world.ball.pos``).
-- ``pushes`` [[t_s, f_x N, f_y N, f_z N, duration_s], ...]: world-frame forces on the pelvis.
+- ``pushes`` [[t_s, f_x N, f_y N, f_z N, duration_s, robot], ...]: world-frame forces on a
+  robot's root body (its pelvis); ``robot`` (a ``world.robots`` name) is optional, default the
+  first robot of the world. The names are checked with the file (``jupp check``).
 - ``push_random_yaw``: rotate each push by a random angle in [-v, v] rad (seeded).
 """
 
@@ -28,10 +39,12 @@ from pydantic import Field
 
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 
+Push = tuple[float, float, float, float, float] | tuple[float, float, float, float, float, str]
+
 
 class ScenarioParams(AgentParams):
     ball_box: tuple[tuple[float, float], tuple[float, float]] | None = None
-    pushes: list[tuple[float, float, float, float, float]] = Field(default_factory=list)
+    pushes: list[Push] = Field(default_factory=list)
     push_random_yaw: float = 0.0
     seed_offset: int = 0
 
@@ -41,6 +54,7 @@ class Scenario(Agent):
     """Places the ball and pushes the robot as the composition says (see module docstring)."""
 
     Params = ScenarioParams
+    world_level: ClassVar[bool] = True  # declared under world_agents:, runs on the world backend
     requires_capabilities: ClassVar[tuple] = ("world", "push")  # backend.world, backend.push
     sensors_spec: ClassVar[dict] = {
         "pushes_done": Sensor(dtype="int", doc="pushes applied so far"),
@@ -58,17 +72,19 @@ class Scenario(Agent):
             world.set_ball(xy)
             self.sensors["ball_start"][:] = xy
         self._pushes = []
-        for t, fx, fy, fz, dur in sorted(p.pushes):
+        for t, fx, fy, fz, dur, *robot in sorted(p.pushes):
             a = rng.uniform(-p.push_random_yaw, p.push_random_yaw) if p.push_random_yaw else 0.0
             c, s = math.cos(a), math.sin(a)
-            self._pushes.append((t, np.array([c * fx - s * fy, s * fx + c * fy, fz]), dur))
+            f = np.array([c * fx - s * fy, s * fx + c * fy, fz])
+            self._pushes.append((t, f, dur, robot[0] if robot else None))
         self._next = 0
 
     def sense(self) -> None:
         """Sense phase of every tick: apply the pushes that are due."""
         while self._next < len(self._pushes) and self._pushes[self._next][0] <= self.t + 1e-9:
-            _, f, dur = self._pushes[self._next]
-            self.backend.push(f, dur)  # type: ignore[attr-defined]
+            _, f, dur, robot = self._pushes[self._next]
+            self.backend.push(f, dur, robot)  # type: ignore[attr-defined]
             self._next += 1
             self.sensors["pushes_done"] = self._next
-            self.log("info", f"push {f.round(1).tolist()} N for {dur} s")
+            who = f"{robot} " if robot else ""
+            self.log("info", f"push {who}{f.round(1).tolist()} N for {dur} s")

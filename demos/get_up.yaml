@@ -13,13 +13,14 @@ agents:
       position_for_kick: {enabled: false}
       kick: {enabled: false}
       stay_in_field: {enabled: false}
-    children:
-      referee:
-        kind: scenario
-        rate_hz: 83.333333333333
-        params:
-          pushes: [[3.0, 40.0, 0.0, 0.0, 0.15], [14.0, -40.0, 0.0, 0.0, 0.15]]
-          push_random_yaw: 0.4       # rad, seeded: each run falls a little differently
+world_agents:  # beside the robot, not in its tree: the referee acts on the world
+  referee:
+    kind: scenario
+    rate_hz: 83.333333333333
+    params:
+      # [t s, fx N, fy N, fz N, duration s, robot]: robot is optional (default: the first)
+      pushes: [[3.0, 40.0, 0.0, 0.0, 0.15, jupp], [14.0, -40.0, 0.0, 0.0, 0.15, jupp]]
+      push_random_yaw: 0.4       # rad, seeded: each run falls a little differently
 world:
   ball: null
   robots:

@@ -4,12 +4,10 @@
 # `jupp run demos/striker.yaml --rrd out/striker.rrd`
 extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
 description: find the ball anywhere on the field and score into the yellow goal
-agents:
-  jupp:
-    children:
-      referee:
-        kind: scenario
-        rate_hz: 25
-        params: {ball_box: [[-2.0, -1.5], [2.4, 1.5]]}
+world_agents:  # beside the robot, not in its tree: the referee acts on the world
+  referee:
+    kind: scenario
+    rate_hz: 25
+    params: {ball_box: [[-2.0, -1.5], [2.4, 1.5]]}
 run:
   duration_s: 120

@@ -41,6 +41,14 @@ parent's latest tick at this instant (from the scheduler's integer units, no flo
 
 Backend. What a kind needs beyond the :class:`framework.backend.Backend` contract it names in
 ``requires_capabilities``; the builder checks the backend's ``capabilities`` at build.
+
+World level. A kind with ``world_level = True`` acts on the world, not on a robot (a demo's
+referee placing the ball and pushing robots, a game controller): its agents are declared under
+the composition's top-level ``world_agents:`` and run in a runtime of their own on a world-level
+backend (no joints), beside the robots' runtimes. Validation keeps the two apart: a world-level
+kind inside a robot's tree, or a robot kind under ``world_agents:``, is a ConfigError at its
+``kind:`` line. The flag is what makes the difference, so a plugin's game controller needs no
+framework change.
 """
 
 from __future__ import annotations
@@ -84,6 +92,8 @@ class Agent:
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {}
     #: optional backend capabilities this kind uses (checked against ``Backend.capabilities``)
     requires_capabilities: ClassVar[tuple[str, ...]] = ()
+    #: True for kinds that act on the world (declared under ``world_agents:``, see above)
+    world_level: ClassVar[bool] = False
     kind_name: ClassVar[str] = ""
 
     # ---- set by the framework at build (read-only for subclasses) ----

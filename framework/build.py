@@ -37,7 +37,7 @@ from framework.errors import ConfigError, Issue, KeyPath
 from framework.grouping import Grouping
 from framework.layer import Layer
 from framework.reads import Reads
-from framework.schema import AgentDecl
+from framework.schema import AGENT_ROOTS, AgentDecl
 from framework.sensors import AggregatedSensor, SharedWindow
 from framework.validate import toposort
 from framework.values import ActuatorSpec, ValueSpec
@@ -66,8 +66,13 @@ class Node:
 
 
 class Builder(Grouping, Reads, Wiring):
-    def __init__(self, comp: Composition, runtime: Runtime, *, check_capabilities: bool = True):
+    """Builds one root set of the composition: ``roots`` names the top-level key whose agent
+    trees it builds (``agents``: the robot's; ``world_agents``: the world's)."""
+
+    def __init__(self, comp: Composition, runtime: Runtime, *, check_capabilities: bool = True,
+                 roots: str = "agents"):
         self.comp, self.rt = comp, runtime
+        self.roots = roots
         self.check_capabilities = check_capabilities
         self.smap = comp.source
         self.nodes: list[Node] = []  # depth-first YAML order
@@ -84,8 +89,8 @@ class Builder(Grouping, Reads, Wiring):
 
     # ------------------------------------------------------------------ tree
     def build(self) -> tuple[list[Layer], dict[str, Agent], dict[str, AgentGroup]]:
-        for root, decl in self.comp.agents.items():
-            self._collect(root, decl, ("agents", root), None, 0)
+        for root, decl in getattr(self.comp.decl, self.roots).items():
+            self._collect(root, decl, (self.roots, root), None, 0)
         self._make_agents()
         self._check()
         self._period_units()
@@ -374,7 +379,8 @@ def run_checks(comp: Composition) -> None:
 def check_build(comp: Composition) -> None:
     """What ``jupp check`` runs after loading: build the hierarchy without a robot (no setup,
     no run) to surface build-time errors (shapes of stacked sources, per-child actuators, group
-    configs), then the registered composition checks (:func:`run_checks`). Issues of both are
+    configs), of the robots' ``agents:`` and of the ``world_agents:`` alike, then the registered
+    composition checks (:func:`run_checks`). Issues of both are
     reported together. Raises ConfigError."""
     from types import SimpleNamespace
 
@@ -383,10 +389,12 @@ def check_build(comp: Composition) -> None:
 
     issues: list[Issue] = []
     stub = SimpleNamespace(backend=KinematicBackend(()), on_error="raise", events=EventLog())
-    try:  # no robot: capabilities are checked when a run builds against its backend
-        Builder(comp, stub, check_capabilities=False).build()  # type: ignore[arg-type]
-    except ConfigError as exc:
-        issues += exc.issues
+    for roots in AGENT_ROOTS:  # the robots' trees and the world agents, each its own build
+        try:  # no robot: capabilities are checked when a run builds against its backend
+            Builder(comp, stub, check_capabilities=False,  # type: ignore[arg-type]
+                    roots=roots).build()
+        except ConfigError as exc:
+            issues += exc.issues
     try:
         run_checks(comp)
     except ConfigError as exc:

@@ -57,7 +57,9 @@ def main(argv: list[str]) -> int:
             print(f"{f}: {len(exc.issues)} error(s)")
             continue
         n_agents = _count(comp.agents)
-        print(f"{f}: ok ({n_agents} agents)")
+        n_world = _count(comp.world_agents)
+        world = f", {n_world} world agent{'s' * (n_world != 1)}" if n_world else ""
+        print(f"{f}: ok ({n_agents} agents{world})")
     return 1 if bad else 0
 
 

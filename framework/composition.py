@@ -56,6 +56,11 @@ class Composition:
         return self.decl.agents
 
     @property
+    def world_agents(self) -> dict[str, Any]:
+        """The world-level agents (``world_agents:``), built into a runtime of their own."""
+        return self.decl.world_agents
+
+    @property
     def run(self) -> Any:
         return self.decl.run
 

@@ -8,6 +8,10 @@ backend at ``t + duration``, ``t`` being where the last ``run`` ended or the las
 fired; ``step()`` fires exactly one instant. Per instant:
 ``backend.advance_to(t)``, ``backend.read()``, sense bottom-up, act top-down, observers.
 
+``roots`` picks the composition's agent set: ``"agents"`` (the robot's trees, the default) or
+``"world_agents"`` (the world-level agents, which a simulator runs in a runtime of their own on
+a world backend beside the robots' runtimes; see :mod:`framework.agent`, "World level").
+
 ``reset(seed)`` rebuilds everything from the composition, so a reset run is bit-for-bit the
 same as a fresh one (same composition, robot and seed). Observers and event subscribers stay
 attached across resets.
@@ -48,8 +52,10 @@ class Runtime:
         seed: int | None = None,
         on_error: str | None = None,
         timing: bool = False,
+        roots: str = "agents",
     ):
         self.composition = composition
+        self.roots = roots
         self.backend = backend
         self.on_error = on_error or composition.run.on_error
         self.timing = timing
@@ -63,7 +69,7 @@ class Runtime:
         self.seed = seed
         self.events.events.clear()
         self._resources: dict[Any, Any] = {}
-        builder = Builder(self.composition, self)
+        builder = Builder(self.composition, self, roots=self.roots)
         order, agents, groups = builder.build()
         self.layers: list[Layer] = order  # sense order: children first
         self.agents: dict[str, Agent] = agents

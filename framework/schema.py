@@ -4,6 +4,10 @@ A composition file has these top-level keys (unknown keys are errors):
 
 ``agents``   mapping root-name -> agent; each agent has ``kind``, ``rate_hz`` or ``period_s``,
              ``params``, ``sensors``, ``actuators``, ``behaviors``, ``children``.
+``world_agents`` mapping name -> agent, the same format: agents of the *world* rather than of a
+             robot (a demo's referee, a game controller). They run in a runtime of their own on
+             a world-level backend, beside the robots; only kinds that declare
+             ``world_level = True`` belong here, and those kinds belong nowhere else.
 ``run``      ``duration_s``, ``seed``, ``on_error``, ``physics`` (schema registered as
              ``run.physics`` by the simulator package).
 ``plugins``  dotted module names imported before validation (they register names).
@@ -156,7 +160,14 @@ class CompositionDecl(_Strict):
     )
     plugins: list[str] = Field(default_factory=list, description="dotted modules to import")
     agents: dict[str, AgentDecl] = Field(default_factory=dict)
+    world_agents: dict[str, AgentDecl] = Field(
+        default_factory=dict, description="world-level agents (referee, game controller)"
+    )
     run: RunDecl = Field(default_factory=RunDecl)
 
 
-FRAMEWORK_KEYS = ("description", "templates", "plugins", "agents", "run", "extends")
+FRAMEWORK_KEYS = (
+    "description", "templates", "plugins", "agents", "world_agents", "run", "extends"
+)
+#: the top-level keys that hold agent trees (each one a root set a Runtime builds)
+AGENT_ROOTS = ("agents", "world_agents")

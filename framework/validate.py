@@ -1,10 +1,13 @@
 """Semantic validation of the agent tree, with the context to suggest the right name.
 
 Runs after the structural (pydantic) pass. Checks, for every enabled agent (path
-``agents.<root>.children.<name>...``):
+``agents.<root>.children.<name>...`` or ``world_agents.<root>...``):
 
 * ``kind`` is a registered agent kind; ``params`` validate against the kind's ``Params``;
-* agent names are unique across the composition (agents are addressed by name);
+* agent names are unique across the composition (agents are addressed by name; the world
+  agents share the namespace, so a name in the text log or the recording is never ambiguous);
+* placement: a kind with ``world_level = True`` only under ``world_agents:``, every other kind
+  only under ``agents:`` (the robots' trees);
 * each sensor: ``aggregate`` is built in or registered (its ``params`` validated), every
   ``source`` names an existing child and one of its sensors (``*.x``: at least one child has x);
   ``function`` is registered, its ``inputs`` are sensors of the same layer, no cycle among
@@ -157,7 +160,24 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
         )
         return False
 
-    def walk(name: str, a: AgentDecl, path: KeyPath) -> None:
+    def placement_issue(kind: str, world_kind: bool, world: bool, path: KeyPath) -> None:
+        if world_kind and not world:
+            issues.append(smap.issue(
+                (*path, "kind"), "a robot agent kind inside a robot's tree",
+                f"{kind!r}, a world-level kind",
+                note="world-level agents (a referee, a game controller) act on the world, not "
+                "through a robot: declare them under the top-level `world_agents:`, beside the "
+                "robots (e.g. `world_agents: {referee: {kind: scenario, rate_hz: 25}}`)"))
+        elif world and not world_kind:
+            issues.append(smap.issue(
+                (*path, "kind"), "a world-level agent kind ("
+                + ", ".join(k for k, c in registry.AGENT_KINDS.items()
+                            if getattr(c, "world_level", False)) + ")",
+                f"{kind!r}, a robot kind",
+                note="`world_agents:` holds agents of the world; a robot's agents belong in its "
+                "tree under `agents:`"))
+
+    def walk(name: str, a: AgentDecl, path: KeyPath, world: bool = False) -> None:
         if not a.enabled:
             return
         if name in seen:
@@ -171,7 +191,9 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
         seen[name] = path
         kinds = registry.AGENT_KINDS.names()
         if registered(kinds, a.kind, (*path, "kind"), "a registered agent kind"):
-            params_issues(registry.AGENT_KINDS.get(a.kind).Params, a.params, (*path, "params"))
+            cls = registry.AGENT_KINDS.get(a.kind)
+            params_issues(cls.Params, a.params, (*path, "params"))
+            placement_issue(a.kind, bool(getattr(cls, "world_level", False)), world, path)
         sensors, actuators = layer_names(a)
         children = {c: d for c, d in a.children.items() if d.enabled}
 
@@ -303,7 +325,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             )
 
         for cname, c in a.children.items():
-            walk(cname, c, (*path, "children", cname))
+            walk(cname, c, (*path, "children", cname), world)
 
     def check_source(ref: str, children: dict[str, AgentDecl], rp: KeyPath) -> None:
         if "." not in ref:
@@ -340,4 +362,6 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
 
     for root, a in comp.agents.items():
         walk(root, a, ("agents", root))
+    for root, a in comp.world_agents.items():
+        walk(root, a, ("world_agents", root), world=True)
     return issues

@@ -5,7 +5,9 @@ Wiring, in order: load and validate the composition and build the MuJoCo world a
 per robot from its ``robot:``/``world:`` sections (``sim.session.Session``, which also gives each
 robot its agent hierarchy as a framework ``Runtime``); if any of ``--rrd``/``--viewer``/
 ``--serve`` is given, attach a ``framework.recording.Recorder`` to the (first) runtime with the 3D
-world of ``sim.rerun_world``; run; print a summary and how to open the recording.
+world of ``sim.rerun_world``, and log the world-level agents (``world_agents:``, the session's
+``world_runtime``) under ``world/agents/`` (``sim.rerun_world_agents``) with their events in the
+same text log; run; print a summary and how to open the recording.
 
 Checks come before any work: a missing composition file (with the repo-relative path suggested
 when the demo was named from another directory), a directory, a non-finite or non-positive
@@ -141,10 +143,10 @@ def main(argv: list[str] | None = None) -> int:
         rt.timing = recording  # per-layer tick cost is part of the recording
     duration = session.sim.composition.run.duration_s if args.duration is None else args.duration
 
-    recorder = rec = opened = None
+    recorder = rec = opened = world_log = None
     if recording:
         try:
-            recorder, rec, opened = _start_recording(session, args)
+            recorder, rec, opened, world_log = _start_recording(session, args)
         except (sinks.NoDisplayError, sinks.ViewerError) as exc:
             return _fail(str(exc))
         for msg in opened.messages:
@@ -172,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
         session.runtimes[0].events.add(session.sim.world.time_s, "error", "jupp run", failure)
     if recorder is not None:
         _log_ground_truth_falls(session, recorder)
+        if world_log is not None:
+            world_log.detach()
         recorder.detach()  # sends everything buffered, the text log with the failure included
         problem = sinks.close_recording(rec, opened)
         if problem:
@@ -189,11 +193,12 @@ def main(argv: list[str] | None = None) -> int:
         opened.close()
     return status
 
-def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any]:
+def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any, Any]:
     import rerun as rr
 
     from framework.recording import Recorder, sinks
     from sim.rerun_world import MujocoWorldLog
+    from sim.rerun_world_agents import WorldAgentsLog
 
     rt = session.runtimes[0]
     if len(session.runtimes) > 1:
@@ -206,7 +211,11 @@ def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, 
     opened = sinks.open_recording(rec, recorder.blueprint, rrd=args.rrd, viewer=args.viewer,
                                   serve=args.serve)
     recorder.attach()
-    return recorder, rec, opened
+    world_log = None
+    if session.world_runtime is not None:
+        world_log = WorldAgentsLog(session.world_runtime, rec).attach()
+        session.world_runtime.events.subscribe(recorder.on_event)
+    return recorder, rec, opened, world_log
 
 
 def _log_ground_truth_falls(session: Any, recorder: Any) -> None:

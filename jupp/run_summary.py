@@ -15,6 +15,8 @@ runtime's event log (the same events the recording's text log holds) and a goal 
   the ball crosses the line far slower). A goal is the ball entering a goal (whole ball behind
   the line, between the posts); it is logged as an ``info`` event, so it appears in the
   recording's text log at its time too.
+- **World agents** (``world_agents:``, e.g. the referee) have their own runtime and event log:
+  one line names them and what they logged (pushes), with their warnings and errors.
 - **Warnings and errors** are shown as the last few *distinct* messages with counts: messages
   that differ only in their numbers (``tracking error: knee target +0.94 rad, measured ...``)
   are one kind, so a flood of one fault does not hide another.
@@ -164,6 +166,15 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
                       file=out)
         else:
             print(file=out)
+    wr = getattr(session, "world_runtime", None)
+    if wr is not None:
+        infos = [e for e in wr.events if e.level == "info"]
+        roots = [n for n, a in wr.agents.items() if a.parent is None]
+        print(f"  world agents: {', '.join(roots)}; {len(infos)} events logged"
+              + (f" (last: {infos[-1].source}: {infos[-1].text} at {infos[-1].t_s:.2f} s)"
+                 if infos else ""), file=out)
+        for e, n in problem_kinds(wr):
+            print(f"    {n:>4}x {e.level:<7} [last {e.t_s:.2f} s] {e.source}: {e.text}", file=out)
     if recorder is not None:
         print(f"  recorded {recorder.rows_logged()} agent rows at detail '{recorder.detail}'",
               file=out)

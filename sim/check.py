@@ -108,7 +108,25 @@ def check_composition(comp: Composition) -> list[Issue]:
     physics: PhysicsSection = comp.section("run.physics") or PhysicsSection()
     _check_rates(comp, robots, physics, issues)
     _check_agents(comp, robots, physics, issues)
+    _check_push_targets(comp, robots, issues)
     return issues
+
+
+def _check_push_targets(comp: Composition, robots: list[Instance], issues: list[Issue]) -> None:
+    """A world agent's push (``params.pushes`` rows ``[t, fx, fy, fz, duration, robot]``, the
+    format of behaviors/scenario.py) names a robot of this world: the world backend addresses
+    robots by instance name, and a typo would otherwise fail only when the push is due."""
+    names = [r.inst.name for r in robots]
+    for _name, decl, path in _agent_nodes(comp.world_agents, ("world_agents",)):
+        pushes = decl.params.get("pushes")
+        if not isinstance(pushes, list):
+            continue
+        for i, row in enumerate(pushes):
+            if isinstance(row, list | tuple) and len(row) == 6 and isinstance(row[5], str) \
+                    and row[5] not in names:
+                issues.append(comp.source.issue(
+                    (*path, "params", "pushes", i, 5), "a robot of world.robots ("
+                    + ", ".join(names) + ")", repr(row[5]), suggestion=closest(row[5], names)))
 
 
 def raw_value(comp: Composition, path: KeyPath) -> Any:
@@ -191,7 +209,9 @@ def _check_agents(comp: Composition, robots: list[Instance], physics: PhysicsSec
     joints = joint_order(own) if own is not None else None
     rate_text = _written(comp, ("run", "physics", "rate"), physics.rate, "Hz")
     limit = Fraction(physics.rate).limit_denominator(10**6)
-    for _name, decl, path in _agent_nodes(comp.agents):
+    nodes = [*_agent_nodes(comp.agents),
+             *_agent_nodes(comp.world_agents, ("world_agents",))]  # stepped with the physics too
+    for _name, decl, path in nodes:
         rate = (Fraction(str(decl.rate_hz)) if decl.rate_hz is not None
                 else 1 / Fraction(str(decl.period_s)))
         if rate > limit:

@@ -5,11 +5,21 @@ gives every robot instance the agent hierarchy of its robot file (the compositio
 ``agents:`` for instances without ``file:``). Robots whose file has no agents hold their stand
 pose (the servos keep the targets set at reset).
 
+World level. The composition's ``world_agents:`` (a referee, a game controller) are built into
+one more runtime, ``world_runtime``, on a :class:`sim.world_backend.WorldBackend` (no joints;
+capabilities ``world`` and ``push`` naming the robot). They belong to the composition that is
+run, not to a robot file: a robot ``file:`` with ``world_agents:`` is a ConfigError. The world
+runtime gets the session's seed, so a seeded referee draws the same ball and pushes as it did
+inside a robot's tree, and it is reset last (after every robot runtime has reset the physics),
+so its ``setup()`` at t = 0 (placing the ball) is not undone.
+
 Several runtimes share one physics clock. ``run(duration)`` always fires the earliest pending
-instant of all runtimes next, so every robot's ``advance_to(t)`` reaches the world exactly at its
-own instants (the world's ``advance_to`` is idempotent) and no robot sees sensor values from a
-later time than its instant. Resetting one runtime resets the shared world; use
-:meth:`Session.reset`, which resets all of them in order.
+instant of all runtimes (the world runtime first on a tie) next, so every robot's
+``advance_to(t)`` reaches the world exactly at its own instants (the world's ``advance_to`` is
+idempotent) and no robot sees sensor values from a later time than its instant. The order on a
+tie does not move the physics: it steps only inside ``advance_to``, so a push the referee applies
+at ``t`` acts from the same physics step whichever runtime fires first. Resetting one runtime
+resets the shared world; use :meth:`Session.reset`, which resets all of them in order.
 
 The per-run statistics that ``jupp sim`` prints (:class:`RobotStats`) come from ground truth,
 sampled every ``sample_s`` of simulated time.
@@ -24,9 +34,11 @@ from pathlib import Path
 import numpy as np
 
 from framework.composition import Composition, load_composition
+from framework.errors import ConfigError
 from framework.runtime import Runtime
 from sim.backend import MujocoBackend
 from sim.loader import Sim, load_sim
+from sim.world_backend import WorldBackend
 
 
 @dataclass
@@ -68,6 +80,7 @@ class Session:
         self.seed = comp.run.seed if seed is None else seed
         self.runtimes: list[Runtime] = []
         self.controlled: list[MujocoBackend] = []
+        self.world_runtime: Runtime | None = None
         if agents:
             cache: dict[Path, Composition] = {}
             for inst, backend in zip(self.sim.built.world.robots or [None], self.sim.backends,
@@ -76,16 +89,31 @@ class Session:
                 if inst is not None and inst.file is not None:
                     p = (Path(comp.path).parent / inst.file).resolve()
                     c = cache.setdefault(p, load_composition(p))
+                    if c.world_agents:
+                        raise ConfigError([c.source.issue(
+                            ("world_agents",), "no world agents in a robot file (they belong "
+                            "to the composition that is run, beside world.robots)",
+                            ", ".join(c.world_agents))])
                 if not c.agents:
                     continue
                 self.runtimes.append(Runtime(c, backend, seed=self.seed, on_error=on_error))
                 self.controlled.append(backend)
+            if comp.world_agents:  # after the robots: their resets reset the physics
+                self.world_runtime = Runtime(
+                    comp, WorldBackend(self.sim.world, self.sim.backends), seed=self.seed,
+                    on_error=on_error, roots="world_agents")
         self.stats = [RobotStats(b.layout.instance) for b in self.sim.backends]
         self._init_stats()
 
     @property
     def world(self):
         return self.sim.world
+
+    @property
+    def all_runtimes(self) -> list[Runtime]:
+        """Every runtime the session steps: the world runtime (if any) first, then the robots'."""
+        wr = self.world_runtime
+        return self.runtimes if wr is None else [wr, *self.runtimes]
 
     def reset(self, seed: int) -> None:
         """Reset the world and every runtime (bit-identical rerun for the same seed)."""
@@ -96,6 +124,8 @@ class Session:
         if not self.runtimes:
             for b in self.sim.backends:
                 b.read()
+        if self.world_runtime is not None:  # last: its setup places the ball in the reset world
+            self.world_runtime.reset(seed)
         self.stats = [RobotStats(b.layout.instance) for b in self.sim.backends]
         self._init_stats()
 
@@ -110,7 +140,7 @@ class Session:
         world = self.sim.world
         end = world.time_s + duration_s
         next_sample = world.time_s + sample_s
-        rts = self.runtimes
+        rts = self.all_runtimes
         while True:
             if rts:
                 best, t_best = None, math.inf

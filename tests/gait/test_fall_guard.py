@@ -17,8 +17,8 @@ def _pushed(tmp_path: Path, fx: float, fy: float, t_s: float) -> Path:
     path = tmp_path / "pushed.yaml"
     path.write_text(
         f"extends: {str(ROOT / 'robots' / 'jupp.yaml')!r}\n"
-        "agents:\n  jupp:\n    children:\n"
-        "      referee: {kind: scenario, rate_hz: 83.333333333333, "
+        "world_agents:\n"
+        "  referee: {kind: scenario, rate_hz: 83.333333333333, "
         f"params: {{pushes: [[{t_s}, {fx}, {fy}, 0.0, 0.15]]}}}}\n")
     return path
 

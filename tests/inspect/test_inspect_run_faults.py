@@ -25,11 +25,9 @@ def _huge_push(tmp_path: Path) -> Path:
     path = tmp_path / "huge_push.yaml"
     path.write_text(
         f"extends: [{JUPP}]\n"
-        "agents:\n"
-        "  jupp:\n"
-        "    children:\n"
-        "      referee: {kind: scenario, rate_hz: 83.333333333333,\n"
-        "                params: {pushes: [[0.2, 1.0e7, 0.0, 1.0e7, 0.05]]}}\n"
+        "world_agents:\n"
+        "  referee: {kind: scenario, rate_hz: 83.333333333333,\n"
+        "            params: {pushes: [[0.2, 1.0e7, 0.0, 1.0e7, 0.05]]}}\n"
     )
     return path
 
