@@ -32,14 +32,31 @@ Params:
 from __future__ import annotations
 
 import math
-from typing import ClassVar
+from typing import Annotated, Any, ClassVar
 
 import numpy as np
-from pydantic import Field
+from pydantic import BeforeValidator, Field
 
 from framework import Agent, AgentParams, Sensor, register_agent_kind
+from framework.errors import describe, invalid
 
-Push = tuple[float, float, float, float, float] | tuple[float, float, float, float, float, str]
+
+def _push_row(v: Any) -> Any:
+    """A push row of 5 items gets robot None (the first robot); other lengths are one clean
+    error instead of one per alternative of a union."""
+    if isinstance(v, list | tuple):
+        if len(v) == 5:
+            return (*v, None)
+        if len(v) == 6:
+            return v
+    raise invalid("a push [t_s, f_x N, f_y N, f_z N, duration_s] with an optional robot name "
+                  "as a sixth item", describe(v))
+
+
+_Push5 = tuple[float, float, float, float, float]
+Push = Annotated[tuple[float, float, float, float, float, str | None],
+                 BeforeValidator(_push_row, json_schema_input_type=_Push5 | tuple[
+                     float, float, float, float, float, str])]
 
 
 class ScenarioParams(AgentParams):
@@ -72,11 +89,12 @@ class Scenario(Agent):
             world.set_ball(xy)
             self.sensors["ball_start"][:] = xy
         self._pushes = []
-        for t, fx, fy, fz, dur, *robot in sorted(p.pushes):
+        # by time (then force: the order of the seeded yaw draws, as it always was)
+        for t, fx, fy, fz, dur, robot in sorted(p.pushes, key=lambda r: (r[:5], r[5] or "")):
             a = rng.uniform(-p.push_random_yaw, p.push_random_yaw) if p.push_random_yaw else 0.0
             c, s = math.cos(a), math.sin(a)
             f = np.array([c * fx - s * fy, s * fx + c * fy, fz])
-            self._pushes.append((t, f, dur, robot[0] if robot else None))
+            self._pushes.append((t, f, dur, robot))
         self._next = 0
 
     def sense(self) -> None:

@@ -169,10 +169,11 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
     wr = getattr(session, "world_runtime", None)
     if wr is not None:
         infos = [e for e in wr.events if e.level == "info"]
-        roots = [n for n, a in wr.agents.items() if a.parent is None]
-        print(f"  world agents: {', '.join(roots)}; {len(infos)} events logged"
-              + (f" (last: {infos[-1].source}: {infos[-1].text} at {infos[-1].t_s:.2f} s)"
-                 if infos else ""), file=out)
+        roots = [f"{n} ({a.kind_name}, {float(1 / a.period_s):.4g} Hz)"
+                 for n, a in wr.agents.items() if a.parent is None]
+        last = (f" (last: {infos[-1].source}: {infos[-1].text} at {infos[-1].t_s:.2f} s)"
+                if infos else "")
+        print(f"  world agents: {', '.join(roots)}; {len(infos)} info events{last}", file=out)
         for e, n in problem_kinds(wr):
             print(f"    {n:>4}x {e.level:<7} [last {e.t_s:.2f} s] {e.source}: {e.text}", file=out)
     if recorder is not None:
