@@ -14,7 +14,7 @@ everything about its run (where the ball lies for this seed, when which robot is
         params: {ball_box: [[-2.0, -1.5], [2.4, 1.5]], pushes: [[3.0, 40.0, 0.0, 0.0, 0.15]]}
 
 It has no behaviors and no actuators; its sensors ``pushes_done`` and ``ball_start`` show what
-it did in the recording (entity ``world/<name>``).
+it did in the recording (entity ``world/agents/<name>``).
 
 Determinism: the random ball position is drawn in ``setup()`` from a generator seeded with the
 run's seed (``runtime.seed``) and the agent's ``seed_offset``, so the same seed gives the same

@@ -377,11 +377,10 @@ def run_checks(comp: Composition) -> None:
 
 
 def check_build(comp: Composition) -> None:
-    """What ``jupp check`` runs after loading: build the hierarchy without a robot (no setup,
-    no run) to surface build-time errors (shapes of stacked sources, per-child actuators, group
-    configs), of the robots' ``agents:`` and of the ``world_agents:`` alike, then the registered
-    composition checks (:func:`run_checks`). Issues of both are
-    reported together. Raises ConfigError."""
+    """What ``jupp check`` runs after loading: build ``agents:`` and ``world_agents:`` without a
+    robot (no setup, no run) to surface build-time errors (shapes of stacked sources, per-child
+    actuators, group configs), then the registered composition checks (:func:`run_checks`).
+    Issues of all are reported together. Raises ConfigError."""
     from types import SimpleNamespace
 
     from framework.backend import KinematicBackend
@@ -391,8 +390,7 @@ def check_build(comp: Composition) -> None:
     stub = SimpleNamespace(backend=KinematicBackend(()), on_error="raise", events=EventLog())
     for roots in AGENT_ROOTS:  # the robots' trees and the world agents, each its own build
         try:  # no robot: capabilities are checked when a run builds against its backend
-            Builder(comp, stub, check_capabilities=False,  # type: ignore[arg-type]
-                    roots=roots).build()
+            Builder(comp, stub, check_capabilities=False, roots=roots).build()  # type: ignore[arg-type]
         except ConfigError as exc:
             issues += exc.issues
     try:
