@@ -57,7 +57,7 @@ def _decls(agents: dict[str, AgentDecl]) -> Iterator[AgentDecl]:
 
 def _uses(comp: Composition) -> set[tuple[str, str]]:
     used: set[tuple[str, str]] = set()
-    for d in _decls(comp.agents):
+    for d in (*_decls(comp.agents), *_decls(comp.world_agents)):
         used.add(("agent kind", d.kind))
         used.update(("behavior", b.type) for b in d.behaviors.values() if b.enabled)
         for s in d.sensors.values():
