@@ -1,30 +1,36 @@
 """The ``arm`` agent kind: arm interface in, shoulder and elbow targets out.
 
 The arm interface mirrors the leg's (section V-A) for a two-segment arm of equal upper arm and
-forearm: ``arm_angle`` (roll > 0 outward, pitch > 0 forward) is the angle of the line shoulder ->
-wrist, ``arm_extension`` gamma in [-1, 0] bends the elbow so that the wrist comes to
+forearm, one named vector :data:`ARM_COMMAND` (the arm agent's ``arm_command`` actuator and the
+trunk's per-arm rows): ``arm_roll_rad`` (> 0 outward, the same on both arms: +roll about x on the
+left arm, -roll on the right) and ``arm_pitch_rad`` (> 0 forward, -pitch about y in REP-103 on
+both) are the angle of the line shoulder -> wrist, ``arm_extension`` gamma in [-1, 0] bends the
+elbow so that the wrist comes to
 eta = 1 + (1 - eta_min) gamma of the arm's length, keeping the line's direction: the elbow
 flexes by 2 acos(eta) and the shoulder pitch gives back half of it (as the hip does for the knee).
 Below -1, gamma is accepted down to the elbow's limit (``elbow_max_rad``; get-up motions).
 ``elbow_flex_sign`` says which sign of the elbow joint flexes the forearm forward in the robot
-file. Joint order: ``ARM_JOINTS``.
+file. Joint order: ``ARM_JOINTS``. Like the leg, the arm has no ``side``: which arm is the left
+one is the trunk layer's data (the gait's ``arms`` param).
 """
 
 from __future__ import annotations
 
 import math
-from typing import ClassVar, Literal
+from typing import ClassVar
 
 import numpy as np
 
 from agents.limb import JOINT_TARGET, match_children
-from framework import Actuator, Agent, AgentParams, register_agent_kind
+from framework import Actuator, Agent, AgentParams, Fields, register_agent_kind
 
 ARM_JOINTS: tuple[str, ...] = ("shoulder_pitch", "shoulder_roll", "elbow")
+#: One arm's command (signs in the module docstring).
+ARM_COMMAND = Fields(arm_roll_rad="rad", arm_pitch_rad="rad", arm_extension="1")
+_ROLL, _PITCH, _EXT = ARM_COMMAND.arm_roll_rad, ARM_COMMAND.arm_pitch_rad, ARM_COMMAND.arm_extension
 
 
 class ArmParams(AgentParams):
-    side: Literal["left", "right"]
     eta_min: float = 0.5              # chosen: gamma = -1 bends the elbow by 120 deg
     elbow_flex_sign: float = 1.0
     elbow_max_rad: float = 2.6        # the elbow's limit bounds arm_extension below -1
@@ -35,17 +41,16 @@ def arm_gamma_limit(eta_min: float, elbow_max_rad: float) -> float:
     return (math.cos(0.5 * min(abs(elbow_max_rad), math.pi)) - 1.0) / (1.0 - eta_min)
 
 
-def arm_interface_to_joints(arm_angle: np.ndarray, arm_extension: float, eta_min: float,
-                            elbow_flex_sign: float, out: np.ndarray,
-                            gamma_min: float = -1.0) -> np.ndarray:
-    """(roll, pitch), gamma -> (shoulder_pitch, shoulder_roll, elbow), rad.
+def arm_interface_to_joints(command: np.ndarray, eta_min: float, elbow_flex_sign: float,
+                            out: np.ndarray, gamma_min: float = -1.0) -> np.ndarray:
+    """An :data:`ARM_COMMAND` vector -> (shoulder_pitch, shoulder_roll, elbow), rad.
 
     gamma is clipped to [gamma_min, 0]: never longer than straight, never beyond the elbow.
     """
-    g = min(max(float(arm_extension), gamma_min), 0.0)
+    g = min(max(float(command[_EXT]), gamma_min), 0.0)
     half = math.acos(max(-1.0, 1.0 + (1.0 - eta_min) * g))
-    out[0] = arm_angle[1] - half
-    out[1] = arm_angle[0]
+    out[0] = command[_PITCH] - half
+    out[1] = command[_ROLL]
     out[2] = elbow_flex_sign * 2.0 * half
     return out
 
@@ -56,21 +61,18 @@ class Arm(Agent):
 
     Params = ArmParams
     actuators_spec: ClassVar[dict] = {
-        "arm_angle": Actuator(shape=(2,), unit="rad", doc="arm roll (out), pitch (fwd)"),
-        "arm_extension": Actuator(unit="1", doc="gamma: 0 straight, -1 = eta_min of the length"),
+        "arm_command": ARM_COMMAND.actuator(doc="arm interface: roll (out), pitch (fwd), gamma"),
         JOINT_TARGET: Actuator(per_child=True, unit="rad", doc="joint targets"),
     }
 
     def setup(self) -> None:
         """Once before t = 0: map children to ARM_JOINTS."""
-        self.side_index = 0 if self.params.side == "left" else 1
         self._rows = match_children(self, ARM_JOINTS)
         self._gamma_min = arm_gamma_limit(self.params.eta_min, self.params.elbow_max_rad)
         self._q = np.zeros(3)
 
     def actuate(self) -> None:
         """Act phase, after arbitration: arm interface -> the children's joint targets."""
-        a = self.actuators
-        arm_interface_to_joints(a["arm_angle"], a["arm_extension"], self.params.eta_min,
+        arm_interface_to_joints(self.actuators["arm_command"], self.params.eta_min,
                                 self.params.elbow_flex_sign, self._q, self._gamma_min)
-        a[JOINT_TARGET][self._rows] = self._q
+        self.actuators[JOINT_TARGET][self._rows] = self._q

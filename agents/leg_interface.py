@@ -1,17 +1,30 @@
 """The leg interface of Behnke (ICRA 2006), section V-A: eqs (1)-(2), exactly, and their inverse.
 
-The leg interface is the body-part layer's abstract actuator space for a leg:
+The leg interface is the body-part layer's abstract actuator space for a leg, one named vector
+:data:`LEG_COMMAND` (the leg agent's ``leg_command`` actuator and the trunk's per-leg rows):
 
-* ``leg_angle`` = (roll, pitch, yaw) rad: the angle between the pelvis plate and the line from
-  the hip to the ankle. Roll > 0 moves the leg outward (away from the body's midline), pitch > 0
-  moves it in front of the trunk, yaw > 0 twists the leg so that the foot points outward.
-* ``foot_angle`` = (roll, pitch) rad: the foot plate against the pelvis plate, (0, 0) = parallel.
+* ``leg_roll_rad``, ``leg_pitch_rad``, ``leg_yaw_rad``: the angle between the pelvis plate and
+  the line from the hip to the ankle. Roll > 0 moves the leg outward (away from the body's
+  midline), pitch > 0 moves it in front of the trunk, yaw > 0 twists the leg so that the foot
+  points outward.
+* ``foot_roll_rad``, ``foot_pitch_rad``: the foot plate against the pelvis plate, 0 = parallel.
   Its roll and pitch use the same sense as the leg's (the ankle joints are parallel to the hip
   joints when the leg is straight): foot pitch > 0 lifts the toe, foot roll > 0 lifts the outer
   edge.
 * ``leg_extension`` gamma in [-1, 0]: 0 = fully extended, -1 = shortened to ``eta_min`` of the
   length (eta = 1 + (1 - eta_min) * gamma). Values below -1 are accepted down to the knee limit
   (getting up needs deep knee bends); the gait itself stays in [-1, 0].
+
+Signs against REP-103 (x forward, y left, z up, counter-clockwise positive). The interface is
+the paper's and mirror-symmetric: one number means the same motion on either leg, which is what
+eqs (5)-(28) and the keyframe mirror rely on, so it cannot be REP-103 on both legs at once. In
+REP-103 rotations of the trunk frame:
+
+* left leg: ``leg_roll_rad`` and ``foot_roll_rad`` are +roll about x (outward = to the left),
+  ``leg_yaw_rad`` is +yaw about z (toe to the left); ``leg_pitch_rad`` and ``foot_pitch_rad`` are
+  -pitch about y (a positive REP-103 pitch swings the foot backward and the toe down).
+* right leg: roll and yaw are the negated REP-103 angles (outward = to the right, toe to the
+  right), pitch as on the left (-pitch about y).
 
 The joint angles use the paper's joint conventions, which robots/jupp.yaml adopts joint by joint
 (mirrored per leg, so that a positive roll is outward on both sides):
@@ -35,6 +48,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from framework import Fields
+
+#: One leg's command, in the order eqs (1)-(2) take it (:func:`leg_to_joints`).
+LEG_COMMAND = Fields(leg_roll_rad="rad", leg_pitch_rad="rad", leg_yaw_rad="rad",
+                     foot_roll_rad="rad", foot_pitch_rad="rad", leg_extension="1")
 
 #: Column order of joint-angle arrays returned by :func:`leg_interface_to_joints`.
 LEG_JOINTS: tuple[str, ...] = (

@@ -3,7 +3,7 @@
 Its layer holds the robot-level behaviors (soccer skills, behaviors/) and their abstract
 sensors; its actuators configure the body-part layer below:
 
-* ``walk`` (3,) = (forward m/s, left m/s, counter-clockwise rad/s): the paper's
+* ``walk`` (3,) = :data:`WALK` fields (``forward`` m/s, ``left`` m/s, ``ccw`` rad/s): the paper's
   walking-direction actuator v_Robot (section V-C) in the robot's REP-103 frame, like every
   other interface. The paper's v_Robot has v_x to the right and v_theta clockwise; the gait
   engine converts once, at its boundary (behaviors/gait_engine.py ``rep103_to_paper``), so skills
@@ -24,7 +24,12 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from framework import Actuator, Agent, AgentParams, register_agent_kind
+from framework import Actuator, Agent, AgentParams, Fields, register_agent_kind
+
+#: The walking command and the velocity the gait reports (the robot's ``walk`` actuator, the
+#: trunk's ``gait_velocity``), REP-103 in the robot's frame: ``v[WALK.forward]`` m/s along x,
+#: ``v[WALK.left]`` m/s along y, ``v[WALK.ccw]`` rad/s about z, counter-clockwise seen from above.
+WALK = Fields(forward="m/s", left="m/s", ccw="rad/s")
 
 
 class RobotParams(AgentParams):
@@ -37,7 +42,6 @@ class Robot(Agent):
 
     Params = RobotParams
     actuators_spec: ClassVar[dict] = {
-        "walk": Actuator(shape=(3,), unit="m/s|m/s|rad/s",
-                         doc="walking direction (forward, left, ccw)"),
+        "walk": WALK.actuator(frame="robot", doc="walking direction (forward, left, ccw)"),
         "gait_enable": Actuator(dtype="bool", initial=False, doc="True: step; False: stand"),
     }

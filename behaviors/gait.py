@@ -4,14 +4,17 @@ How the paper's central clock fits an architecture where siblings never read eac
 (agents/trunk.py explains the hierarchy robot -> trunk -> legs, arms):
 
 * ``gait`` (trunk layer) owns one :class:`behaviors.gait_engine.GaitEngine`. Every trunk tick it
-  reads the robot's ``walk`` actuator (held value), ramps and limits it, evaluates the clock and
-  eqs (5)-(28) for both legs and both arms once, and writes the trunk's ``leg_targets``,
-  ``arm_targets``, ``trunk_pitch``, ``phi_trunk`` and ``gait_velocity``. ``walk`` and
-  ``gait_velocity`` are REP-103 (forward m/s, left m/s, ccw rad/s); the engine converts to and
-  from the paper's signs at its boundary. All gait constants are this behavior's params, under
-  the paper's names (robots/jupp.yaml).
-* ``leg_gait`` / ``arm_gait`` (limb layers) copy their row of the trunk's targets into the
-  limb's own interface actuators. They are what a limb-level motion (a kick in the leg layer)
+  reads the robot's ``walk`` actuator (held value, :data:`agents.robot.WALK` fields), ramps and
+  limits it, evaluates the clock and eqs (5)-(28) for both legs and both arms once, and writes
+  each leg's row of the trunk's per-child ``leg_command`` and each arm's row of ``arm_command``
+  (the rows of the children its ``legs`` / ``arms`` params name, behaviors/limbs.py), and
+  ``trunk_pitch``, ``phi_trunk`` and ``gait_velocity``. ``walk`` and ``gait_velocity`` are
+  REP-103 (forward m/s, left m/s, ccw rad/s); the engine converts to and from the paper's signs
+  at its boundary. All gait constants are this behavior's params, under the paper's names
+  (robots/jupp.yaml).
+* ``leg_gait`` / ``arm_gait`` (limb layers) copy their row of the trunk's ``leg_command`` /
+  ``arm_command`` into the limb's own actuator of the same name and fields. Their declared read
+  is what gives the limb its row. They are what a limb-level motion (a kick in the leg layer)
   inhibits; on release they blend from wherever the motion left the limb back into the running
   gait over ``fade_s``.
 
@@ -30,9 +33,13 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field, create_model
 
+from agents.arm import ARM_COMMAND
+from agents.leg_interface import LEG_COMMAND
+from agents.robot import WALK
 from behaviors.gait_engine import GaitEngine, RampLimits
 from behaviors.gait_equations import PRINTED_VARIANTS, GaitConstants
-from framework import Behavior, BehaviorParams, register_behavior
+from behaviors.limbs import ArmNames, LegNames, WritesLimbs, side_rows
+from framework import Behavior, BehaviorParams, Fields, Read, register_behavior
 
 _PI = math.pi
 #: Ranges of the gait params (pydantic ``Field`` constraints, so ``jupp check`` reports a value
@@ -80,6 +87,12 @@ def _params_model() -> type[BehaviorParams]:
     # l of eq (3): by default the robot file's robot.leg_length (see resolve_leg_length)
     spec["leg_length_m"] = (float | None, _field("leg_length_m", None))
     spec.update({f.name: (float, _field(f.name, f.default)) for f in fields(RampLimits)})
+    spec["legs"] = (LegNames, Field(default_factory=LegNames,
+                                    description="the trunk's children that are the left and "
+                                    "right leg (rows of leg_command)"))
+    spec["arms"] = (ArmNames, Field(default_factory=ArmNames,
+                                    description="the trunk's children that are the left and "
+                                    "right arm (rows of arm_command)"))
     model = create_model("GaitParams", __base__=BehaviorParams, **spec)  # type: ignore[call-overload]
     model.__doc__ = ("Gait constants (behaviors/gait_equations.GaitConstants, paper names) and "
                      "ramp limits (behaviors/gait_engine.RampLimits).")
@@ -112,45 +125,56 @@ def split_params(p: BehaviorParams, composition: object | None = None
 
 
 @register_behavior("gait")
-class Gait(Behavior):
+class Gait(WritesLimbs, Behavior):
     """The omnidirectional gait engine of the trunk layer.
 
     Activation: 1 while the robot's ``gait_enable`` actuator is True, else 0 (a ``stand`` or a
-    motion behavior in the same layer inhibits it in addition). Writes the trunk's limb targets.
+    motion behavior in the same layer inhibits it in addition). Writes the trunk's limb rows.
     """
 
     Params = GaitParams
     writes: ClassVar[tuple[str, ...]] = (
-        "leg_targets", "arm_targets", "trunk_pitch", "phi_trunk", "gait_velocity",
+        "leg_command", "arm_command", "trunk_pitch", "phi_trunk", "gait_velocity",
     )
+    config_reads: ClassVar[dict] = {
+        "walk": WALK.read(doc="walking command (REP-103)"),
+        "gait_enable": Read(dtype="bool", doc="True: step; False: the gait is off"),
+    }
+    limb_params: ClassVar[dict[str, str]] = {"legs": "leg_command", "arms": "arm_command"}
 
     def setup(self) -> None:
-        """Once before t = 0: build the engine from the params."""
+        """Once before t = 0: build the engine from the params, find the limbs' rows."""
         c, ramp = split_params(self.params, self.agent.runtime.composition)
         self.engine = GaitEngine(c, ramp)
-        self._walk_key = "walk" if "walk" in self.config else None
+        self._leg_rows = side_rows(self, "legs")
+        self._arm_rows = side_rows(self, "arms")
+        # whole-actuator buffers: rows of children the params do not name stay at 0
+        self._legs = np.zeros_like(self.actuators["leg_command"])
+        self._arms = np.zeros_like(self.actuators["arm_command"])
 
     def activation(self) -> float:
         """Every trunk tick: 1 while the robot layer asks to step (``gait_enable``)."""
-        return 1.0 if self.config.get("gait_enable", True) else 0.0
+        return 1.0 if self.config["gait_enable"] else 0.0
 
     def on_activate(self) -> None:
         """The tick the gait takes over: restart with a = 0 from the current targets."""
         a = self.actuators
-        self.engine.start(a["leg_targets"], a["arm_targets"], a["trunk_pitch"])
+        self.engine.start(a["leg_command"][self._leg_rows], a["arm_command"][self._arm_rows],
+                          a["trunk_pitch"])
         self.log("info", "gait starts (fade-in from the current pose)")
 
     def execute(self) -> None:
-        """Every trunk tick while active: clock, ramp, eqs (5)-(28) -> limb targets."""
+        """Every trunk tick while active: clock, ramp, eqs (5)-(28) -> limb rows."""
         e = self.engine
-        v = self.config[self._walk_key] if self._walk_key else _ZERO3
         try:
-            e.step(self.t, self.dt, v)
+            e.step(self.t, self.dt, self.config["walk"])
         except ValueError as exc:  # a NaN command: keep stepping in place, say so
             self.log("error", f"{exc}; walking command ignored this tick")
             e.step(self.t, self.dt, _ZERO3)
-        self.write("leg_targets", e.legs)
-        self.write("arm_targets", e.arms)
+        self._legs[self._leg_rows] = e.legs
+        self._arms[self._arm_rows] = e.arms
+        self.write("leg_command", self._legs)
+        self.write("arm_command", self._arms)
         self.write("trunk_pitch", e.trunk_pitch)
         self.write("phi_trunk", e.phi_trunk)
         self.write("gait_velocity", e.velocity)
@@ -170,30 +194,27 @@ class _FollowParams(BehaviorParams):
 
 
 class _Follow(Behavior):
-    """Copy this limb's row of a trunk actuator into the limb's interface actuators."""
+    """Copy this limb's row of the trunk's per-child ``command`` into the limb's ``command``."""
 
     Params = _FollowParams
-    source: ClassVar[str] = ""
-    slices: ClassVar[tuple[tuple[str, slice], ...]] = ()
+    command: ClassVar[str] = ""
+    fields: ClassVar[Fields]
 
     def setup(self) -> None:
-        """Once before t = 0: which row of the trunk's targets is this limb's."""
-        self.row = self.agent.side_index if hasattr(self.agent, "side_index") else (
-            0 if self.agent.params.side == "left" else 1)
-        n = sum(s.stop - s.start for _, s in self.slices)
+        """Once before t = 0: buffers of the command's size."""
+        n = len(self.fields)
         self._start = np.zeros(n)
         self._out = np.zeros(n)
         self._t = 0.0
 
     def on_activate(self) -> None:
         """The tick the limb follows the gait again: remember where it is."""
-        for name, s in self.slices:
-            self._start[s] = self.actuators[name]
+        self._start[:] = self.actuators[self.command]
         self._t = 0.0
 
     def execute(self) -> None:
         """Every limb tick while active: fade from the start pose into the trunk's row."""
-        target = self.config[self.source][self.row]
+        target = self.config[self.command]
         self._t += self.dt
         fade_s = self.params.fade_s
         if self._t >= fade_s:
@@ -202,27 +223,25 @@ class _Follow(Behavior):
             f = 0.5 - 0.5 * np.cos(np.pi * self._t / fade_s)
             np.multiply(target, f, out=self._out)
             self._out += (1.0 - f) * self._start
-        for name, s in self.slices:
-            if s.stop - s.start == 1:
-                self.write(name, float(self._out[s.start]))
-            else:
-                self.write(name, self._out[s])
+        self.write(self.command, self._out)
 
 
 @register_behavior("leg_gait")
 class LegGait(_Follow):
-    """Leg layer: apply the trunk gait's targets for this leg (inhibit it to kick)."""
+    """Leg layer: apply the trunk's ``leg_command`` row of this leg (inhibit it to kick)."""
 
-    writes: ClassVar[tuple[str, ...]] = ("leg_angle", "foot_angle", "leg_extension")
-    source = "leg_targets"
-    slices = (("leg_angle", slice(0, 3)), ("foot_angle", slice(3, 5)),
-              ("leg_extension", slice(5, 6)))
+    command = "leg_command"
+    fields = LEG_COMMAND
+    writes: ClassVar[tuple[str, ...]] = ("leg_command",)
+    # this declared read is what gives the leg its row of the trunk's leg_command
+    config_reads: ClassVar[dict] = {"leg_command": LEG_COMMAND.read(doc="this leg's row")}
 
 
 @register_behavior("arm_gait")
 class ArmGait(_Follow):
-    """Arm layer: apply the trunk gait's targets for this arm (synchronous with the other leg)."""
+    """Arm layer: apply the trunk's ``arm_command`` row of this arm."""
 
-    writes: ClassVar[tuple[str, ...]] = ("arm_angle", "arm_extension")
-    source = "arm_targets"
-    slices = (("arm_angle", slice(0, 2)), ("arm_extension", slice(2, 3)))
+    command = "arm_command"
+    fields = ARM_COMMAND
+    writes: ClassVar[tuple[str, ...]] = ("arm_command",)
+    config_reads: ClassVar[dict] = {"arm_command": ARM_COMMAND.read(doc="this arm's row")}

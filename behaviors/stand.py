@@ -7,9 +7,13 @@ the gait fade in from this pose (behaviors/gait_engine.py). On activation it ble
 targets the trunk held (mid-step, say) to the standing pose over ``fade_s`` with a raised
 cosine, so stopping never jumps either.
 
-The pose is given in the limb interfaces (not in joint space): per leg (leg roll, pitch, yaw,
-foot roll, pitch, gamma), mirrored for the right leg by the interface's per-leg conventions;
-per arm (roll, pitch, extension); the trunk joint pitch.
+The pose is given in the limb interfaces (not in joint space): ``leg`` in
+:data:`agents.leg_interface.LEG_COMMAND` order (leg roll, pitch, yaw, foot roll, pitch, gamma),
+``arm`` in :data:`agents.arm.ARM_COMMAND` order (roll, pitch, extension), and the trunk joint
+pitch. The interfaces are mirror-symmetric, so one pose serves every leg (every arm): the
+behavior writes it into every row of the trunk's per-child ``leg_command`` (``arm_command``)
+and needs no names. It does not write ``gait_velocity``: the trunk's actuator reads 0 on any tick
+the gait does not write it (agents/trunk.py).
 """
 
 from __future__ import annotations
@@ -20,7 +24,7 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
-from framework import Behavior, BehaviorParams, register_behavior
+from framework import Behavior, BehaviorParams, Read, register_behavior
 
 
 class StandParams(BehaviorParams):
@@ -38,32 +42,36 @@ class Stand(Behavior):
     """Hold the standing pose (trunk layer); inhibits the gait while active."""
 
     Params = StandParams
-    writes: ClassVar[tuple[str, ...]] = ("leg_targets", "arm_targets", "trunk_pitch",
-                                         "gait_velocity")
+    writes: ClassVar[tuple[str, ...]] = ("leg_command", "arm_command", "trunk_pitch")
+    config_reads: ClassVar[dict] = {
+        "gait_enable": Read(dtype="bool", doc="False: stand"),
+    }
 
     def setup(self) -> None:
-        """Once before t = 0: the pose as arrays."""
-        p = self.params
-        self._legs = np.array([p.leg, p.leg], dtype=float)
-        self._arms = np.array([p.arm, p.arm], dtype=float)
-        self._from_legs = np.zeros((2, 6))
-        self._from_arms = np.zeros((2, 3))
+        """Once before t = 0: the pose as arrays, one row per limb row of the trunk."""
+        p, a = self.params, self.actuators
+        self._legs = np.empty_like(a["leg_command"])
+        self._legs[...] = p.leg
+        self._arms = np.empty_like(a["arm_command"])
+        self._arms[...] = p.arm
+        self._from_legs = np.zeros_like(self._legs)
+        self._from_arms = np.zeros_like(self._arms)
         self._from_trunk = 0.0
-        self._out_legs = np.zeros((2, 6))
-        self._out_arms = np.zeros((2, 3))
+        self._out_legs = np.zeros_like(self._legs)
+        self._out_arms = np.zeros_like(self._arms)
         self._t = 0.0
 
     def activation(self) -> float:
         """Every tick: 1 while the robot layer does not ask to step (or ``always``)."""
         if self.params.always:
             return 1.0
-        return 0.0 if self.config.get("gait_enable", True) else 1.0
+        return 0.0 if self.config["gait_enable"] else 1.0
 
     def on_activate(self) -> None:
         """The tick standing starts: remember the current targets to blend from."""
         a = self.actuators
-        self._from_legs[...] = a["leg_targets"]
-        self._from_arms[...] = a["arm_targets"]
+        self._from_legs[...] = a["leg_command"]
+        self._from_arms[...] = a["arm_command"]
         self._from_trunk = float(a["trunk_pitch"])
         self._t = 0.0
 
@@ -76,10 +84,6 @@ class Stand(Behavior):
         self._out_legs += (1.0 - f) * self._from_legs
         np.multiply(self._arms, f, out=self._out_arms)
         self._out_arms += (1.0 - f) * self._from_arms
-        self.write("leg_targets", self._out_legs)
-        self.write("arm_targets", self._out_arms)
+        self.write("leg_command", self._out_legs)
+        self.write("arm_command", self._out_arms)
         self.write("trunk_pitch", f * self.params.trunk_pitch + (1.0 - f) * self._from_trunk)
-        self.write("gait_velocity", _ZERO3)
-
-
-_ZERO3 = np.zeros(3)

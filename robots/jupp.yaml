@@ -314,6 +314,10 @@ agents:
               # departures from the printed equations to undo, by name (docs/paper-notes.md;
               # `jupp bench walk --evidence`): none, the robot walks with the corrected forms
               printed: []
+              # which children are the left and right limbs (the equations compute them in
+              # that order; the limbs carry no side): rows of leg_command / arm_command
+              legs: {left: left_leg, right: right_leg}
+              arms: {left: left_arm, right: right_arm}
           # holds the pose while the robot layer's gait_enable is False: the default (the robot
           # stands until a skill walks) and while fallen
           stand: {type: stand, inhibits: [gait]}
@@ -326,7 +330,7 @@ agents:
             behaviors: {gait: {type: leg_gait}}   # follows the trunk's gait; motions inhibit it
             # knee range -150 deg (robot.joints); the whole-body motion's params repeat it
             # (behaviors/soccer_layer.yaml)
-            params: {side: left, knee_min_rad: -2.6}
+            params: {knee_min_rad: -2.6}
             children:
               left_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: left_thigh_yaw}}
               left_hip_roll:    {kind: joint, rate_hz: 180, params: {joint: left_hip_roll}}
@@ -338,7 +342,7 @@ agents:
             kind: leg
             period_s: 0.012
             behaviors: {gait: {type: leg_gait}}   # follows the trunk's gait; motions inhibit it
-            params: {side: right, knee_min_rad: -2.6}
+            params: {knee_min_rad: -2.6}
             children:
               right_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: right_thigh_yaw}}
               right_hip_roll:    {kind: joint, rate_hz: 180, params: {joint: right_hip_roll}}
@@ -350,7 +354,6 @@ agents:
             kind: arm
             period_s: 0.012
             behaviors: {gait: {type: arm_gait}}
-            params: {side: left}
             children:
               left_shoulder_pitch: {kind: joint, rate_hz: 180, params: {joint: left_shoulder_pitch}}
               left_shoulder_roll:  {kind: joint, rate_hz: 180, params: {joint: left_shoulder_roll}}
@@ -359,7 +362,6 @@ agents:
             kind: arm
             period_s: 0.012
             behaviors: {gait: {type: arm_gait}}
-            params: {side: right}
             children:
               right_shoulder_pitch: {kind: joint, rate_hz: 180, params: {joint: right_shoulder_pitch}}
               right_shoulder_roll:  {kind: joint, rate_hz: 180, params: {joint: right_shoulder_roll}}

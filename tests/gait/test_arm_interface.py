@@ -11,7 +11,8 @@ from agents.arm import arm_gamma_limit, arm_interface_to_joints
 
 
 def q_of(angle, gamma, gamma_min=-1.0):
-    return arm_interface_to_joints(np.array(angle, float), gamma, 0.5, 1.0, np.zeros(3), gamma_min)
+    return arm_interface_to_joints(np.array([*angle, gamma], float), 0.5, 1.0, np.zeros(3),
+                                   gamma_min)
 
 
 def test_straight_arm_passes_the_angles_through():

@@ -57,7 +57,7 @@ def test_interface_round_trip_reproduces_the_joint_angles(mid):
             a = np.zeros(3)
             arm_joints_to_interface(q[_A[i]], 0.5, 1.0, a)
             qa = np.zeros(3)
-            arm_interface_to_joints(a[:2], a[2], 0.5, 1.0, qa)
+            arm_interface_to_joints(a, 0.5, 1.0, qa)
             assert qa == pytest.approx(q[_A[i]], abs=1e-9)
         assert -0.6 < q[_T] < 1.6  # trunk joint range -30..90 deg
 
