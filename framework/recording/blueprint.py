@@ -19,7 +19,7 @@ inhibition change anything). When an agent's parent is in the same layer (Jupp's
 under the trunk), the parent's sensors head the column: the state the body part is configured
 from. So each leg's column shows the gait phase (the trunk's central clock ``phi_trunk``, and the
 leg's own phase if the leg kind exposes one as a sensor) beside that leg's interface values
-``leg_angle``, ``foot_angle``, ``leg_extension``: grouped per leg, without robot-specific code.
+(``leg_command``): grouped per leg, without robot-specific code.
 
 Layers with many agents (19 joints) get a grid of one compact plot per agent (sensors and
 actuators together) instead of columns, so the tab stays legible.

@@ -62,7 +62,7 @@ def test_walking_robot_pushed_over_stops_stepping(tmp_path):
     assert not robot.actuators["gait_enable"]
     assert _activations(s, "trunk") == {"stand": 1.0, "gait": 0.0}
     # the legs hold the stand pose instead of swinging on the floor
-    assert abs(s.runtimes[0].views["trunk"].actuators["leg_targets"]).max() < 1e-9
+    assert abs(s.runtimes[0].views["trunk"].actuators["leg_command"]).max() < 1e-9
 
 
 def test_unperturbed_default_composition_never_reports_a_fall():

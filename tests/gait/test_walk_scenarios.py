@@ -47,7 +47,7 @@ def test_gait_is_a_behavior_that_stand_inhibits_and_releases(rig):
         trunk = rt.views["trunk"]
         act = {b.name: b.activation for b in trunk.behaviors}
         seen.setdefault(round(t, 3), (act["gait"], act["stand"],
-                                      np.array(trunk.actuators["leg_targets"])))
+                                      np.array(trunk.actuators["leg_command"])))
 
     m = rig.run((0.0, 0.2, 0.0), 10.0, seed=3, control=control)
     assert not m.fell

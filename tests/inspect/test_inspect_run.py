@@ -67,8 +67,11 @@ def test_jupp_entities_and_layers(jupp_recording):
     assert "agents/jupp/trunk/activation" in rec
     assert "world/bodies/jupp.pelvis" in rec and "world/bodies/jupp.pelvis/jupp.pelvis" in rec
     names = rec["agents/jupp/trunk/left_leg/actuators"]["SeriesLines:names"][1][0]
-    assert names == ["leg_angle[0]", "leg_angle[1]", "leg_angle[2]", "foot_angle[0]",
-                     "foot_angle[1]", "leg_extension"]
+    assert names == ["leg_command/leg_roll_rad [rad]", "leg_command/leg_pitch_rad [rad]",
+                     "leg_command/leg_yaw_rad [rad]", "leg_command/foot_roll_rad [rad]",
+                     "leg_command/foot_pitch_rad [rad]", "leg_command/leg_extension [1]"]
+    names = rec["agents/jupp/trunk/sensors"]["SeriesLines:names"][1][0]
+    assert "gait_velocity/forward [m/s]" in names and "gait_velocity/ccw [rad/s]" in names
     per_child = rec["agents/jupp/trunk/left_leg/actuators_per_child"]["SeriesLines:names"][1][0]
     assert "joint_target[left_knee]" in per_child
     tabs = blueprint_strings(path, "ContainerBlueprint:display_name")
@@ -226,7 +229,7 @@ def test_blueprint_groups_each_legs_series(jupp_recording):
     for leg in ("left_leg", "right_leg"):
         origins = containers[leg]
         base = f"agents/jupp/trunk/{leg}"
-        # the leg interface values (leg_angle, foot_angle, leg_extension) and the leg's
+        # the leg interface values (leg_command) and the leg's
         # behaviors in one column, apart from the joint targets it sends down
         assert f"{base}/actuators" in origins and f"{base}/activation" in origins
         assert f"{base}/actuators_per_child" in origins
