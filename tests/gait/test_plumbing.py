@@ -192,3 +192,35 @@ def test_printed_swing_jumps_and_printed_load_is_full_depth():
                                             ge.LEG_SIGN)
     assert np.abs(np.diff(leg[:, 0, 1])).max() > 0.4  # 2 * a_p jump in the leg pitch
     assert gamma[:, 0].min() < -0.99                  # second shortening of the full gamma = -1
+
+
+def test_gait_velocity_reads_zero_while_a_motion_inhibits_the_gait():
+    # nobody writes zeros: the trunk's gait_velocity is `hold: false`, so a tick the gait does
+    # not write it returns it to 0 (odometry must not integrate the last step during a kick)
+    text = (f"extends: {json.dumps(str(ROBOT))}\n"
+            "agents:\n  jupp:\n    actuators: {motion: {dtype: int}}\n    children:\n"
+            "      trunk:\n        behaviors:\n"
+            "          motion: {type: motion, inhibits: [gait, stand]}\n")
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as fh:
+        fh.write(text)
+    try:
+        comp = load_composition(fh.name)
+    finally:
+        Path(fh.name).unlink()
+    rt = Runtime(comp, KinematicBackend(HUMANOID_JOINTS), on_error="raise")
+    robot, trunk = rt.agents["jupp"], rt.agents["trunk"]
+    robot.actuators["gait_enable"] = True
+    robot.actuators["walk"][:] = (0.05, 0.0, 0.0)
+    rt.run(3.0)
+    assert trunk.sensors["gait_velocity"][WALK.forward] > 0.0
+    robot.actuators["motion"] = 1  # kick left
+    rt.run(0.6)  # into the kick's second keyframe
+    motion = next(b for b in trunk.layer.behaviors if b.name == "motion")
+    assert motion.running and not next(b for b in trunk.layer.behaviors
+                                       if b.name == "gait").running
+    np.testing.assert_array_equal(trunk.actuators["gait_velocity"], 0.0)
+    np.testing.assert_array_equal(trunk.sensors["gait_velocity"], 0.0)
+    # the motion writes the rows its legs param names: the left leg kicks, the right one stands
+    left = trunk.actuators["leg_command"][trunk.slot_index("leg_command", "left_leg")]
+    right = trunk.actuators["leg_command"][trunk.slot_index("leg_command", "right_leg")]
+    assert not np.array_equal(left, right)
