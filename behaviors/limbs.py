@@ -21,7 +21,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from framework import register_check, registry
-from framework.errors import ConfigError, Issue, KeyPath
+from framework.errors import ConfigError, Issue, KeyPath, closest
 
 SIDES = ("left", "right")
 
@@ -72,8 +72,6 @@ def _readers_of(decl: Any, actuator: str) -> list[str]:
 
 
 def _issue(comp: Any, path: KeyPath, actuator: str, name: str, readers: list[str]) -> Issue:
-    from framework.errors import closest
-
     return comp.source.issue(
         path, f"a child agent that reads {actuator!r} ({', '.join(readers) or 'none'})",
         repr(name), suggestion=closest(name, readers))
