@@ -76,8 +76,8 @@ def test_attitude_after_a_fall_agrees_with_the_lying_trunk(tmp_path):
     path = tmp_path / "pushed.yaml"
     path.write_text(
         f"extends: {str(ROOT / 'robots' / 'jupp.yaml')!r}\n"
-        "agents:\n  jupp:\n    children:\n"
-        "      referee: {kind: scenario, rate_hz: 83.333333333333, "
+        "world_agents:\n"
+        "  referee: {kind: scenario, rate_hz: 83.333333333333, "
         "params: {pushes: [[1.0, 40.0, 0.0, 0.0, 0.15]]}}\n")
     s = Session(path, seed=0, on_error="raise")
     s.run(1.25)
