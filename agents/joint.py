@@ -166,11 +166,10 @@ class Joints(AgentGroup):
         for rows in by_parent.values():
             parent = self.members[rows[0]].parent
             self._parent_period[rows] = float(parent.period_s)
-            relax = parent.actuators.get(RELAX) if hasattr(parent, "actuators") else None
-            if relax is not None:
-                child_rows = np.array([parent.slot_index(RELAX, self.members[i].name)
-                                       for i in rows])
-                self._parents.append((relax, np.array(rows), child_rows))
+            relax_rows = parent.slots(RELAX)  # empty: this parent relaxes no joint
+            if relax_rows:
+                child_rows = np.array([relax_rows[self.members[i].name] for i in rows])
+                self._parents.append((parent.actuators[RELAX], np.array(rows), child_rows))
         self._periods = np.unique(self._parent_period)
         self._seg_index = np.full(n, -1, np.int64)  # parent tick index of the current segment
         self._seg_t = np.zeros(n)

@@ -107,7 +107,7 @@ def resolve_leg_length(p: BehaviorParams, composition: object | None) -> float:
     if p.leg_length_m is not None:
         return float(p.leg_length_m)
     robot = composition.section("robot") if composition is not None else None
-    length = getattr(robot, "leg_length", None)
+    length = robot.leg_length if robot is not None else None
     if length is None:
         raise ValueError("gait: no leg_length_m param and no robot.leg_length in the composition "
                          "(eq (3) needs the leg length l)")

@@ -32,6 +32,7 @@ Params:
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from typing import Annotated, Any, ClassVar
 
 import numpy as np
@@ -95,11 +96,15 @@ class Scenario(Agent):
             c, s = math.cos(a), math.sin(a)
             f = np.array([c * fx - s * fy, s * fx + c * fy, fz])
             self._pushes.append((t, f, dur, robot))
+        # a push at t_s (the YAML decimal, exactly) is due at the first tick at or after it: in
+        # the scheduler's integer units, so a push written on a tick fires on that tick
+        per_s = self.runtime.scheduler.units_per_s
+        self._due = [math.ceil(Fraction(repr(float(t))) * per_s) for t, *_ in self._pushes]
         self._next = 0
 
     def sense(self) -> None:
         """Sense phase of every tick: apply the pushes that are due."""
-        while self._next < len(self._pushes) and self._pushes[self._next][0] <= self.t + 1e-9:
+        while self._next < len(self._due) and self._due[self._next] <= self.tick_units:
             _, f, dur, robot = self._pushes[self._next]
             self.backend.push(f, dur, robot)  # type: ignore[attr-defined]
             self._next += 1

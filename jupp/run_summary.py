@@ -166,7 +166,7 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
                       file=out)
         else:
             print(file=out)
-    wr = getattr(session, "world_runtime", None)
+    wr = session.world_runtime
     if wr is not None:
         infos = [e for e in wr.events if e.level == "info"]
         roots = [f"{n} ({a.kind_name}, {float(1 / a.period_s):.4g} Hz)"
