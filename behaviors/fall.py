@@ -26,8 +26,9 @@ this behavior -- during a routine the trunk passes through upright and tilted ag
 guard that knows nothing of the routine would log as new falls. (Were both enabled, get_up
 would still win ``gait_enable``: same activation, higher declared priority.)
 
-Sensors read: ``fallen`` (int: 0 upright, 1 face down, 2 face up) and ``attitude_rad`` (the
-trunk's (roll, pitch), the same attitude the detector used; only for the log text).
+Sensors read (declared in ``sensor_reads``): ``fallen`` (int: 0 upright, 1 face down, 2 face
+up) and ``attitude_rad`` (the trunk's (roll, pitch), the same attitude the detector used; only
+for the log text).
 """
 
 from __future__ import annotations
@@ -35,8 +36,9 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+from behaviors.perception import FALLEN_SPEC
 from behaviors.percepts import UPRIGHT
-from framework import Behavior, BehaviorParams, register_behavior
+from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
 
 
 class FallGuardParams(BehaviorParams):
@@ -68,6 +70,8 @@ class FallGuard(Behavior):
 
     Params = FallGuardParams
     writes: ClassVar[tuple[str, ...]] = ("gait_enable",)
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {
+        "fallen": FALLEN_SPEC, "attitude_rad": ValueSpec(shape=(2,), unit="rad")}
 
     def setup(self) -> None:
         """Once before t = 0: the number of falls so far (for the log)."""
@@ -80,9 +84,9 @@ class FallGuard(Behavior):
     def on_activate(self) -> None:
         """The tick the fall is detected: one warning naming the side and the time."""
         self.falls += 1
-        att = self.sensors.get("attitude_rad")
-        r, p = (float(att[0]), float(att[1])) if att is not None else (math.nan, math.nan)
-        side, roll, pitch = describe_fall(int(self.sensors["fallen"]), r, p)
+        att = self.sensors["attitude_rad"]
+        side, roll, pitch = describe_fall(int(self.sensors["fallen"]), float(att[0]),
+                                          float(att[1]))
         self.log("warning", f"fall detected: {side} at t = {self.t:.2f} s "
                             f"(pitch {pitch:.0f} deg, roll {roll:.0f} deg; fall {self.falls}); "
                             "gait stopped")

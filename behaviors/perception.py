@@ -5,29 +5,37 @@ sensors of the agents below over time into a slower, more abstract value. The fi
 themselves are plain classes in percepts.py; here they become registered aggregators that a
 composition declares on the robot agent, e.g.::
 
-    ball: {aggregate: ball_filter, shape: [6],
+    ball: {aggregate: ball_filter,
            source: [camera.ball_seen, camera.ball_angle_rad, camera.ball_distance_m,
                     camera.ball_t_s, trunk.gait_velocity]}
-    ball_distance_m: {function: pick, inputs: [ball], params: {index: 2}}
+    ball_distance_m: {function: field, unit: m, inputs: [ball], params: {name: distance_m}}
 
-Aggregators (all sampled at the first source's ticks; ``value()`` runs every robot tick):
+The structured percepts' components are named once, here (:class:`framework.Fields`, with
+units): each aggregator and function declares its ``output`` spec from them, so the YAML states
+no shape or fields (a stated one must agree: a load error otherwise), the skills index by name
+(``ball[BALL.distance_m]``) and declare their reads with the same specs, and recordings name
+the series ``ball/distance_m [m]``.
 
-- ``ball_filter`` -> (seen 0/1, angle rad, distance m, age s, x m, y m), egocentric, x forward,
-  y left; odometry from the gait's velocity moves the estimate between sightings.
-- ``self_localization`` -> (x m, y m, heading rad, fixes) in the field frame (x toward the
-  yellow goal): compass heading, goal sightings, odometry (percepts.SelfLocalizer).
-- ``odometry`` -> (x m, y m, theta rad) of the gait's velocity integrated in the start frame.
-- ``fall_state`` -> 0 upright, 1 face down, 2 face up, with hysteresis (percepts.FallDetector),
-  from the trunk's fused attitude (``trunk.attitude_rad``, the imu agent's filter).
+- ``BALL`` (seen, angle_rad, distance_m, age_s, x_m, y_m), egocentric (x forward, y left):
+  aggregator ``ball_filter``; odometry from the gait's velocity moves the estimate between
+  sightings; an age of 1000 s stands for "never seen".
+- ``POSE`` (x_m, y_m, heading_rad, fixes) in the field frame (x toward the yellow goal):
+  aggregator ``self_localization``: compass heading, goal sightings, odometry
+  (percepts.SelfLocalizer).
+- ``ODOMETRY`` (x_m, y_m, theta_rad): aggregator ``odometry``, the gait's velocity integrated
+  in the start frame.
+- ``GOAL`` (angle_rad, distance_m) of the target goal's centre, egocentric: function
+  ``goal_ego`` of the pose.
+- ``fall_state`` -> int 0 upright, 1 face down, 2 face up, with hysteresis
+  (percepts.FallDetector), from the trunk's fused attitude (``trunk.attitude_rad``).
+- ``ball_goal_alignment`` -> rad, the angle between robot->ball and ball->goal.
 
-Sensor functions: ``pick`` (one element of an array sensor), ``goal_ego`` (the target goal's
-(angle, distance) egocentric from the pose), ``ball_goal_alignment`` (percepts' alignment angle).
+The goal's position (``goal_x_m`` of ``self_localization`` and ``goal_ego``) defaults to half
+the composition's ``world.field.length``, resolved once at build time by the producers' ``bind``
+hooks, so a demo on another field needs no edit; an explicit value overrides it.
 
 The gait's velocity (``trunk.gait_velocity``) is already egocentric, (forward m/s, left m/s,
 ccw rad/s) like every interface (agents/trunk.py), so the filters take it as it is.
-
-Each aggregator keeps its own clock: ``value()`` is called exactly once per consumer tick from
-t = 0, so the consumer time is ``k * dt_s`` without being passed in (deterministic, exact).
 """
 
 from __future__ import annotations
@@ -40,7 +48,34 @@ from pydantic import BaseModel, ConfigDict
 
 from behaviors.percepts import BallFilter, FallDetector, Odometry, SelfLocalizer
 from behaviors.soccer_geometry import goal_alignment, world_to_ego
-from framework import Aggregator, register_aggregator, register_sensor_function
+from framework import Aggregator, Fields, ValueSpec, register_aggregator, register_sensor_function
+from framework.functions import BindError
+
+BALL = Fields(seen="1", angle_rad="rad", distance_m="m", age_s="s", x_m="m", y_m="m")
+POSE = Fields(x_m="m", y_m="m", heading_rad="rad", fixes="1")
+ODOMETRY = Fields(x_m="m", y_m="m", theta_rad="rad")
+GOAL = Fields(angle_rad="rad", distance_m="m")
+
+BALL_SPEC = BALL.spec(frame="robot", doc="ball percept, egocentric, filtered with odometry")
+POSE_SPEC = POSE.spec(frame="field", doc="self-localisation, field frame")
+ODOMETRY_SPEC = ODOMETRY.spec(frame="odom", doc="gait velocity integrated in the start frame")
+GOAL_SPEC = GOAL.spec(frame="robot", doc="the target goal's centre, egocentric")
+FALLEN_SPEC = ValueSpec(dtype="int", doc="0 upright, 1 face down, 2 face up")
+ALIGNMENT_SPEC = ValueSpec(unit="rad", doc="angle between robot->ball and ball->goal")
+
+
+def field_goal_x(goal_x_m: float | None, composition: Any) -> float:
+    """The target goal's x (field frame): ``goal_x_m`` if given, else half the composition's
+    ``world.field.length``. The world section is read by attribute, so that behaviors need
+    not import the simulator that owns its schema."""
+    if goal_x_m is not None:
+        return float(goal_x_m)
+    world = composition.section("world") if composition is not None else None
+    length = getattr(getattr(world, "field", None), "length", None)
+    if length is None:
+        raise BindError(("goal_x_m",), "a goal_x_m, or a composition with world.field.length",
+                        "neither")
+    return 0.5 * float(length)
 
 
 class _P(BaseModel):
@@ -59,7 +94,9 @@ class _Clocked(Aggregator):
 
 @register_aggregator("ball_filter")
 class BallFilterAggregator(_Clocked):
-    """Ball percept: sources (seen, angle, distance, image time, gait velocity)."""
+    """Ball percept (``BALL``): sources (seen, angle, distance, image time, gait velocity)."""
+
+    output = BALL_SPEC
 
     class Params(_P):
         gain: float = 0.5
@@ -73,7 +110,7 @@ class BallFilterAggregator(_Clocked):
         self.f = BallFilter(gain=p.gain, seen_timeout_s=p.seen_timeout_s, forget_s=p.forget_s,
                             gate_m=p.gate_m)
         self._last_image = -math.inf
-        self._out = np.zeros(6)
+        self._out = np.zeros(len(BALL))
 
     def add(self, sample: Any, t_s: float) -> None:
         seen, angle, dist, t_img, vel = sample
@@ -87,24 +124,32 @@ class BallFilterAggregator(_Clocked):
     def value(self, t_s: float) -> np.ndarray:
         t = t_s
         f, o = self.f, self._out
-        o[0] = 1.0 if f.seen(t) else 0.0
-        o[1], o[2] = f.angle_rad, f.distance_m
-        o[3] = min(f.age_s(t), 1e3)  # "never seen" reads as a large, finite age
-        o[4], o[5] = f.x_m, f.y_m
+        o[BALL.seen] = 1.0 if f.seen(t) else 0.0
+        o[BALL.angle_rad], o[BALL.distance_m] = f.angle_rad, f.distance_m
+        o[BALL.age_s] = min(f.age_s(t), 1e3)  # "never seen" reads as a large, finite age
+        o[BALL.x_m], o[BALL.y_m] = f.x_m, f.y_m
         return o
 
 
 @register_aggregator("self_localization")
 class SelfLocalizationAggregator(_Clocked):
-    """Pose in the field frame: sources (yellow seen, angle, distance, t; blue seen, angle,
-    distance, t; compass heading; gait velocity)."""
+    """Pose in the field frame (``POSE``): sources (yellow seen, angle, distance, t; blue seen,
+    angle, distance, t; compass heading; gait velocity)."""
+
+    output = POSE_SPEC
 
     class Params(_P):
-        goal_x_m: float = 3.0  # yellow goal centre at (+goal_x, 0), blue at (-goal_x, 0)
+        # yellow goal centre at (+goal_x, 0), blue at (-goal_x, 0); None: world.field.length / 2
+        goal_x_m: float | None = None
         compass_offset_rad: float = 0.0  # compass reading when facing the field's +x
         gain: float = 0.3
         initial_x_m: float = 0.0  # where the robot is put on the field (kick-off position)
         initial_y_m: float = 0.0
+
+    @classmethod
+    def bind(cls, params: Any, spec: ValueSpec, composition: Any) -> Any:
+        """The goal position from the composition's field unless the YAML gives it."""
+        return params.model_copy(update={"goal_x_m": field_goal_x(params.goal_x_m, composition)})
 
     def reset(self) -> None:
         super().reset()
@@ -115,7 +160,7 @@ class SelfLocalizationAggregator(_Clocked):
                                  x_m=p.initial_x_m, y_m=p.initial_y_m)
         self.loc.fixes = 1  # the kick-off position counts as a first fix: sightings are filtered
         self._last = {"goal_yellow": -math.inf, "goal_blue": -math.inf}
-        self._out = np.zeros(4)
+        self._out = np.zeros(len(POSE))
 
     def add(self, sample: Any, t_s: float) -> None:
         ys, ya, yd, yt, bs, ba, bd, bt, heading, vel = sample
@@ -131,27 +176,31 @@ class SelfLocalizationAggregator(_Clocked):
 
     def value(self, t_s: float) -> np.ndarray:
         o = self._out
-        o[0], o[1], o[2] = self.loc.pose
-        o[3] = self.loc.fixes
+        o[POSE.x_m], o[POSE.y_m], o[POSE.heading_rad] = self.loc.pose
+        o[POSE.fixes] = self.loc.fixes
         return o
 
 
 @register_aggregator("odometry")
 class OdometryAggregator(_Clocked):
-    """Dead reckoning of the gait's velocity (source: trunk.gait_velocity)."""
+    """Dead reckoning of the gait's velocity (``ODOMETRY``; source: trunk.gait_velocity)."""
+
+    output = ODOMETRY_SPEC
 
     def reset(self) -> None:
         super().reset()
         self.od = Odometry()
-        self._out = np.zeros(3)
+        self._out = np.zeros(len(ODOMETRY))
 
     def add(self, sample: Any, t_s: float) -> None:
         dt = self._dt_add(t_s)
         self.od.step(*sample.tolist(), dt)
 
     def value(self, t_s: float) -> np.ndarray:
-        self._out[:] = (self.od.x_m, self.od.y_m, self.od.theta_rad)
-        return self._out
+        o = self._out
+        o[ODOMETRY.x_m], o[ODOMETRY.y_m], o[ODOMETRY.theta_rad] = (
+            self.od.x_m, self.od.y_m, self.od.theta_rad)
+        return o
 
 
 @register_aggregator("fall_state")
@@ -161,6 +210,8 @@ class FallStateAggregator(_Clocked):
     The latest finite sample of the window enters the detector: the attitude is already
     filtered, so averaging the window again would only add latency.
     """
+
+    output = FALLEN_SPEC
 
     class Params(_P):
         enter_rad: float = 1.0
@@ -186,35 +237,42 @@ class FallStateAggregator(_Clocked):
         return self.fd.state
 
 
-class PickParams(_P):
-    index: int
-
-
-@register_sensor_function("pick", params=PickParams)
-def pick(v: np.ndarray, params: PickParams) -> float:
-    """One element of an array sensor (``ball`` -> ``ball_distance_m``)."""
-    return float(v[params.index])
-
-
 class GoalParams(_P):
-    goal_x_m: float = 3.0  # the target goal's centre, field frame
+    goal_x_m: float | None = None  # the target goal's centre, field frame; None: length / 2
     goal_y_m: float = 0.0
 
 
-@register_sensor_function("goal_ego", params=GoalParams)
+def _bind_goal(specs: list[ValueSpec], params: GoalParams, composition: Any) -> GoalParams:
+    if specs[0].fields != POSE_SPEC.fields:
+        raise BindError((), f"an input with the pose's fields {list(POSE.names)}",
+                        str(list(specs[0].fields or ())))
+    return params.model_copy(update={"goal_x_m": field_goal_x(params.goal_x_m, composition)})
+
+
+@register_sensor_function("goal_ego", params=GoalParams, bind=_bind_goal, output=GOAL_SPEC)
 def goal_ego(pose: np.ndarray, params: GoalParams) -> np.ndarray:
-    """(angle rad, distance m) of the target goal's centre, egocentric, from the pose."""
-    gx, gy = world_to_ego((float(pose[0]), float(pose[1]), float(pose[2])),
-                          (params.goal_x_m, params.goal_y_m))
-    _GOAL[0], _GOAL[1] = math.atan2(gy, gx), math.hypot(gx, gy)
+    """``GOAL`` (angle rad, distance m) of the target goal's centre, egocentric, from the pose."""
+    gx, gy = world_to_ego(
+        (float(pose[POSE.x_m]), float(pose[POSE.y_m]), float(pose[POSE.heading_rad])),
+        (params.goal_x_m, params.goal_y_m))
+    _GOAL[GOAL.angle_rad], _GOAL[GOAL.distance_m] = math.atan2(gy, gx), math.hypot(gx, gy)
     return _GOAL  # copied into the sensor by the framework right away
 
 
-_GOAL = np.zeros(2)
+_GOAL = np.zeros(len(GOAL))
 
 
-@register_sensor_function("ball_goal_alignment")
+def _bind_alignment(specs: list[ValueSpec], params: None, composition: Any) -> None:
+    for i, (spec, want) in enumerate(((specs[0], BALL_SPEC), (specs[1], GOAL_SPEC))):
+        if spec.fields != want.fields:
+            raise BindError((), f"input {i} with the fields {list(want.fields or ())}",
+                            str(list(spec.fields or ())))
+
+
+@register_sensor_function("ball_goal_alignment", bind=_bind_alignment, output=ALIGNMENT_SPEC)
 def ball_goal_alignment(ball: np.ndarray, goal: np.ndarray) -> float:
-    """Angle between robot->ball and ball->goal (rad; 0 = a straight kick scores)."""
-    gx, gy = goal[1] * math.cos(goal[0]), goal[1] * math.sin(goal[0])
-    return goal_alignment((float(ball[4]), float(ball[5])), (gx, gy))
+    """Angle between robot->ball and ball->goal (rad; 0 = a straight kick scores); inputs
+    ``BALL`` and ``GOAL``."""
+    a, d = goal[GOAL.angle_rad], goal[GOAL.distance_m]
+    return goal_alignment((float(ball[BALL.x_m]), float(ball[BALL.y_m])),
+                          (d * math.cos(a), d * math.sin(a)))

@@ -19,9 +19,15 @@ inhibits every other behavior; ``stay_in_field`` inhibits the ball skills in pro
 close the robot is to a side line; ``kick`` inhibits positioning while it runs;
 ``circle_ball`` inhibits ``position_for_kick``.
 
-Sensors every behavior may read (declared on the robot agent): ``ball`` (seen, angle, distance,
-age, x, y), ``ball_seen``, ``ball_angle_rad``, ``ball_distance_m``, ``pose`` (x, y, heading,
-fixes), ``goal`` (angle, distance of the target goal), ``alignment_rad``, ``fallen``.
+Sensors (the robot layer's percepts, behaviors/perception.py; each skill declares the ones
+it reads in ``sensor_reads``, so a composition that lacks one is a load error at the skill):
+``ball`` (``BALL``: seen, angle_rad, distance_m, age_s, x_m, y_m), ``ball_seen``,
+``ball_angle_rad``, ``ball_distance_m``, ``pose`` (``POSE``: x_m, y_m, heading_rad, fixes),
+``goal`` (``GOAL``: angle_rad, distance_m of the target goal), ``alignment_rad``, ``fallen``.
+Vector percepts are read by field name (``ball[BALL.x_m]``).
+
+The field's size for ``stay_in_field`` defaults to the composition's ``world.field`` (read in
+``setup``), like the goal's position of the percepts: no world constant is copied by hand.
 """
 
 from __future__ import annotations
@@ -33,6 +39,7 @@ import numpy as np
 from pydantic import Field
 
 from behaviors.motions import library
+from behaviors.perception import BALL, BALL_SPEC, FALLEN_SPEC, GOAL, GOAL_SPEC, POSE, POSE_SPEC
 from behaviors.soccer_geometry import (
     WalkLimits,
     approach_command,
@@ -40,7 +47,14 @@ from behaviors.soccer_geometry import (
     field_return_command,
     wrap_angle,
 )
-from framework import Behavior, BehaviorParams, register_behavior
+from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
+
+# the scalar percepts as the skills read them (soccer_layer.yaml: ``field``s of ``ball``)
+SEEN = ValueSpec(dtype="bool")
+DISTANCE = ValueSpec(unit="m")
+ANGLE = ValueSpec(unit="rad")
+#: what ``_near`` reads
+NEAR_READS: dict[str, ValueSpec] = {"ball_seen": SEEN, "ball_distance_m": DISTANCE}
 
 
 class WalkParams(BehaviorParams):
@@ -69,27 +83,15 @@ class _Skill(Behavior):
         self.write("gait_enable", True)
 
     def _ball_xy(self) -> tuple[float, float]:
+        """The ball, egocentric (m); the skill reads ``ball``."""
         b = self.sensors["ball"]
-        return float(b[4]), float(b[5])
+        return float(b[BALL.x_m]), float(b[BALL.y_m])
 
     def _goal_xy(self) -> tuple[float, float]:
-        a, d = self.sensors["goal"]
+        """The target goal's centre, egocentric (m); the skill reads ``goal``."""
+        g = self.sensors["goal"]
+        a, d = g[GOAL.angle_rad], g[GOAL.distance_m]
         return d * math.cos(a), d * math.sin(a)
-
-    def _aim_xy(self, side: str) -> tuple[float, float]:
-        """The point to line the kick up with: the goal rotated about the ball against the
-        direction the kick really takes (``kick_dir_left_rad`` / ``kick_dir_right_rad``: the
-        ball's direction ccw from the robot's heading, measured in simulation), so that the
-        kick goes at the goal."""
-        p = self.params
-        dev = getattr(p, "kick_dir_left_rad" if side == "left" else "kick_dir_right_rad", 0.0)
-        if dev == 0.0:
-            return self._goal_xy()
-        bx, by = self._ball_xy()
-        gx, gy = self._goal_xy()
-        c, s = math.cos(-dev), math.sin(-dev)
-        dx, dy = gx - bx, gy - by
-        return bx + c * dx - s * dy, by + s * dx + c * dy
 
 
 # ----------------------------------------------------------------------------- safety
@@ -111,6 +113,7 @@ class GetUp(Behavior):
     Params = GetUpParams
     interruptible: ClassVar[bool] = False
     writes: ClassVar[tuple[str, ...]] = ("motion", "walk", "gait_enable")
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {"fallen": FALLEN_SPEC}
 
     def setup(self) -> None:
         """Once before t = 0."""
@@ -149,9 +152,25 @@ class GetUp(Behavior):
 
 
 class FieldParams(WalkParams):
-    half_length_m: float = 3.0  # field 6 x 4 m (robots/jupp.yaml world.field)
-    half_width_m: float = 2.0
+    half_length_m: float | None = None  # None: the composition's world.field.length / 2
+    half_width_m: float | None = None  # None: world.field.width / 2
     margin_m: float = 0.6  # urgency rises from 0 at this depth inside a line to 1 on it
+
+
+def field_half_size(p: FieldParams, composition: object | None) -> tuple[float, float]:
+    """(half length, half width) of the field (m): the params where given, else half the
+    composition's ``world.field`` (read by attribute: behaviors do not import the simulator
+    that owns the section's schema)."""
+    world = composition.section("world") if composition is not None else None
+    fs = getattr(world, "field", None)
+    out = []
+    for given, key in ((p.half_length_m, "length"), (p.half_width_m, "width")):
+        size = getattr(fs, key, None)
+        if given is None and size is None:
+            raise ValueError(f"stay_in_field: no half_{key}_m param and no world.field.{key} "
+                             "in the composition")
+        out.append(float(given) if given is not None else 0.5 * float(size))
+    return out[0], out[1]
 
 
 @register_behavior("stay_in_field")
@@ -164,14 +183,19 @@ class StayInField(_Skill):
     """
 
     Params = FieldParams
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {"pose": POSE_SPEC}
+
+    def setup(self) -> None:
+        """Once before t = 0: the walking limits and the field's size."""
+        super().setup()
+        self._half = field_half_size(self.params, self.agent.runtime.composition)
 
     def activation(self) -> float:
         """Every robot tick: how close to a line the robot believes it is."""
         pose = self.sensors["pose"]
-        p = self.params
-        *self._cmd, u = field_return_command((float(pose[0]), float(pose[1]), float(pose[2])),
-                                             p.half_length_m, p.half_width_m, p.margin_m,
-                                             self.lim)
+        *self._cmd, u = field_return_command(
+            (float(pose[POSE.x_m]), float(pose[POSE.y_m]), float(pose[POSE.heading_rad])),
+            self._half[0], self._half[1], self.params.margin_m, self.lim)
         return u
 
     def execute(self) -> None:
@@ -193,6 +217,8 @@ class SearchBall(_Skill):
     """
 
     Params = SearchParams
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {
+        "ball_seen": SEEN, "ball": BALL_SPEC, "pose": POSE_SPEC}
 
     def activation(self) -> float:
         """Every robot tick: ball not seen."""
@@ -201,7 +227,7 @@ class SearchBall(_Skill):
     def on_activate(self) -> None:
         """Ball lost: turn toward the side it was last seen on."""
         self._t0 = self.t
-        self._dir = 1.0 if self.sensors["ball"][1] >= 0.0 else -1.0
+        self._dir = 1.0 if self.sensors["ball"][BALL.angle_rad] >= 0.0 else -1.0
 
     def execute(self) -> None:
         """Every robot tick while active: turn phase, then walk phase, repeating."""
@@ -211,8 +237,9 @@ class SearchBall(_Skill):
             self._walk((0.0, 0.0, self._dir * self.lim.turn_rps))
         else:
             pose = self.sensors["pose"]
-            cx, cy = -float(pose[0]), -float(pose[1])  # the centre spot, field frame offset
-            h = float(pose[2])
+            # the centre spot, field frame offset
+            cx, cy = -float(pose[POSE.x_m]), -float(pose[POSE.y_m])
+            h = float(pose[POSE.heading_rad])
             bearing = wrap_angle(math.atan2(cy, cx) - h)
             self._walk(clip_walk((self.lim.forward_mps * max(0.0, math.cos(bearing)), 0.0,
                                   1.5 * bearing), self.lim))
@@ -232,6 +259,7 @@ class ApproachBall(_Skill):
     """
 
     Params = NearParams
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {**NEAR_READS, "ball_angle_rad": ANGLE}
 
     def activation(self) -> float:
         """Every robot tick: ball seen and not yet near."""
@@ -270,11 +298,14 @@ class Dribble(_Skill):
     """
 
     Params = DribbleParams
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {
+        **NEAR_READS, "ball_angle_rad": ANGLE, "ball": BALL_SPEC, "goal": GOAL_SPEC,
+        "alignment_rad": ANGLE}
 
     def activation(self) -> float:
         """Every robot tick: ball near, goal behind it."""
         s, p = self.sensors, self.params
-        if float(s["goal"][1]) < p.min_goal_m:
+        if float(s["goal"][GOAL.distance_m]) < p.min_goal_m:
             return 0.0
         a = abs(float(s["alignment_rad"]))
         return _near(self) * float(np.clip((p.align_tol_rad - a) / (0.5 * p.align_tol_rad),

@@ -19,7 +19,8 @@ from typing import ClassVar
 import numpy as np
 
 from behaviors.motions import library
-from behaviors.soccer import NearParams, _near, _Skill
+from behaviors.perception import BALL_SPEC, GOAL, GOAL_SPEC
+from behaviors.soccer import ANGLE, NEAR_READS, SEEN, NearParams, _near, _Skill
 from behaviors.soccer_geometry import (
     WalkLimits,
     circle_command,
@@ -27,7 +28,7 @@ from behaviors.soccer_geometry import (
     kick_pose,
     pose_command,
 )
-from framework import register_behavior
+from framework import ValueSpec, register_behavior
 
 
 class KickPoseParams(NearParams):
@@ -50,6 +51,8 @@ class _NearBall(_Skill):
     """
 
     Params: ClassVar = KickPoseParams
+    #: the kick pose and the aim point; each skill adds what else it reads
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {"ball": BALL_SPEC, "goal": GOAL_SPEC}
 
     def setup(self) -> None:
         """Once before t = 0: walking limits (tighter turning near the ball), the foot."""
@@ -67,6 +70,21 @@ class _NearBall(_Skill):
         elif self.side == "right" and y > h:
             self.side = "left"
         return self.side
+
+    def _aim_xy(self, side: str) -> tuple[float, float]:
+        """The point to line the kick up with: the goal rotated about the ball against the
+        direction the kick really takes (``kick_dir_left_rad`` / ``kick_dir_right_rad``: the
+        ball's direction ccw from the robot's heading, measured in simulation), so that the
+        kick goes at the goal."""
+        p = self.params
+        dev = p.kick_dir_left_rad if side == "left" else p.kick_dir_right_rad
+        if dev == 0.0:
+            return self._goal_xy()
+        bx, by = self._ball_xy()
+        gx, gy = self._goal_xy()
+        c, s = math.cos(-dev), math.sin(-dev)
+        dx, dy = gx - bx, gy - by
+        return bx + c * dx - s * dy, by + s * dx + c * dy
 
     def _target(self) -> tuple[float, float, float]:
         """Egocentric kick pose for the current foot (kick deviation accounted for)."""
@@ -115,6 +133,8 @@ class CircleBall(_NearBall):
     """
 
     Params = CircleParams
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {
+        **_NearBall.sensor_reads, **NEAR_READS, "ball_angle_rad": ANGLE}
 
     def setup(self) -> None:
         """Once before t = 0: no way round chosen yet."""
@@ -160,6 +180,8 @@ class PositionForKick(_NearBall):
     far around the ball). Writes: ``walk``.
     """
 
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {**_NearBall.sensor_reads, **NEAR_READS}
+
     def activation(self) -> float:
         """Every robot tick: ball near."""
         if self.sensors["ball_seen"]:
@@ -199,11 +221,12 @@ class Kick(_NearBall):
     Params = KickParams
     interruptible: ClassVar[bool] = False
     writes: ClassVar[tuple[str, ...]] = ("walk", "motion", "gait_enable")
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {**_NearBall.sensor_reads, "ball_seen": SEEN}
 
     def activation(self) -> float:
         """Every robot tick: ball at a foot and the kick line on the goal."""
         s, p = self.sensors, self.params
-        if not s["ball_seen"] or float(s["goal"][1]) > p.max_goal_m:
+        if not s["ball_seen"] or float(s["goal"][GOAL.distance_m]) > p.max_goal_m:
             return 0.0
         side = self._update_side()
         # the ball's position low-passed over ~ a gait cycle: the trunk's sway moves the camera

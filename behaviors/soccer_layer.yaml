@@ -9,31 +9,31 @@ agents:
     actuators:
       motion: {dtype: int, doc: "whole-body motion request: 0 none, 1/2 kick left/right, 3/4 get up front/back"}
     sensors:
-      # ball: (seen, angle, distance, age, x, y), egocentric, filtered with odometry
+      # the percepts' shapes, units and named fields come from their aggregators and functions
+      # (behaviors/perception.py: BALL, POSE, GOAL); the goal's x is world.field.length / 2
+      # ball: (seen, angle_rad, distance_m, age_s, x_m, y_m), egocentric, filtered with odometry
       ball:
         aggregate: ball_filter
-        shape: [6]
         source: [camera.ball_seen, camera.ball_angle_rad, camera.ball_distance_m, camera.ball_t_s,
                  trunk.gait_velocity]
-      ball_seen: {function: pick, dtype: bool, inputs: [ball], params: {index: 0}}
-      ball_angle_rad: {function: pick, unit: rad, inputs: [ball], params: {index: 1}}
-      ball_distance_m: {function: pick, unit: m, inputs: [ball], params: {index: 2}}
-      ball_age_s: {function: pick, unit: s, inputs: [ball], params: {index: 3}}
-      # pose: (x, y, heading, fixes) in the field frame (x toward the yellow goal)
+      ball_seen: {function: field, dtype: bool, inputs: [ball], params: {name: seen}}
+      ball_angle_rad: {function: field, unit: rad, inputs: [ball], params: {name: angle_rad}}
+      ball_distance_m: {function: field, unit: m, inputs: [ball], params: {name: distance_m}}
+      ball_age_s: {function: field, unit: s, inputs: [ball], params: {name: age_s}}
+      # pose: (x_m, y_m, heading_rad, fixes) in the field frame (x toward the yellow goal)
       pose:
         aggregate: self_localization
-        shape: [4]
         source: [camera.goal_yellow_seen, camera.goal_yellow_angle_rad,
                  camera.goal_yellow_distance_m, camera.goal_yellow_t_s,
                  camera.goal_blue_seen, camera.goal_blue_angle_rad,
                  camera.goal_blue_distance_m, camera.goal_blue_t_s,
                  compass.heading_rad, trunk.gait_velocity]
-        params: {goal_x_m: 3.0}          # world.field.length / 2
-      heading_rad: {function: pick, unit: rad, inputs: [pose], params: {index: 2}}
-      odometry: {aggregate: odometry, shape: [3], source: trunk.gait_velocity}
-      # the target goal (yellow, +x): (angle, distance) egocentric
-      goal: {function: goal_ego, shape: [2], inputs: [pose], params: {goal_x_m: 3.0}}
-      alignment_rad: {function: ball_goal_alignment, unit: rad, inputs: [ball, goal]}
+      heading_rad: {function: field, unit: rad, inputs: [pose], params: {name: heading_rad}}
+      # odometry: (x_m, y_m, theta_rad) in the start frame
+      odometry: {aggregate: odometry, source: trunk.gait_velocity}
+      # the target goal (yellow, +x): (angle_rad, distance_m) egocentric
+      goal: {function: goal_ego, inputs: [pose]}
+      alignment_rad: {function: ball_goal_alignment, inputs: [ball, goal]}
     behaviors:
       # get_up detects (same `fallen` percept), logs and handles a fall here: the robot file's
       # fall_guard would count the tilts of the get-up routine as new falls

@@ -5,7 +5,7 @@ description: penalty kick into the yellow goal
 agents:
   jupp:
     sensors:
-      pose: {params: {goal_x_m: 3.0, initial_x_m: 0.6}}
+      pose: {params: {initial_x_m: 0.6}}
 world:
   ball:
     pos: 1.2 0 m            # penalty mark 1.8 m in front of the goal line (x = 3 m)

@@ -7,10 +7,13 @@ of the function sensors (a cycle is a load-time error). The closure that runs pe
 specialised at build time for the number of inputs and the storage; a non-finite result is held
 and logged like an aggregated sensor's (:mod:`framework.sensors`).
 
-A function may carry a ``bind(input_specs, params) -> params`` hook (``register_sensor_function(
-name, params=Model, bind=fn)``): the builder calls it once with the inputs' value specs, so
-what depends on them (a field name -> an index) is resolved at build time, and a bad name is a
-:class:`BindError` reported at its YAML line, not a fault per tick.
+A function may carry a ``bind(input_specs, params, composition) -> params`` hook
+(``register_sensor_function(name, params=Model, bind=fn)``): the builder calls it once with the
+inputs' value specs and the composition, so what depends on them (a field name -> an index, a
+default taken from a section) is resolved at build time, and a bad name is a :class:`BindError`
+reported at its YAML line, not a fault per tick. ``output=ValueSpec(...)`` declares the result's
+spec when it is fixed (the YAML then needs no shape/unit/fields; stated ones must agree).
+Aggregators have the same two: ``Aggregator.output`` and the classmethod ``Aggregator.bind``.
 
 Built-in: ``field`` picks one named component of its input (``{function: field, inputs: [ball],
 params: {name: distance_m}}``, the input's spec declaring ``fields``); the result has the
@@ -143,7 +146,7 @@ class _FieldIndex:
         self.index, self.vector = index, vector
 
 
-def _bind_field(specs: list[ValueSpec], params: FieldParams) -> _FieldIndex:
+def _bind_field(specs: list[ValueSpec], params: FieldParams, composition: Any) -> _FieldIndex:
     if len(specs) != 1:
         raise BindError(("name",), "exactly one input for `field`", f"{len(specs)} inputs")
     spec = specs[0]

@@ -121,18 +121,22 @@ def register_aggregator(name: str) -> Callable[[type[T]], type[T]]:
 def register_sensor_function(
     name: str,
     params: type[BaseModel] | None = None,
-    bind: Callable[[list[Any], Any], Any] | None = None,
+    bind: Callable[[list[Any], Any, Any], Any] | None = None,
+    output: Any = None,
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Function decorator: ``function: name`` computes a sensor from other sensors of its layer.
 
     The function is called as ``fn(*inputs)``, or ``fn(*inputs, params=p)`` when a pydantic
     ``params`` model is given (the YAML ``params:`` are validated against it at load time).
-    ``bind(input_specs, params) -> params`` runs once at build time (see
+    ``bind(input_specs, params, composition) -> params`` runs once at build time (see
     :mod:`framework.functions`); it may raise :class:`framework.functions.BindError`.
+    ``output``: the :class:`framework.values.ValueSpec` of the result when it is fixed (the
+    YAML sensor then needs no shape/dtype/unit/fields, and what it states must agree).
     """
 
     def deco(fn: Callable[..., Any]) -> Callable[..., Any]:
         fn.params_model = params  # type: ignore[attr-defined]
+        fn.output = output  # type: ignore[attr-defined]
         if bind is not None:
             fn.bind = bind  # type: ignore[attr-defined]
         SENSOR_FUNCTIONS.add(name, fn)

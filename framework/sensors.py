@@ -56,9 +56,19 @@ class Aggregator:
     """
 
     Params: ClassVar[type[BaseModel]] = AggregatorParams
+    #: the spec of the value it produces (shape, dtype, unit, fields), when it is fixed: a YAML
+    #: sensor then needs none of these keys, and one it states must agree (a load error)
+    output: ClassVar[ValueSpec | None] = None
 
     def __init__(self, params: Any, spec: ValueSpec, dt_s: float):
         self.params, self.spec, self.dt_s = params, spec, dt_s
+
+    @classmethod
+    def bind(cls, params: Any, spec: ValueSpec, composition: Any) -> Any:
+        """Once at build time, before construction: the params with what depends on the
+        composition resolved (a default taken from a section, e.g. the field's size). May raise
+        :class:`framework.functions.BindError`, reported at the sensor's ``params`` line."""
+        return params
 
     def reset(self) -> None:
         """Before t = 0."""

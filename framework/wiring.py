@@ -98,6 +98,7 @@ class Wiring:
     windows: dict[tuple[int, str, Any], SharedWindow]
 
     fail: Callable[[KeyPath, str, str], None]
+    comp: Any
     config_reads_of: Callable[[Node], dict[str, ValueSpec]]
     issues: list[Any]
     smap: Any
@@ -128,7 +129,12 @@ class Wiring:
         keys = ("shape", "dtype", "initial", "unit", "frame", "fields", "doc")
         base = ValueSpec(**{k: getattr(s, k) for k in keys})
         if s.aggregate not in BUILTIN_AGGREGATES:
-            return base
+            if s.aggregate is not None:
+                out, what = registry.AGGREGATORS.get(s.aggregate).output, "aggregator"
+            else:
+                out, what = getattr(registry.SENSOR_FUNCTIONS.get(s.function), "output", None), \
+                    "sensor function"
+            return base if out is None else self._produced_spec(node, sname, s, out, what)
         src = s.source if isinstance(s.source, str) else s.source[0]  # type: ignore[index]
         sp = self._source_spec(node, src, (*node.path, "sensors", sname, "source"))
         if sp is None:
@@ -149,6 +155,26 @@ class Wiring:
             fields=s.fields or sp.fields,
             doc=s.doc,
         )
+
+    def _produced_spec(
+        self, node: Node, sname: str, s: SensorDecl, out: ValueSpec, what: str
+    ) -> ValueSpec:
+        """The spec a registered producer declares (``Aggregator.output``, a function's
+        ``output=``): the YAML may leave its keys out; a key it states must agree."""
+        for k in ("shape", "dtype", "unit", "frame", "fields"):
+            mine, theirs = getattr(s, k), getattr(out, k)
+            if k in s.model_fields_set and mine != theirs:
+                name = s.aggregate or s.function
+                fmt = list if k == "shape" else repr
+                self.fail(
+                    (*node.path, "sensors", sname, k),
+                    f"the {k} {fmt(theirs)} of {what} {name!r} (or no `{k}`: it is implied)",
+                    str(fmt(mine)),
+                )
+        return out.model_copy(update={
+            "initial": s.initial if "initial" in s.model_fields_set else out.initial,
+            "doc": s.doc or out.doc,
+        })
 
     # ------------------------------------------------------------------ configs
     def _configs(self) -> None:
@@ -263,7 +289,13 @@ class Wiring:
             agg = None
             if s.aggregate not in BUILTIN_AGGREGATES:
                 acls = registry.AGGREGATORS.get(s.aggregate)
-                agg = acls(acls.Params.model_validate(s.params), node.sensor_specs[sname], agent.dt)
+                params = acls.Params.model_validate(s.params)
+                try:  # resolved once against the composition (e.g. the field's size)
+                    params = acls.bind(params, node.sensor_specs[sname], self.comp)
+                except BindError as exc:
+                    self._bind_issue(node, sname, exc)
+                    continue
+                agg = acls(params, node.sensor_specs[sname], agent.dt)
                 agg.reset()
             source = f"{agent.name}.{sname}"
             feed_at: list[Layer] = []  # filled in build() once the sense order is known
@@ -305,16 +337,9 @@ class Wiring:
             bind = getattr(fn, "bind", None)
             if bind is not None:  # resolved once against the inputs' specs (e.g. a field name)
                 try:
-                    params = bind([node.sensor_specs[i] for i in s.inputs], params)
+                    params = bind([node.sensor_specs[i] for i in s.inputs], params, self.comp)
                 except BindError as exc:
-                    self.issues.append(
-                        self.smap.issue(
-                            (*node.path, "sensors", sname, "params", *exc.key),
-                            exc.expected,
-                            exc.found,
-                            exc.suggestion,
-                        )
-                    )
+                    self._bind_issue(node, sname, exc)
                     continue
             source = f"{agent.name}.{sname}"
             fs = FunctionSensor(
@@ -326,6 +351,16 @@ class Wiring:
                 lambda text, src=source, ag=agent: ag.log("warning", text, source=src),
             )
             layer.functions.append(fs.bind_update())
+
+    def _bind_issue(self, node: Node, sname: str, exc: BindError) -> None:
+        self.issues.append(
+            self.smap.issue(
+                (*node.path, "sensors", sname, "params", *exc.key),
+                exc.expected,
+                exc.found,
+                exc.suggestion,
+            )
+        )
 
     def _getter(self, node: Node, ref: str) -> tuple[Callable[[], Any], list[Layer], Any]:
         """(getter, source layers, rows) for a source reference. ``rows`` is, when the source

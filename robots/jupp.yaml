@@ -244,7 +244,7 @@ agents:
       attitude_rad: {aggregate: last, source: trunk.attitude_rad}
       # 0 upright, 1 face down, 2 face up: tilt of the trunk's attitude, with hysteresis
       # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too
-      fallen: {aggregate: fall_state, dtype: int, source: trunk.attitude_rad}
+      fallen: {aggregate: fall_state, source: trunk.attitude_rad}
     behaviors:
       # a fall is logged once and stops the gait (the trunk's stand takes over) while fallen
       fall_guard: {type: fall_guard}
