@@ -160,10 +160,17 @@ class Wiring:
         self, node: Node, sname: str, s: SensorDecl, out: ValueSpec, what: str
     ) -> ValueSpec:
         """The spec a registered producer declares (``Aggregator.output``, a function's
-        ``output=``): the YAML may leave its keys out; a key it states must agree."""
+        ``output=``): the YAML may leave its keys out; a key it states must agree (a unit or
+        frame only where the producer declares one, else the YAML's is taken)."""
+        update = {
+            "initial": s.initial if "initial" in s.model_fields_set else out.initial,
+            "doc": s.doc or out.doc,
+        }
         for k in ("shape", "dtype", "unit", "frame", "fields"):
             mine, theirs = getattr(s, k), getattr(out, k)
-            if k in s.model_fields_set and mine != theirs:
+            if k in ("unit", "frame") and not theirs:
+                update[k] = mine
+            elif k in s.model_fields_set and mine != theirs:
                 name = s.aggregate or s.function
                 fmt = list if k == "shape" else repr
                 self.fail(
@@ -171,10 +178,7 @@ class Wiring:
                     f"the {k} {fmt(theirs)} of {what} {name!r} (or no `{k}`: it is implied)",
                     str(fmt(mine)),
                 )
-        return out.model_copy(update={
-            "initial": s.initial if "initial" in s.model_fields_set else out.initial,
-            "doc": s.doc or out.doc,
-        })
+        return out.model_copy(update=update)
 
     # ------------------------------------------------------------------ configs
     def _configs(self) -> None:
