@@ -44,12 +44,12 @@ import math
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
 
 from behaviors.percepts import BallFilter, FallDetector, Odometry, SelfLocalizer
 from behaviors.soccer_geometry import goal_alignment, world_to_ego
 from framework import Aggregator, Fields, ValueSpec, register_aggregator, register_sensor_function
 from framework.functions import BindError
+from framework.sensors import AggregatorParams
 
 BALL = Fields(seen="1", angle_rad="rad", distance_m="m", age_s="s", x_m="m", y_m="m")
 POSE = Fields(x_m="m", y_m="m", heading_rad="rad", fixes="1")
@@ -78,8 +78,8 @@ def field_goal_x(goal_x_m: float | None, composition: Any) -> float:
     return 0.5 * float(length)
 
 
-class _P(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class _P(AggregatorParams):  # unknown keys and NaN/inf are load errors
+    pass
 
 
 class _Clocked(Aggregator):
@@ -271,8 +271,9 @@ def _bind_alignment(specs: list[ValueSpec], params: None, composition: Any) -> N
 
 @register_sensor_function("ball_goal_alignment", bind=_bind_alignment, output=ALIGNMENT_SPEC)
 def ball_goal_alignment(ball: np.ndarray, goal: np.ndarray) -> float:
-    """Angle between robot->ball and ball->goal (rad; 0 = a straight kick scores); inputs
-    ``BALL`` and ``GOAL``."""
+    """Angle between robot->ball and ball->goal (rad; 0 = a straight kick scores).
+
+    Inputs: ``ball`` (``BALL``) and ``goal`` (``GOAL``), checked by the bind hook."""
     a, d = goal[GOAL.angle_rad], goal[GOAL.distance_m]
     return goal_alignment((float(ball[BALL.x_m]), float(ball[BALL.y_m])),
                           (d * math.cos(a), d * math.sin(a)))

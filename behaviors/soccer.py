@@ -47,7 +47,8 @@ from behaviors.soccer_geometry import (
     field_return_command,
     wrap_angle,
 )
-from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
+from framework import Behavior, BehaviorParams, ValueSpec, register_behavior, register_check
+from framework.errors import Issue
 
 # the scalar percepts as the skills read them (soccer_layer.yaml: ``field``s of ``ball``)
 SEEN = ValueSpec(dtype="bool")
@@ -171,6 +172,27 @@ def field_half_size(p: FieldParams, composition: object | None) -> tuple[float, 
                              "in the composition")
         out.append(float(given) if given is not None else 0.5 * float(size))
     return out[0], out[1]
+
+
+@register_check
+def field_size_known(comp: object) -> list[Issue]:
+    """``jupp check``: a ``stay_in_field`` without its half sizes needs the world's field (the
+    error the skill's ``setup`` would raise, at the behavior's line instead)."""
+    if comp.section("world") is not None:  # type: ignore[attr-defined]
+        return []
+    issues = []
+    stack = [(("agents", n), d) for n, d in comp.agents.items()]  # type: ignore[attr-defined]
+    while stack:
+        path, decl = stack.pop()
+        stack += [((*path, "children", n), d) for n, d in decl.children.items()]
+        for name, b in decl.behaviors.items():
+            missing = [k for k in ("half_length_m", "half_width_m") if b.params.get(k) is None]
+            if b.type == "stay_in_field" and b.enabled and missing:
+                issues.append(comp.source.issue(  # type: ignore[attr-defined]
+                    (*path, "behaviors", name, "type"),
+                    f"{' and '.join(missing)} params, or a composition with a world.field",
+                    "neither"))
+    return issues
 
 
 @register_behavior("stay_in_field")

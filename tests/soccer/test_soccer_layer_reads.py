@@ -142,6 +142,21 @@ def test_no_world_and_no_goal_position_is_an_error(tmp_path):
     path = tmp_path / "comp.yaml"
     path.write_text(f"extends: [{ROOT / 'demos' / 'striker.yaml'}]\nworld: !delete\n")
     comp = load_composition(path)
-    with pytest.raises(ConfigError, match=r"agents\.jupp\.sensors\.pose\.params\.goal_x_m: "
-                       r"expected a goal_x_m, or a composition with world\.field\.length"):
+    with pytest.raises(ConfigError) as e:
         check_build(comp)
+    text = str(e.value)
+    assert ("agents.jupp.sensors.pose.params.goal_x_m: expected a goal_x_m, or a composition "
+            "with world.field.length, found neither") in text
+    assert ("agents.jupp.behaviors.stay_in_field.type: expected half_length_m and half_width_m "
+            "params, or a composition with a world.field, found neither") in text
+    # explicit values need no world
+    path.write_text(f"extends: [{ROOT / 'demos' / 'striker.yaml'}]\nworld: !delete\n" + """
+agents:
+  jupp:
+    sensors:
+      pose: {params: {goal_x_m: 3.0}}
+      goal: {params: {goal_x_m: 3.0}}
+    behaviors:
+      stay_in_field: {params: {half_length_m: 3.0, half_width_m: 2.0}}
+""")
+    check_build(load_composition(path))
