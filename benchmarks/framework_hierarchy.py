@@ -108,6 +108,7 @@ class Follow(Behavior):
 
     Params = _Gain
     writes = ("target_rad",)
+    config_reads: ClassVar = {"q_target_rad": ValueSpec(unit="rad")}
 
     def setup(self) -> None:
         self.buf = np.zeros(self.agent.n)
@@ -125,6 +126,7 @@ class Hold(Behavior):
     """Joint layer: hold the current target while errors are large (rarely active)."""
 
     writes = ("target_rad",)
+    sensor_reads: ClassVar = {"error_rad": ValueSpec(unit="rad")}  # per member (stacked)
 
     def activation(self) -> float:
         return 0.0 if abs(self.sensors["error_rad"][0]) < 1.0 else 1.0
@@ -138,6 +140,7 @@ class Wave(Behavior):
     """Body part: posture follows the robot's walk command."""
 
     writes = ("posture",)
+    config_reads: ClassVar = {"walk": ValueSpec(shape=(3,))}
 
     def execute(self) -> None:
         self.write("posture", float(np.sin(self.t)) * float(self.config["walk"][0]))
@@ -159,6 +162,7 @@ class Guard(Behavior):
     """Inhibits the others when the aggregated joint error is large (never, here)."""
 
     writes = ("posture",)
+    sensor_reads: ClassVar = {"worst_error_rad": ValueSpec()}
 
     def activation(self) -> float:
         return 1.0 if self.sensors["worst_error_rad"] > 2.0 else 0.0
@@ -197,6 +201,7 @@ class Idle(Behavior):
 @register_behavior("bench_fallen")
 class Fallen(Behavior):
     writes = ("mode",)
+    sensor_reads: ClassVar = {"worst_error_rad": ValueSpec()}
 
     def activation(self) -> float:
         return 1.0 if self.sensors["worst_error_rad"] > 3.0 else 0.0

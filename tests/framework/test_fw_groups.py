@@ -57,6 +57,7 @@ class TLimb(Agent):
 @register_behavior("t_follow")
 class TFollow(Behavior):
     writes = ("target",)
+    config_reads: ClassVar = {"q": ValueSpec(), "gain": ValueSpec()}
 
     def execute(self) -> None:
         self.write("target", self.config["q"] * self.config["gain"])
@@ -151,8 +152,9 @@ def test_per_child_config_is_shared_or_gathered(tmp_path):
     np.testing.assert_allclose(g.config["gain"], 2.0)  # non-per-child: broadcast
     # the joint targets reached the backend through the group's actuate()
     np.testing.assert_allclose(rt.backend._target, 2.0 * g.config["q"][[2, 0, 1, 3]])
-    # a single-agent child sees its own row as a float
-    assert rt.agents["hand"].config["q"] == pytest.approx(0.2 + t_part)
+    # a single-agent child sees its own row as a float (read through the behavior that
+    # declares it: in a strict run the agent kind itself reads nothing)
+    assert rt.agents["hand"].layer.behaviors[0].config["q"] == pytest.approx(0.2 + t_part)
 
 
 def test_parent_sensors_aggregate_group_rows(tmp_path):

@@ -76,7 +76,7 @@ agents:
 
 
 def test_per_child_rows_only_for_children_that_read_them(tmp_path):
-    rt = runtime(compose(tmp_path, TREE))
+    rt = runtime(compose(tmp_path, TREE), strict_reads=False)  # it looks at what idle lacks
     boss = rt.agents["boss"]
     assert boss.actuators["row"].shape == (2,)
     assert boss.slots("row") == {"a": 0, "b": 1}

@@ -129,7 +129,9 @@ def test_run_pieces_equal_one_run(tmp_path):
 
 
 # behaviors used above -------------------------------------------------------------------
-from framework import Behavior, register_behavior  # noqa: E402
+from typing import ClassVar  # noqa: E402
+
+from framework import Behavior, ValueSpec, register_behavior  # noqa: E402
 
 
 @register_behavior("t_ramp_out")
@@ -142,6 +144,8 @@ class RampOut(Behavior):
 
 @register_behavior("t_read_config")
 class ReadConfig(Behavior):
+    config_reads: ClassVar = {"out": ValueSpec()}
+
     def setup(self) -> None:
         self.seen = []
 

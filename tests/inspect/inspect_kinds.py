@@ -47,6 +47,7 @@ class TiRobot(Agent):
 
 @register_agent_kind("ti_limb")
 class TiLimb(Agent):
+    config_reads: ClassVar = {"walk": ValueSpec(shape=(3,))}
     sensors_spec: ClassVar = {"phase_rad": Sensor(unit="rad")}
     actuators_spec: ClassVar = {
         "angle": Actuator(shape=(3,), unit="rad"),
@@ -132,6 +133,7 @@ class TiRest(Behavior):
 @register_behavior("ti_swing")
 class TiSwing(Behavior):
     writes = ("angle", "extension")
+    sensor_reads: ClassVar = {"phase_rad": ValueSpec(unit="rad")}
 
     def execute(self) -> None:
         ph = self.sensors["phase_rad"]
