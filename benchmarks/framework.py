@@ -6,7 +6,7 @@ behaviors per layer with inhibitions, aggregated sensors and per-child actuators
 is :class:`framework.backend.KinematicBackend` (no physics), so the figure is the framework's
 own cost.
 
-Figures: simulated seconds per wall second (target >= 100 on one core), wall microseconds per
+Figures: simulated seconds per wall second (target >= 160 on one core), wall microseconds per
 simulated second and per layer tick, measured with ``time.perf_counter`` over the best of
 ``--repeat`` runs; once plain, once with an observer attached (what the Rerun logger adds at
 minimum), once with per-layer timing on and once with every behavior a no-op.
@@ -100,7 +100,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.repeat < 1:
         ap.error(f"--repeat must be at least 1, got {args.repeat}")
     rows = measure(args.sim_s, args.repeat)
-    target = 100.0
+    target = 160.0  # the typed interface must cost nothing per tick (it was ~164 before)
     result = {
         "hierarchy": "robot 41.7 Hz, 5 body parts 83.3 Hz, 19 joints 180 Hz (one group); "
         "3/3/2 behaviors per layer",
