@@ -11,7 +11,7 @@ eqs (1)-(2) (agents/leg_interface.py) and writes them into the per-child actuato
 agents read. The children are matched to the interface's joints by name suffix
 (``left_hip_roll`` -> ``hip_roll``), so the YAML order of the joints does not matter.
 
-Reading: the leg's follower behavior (``leg_gait``, behaviors/gait.py) declares the read of the
+Reading: the leg's follower behavior (``leg_gait``, behaviors/body/gait.py) declares the read of the
 trunk's per-leg ``leg_command``, which gives this leg its row there; the kind itself reads
 nothing from its parent, so a leg can also sit under a parent that only sends motions.
 The leg has no ``side``: its interface is mirror-symmetric, and which leg is the left one is the

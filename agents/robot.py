@@ -6,10 +6,10 @@ sensors; its actuators configure the body-part layer below:
 * ``walk`` (3,) = :data:`WALK` fields (``forward`` m/s, ``left`` m/s, ``ccw`` rad/s): the paper's
   walking-direction actuator v_Robot (section V-C) in the robot's REP-103 frame, like every
   other interface. The paper's v_Robot has v_x to the right and v_theta clockwise; the gait
-  engine converts once, at its boundary (behaviors/gait_engine.py ``rep103_to_paper``), so skills
-  write their egocentric command as it is. Arbitration: activation-weighted mean, so two skills
-  blending their walking directions blend smoothly. The gait engine in the trunk
-  (behaviors/gait.py) turns it into swing amplitudes by eqs (3)-(4), limits and ramps it.
+  engine converts once, at its boundary (behaviors/body/gait_engine.py ``rep103_to_paper``), so
+  skills write their egocentric command as it is. Arbitration: activation-weighted mean, so two
+  skills blending their walking directions blend smoothly. The gait engine in the trunk
+  (behaviors/body/gait.py) turns it into swing amplitudes by eqs (3)-(4), limits and ramps it.
 * ``gait_enable`` bool: True = step (walking, possibly with zero speed, as the paper's gait does
   at v = 0); False = the trunk's ``stand`` behavior takes over and the gait is inhibited.
   Initially False: a robot stands still until a skill that walks writes True (the paper's gait

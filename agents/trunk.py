@@ -3,8 +3,8 @@
 Hierarchy decision: the paper's central clock "runs in the trunk" and both legs and
 the arms derive their phases from it, while in this framework sibling agents never read each
 other. So the limbs are the trunk's *children* (robot -> trunk -> legs, arms, trunk joint): the
-gait engine is one behavior in the trunk's layer (behaviors/gait.py), it computes the clock, the
-ramped command and eqs (5)-(28) once per body-part instant and writes them into the trunk's
+gait engine is one behavior in the trunk's layer (behaviors/body/gait.py), it computes the clock,
+the ramped command and eqs (5)-(28) once per body-part instant and writes them into the trunk's
 actuators, and each limb reads its row as configuration (``self.config``), exactly the way any
 higher agent configures a lower one. Since parents act before children at an instant, the limbs
 apply the targets the trunk computed at the same instant: no lag, no shared state.

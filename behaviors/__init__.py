@@ -1,20 +1,13 @@
-"""Behaviors, sensors and aggregators (registered on import via the ``jupp.plugins`` entry point).
+"""Behaviors, sensors and aggregators, one sub-package per layer of the hierarchy (registered on
+import via the ``jupp.plugins`` entry point).
 
-Gait: gait_equations.py (eqs (3)-(28), pure numpy), gait_engine.py (clock, ramp, fade),
-gait.py (the trunk-layer ``gait`` and the limb followers ``leg_gait``/``arm_gait``), limbs.py
-(which trunk child is the left leg: the ``legs``/``arms`` params and their check), stand.py,
-fall.py (``fall_guard``: log a fall, stop the gait).
-Soccer: perception.py (robot-layer percepts), soccer.py and soccer_ball.py (skills),
-motions/ (kicks, get-ups), scenario.py (pushes and ball placement for demos and tests).
+* ``behaviors.body``: the body-part layer (trunk and limbs at 83.3 Hz): the omnidirectional gait
+  engine and its limb followers, ``stand``, whole-body motions (kicks, getting up).
+* ``behaviors.robot``: the robot layer (41.7 Hz): percepts (ball, pose, odometry, fall state),
+  ``fall_guard`` and the soccer skills, plus ``soccer_layer.yaml``, the composition fragment that
+  declares them.
+* ``behaviors.world``: world-level agents beside the robots (``scenario``: ball placement and
+  pushes for demos, tests and benchmarks).
 """
 
-from behaviors import (  # noqa: F401  (registration side effects)
-    fall,
-    gait,
-    perception,
-    scenario,
-    soccer,
-    soccer_ball,
-    stand,
-)
-from behaviors.motions import whole_body  # noqa: F401  (kicks, get-ups)
+from behaviors import body, robot, world  # noqa: F401  (registration side effects)

@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from behaviors.gait_equations import PRINTED_VARIANTS
+from behaviors.body.gait_equations import PRINTED_VARIANTS
 from benchmarks.walk_sim import Measured, WalkRig
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -212,7 +212,7 @@ def second_robot(duration_s: float, seed: int) -> dict[str, Any]:
 def evidence(duration_s: float, seed: int, log) -> list[dict[str, Any]]:
     out = []
     for variant in ("ours", *EVIDENCE):
-        # the gait param ``printed`` undoes one departure (behaviors.gait_equations)
+        # the gait param ``printed`` undoes one departure (behaviors.body.gait_equations)
         rig = WalkRig(JUPP, None if variant == "ours" else {"printed": [variant]})
         for name, a in EVIDENCE_CMDS:
             m = rig.run(a, duration_s, seed=seed)

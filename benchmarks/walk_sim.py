@@ -29,10 +29,10 @@ from typing import Any
 import numpy as np
 import yaml
 
-from behaviors.gait import GaitParams, split_params
-from behaviors.gait_config import find_gait_params
-from behaviors.gait_engine import paper_to_rep103
-from behaviors.gait_equations import GaitConstants, velocity_of
+from behaviors.body.gait import GaitParams, split_params
+from behaviors.body.gait_config import find_gait_params
+from behaviors.body.gait_engine import paper_to_rep103
+from behaviors.body.gait_equations import GaitConstants, velocity_of
 
 FALL_TILT_RAD = math.radians(45.0)
 BODY_PART_DT = 0.012

@@ -1,5 +1,5 @@
 # Approach the ball: search (turn), then walk to it and stop in front of it.
-extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
+extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
 description: find the ball behind the robot and walk to it
 agents:
   jupp:

@@ -1,5 +1,5 @@
 # Walk around the ball while keeping it in view (straight ahead), counter-clockwise.
-extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
+extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
 description: circle the ball at 0.3 m, looking at it
 agents:
   jupp:

@@ -1,5 +1,5 @@
 # Dribble: walk the ball toward the yellow goal instead of kicking it.
-extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
+extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
 description: dribble the ball from the centre toward the yellow goal
 agents:
   jupp:

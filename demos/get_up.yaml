@@ -1,6 +1,6 @@
 # Get up: the robot walks forward, is pushed over from behind (face down), gets up and walks on;
 # then it is pushed from the front (face up) and gets up again. `jupp run demos/get_up.yaml`
-extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
+extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
 description: pushed over twice while walking; detects the fall, gets up, continues
 agents:
   jupp:

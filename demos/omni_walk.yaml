@@ -1,6 +1,6 @@
 # Omnidirectional walking: scripted changes of walking direction, never stopping in between
 # (the gait ramps every change). `jupp run demos/omni_walk.yaml`
-extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
+extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
 description: scripted walking directions (forward, sideways, turning, combined)
 agents:
   jupp:

@@ -1,6 +1,6 @@
 # Penalty: the ball on the penalty mark, the robot half a metre behind it facing the yellow goal;
 # it positions itself behind the ball and kicks. `jupp run demos/penalty.yaml`
-extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
+extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
 description: penalty kick into the yellow goal
 agents:
   jupp:

@@ -2,7 +2,7 @@
 # walks to it, positions itself behind it and kicks it toward the yellow goal, again and again
 # until it scores. (Dribbling is slower than kicking with this gait: demos/dribble.yaml.)
 # `jupp run demos/striker.yaml --rrd out/striker.rrd`
-extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
+extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
 description: find the ball anywhere on the field and score into the yellow goal
 world_agents:  # beside the robot, not in its tree: the referee acts on the world
   referee:

@@ -16,7 +16,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "schema": ("framework.check", "schema_main", "print the composition format's JSON Schema"),
     "run": ("jupp.run", "main", "run a composition (demo) in simulation, optionally recording"),
     "sim": ("sim.cli", "main", "step a robot file in MuJoCo headless (or --viewer) and summarise"),
-    "plot": ("behaviors.gait_plot", "main", "write figures: `jupp plot gait`"),
+    "plot": ("behaviors.body.gait_plot", "main", "write figures: `jupp plot gait`"),
 }
 
 BENCHES: dict[str, tuple[str, str]] = {

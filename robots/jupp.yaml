@@ -243,7 +243,7 @@ agents:
       # the trunk's fused attitude (roll > 0 left side up, pitch > 0 nose down; agents/attitude.py)
       attitude_rad: {aggregate: last, source: trunk.attitude_rad}
       # 0 upright, 1 face down, 2 face up: tilt of the trunk's attitude, with hysteresis
-      # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too
+      # (behaviors/robot/perception.py fall_state); the soccer layer's get_up reads it too
       fallen: {aggregate: fall_state, source: trunk.attitude_rad}
     behaviors:
       # a fall is logged once and stops the gait (the trunk's stand takes over) while fallen
@@ -259,7 +259,7 @@ agents:
           attitude_rad: {aggregate: last, source: imu.attitude_rad}
           attitude_rate_rad_s: {aggregate: last, source: imu.attitude_rate_rad_s}
         behaviors:
-          # The omnidirectional gait engine (behaviors/gait.py): the central clock runs in the
+          # The omnidirectional gait engine (behaviors/body/gait.py): the central clock runs in the
           # trunk (paper V-B) and configures the limbs below. Every constant of eqs (3)-(28)
           # under the paper's names; values are the paper's unless marked.
           gait:
@@ -334,7 +334,7 @@ agents:
             period_s: 0.012
             behaviors: {gait: {type: leg_gait}}   # follows the trunk's gait; motions inhibit it
             # knee range -150 deg (robot.joints); the whole-body motion's params repeat it
-            # (behaviors/soccer_layer.yaml)
+            # (behaviors/robot/soccer_layer.yaml)
             params: {knee_min_rad: -2.6}
             children:
               left_thigh_yaw:   {kind: joint, rate_hz: 180, params: {joint: left_thigh_yaw}}

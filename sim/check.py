@@ -114,7 +114,7 @@ def check_composition(comp: Composition) -> list[Issue]:
 
 def _check_push_targets(comp: Composition, robots: list[Instance], issues: list[Issue]) -> None:
     """A world agent's push (``params.pushes`` rows ``[t, fx, fy, fz, duration, robot]``, the
-    format of behaviors/scenario.py) names a robot of this world: the world backend addresses
+    format of behaviors/world/scenario.py) names a robot of this world: the world backend addresses
     robots by instance name, and a typo would otherwise fail only when the push is due."""
     names = [r.inst.name for r in robots]
     for _name, decl, path in _agent_nodes(comp.world_agents, ("world_agents",)):

@@ -1,6 +1,6 @@
 # Scenario (tests and `jupp bench soccer`): the robot starts lying and must get up, then stand;
 # the soccer layer with every ball skill disabled. Seeded joint perturbations: soccer_trials.py.
-extends: [../../robots/jupp.yaml, ../../behaviors/soccer_layer.yaml]
+extends: [../../robots/jupp.yaml, ../../behaviors/robot/soccer_layer.yaml]
 agents:
   jupp:
     behaviors:

@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from behaviors.gait_engine import GaitEngine, RampLimits, paper_to_rep103, rep103_to_paper
-from behaviors.gait_equations import GaitConstants, velocity_of
+from behaviors.body.gait_engine import GaitEngine, RampLimits, paper_to_rep103, rep103_to_paper
+from behaviors.body.gait_equations import GaitConstants, velocity_of
 
 C = GaitConstants()
 DT = 0.012

@@ -1,5 +1,6 @@
 """A fall in the default robot composition (robots/jupp.yaml) is detected, logged once, and the
-gait stops stepping on the floor (behaviors/fall.py), standing or walking; seeded simulations."""
+gait stops stepping on the floor (behaviors/robot/fall.py), standing or walking; seeded
+simulations."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from behaviors.fall import describe_fall
+from behaviors.robot.fall import describe_fall
 from sim.session import Session
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from behaviors.gait_plot import main
+from behaviors.body.gait_plot import main
 
 ROBOT = Path(__file__).resolve().parents[2] / "robots" / "jupp.yaml"
 

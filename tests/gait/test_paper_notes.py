@@ -1,4 +1,4 @@
-"""Each item of docs/paper-notes.md, settled and pinned (see behaviors/gait_equations.py).
+"""Each item of docs/paper-notes.md, settled and pinned (see behaviors/body/gait_equations.py).
 
 The mirror tests compare interface values directly: roll and yaw are per-leg mirrored in the leg
 interface (> 0 = outward on both legs), so the mirror image of the left leg walking with
@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from behaviors.gait_equations import (
+from behaviors.body.gait_equations import (
     LEFT,
     LEG_SIGN,
     RIGHT,

@@ -17,7 +17,7 @@ import pytest
 from agents.arm import arm_interface_to_joints
 from agents.leg_interface import LEG_COMMAND, leg_interface_to_joints
 from agents.robot import WALK
-from behaviors import gait_equations as ge
+from behaviors.body import gait_equations as ge
 from framework.backend import KinematicBackend
 from framework.build import run_checks
 from framework.composition import load_composition

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from behaviors import gait_equations as ge
+from behaviors.body import gait_equations as ge
 from framework.errors import ConfigError
 
 C = ge.GaitConstants()
@@ -119,7 +119,7 @@ def test_arms_follow_the_contralateral_leg_swing():
 
 
 def test_clock_of_the_engine_is_the_reference_clock():
-    from behaviors.gait_engine import GaitEngine
+    from behaviors.body.gait_engine import GaitEngine
 
     e = GaitEngine(C)
     e.start()

@@ -31,7 +31,7 @@ def test_world_agents_are_recorded_beside_the_robot(tmp_path, capsys):
     assert r["world/agents/referee/sensors"]["SeriesLines:names"][1] == [
         ["pushes_done", "ball_start[0]", "ball_start[1]"]]
     np.testing.assert_array_equal(t, np.arange(25) * 40_000_000)  # every own tick, 25 Hz
-    rng = np.random.default_rng([3, 7919, 0])  # the seeded draw of behaviors/scenario.py
+    rng = np.random.default_rng([3, 7919, 0])  # the seeded draw of behaviors/world/scenario.py
     ball = [rng.uniform(-2.0, 2.4), rng.uniform(-1.5, 1.5)]
     assert all(row[1:] == ball for row in rows)
     # due at 0.5 s: applied at the first own tick at or after it, 0.52 s (tick 13)

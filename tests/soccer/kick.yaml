@@ -1,5 +1,5 @@
 # Test fixture: the robot stands with the ball before its left foot and kicks it.
-extends: [../../robots/jupp.yaml, ../../behaviors/soccer_layer.yaml]
+extends: [../../robots/jupp.yaml, ../../behaviors/robot/soccer_layer.yaml]
 agents:
   jupp:
     behaviors:

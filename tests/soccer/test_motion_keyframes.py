@@ -1,9 +1,9 @@
-"""Unit tests of the keyframe machinery (behaviors/motions/keyframes.py)."""
+"""Unit tests of the keyframe machinery (behaviors/body/motions/keyframes.py)."""
 
 import numpy as np
 import pytest
 
-from behaviors.motions.keyframes import Keyframe, Motion, MotionPlayer, min_jerk
+from behaviors.body.motions.keyframes import Keyframe, Motion, MotionPlayer, min_jerk
 
 JOINTS = ("left_knee", "right_knee", "left_hip_roll", "right_hip_roll")
 

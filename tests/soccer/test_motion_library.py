@@ -7,9 +7,9 @@ import pytest
 
 from agents.arm import arm_interface_to_joints
 from agents.leg_interface import gamma_limit, leg_interface_to_joints
-from behaviors.motions import library as L
-from behaviors.motions.keyframes import MotionPlayer
-from behaviors.motions.whole_body import (
+from behaviors.body.motions import library as L
+from behaviors.body.motions.keyframes import MotionPlayer
+from behaviors.body.motions.whole_body import (
     _A,
     _L,
     _T,
@@ -66,7 +66,7 @@ def _motion_and_limbs(agents):
     """(motion params, [leg params], [arm params]) of every agent with a ``motion`` behavior."""
     from agents.arm import ArmParams
     from agents.leg import LegParams
-    from behaviors.motions.whole_body import MotionParams
+    from behaviors.body.motions.whole_body import MotionParams
 
     for decl in agents.values():
         for b in decl.behaviors.values():

@@ -1,10 +1,10 @@
-"""Unit tests of the soccer skills' plane geometry (behaviors/soccer_geometry.py)."""
+"""Unit tests of the soccer skills' plane geometry (behaviors/robot/soccer_geometry.py)."""
 
 import math
 
 import pytest
 
-from behaviors import soccer_geometry as g
+from behaviors.robot import soccer_geometry as g
 
 LIM = g.WalkLimits()
 

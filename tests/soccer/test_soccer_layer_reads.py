@@ -9,7 +9,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from behaviors.perception import (
+from behaviors.robot.perception import (
     BALL,
     GOAL,
     ODOMETRY,

@@ -1,11 +1,12 @@
-"""Unit tests of the perception filters (behaviors/percepts.py) on hand-made sample streams."""
+"""Unit tests of the perception filters (behaviors/robot/percepts.py) on hand-made sample
+streams."""
 
 import math
 
 import numpy as np
 import pytest
 
-from behaviors.percepts import (
+from behaviors.robot.percepts import (
     FACE_DOWN,
     FACE_UP,
     UPRIGHT,
@@ -125,7 +126,7 @@ def test_self_localizer_doubts_a_far_fix_until_it_repeats():
 
 def test_odometry_aggregator_integrates_the_gait_velocity_as_it_is():
     # trunk.gait_velocity is (forward, left, ccw) like the odometry percept: no sign flips
-    from behaviors.perception import OdometryAggregator
+    from behaviors.robot.perception import OdometryAggregator
 
     agg = OdometryAggregator(OdometryAggregator.Params(), None, 0.024)
     agg.reset()

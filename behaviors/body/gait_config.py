@@ -11,8 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from behaviors.gait_engine import RampLimits
-from behaviors.gait_equations import GaitConstants
+from behaviors.body.gait_engine import RampLimits
+from behaviors.body.gait_equations import GaitConstants
 
 
 def find_gait_params(agents: dict[str, Any]) -> dict[str, Any] | None:
@@ -37,7 +37,7 @@ def gait_constants_from_file(path: Path, overrides: dict[str, Any] | None = None
     key path) if it is not a valid composition -- the whole file is validated first, so a bad
     gait param is reported like ``jupp check`` reports it -- and ValueError if it has no gait.
     """
-    from behaviors.gait import GaitParams, split_params
+    from behaviors.body.gait import GaitParams, split_params
     from framework.composition import load_composition
     from framework.yamlio import load_yaml
 

@@ -18,10 +18,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from behaviors.motions import library
-from behaviors.perception import BALL_SPEC, GOAL, GOAL_SPEC
-from behaviors.soccer import ANGLE, NEAR_READS, SEEN, NearParams, _near, _Skill
-from behaviors.soccer_geometry import (
+from behaviors.body.motions import library
+from behaviors.robot.perception import BALL_SPEC, GOAL, GOAL_SPEC
+from behaviors.robot.soccer import ANGLE, NEAR_READS, SEEN, NearParams, _near, _Skill
+from behaviors.robot.soccer_geometry import (
     WalkLimits,
     circle_command,
     in_kick_box,

@@ -3,11 +3,11 @@
 How the paper's central clock fits an architecture where siblings never read each other
 (agents/trunk.py explains the hierarchy robot -> trunk -> legs, arms):
 
-* ``gait`` (trunk layer) owns one :class:`behaviors.gait_engine.GaitEngine`. Every trunk tick it
-  reads the robot's ``walk`` actuator (held value, :data:`agents.robot.WALK` fields), ramps and
+* ``gait`` (trunk layer) owns one :class:`behaviors.body.gait_engine.GaitEngine`. Every trunk tick
+  it reads the robot's ``walk`` actuator (held value, :data:`agents.robot.WALK` fields), ramps and
   limits it, evaluates the clock and eqs (5)-(28) for both legs and both arms once, and writes
   each leg's row of the trunk's per-child ``leg_command`` and each arm's row of ``arm_command``
-  (the rows of the children its ``legs`` / ``arms`` params name, behaviors/limbs.py), and
+  (the rows of the children its ``legs`` / ``arms`` params name, behaviors/body/limbs.py), and
   ``trunk_pitch``, ``phi_trunk`` and ``gait_velocity``. ``walk`` and ``gait_velocity`` are
   REP-103 (forward m/s, left m/s, ccw rad/s); the engine converts to and from the paper's signs
   at its boundary. All gait constants are this behavior's params, under the paper's names
@@ -36,9 +36,9 @@ from pydantic import Field, create_model
 from agents.arm import ARM_COMMAND
 from agents.leg_interface import LEG_COMMAND
 from agents.robot import WALK
-from behaviors.gait_engine import GaitEngine, RampLimits
-from behaviors.gait_equations import PRINTED_VARIANTS, GaitConstants
-from behaviors.limbs import ArmNames, LegNames, WritesLimbs, side_rows
+from behaviors.body.gait_engine import GaitEngine, RampLimits
+from behaviors.body.gait_equations import PRINTED_VARIANTS, GaitConstants
+from behaviors.body.limbs import ArmNames, LegNames, WritesLimbs, side_rows
 from framework import Behavior, BehaviorParams, Fields, Read, register_behavior
 
 _PI = math.pi
@@ -94,8 +94,8 @@ def _params_model() -> type[BehaviorParams]:
                                     description="the trunk's children that are the left and "
                                     "right arm (rows of arm_command)"))
     model = create_model("GaitParams", __base__=BehaviorParams, **spec)  # type: ignore[call-overload]
-    model.__doc__ = ("Gait constants (behaviors/gait_equations.GaitConstants, paper names) and "
-                     "ramp limits (behaviors/gait_engine.RampLimits).")
+    model.__doc__ = ("Gait constants (behaviors/body/gait_equations.GaitConstants, paper names) "
+                     "and ramp limits (behaviors/body/gait_engine.RampLimits).")
     return model
 
 

@@ -5,7 +5,7 @@ its children (agents/trunk.py): the gait engine is one behavior there, writing t
 trunk's per-child ``leg_command`` / ``arm_command`` and ``trunk_pitch``, and each limb applies
 its row. A whole-body motion needs all limbs on one clock, so it is a behavior of the same layer
 that writes the same actuators, finding the rows of the left and right limbs by its ``legs`` /
-``arms`` params as the gait does (behaviors/limbs.py): it inhibits ``gait`` (and ``stand``)
+``arms`` params as the gait does (behaviors/body/limbs.py): it inhibits ``gait`` (and ``stand``)
 through the YAML ``inhibits:`` list, the limbs keep following the trunk's targets, and no limb
 ever has to be synchronised with a sibling.
 
@@ -40,9 +40,9 @@ from pydantic import Field
 from agents.arm import ARM_JOINTS, arm_interface_to_joints
 from agents.leg_interface import ETA_MIN, LEG_JOINTS, gamma_limit, joints_to_leg_interface
 from agents.leg_interface import leg_interface_to_joints as _leg_fwd
-from behaviors.limbs import ArmNames, LegNames, WritesLimbs, side_rows
-from behaviors.motions import library
-from behaviors.motions.keyframes import Motion, MotionPlayer
+from behaviors.body.limbs import ArmNames, LegNames, WritesLimbs, side_rows
+from behaviors.body.motions import library
+from behaviors.body.motions.keyframes import Motion, MotionPlayer
 from framework import Behavior, BehaviorParams, Read, register_behavior
 
 SIDES = ("left", "right")

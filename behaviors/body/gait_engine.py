@@ -2,7 +2,7 @@
 
 One :class:`GaitEngine` per robot computes, once per body-part instant, everything the limbs
 need: the trunk phase, the ramped and limited swing amplitudes a_Robot and the leg, arm and trunk
-targets of eqs (5)-(28). The gait behavior (behaviors/gait.py) wraps it in the trunk's layer;
+targets of eqs (5)-(28). The gait behavior (behaviors/body/gait.py) wraps it in the trunk's layer;
 the walk benchmark's direct mode and the tests drive it without the framework.
 
 Design decisions:
@@ -24,7 +24,8 @@ Design decisions:
   velocity are REP-103, like every other interface of the robot: (forward m/s, left m/s,
   counter-clockwise rad/s). The paper's v_Robot = (v_x, v_y, v_theta) and a_Robot =
   (a_r, a_p, a_y) have v_x and a_r to the right and v_theta and a_y clockwise (with the leg sign
-  ls = +1 on the right leg, eqs (14) and (16) step and turn that way; behaviors/gait_equations.py).
+  ls = +1 on the right leg, eqs (14) and (16) step and turn that way;
+  behaviors/body/gait_equations.py).
   The equations keep those signs and names; :func:`rep103_to_paper` and :func:`paper_to_rep103`
   are the only places where the two meet. Both are pure negations and a swap, so no value
   changes but its sign.
@@ -37,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from behaviors.gait_equations import (
+from behaviors.body.gait_equations import (
     GaitConstants,
     body_targets,
     limit_amplitudes,

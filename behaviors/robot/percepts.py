@@ -26,7 +26,7 @@ import math
 from dataclasses import dataclass, field
 
 from agents.attitude import tilt_angle
-from behaviors.soccer_geometry import wrap_angle
+from behaviors.robot.soccer_geometry import wrap_angle
 
 UPRIGHT, FACE_DOWN, FACE_UP = 0, 1, 2
 

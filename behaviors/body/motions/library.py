@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 
-from behaviors.motions.keyframes import Keyframe, Motion
+from behaviors.body.motions.keyframes import Keyframe, Motion
 
 NONE, KICK_LEFT, KICK_RIGHT, GETUP_FRONT, GETUP_BACK = 0, 1, 2, 3, 4
 NAMES = {KICK_LEFT: "kick_left", KICK_RIGHT: "kick_right", GETUP_FRONT: "getup_front",

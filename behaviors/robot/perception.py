@@ -45,8 +45,8 @@ from typing import Any
 
 import numpy as np
 
-from behaviors.percepts import BallFilter, FallDetector, Odometry, SelfLocalizer
-from behaviors.soccer_geometry import goal_alignment, world_to_ego
+from behaviors.robot.percepts import BallFilter, FallDetector, Odometry, SelfLocalizer
+from behaviors.robot.soccer_geometry import goal_alignment, world_to_ego
 from framework import Aggregator, Fields, ValueSpec, register_aggregator, register_sensor_function
 from framework.functions import BindError
 from framework.sensors import AggregatorParams

@@ -1,8 +1,8 @@
 # The soccer robot layer, merged over robots/jupp.yaml by the demos:
-#   extends: [../robots/jupp.yaml, ../behaviors/soccer_layer.yaml]
-# It adds the robot layer's percepts (behaviors/perception.py), the motion request actuator, the
-# soccer skills (behaviors/soccer.py, each documents its activation and what it writes) with
-# their inhibitions, and the whole-body motion behavior of the trunk (behaviors/motions/).
+#   extends: [../robots/jupp.yaml, ../behaviors/robot/soccer_layer.yaml]
+# It adds the robot layer's percepts (behaviors/robot/perception.py), the motion request actuator, the
+# soccer skills (behaviors/robot/soccer.py, each documents its activation and what it writes) with
+# their inhibitions, and the whole-body motion behavior of the trunk (behaviors/body/motions/).
 # A fragment, not a composition: it has no robot of its own.
 agents:
   jupp:
@@ -10,7 +10,7 @@ agents:
       motion: {dtype: int, doc: "whole-body motion request: 0 none, 1/2 kick left/right, 3/4 get up front/back"}
     sensors:
       # the percepts' shapes, units and named fields come from their aggregators and functions
-      # (behaviors/perception.py: BALL, POSE, GOAL); the goal's x is world.field.length / 2
+      # (behaviors/robot/perception.py: BALL, POSE, GOAL); the goal's x is world.field.length / 2
       # ball: (seen, angle_rad, distance_m, age_s, x_m, y_m), egocentric, filtered with odometry
       ball:
         aggregate: ball_filter

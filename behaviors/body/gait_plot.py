@@ -3,8 +3,8 @@
 Each figure shows, over two gait cycles of the trunk clock, the leg extension gamma, the leg
 angle (roll, pitch, yaw) and the foot angle (roll, pitch) of both legs, for the paper's three
 cases: forward a = (0, 0.25, 0), sideways (0.0625, 0, 0) and turning (0, 0, 0.25). The curves
-come straight from behaviors/gait_equations.py (the same functions the gait behavior calls), with
-the departures from the print that module documents, so the figures show what the robot does.
+come straight from behaviors/body/gait_equations.py (the same functions the gait behavior calls),
+with the departures from the print that module documents, so the figures show what the robot does.
 
 The gait constants are read from a robot file (the gait behavior's ``params:``); the default is
 the package's robots/jupp.yaml, found next to this package, not in the current directory. A
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from behaviors.gait_equations import (
+from behaviors.body.gait_equations import (
     LEFT,
     LEG_SIGN,
     RIGHT,
@@ -47,7 +47,7 @@ ROWS = (
 
 
 #: the robot file plotted by default: the repository's (or installed package's) robots/jupp.yaml
-DEFAULT_ROBOT = Path(__file__).resolve().parent.parent / "robots" / "jupp.yaml"
+DEFAULT_ROBOT = Path(__file__).resolve().parents[2] / "robots" / "jupp.yaml"
 
 
 class PlotError(Exception):
@@ -56,7 +56,7 @@ class PlotError(Exception):
 
 def constants_from_robot_file(path: Path) -> tuple[GaitConstants, str]:
     """The gait params of a robot file; :class:`PlotError` if it is missing or invalid."""
-    from behaviors.gait_config import gait_constants_from_file
+    from behaviors.body.gait_config import gait_constants_from_file
     from framework.errors import ConfigError
 
     try:

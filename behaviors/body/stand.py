@@ -3,7 +3,7 @@
 Activation: 1 while the robot's ``gait_enable`` actuator is False (``always: true`` makes it
 unconditional, e.g. for a robot that should only stand). In the robot file it inhibits the
 ``gait`` behavior of the same layer, so standing is "the gait inhibited", and releasing it lets
-the gait fade in from this pose (behaviors/gait_engine.py). On activation it blends from the
+the gait fade in from this pose (behaviors/body/gait_engine.py). On activation it blends from the
 targets the trunk held (mid-step, say) to the standing pose over ``fade_s`` with a raised
 cosine, so stopping never jumps either.
 

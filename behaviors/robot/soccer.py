@@ -1,25 +1,25 @@
 """Robot-level soccer behaviors: they configure the body-part layer through the robot's actuators.
 
-Each behavior computes an activation from the robot layer's percepts (behaviors/perception.py)
+Each behavior computes an activation from the robot layer's percepts (behaviors/robot/perception.py)
 and, while active, writes the robot agent's actuators:
 
 * ``walk`` (3,) = (forward m/s, left m/s, ccw rad/s), the egocentric command the geometry
   computes (soccer_geometry.py), written as it is (agents/robot.py). Arbitration is
   activation-weighted, so two skills with partial activations blend their walking directions
   (approaching fades into positioning as the ball gets near).
-* ``motion`` (int, priority): a whole-body motion request (behaviors/motions/library.py ids),
+* ``motion`` (int, priority): a whole-body motion request (behaviors/body/motions/library.py ids),
   read by the trunk's ``motion`` behavior. Requests are pulses: the id for ``request_s``, then 0.
 * ``gait_enable`` (bool, priority): False lets the trunk's ``stand`` hold still (around a
   kick); every walking skill writes True.
 
 The skills around the ball (circle, position for the kick, kick) are in soccer_ball.py.
 
-Inhibitions are declared in the composition, not here (behaviors/soccer_layer.yaml): ``get_up``
-inhibits every other behavior; ``stay_in_field`` inhibits the ball skills in proportion to how
-close the robot is to a side line; ``kick`` inhibits positioning while it runs;
+Inhibitions are declared in the composition, not here (behaviors/robot/soccer_layer.yaml):
+``get_up`` inhibits every other behavior; ``stay_in_field`` inhibits the ball skills in proportion
+to how close the robot is to a side line; ``kick`` inhibits positioning while it runs;
 ``circle_ball`` inhibits ``position_for_kick``.
 
-Sensors (the robot layer's percepts, behaviors/perception.py; each skill declares the ones
+Sensors (the robot layer's percepts, behaviors/robot/perception.py; each skill declares the ones
 it reads in ``sensor_reads``, so a composition that lacks one is a load error at the skill):
 ``ball`` (``BALL``: seen, angle_rad, distance_m, age_s, x_m, y_m), ``ball_seen``,
 ``ball_angle_rad``, ``ball_distance_m``, ``pose`` (``POSE``: x_m, y_m, heading_rad, fixes),
@@ -38,9 +38,17 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
-from behaviors.motions import library
-from behaviors.perception import BALL, BALL_SPEC, FALLEN_SPEC, GOAL, GOAL_SPEC, POSE, POSE_SPEC
-from behaviors.soccer_geometry import (
+from behaviors.body.motions import library
+from behaviors.robot.perception import (
+    BALL,
+    BALL_SPEC,
+    FALLEN_SPEC,
+    GOAL,
+    GOAL_SPEC,
+    POSE,
+    POSE_SPEC,
+)
+from behaviors.robot.soccer_geometry import (
     WalkLimits,
     approach_command,
     clip_walk,

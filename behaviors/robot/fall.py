@@ -2,11 +2,11 @@
 
 A fall is a runtime fault like a NaN sensor value: it must be noticed, logged and handled by the
 hierarchy, not only seen in the simulator's ground truth. The detection itself is the robot
-layer's ``fallen`` percept (aggregator ``fall_state``, behaviors/perception.py and
+layer's ``fallen`` percept (aggregator ``fall_state``, behaviors/robot/perception.py and
 percepts.FallDetector: the tilt of the trunk from its fused attitude, the imu agent's
 ``attitude_rad`` aggregated by the trunk, with an entry threshold held for a while and a lower
 exit threshold, so a wobble does not toggle it). robots/jupp.yaml declares that percept on the
-robot agent, so the default hierarchy has it; the soccer layer (behaviors/soccer_layer.yaml)
+robot agent, so the default hierarchy has it; the soccer layer (behaviors/robot/soccer_layer.yaml)
 uses the same sensor for its ``get_up`` skill.
 
 This behavior does the rest:
@@ -20,7 +20,7 @@ This behavior does the rest:
   inhibits the gait: the legs stop swinging on the floor. The value is held after the robot is
   upright again; a skill that walks writes True (the default composition then simply stands).
 
-With the soccer layer (behaviors/soccer_layer.yaml) the ``get_up`` skill takes over: it reads
+With the soccer layer (behaviors/robot/soccer_layer.yaml) the ``get_up`` skill takes over: it reads
 the same ``fallen`` percept, logs the fall and plays a get-up routine, and the layer disables
 this behavior -- during a routine the trunk passes through upright and tilted again, which a
 guard that knows nothing of the routine would log as new falls. (Were both enabled, get_up
@@ -36,8 +36,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from behaviors.perception import FALLEN_SPEC
-from behaviors.percepts import UPRIGHT
+from behaviors.robot.perception import FALLEN_SPEC
+from behaviors.robot.percepts import UPRIGHT
 from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
 
 

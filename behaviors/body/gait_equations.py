@@ -5,7 +5,7 @@ swing amplitudes a_Robot = (a_r, a_p, a_y) to leg-interface values. The equation
 once, on plain floats (:func:`leg_row`), because the gait evaluates just two legs per tick, where
 numpy's per-call overhead would dominate; :func:`leg_trajectories` and :func:`arm_trajectories`
 loop that one implementation over arrays for the plots and the tests. The behavior wrapper
-(behaviors/gait.py) adds the clock, the command ramp, the fade-in and the framework plumbing.
+(behaviors/body/gait.py) adds the clock, the command ramp, the fade-in and the framework plumbing.
 
 Conventions (those of the leg interface, agents/leg_interface.py): per-leg roll and yaw are
 mirrored (> 0 = outward on both legs), pitch > 0 = forward / toe up. The leg sign is ls = -1 for

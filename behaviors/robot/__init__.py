@@ -1,0 +1,9 @@
+"""The robot layer: percepts and skills of the whole robot at 41.7 Hz.
+
+perception.py (registered aggregators and sensor functions, with the named fields of every
+percept) over percepts.py (the filters as plain classes), fall.py (``fall_guard``), soccer.py
+and soccer_ball.py (the skills) over soccer_geometry.py (egocentric geometry), and
+soccer_layer.yaml (the fragment the soccer demos extend).
+"""
+
+from behaviors.robot import fall, perception, soccer, soccer_ball  # noqa: F401  (registration)
