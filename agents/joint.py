@@ -172,6 +172,7 @@ class Joints(AgentGroup):
                                        for i in rows])
                 self._parents.append((relax, np.array(rows), child_rows))
         self._periods = np.unique(self._parent_period)
+        self._parent_relax = [arr for arr, _, _ in self._parents]
         self._seg_index = np.full(n, -1, np.int64)  # parent tick index of the current segment
         self._seg_t = np.zeros(n)
         self._start = np.zeros(n)
@@ -182,7 +183,7 @@ class Joints(AgentGroup):
         self._relax = np.zeros(n, dtype=bool)
         self._bus = _bus(self)
         self._bus.targets.take(self.idx, out=self._out)  # start where the servos are aimed
-        self._prev_pos = self._out.copy()
+        self._prev_pos = self._out.copy()  # the previous measurement, when one is non-finite
         # the two fault monitors run as one 2n vector per tick (saturation rows, then tracking
         # rows): |duty| >= sat_duty, and |error| > max_error written as >= the next float above
         # max_error (the same test for every finite value), with one counter array
@@ -193,6 +194,10 @@ class Joints(AgentGroup):
         self._mon_count = np.zeros(2 * n, np.int64)
         self._mon_flag = np.zeros(2 * n, dtype=bool)
         self._mon_active = np.ones(2 * n, dtype=bool)
+        self._all_active = True  # no joint relaxed: the mask above would change nothing
+        self._counting = False  # some fault counter is > 0
+        self._sat_any = False  # some `saturated` flag is set
+        self._mon_abs_duty, self._mon_abs_err = self._mon_abs[:n], self._mon_abs[n:]
         self._ones = np.ones(n)  # finiteness test: one dot product (NaN/inf propagate)
         self._dt_n = np.full(n, self.dt)  # vel = dpos / dt with an array operand (same result)
         # bus entries of this group as a fixed view when they are contiguous (the usual case)
@@ -219,26 +224,31 @@ class Joints(AgentGroup):
     def sense(self) -> None:
         """Sense phase of every 180 Hz tick: measured state and fault monitoring."""
         s = self.sensors
-        pos = s["pos_rad"]
-        self.frame.joint_pos_rad.take(self.idx, out=self._tmp)
+        pos, vel, tmp = s["pos_rad"], s["vel_rad_s"], self._tmp
+        self.frame.joint_pos_rad.take(self.idx, out=tmp)
         # one reduction instead of an isfinite mask per tick: a NaN/inf anywhere makes the sum so
-        if not math.isfinite(self._tmp.dot(self._ones)):
-            finite = np.isfinite(self._tmp)
+        if math.isfinite(tmp.dot(self._ones)):
+            self._logged_nan = False
+            if self._first:
+                pos[:] = tmp
+                self._first = False
+            # pos still holds the previous tick's measurement: no separate copy of it is kept
+            np.subtract(tmp, pos, out=vel)
+            pos[:] = tmp
+        else:
+            finite = np.isfinite(tmp)
             if not self._logged_nan:
                 bad = [self.member_names[i] for i in np.flatnonzero(~finite)]
                 self.log("warning", f"non-finite joint measurement held: {bad}")
                 self._logged_nan = True
-            np.copyto(pos, self._tmp, where=finite)
-        else:
-            pos[:] = self._tmp
-            self._logged_nan = False
-        if self._first:
-            self._prev_pos[:] = pos
-            self._first = False
-        vel = s["vel_rad_s"]
-        np.subtract(pos, self._prev_pos, out=vel)
+            prev = self._prev_pos
+            prev[:] = pos
+            np.copyto(pos, tmp, where=finite)
+            if self._first:
+                prev[:] = pos
+                self._first = False
+            np.subtract(pos, prev, out=vel)
         np.divide(vel, self._dt_n, out=vel)
-        self._prev_pos[:] = pos
         self.frame.joint_duty.take(self.idx, out=s["duty"])
         np.subtract(s["target_rad"], pos, out=s["error_rad"])
         self._monitor(s)
@@ -247,15 +257,23 @@ class Joints(AgentGroup):
         # consecutive-tick counters of each fault (reset to 0 when the fault is absent)
         n = self.n
         mabs, flag, c = self._mon_abs, self._mon_flag, self._mon_count
-        np.abs(s["duty"], out=mabs[:n])
-        np.abs(s["error_rad"], out=mabs[n:])
+        np.abs(s["duty"], out=self._mon_abs_duty)
+        np.abs(s["error_rad"], out=self._mon_abs_err)
         np.greater_equal(mabs, self._mon_thresh, out=flag)
-        flag &= self._mon_active
+        if not self._all_active:
+            flag &= self._mon_active
+        if not (self._counting or np.count_nonzero(flag) or self._sat_any
+                or self._logged_sat_any or self._logged_err_any):
+            # no fault now, no counter running, nothing flagged or logged: the counters stay
+            # 0 and every flag False, which is what the general path below would compute
+            return
         c += 1
         c *= flag
+        self._counting = bool(np.count_nonzero(c))
         np.greater_equal(c, self._mon_ticks, out=flag)  # flag = fault held long enough
         sat = s["saturated"]
         sat[:] = flag[:n]
+        self._sat_any = bool(np.count_nonzero(sat))
         if not (np.count_nonzero(flag) or self._logged_sat_any or self._logged_err_any):
             return
         err = flag[n:]
@@ -319,8 +337,13 @@ class Joints(AgentGroup):
         # relaxed joints follow their measured position (no jump when powered again)
         bus = self._bus
         own = self.actuators["relax"]
-        if self._relaxed_any or np.count_nonzero(own) or any(
-                np.count_nonzero(arr) for arr, _, _ in self._parents):
+        relax_now = self._relaxed_any or np.count_nonzero(own)
+        if not relax_now:
+            for arr in self._parent_relax:
+                if np.count_nonzero(arr):
+                    relax_now = True
+                    break
+        if relax_now:
             # (nothing relaxed now or before: the block below would only recompute "none")
             relax = self._relax
             relax[:] = own
@@ -335,6 +358,7 @@ class Joints(AgentGroup):
                 self._relax_prev[:] = relax
                 np.logical_not(relax, out=self._active)
                 self._mon_active[self.n:] = self._active
+                self._all_active = not any_relaxed
             self._relaxed_any = any_relaxed
         self.sensors["target_rad"][:] = self._out
         if self._bus_view is not None:
