@@ -16,8 +16,9 @@ arbitration, so an actuator nobody else wrote keeps its previous value and one b
 cannot poison what the layers below receive. The behavior logs it (one warning per behavior and
 actuator until it writes finite values again, :meth:`framework.behavior.Behavior.write`). The
 check is one sum over the written value (NaN or inf anywhere makes it non-finite; a finite sum
-that overflows to inf, |values| ~ 1e308, counts as non-finite too). Integer and boolean
-actuators need no check.
+that overflows to inf, |values| ~ 1e308, counts as non-finite too); for a vector actuator
+the sum is a dot product with ones, which costs half of ``np.add.reduce`` on a few elements.
+Integer and boolean actuators need no check.
 
 Exactness: a single write is stored as written (no ``a * v / a`` rounding), so a layer with one
 writer per actuator passes values through bit for bit. The hot path allocates nothing: scalars
@@ -26,6 +27,7 @@ are accumulated as Python floats, arrays in preallocated buffers.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -67,7 +69,7 @@ class WeightedScalarPort:
 class WeightedArrayPort:
     """Activation-weighted mean of array writes (preallocated buffers)."""
 
-    __slots__ = ("a0", "acc", "first", "n", "sw", "target", "tmp")
+    __slots__ = ("a0", "acc", "first", "n", "ones", "sw", "target", "tmp")
 
     def __init__(self, target: np.ndarray):
         self.target = target
@@ -75,21 +77,28 @@ class WeightedArrayPort:
         self.acc = np.zeros_like(target)
         self.tmp = np.zeros_like(target)
         self.n, self.sw, self.a0 = 0, 0.0, 0.0
+        self.ones = np.ones(target.size) if target.ndim == 1 else None  # see _finite
+
+    def _finite(self, buf: np.ndarray) -> bool:
+        ones = self.ones
+        # a Python float / math.isfinite: inf - inf warns nothing
+        total = buf.dot(ones) if ones is not None else float(_sum(buf, None))
+        return math.isfinite(total)
 
     def write(self, value: Any, a: float, priority: int) -> bool:
         if self.n == 0:  # the tick's first write: `first` holds nothing yet, no staging copy
             first = self.first
             first[...] = value
-            total = float(_sum(first, None))  # Python float: inf - inf warns nothing
-            if total - total != 0.0:
+            ones = self.ones
+            if not math.isfinite(first.dot(ones) if ones is not None
+                                 else float(_sum(first, None))):
                 return False
             self.a0 = self.sw = a
             self.n = 1
             return True
         tmp = self.tmp
         tmp[...] = value  # into the buffer first: a rejected write must leave `first` intact
-        total = float(_sum(tmp, None))
-        if total - total != 0.0:
+        if not self._finite(tmp):
             return False
         if self.n == 1:
             np.multiply(self.first, self.a0, out=self.acc)

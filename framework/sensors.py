@@ -25,6 +25,7 @@ Sensor functions (``function: NAME`` with ``inputs``) live in :mod:`framework.fu
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -34,7 +35,8 @@ from pydantic import BaseModel, ConfigDict
 from framework.values import ValueSpec
 
 # ndarray.sum() goes through a Python wrapper; the ufunc reduce does not. One sum tells
-# whether any element is NaN or infinite (both make the sum non-finite).
+# whether any element is NaN or infinite (both make the sum non-finite); for a vector, a dot
+# product with ones is that sum at half the cost of the reduce.
 _sum = np.add.reduce
 
 
@@ -91,6 +93,7 @@ class AggregatedSensor:
         "log",
         "n",
         "name",
+        "ones",
         "owner",
         "scalar_t",
         "shared",
@@ -120,6 +123,9 @@ class AggregatedSensor:
         self.cur = cur if isinstance(cur, np.ndarray) else None  # array storage, else scalar
         self.scalar_t = type(cur)
         self.acc: Any = np.zeros(cur.shape) if self.cur is not None else 0.0
+        # finiteness of a float vector result of the storage's shape: one dot product
+        self.ones = (np.ones(cur.size) if self.cur is not None and cur.ndim == 1
+                     and cur.dtype.kind == "f" else None)
         self.src_arr: np.ndarray | None = None  # set by from_member: a group member's scalar
         self.src_i = 0
         self.shared: SharedWindow | None = None  # set by share: window shared with siblings
@@ -284,7 +290,12 @@ class AggregatedSensor:
 
     def _store_a(self, v: Any) -> None:
         cur = self.cur
-        if cur.dtype.kind == "f":  # type: ignore[union-attr]
+        ones = self.ones
+        if ones is not None and type(v) is np.ndarray and v.shape == cur.shape:  # type: ignore[union-attr]
+            if not math.isfinite(v.dot(ones)):
+                self._nonfinite(v)
+                return
+        elif cur.dtype.kind == "f":  # type: ignore[union-attr]
             total = float(_sum(v, None)) if isinstance(v, np.ndarray) else v  # inf-inf: no warning
             if total - total != 0.0:
                 self._nonfinite(v)
@@ -315,7 +326,7 @@ class SharedWindow:
     instant: the first consumer to call ``close(t)`` computes the result and restarts the
     window; the others at the same ``t`` read the same result."""
 
-    __slots__ = ("acc", "closed_t", "finite", "kind", "n", "result", "src", "valid")
+    __slots__ = ("acc", "closed_t", "finite", "kind", "n", "ones", "result", "src", "valid")
 
     def __init__(self, src: np.ndarray, kind: str):
         self.src, self.kind = src, kind
@@ -325,6 +336,7 @@ class SharedWindow:
         self.closed_t = -1.0
         self.valid = False
         self.finite = True  # the whole result is finite (consumers then skip their own check)
+        self.ones = np.ones(src.size) if src.ndim == 1 else None
 
     def push(self) -> None:
         if self.n == 0:
@@ -349,6 +361,7 @@ class SharedWindow:
                 else:
                     self.result[...] = self.acc
                 self.n = 0
-                total = float(_sum(self.result, None))
-                self.finite = total - total == 0.0  # False for NaN and inf
+                res = self.result
+                self.finite = math.isfinite(  # False for NaN and inf
+                    res.dot(self.ones) if self.ones is not None else float(_sum(res, None)))
         return self.valid
