@@ -74,6 +74,8 @@ class RobotSensors:
         self._gyro_noise = NoiseBlock(self.rng_gyro, np.full(3, s.gyro.noise))
         self._joint_period, self._acc_period = self.joints.period, self.acc.period
         self._gyro_period, self._cam_period = self.gyro.period, self.camera.period
+        self._compass_period = self.compass.period
+        self._res = np.full(n, js.resolution) if js.resolution > 0 else None
         self._d: mujoco.MjData | None = None
 
     def _bind(self, d: mujoco.MjData) -> None:
@@ -98,29 +100,39 @@ class RobotSensors:
             self._bind(d)
         s, spec = self, self.spec
         if step % s._joint_period == 0:
-            i = s.joints.slot_index(step)
-            row = s.joints.rows[i]
+            sig = s.joints  # SampledSignal.slot_index inlined (this runs at the board rate)
+            i = (step // sig.period) % sig.size
+            sig.step[i] = step
+            sig.count += 1
+            row = sig.rows[i]
             pos = s._joint_pos[i]
             s._qpos.take(s.layout.qpos_adr, out=pos)
             s._joint_duty[i][:] = duty
             if s._joint_noise is not None:
                 noised = s._joint_noised[i]
                 noised += s._joint_noise.next()
-            res = spec.joints.resolution
-            if res > 0:
-                pos /= res
+            if s._res is not None:  # the A/D steps (array operand: no Python-float conversion)
+                pos /= s._res
                 np.rint(pos, out=pos)  # what np.round(decimals=0) calls, without its wrapper
-                pos *= res
+                pos *= s._res
             clip_ufunc(row, s.joint_lo, s.joint_hi, out=row)
         if step % s._acc_period == 0:  # model value + seeded noise, saturated at the range
-            row = s.acc.slot(step)
+            sig = s.acc
+            i = (step // sig.period) % sig.size
+            sig.step[i] = step
+            sig.count += 1
+            row = sig.rows[i]
             np.add(s._acc_src, s._acc_noise.next(), out=row)
             clip_ufunc(row, s.acc_lo, s.acc_hi, out=row)
         if step % s._gyro_period == 0:
-            row = s.gyro.slot(step)
+            sig = s.gyro
+            i = (step // sig.period) % sig.size
+            sig.step[i] = step
+            sig.count += 1
+            row = sig.rows[i]
             np.add(s._gyro_src, s._gyro_noise.next(), out=row)
             clip_ufunc(row, s.neg_gyro_range, s.gyro_range, out=row)
-        if s.compass.due(step):
+        if step % s._compass_period == 0:
             row = s.compass.slot(step)
             R = s._compass_R
             heading = math.atan2(R[3], R[0])  # forward axis (column x) in the plane
