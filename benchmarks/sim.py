@@ -1,4 +1,5 @@
-"""``jupp bench sim [--json] [--duration S] [--repeat N] [--robot FILE] [--composition FILE]``.
+"""``jupp bench sim [--json] [--duration S] [--repeat N] [--robot FILE] [--composition FILE]
+[--layers]``.
 
 Simulation speed, in two parts.
 
@@ -30,6 +31,12 @@ interleaved ``--repeat`` times; both the best and the median run are reported, a
 ``cpu_cost_ratio`` = CPU time of the composition / CPU time of bare physics (median runs). CPU
 time, not wall time, because the machine may be shared: another process taking the core
 lengthens the wall time of whichever variant it hits, not the CPU time.
+
+``--layers`` adds one more run of the composition with ``Runtime(timing=True)``: per layer its
+tick rate and the wall time of its ticks (sense + act, :attr:`framework.snapshot.LayerView.cost_s`)
+per tick and per simulated second, and what the run spent outside the layers (physics, the
+servo and sensor models, scheduler). The timer's own calls add a few per cent, and the figures
+are wall time, so on a shared machine compare their proportions rather than their sums.
 """
 
 from __future__ import annotations
@@ -138,6 +145,40 @@ def measure(robot: str, duration_s: float, repeat: int) -> dict:
     }
 
 
+def layer_costs(path: str, duration_s: float) -> dict:
+    """Per-layer tick cost of one timed run of the composition (see the module docstring)."""
+    from framework.runtime import Runtime
+    from sim.loader import load_sim
+
+    sim = load_sim(path)
+    rt = Runtime(sim.composition, sim.backend(), on_error="raise", timing=True)
+    cost: dict[str, float] = {ly.name: 0.0 for ly in rt.layers}
+    ticks: dict[str, int] = dict.fromkeys(cost, 0)
+
+    def observe(inst) -> None:
+        for v in inst.layers:
+            cost[v.agent] += v.cost_s
+            ticks[v.agent] += 1
+
+    rt.add_observer(observe)
+    wall, cpu = _timed(lambda: rt.run(duration_s))
+    layers = {
+        name: {
+            "rate_hz": round(ticks[name] / duration_s, 1),
+            "us_per_tick": round(1e6 * c / ticks[name], 1) if ticks[name] else 0.0,
+            "ms_per_sim_s": round(1e3 * c / duration_s, 3),
+        }
+        for name, c in sorted(cost.items(), key=lambda kv: -kv[1])
+    }
+    return {
+        "wall_ms_per_sim_s": round(1e3 * wall / duration_s, 3),
+        "cpu_ms_per_sim_s": round(1e3 * cpu / duration_s, 3),
+        "layers_ms_per_sim_s": round(1e3 * sum(cost.values()) / duration_s, 3),
+        "outside_layers_ms_per_sim_s": round(1e3 * (wall - sum(cost.values())) / duration_s, 3),
+        "layers": layers,
+    }
+
+
 def measure_composition(path: str, duration_s: float, repeat: int) -> dict:
     """Whole composition against bare ``mj_step`` of its world (see the module docstring)."""
     from framework.runtime import Runtime
@@ -199,6 +240,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"))
     ap.add_argument("--composition", default=str(ROOT / "demos" / "striker.yaml"),
                     help="composition of the whole-composition rows ('' to skip them)")
+    ap.add_argument("--layers", action="store_true",
+                    help="add a timed run of the composition: tick cost per layer")
     args = ap.parse_args(argv)
     try:
         res = measure(args.robot, args.duration, args.repeat)
@@ -212,6 +255,8 @@ def main(argv: list[str] | None = None) -> int:
         except ConfigError as exc:
             print(f"jupp bench sim: {args.composition} is invalid:\n{exc}", file=sys.stderr)
             return 1
+        if args.layers:
+            res["composition"]["layer_costs"] = layer_costs(args.composition, args.duration)
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
@@ -236,4 +281,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  CPU cost composition / bare physics: {c['cpu_cost_ratio']:.2f} (median runs), "
               f"{c['cpu_cost_ratio_best']:.2f} (best runs); CPU time, since the machine may "
               "be shared")
+    lc = c.get("layer_costs") if c else None
+    if lc:
+        print(f"\n  timed run: {lc['wall_ms_per_sim_s']:.1f} wall ms per sim s, of which layer "
+              f"ticks {lc['layers_ms_per_sim_s']:.1f}, outside the layers (physics, servo and "
+              f"sensor models, scheduler) {lc['outside_layers_ms_per_sim_s']:.1f}")
+        print(f"  {'layer':<16} {'rate Hz':>8} {'us/tick':>8} {'ms/sim s':>9}")
+        for name, r in lc["layers"].items():
+            print(f"  {name:<16} {r['rate_hz']:>8.1f} {r['us_per_tick']:>8.1f} "
+                  f"{r['ms_per_sim_s']:>9.2f}")
     return 0

@@ -89,3 +89,13 @@ def test_bench_sim_json(capsys):
     c = res["composition"]
     assert set(c["rows"]) == {"bare_mj_step", "composition"} and c["cpu_cost_ratio"] > 1.0
     assert all(r["sim_s_per_wall_s"] > 0 for r in res["rows"].values())
+
+
+def test_bench_sim_layer_costs_cover_every_layer_at_its_rate(capsys):
+    assert bench_sim.main(["--json", "--duration", "0.5", "--repeat", "1", "--layers"]) == 0
+    lc = json.loads(capsys.readouterr().out)["composition"]["layer_costs"]
+    layers = lc["layers"]
+    assert {"jupp", "trunk", "joint_group", "imu", "camera"} <= set(layers)
+    # tick counts, not timings: 0.5 s holds 90 ticks at 180 Hz, 13 at 25 Hz (t = 0 included)
+    assert layers["joint_group"]["rate_hz"] == 180.0 and layers["camera"]["rate_hz"] == 26.0
+    assert all(r["ms_per_sim_s"] >= 0.0 for r in layers.values())
