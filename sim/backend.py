@@ -285,9 +285,8 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[0]:
-                row, n = sig.rows[i], s.n
-                f.joint_pos_rad[:] = row[:n]
-                f.joint_duty[:] = row[n:]
+                f.joint_pos_rad[:] = s.joint_pos_rows[i]  # the row's halves, as fixed views
+                f.joint_duty[:] = s.joint_duty_rows[i]
                 last[0] = taken
         sig = s.acc
         k = step - sig.latency

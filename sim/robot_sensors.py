@@ -18,7 +18,7 @@ import numpy as np
 
 from framework.ufuncs import clip_ufunc
 from sim.model import RobotLayout
-from sim.sensors import Camera, NoiseBlock, SampledSignal, steps_for, wrap_angle
+from sim.sensors import Camera, NoiseBlock, PairedNoise, SampledSignal, steps_for, wrap_angle
 
 
 class RobotSensors:
@@ -64,8 +64,8 @@ class RobotSensors:
         self._joint_noise = NoiseBlock(self.rng_joint, scale) if hi_i > lo_i else None
         jrows = self.joints.rows
         self._joint_noised = [r[lo_i:hi_i] for r in jrows]
-        self._joint_pos = [r[:n] for r in jrows]
-        self._joint_duty = [r[n:] for r in jrows]
+        self._joint_pos = self.joint_pos_rows = [r[:n] for r in jrows]
+        self._joint_duty = self.joint_duty_rows = [r[n:] for r in jrows]
         self.joint_hi = np.concatenate([np.full(n, js.range), np.ones(n)])
         self.joint_lo = -self.joint_hi
         self.acc_hi = np.full(3, s.accelerometer.range)
@@ -75,6 +75,19 @@ class RobotSensors:
         self._joint_period, self._acc_period = self.joints.period, self.acc.period
         self._gyro_period, self._cam_period = self.gyro.period, self.camera.period
         self._compass_period = self.compass.period
+        # Accelerometer and gyros of one rate and latency whose MuJoCo sensors are adjacent
+        # (Jupp's IMU): their rings share one buffer, (acc, gyro) per row, so a sample is one
+        # add of the model values and the noise pair and one clip to the ranges
+        self._imu_rows: list[np.ndarray] | None = None
+        if (self.acc.period == self.gyro.period and self.acc.latency == self.gyro.latency
+                and lay.gyro_adr == lay.accel_adr + 3):
+            imu = np.zeros((self.acc.size, 6))
+            self.acc.buf, self.gyro.buf = imu[:, :3], imu[:, 3:]
+            self.acc.rows, self.gyro.rows = list(self.acc.buf), list(self.gyro.buf)
+            self._imu_rows = list(imu)
+            self._imu_noise = PairedNoise(self._acc_noise, self._gyro_noise)
+            self._imu_lo = np.concatenate([self.acc_lo, self.neg_gyro_range])
+            self._imu_hi = np.concatenate([self.acc_hi, self.gyro_range])
         self._res = np.full(n, js.resolution) if js.resolution > 0 else None
         self._d: mujoco.MjData | None = None
 
@@ -84,6 +97,7 @@ class RobotSensors:
         self._d = d
         self._qpos = d.qpos
         self._acc_src = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
+        self._imu_src = d.sensordata[lay.accel_adr:lay.accel_adr + 6]  # (acc, gyro) if paired
         self._gyro_src = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
         self._compass_R = d.xmat[lay.compass_body_id]
         self._root_R = d.xmat[lay.root_body_id]
@@ -116,7 +130,17 @@ class RobotSensors:
                 np.rint(pos, out=pos)  # what np.round(decimals=0) calls, without its wrapper
                 pos *= s._res
             clip_ufunc(row, s.joint_lo, s.joint_hi, out=row)
-        if step % s._acc_period == 0:  # model value + seeded noise, saturated at the range
+        if s._imu_rows is not None:
+            if step % s._acc_period == 0:  # both sensors at once (see __init__)
+                acc, gyro = s.acc, s.gyro
+                i = (step // acc.period) % acc.size
+                acc.step[i] = gyro.step[i] = step
+                acc.count += 1
+                gyro.count += 1
+                row = s._imu_rows[i]
+                np.add(s._imu_src, s._imu_noise.next(), out=row)
+                clip_ufunc(row, s._imu_lo, s._imu_hi, out=row)
+        elif step % s._acc_period == 0:  # model value + seeded noise, saturated at the range
             sig = s.acc
             i = (step // sig.period) % sig.size
             sig.step[i] = step
@@ -124,7 +148,7 @@ class RobotSensors:
             row = sig.rows[i]
             np.add(s._acc_src, s._acc_noise.next(), out=row)
             clip_ufunc(row, s.acc_lo, s.acc_hi, out=row)
-        if step % s._gyro_period == 0:
+        if s._imu_rows is None and step % s._gyro_period == 0:
             sig = s.gyro
             i = (step // sig.period) % sig.size
             sig.step[i] = step

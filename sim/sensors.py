@@ -103,6 +103,33 @@ class NoiseBlock:
         return self.rows[i]
 
 
+class PairedNoise:
+    """Two :class:`NoiseBlock` streams side by side, for two sensors always sampled together
+    (the accelerometer and the gyros): one row holds both vectors, so one ufunc call adds
+    both. Each stream is drawn from its own generator in blocks as before, so every value is
+    the one the separate blocks give."""
+
+    def __init__(self, a: NoiseBlock, b: NoiseBlock):
+        self.a, self.b = a, b
+        self._na = a.block.shape[1]
+        self.block = np.zeros((len(a.rows), self._na + b.block.shape[1]))
+        self.rows = list(self.block)
+        self.i = len(self.rows)
+
+    def next(self) -> np.ndarray:
+        """The next pair of noise vectors as one row (valid until the block is refilled)."""
+        i = self.i
+        if i == len(self.rows):
+            for nb in (self.a, self.b):
+                nb.rng.standard_normal(out=nb.block)
+                nb.block *= nb.scale
+            self.block[:, :self._na] = self.a.block
+            self.block[:, self._na:] = self.b.block
+            i = 0
+        self.i = i + 1
+        return self.rows[i]
+
+
 def steps_for(rate_hz: float, physics_rate_hz: float) -> int:
     """A sensor period in whole physics steps (at least one)."""
     return max(1, round(physics_rate_hz / rate_hz))

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from simtest_helpers import make_world, raw_robot_file, robot_section
 
+from sim.robot_sensors import RobotSensors
 from sim.sensors import SampledSignal
 
 
@@ -198,3 +199,40 @@ def test_joint_readings_saturate_at_the_potentiometer_range():
     f = b.read()
     assert f.truth["joint_pos"][i] == pytest.approx(0.8, abs=0.02)
     assert f.joint_pos_rad[i] == pytest.approx(math.radians(20))
+
+
+def test_paired_imu_sampling_gives_the_values_of_separate_sampling():
+    # Jupp's accelerometer and gyros share rate, latency and adjacent MuJoCo sensors, so they
+    # are sampled as one (acc, gyro) row; the same sensors sampled one by one (from the same
+    # seed, along the same physics) must read the same bits, noise and saturation included
+    world, (b,) = make_world()
+    lay = world.built.robots[0]
+    paired, single = (RobotSensors(lay, world.rate, np.random.SeedSequence(7)) for _ in "ps")
+    assert paired._imu_rows is not None
+    single._imu_rows = None  # the per-sensor path, chosen before any sample
+    _, duty, objects = world._sample_args[0]
+    b.advance_to(0.3)
+    b.push(np.array([0.0, 400.0, 0.0]), 0.02, segment="trunk")  # saturates the roll gyro
+    gyro = []
+    for k in range(1, 400):
+        step = world.step + 1
+        b.advance_to(step / world.rate)
+        for rs in (paired, single):
+            rs.sample(step, world.data, duty, world.dt, world.built.world.magnetic_north,
+                      objects)
+        for name in ("acc", "gyro"):
+            ps, ss = getattr(paired, name), getattr(single, name)
+            assert ps.step == ss.step
+            assert np.array_equal(ps.buf, ss.buf), (k, name)
+        gyro.append(paired.gyro.buf.copy())
+    gyro = np.concatenate(gyro)
+    assert len({g.tobytes() for g in gyro}) > 50  # the readings changed along the way
+    assert np.abs(gyro[:, 0]).max() == robot_section().sensors.gyro.range[0]
+
+
+def test_imu_sensors_of_different_rates_are_sampled_separately():
+    world, (b,) = make_world(robot=_quiet_robot(**{"gyro.rate": "90 Hz"}))
+    s = world.sensors[0]
+    assert s._imu_rows is None and s.gyro.period == 2 * s.acc.period
+    b.advance_to(0.2)
+    assert np.isfinite(b.read().gyro_rps).all() and b.read().accel_mps2[2] > 9.0
