@@ -112,6 +112,8 @@ class Builder(Grouping, Reads, Wiring):
             feed_at.append(last)
             if push is not None:
                 last.feeds.append(push)
+        for ly in order:
+            ly.freeze()
         agents = {n.name: n.agent for n in self.nodes}  # type: ignore[misc]
         groups = {g.name: g for g in self.groups.values()}
         return order, agents, groups  # type: ignore[return-value]

@@ -33,7 +33,11 @@ is logged and disabled (what it inhibited is released), a raising agent hook is 
 time, then every 100th) and the tick goes on with that agent's values of the previous tick.
 
 Everything a tick touches is precomputed at build time (lists of behaviors, ports, feeds,
-bound methods); the tick itself allocates nothing beyond what behaviors do.
+bound methods); the tick itself allocates nothing beyond what behaviors do. Once the whole
+build is wired, :meth:`Layer.freeze` replaces ``sense``/``act`` by the shortest variant that
+does the same for what the layer has: a sensor agent's act does nothing at all, a joint
+layer's act is its ``actuate()`` hook, a body part with one always-active behavior skips the
+activation, inhibition and latching arithmetic (which for it always yields 1).
 """
 
 from __future__ import annotations
@@ -75,6 +79,8 @@ class Layer:
         ] = []
         self.disabled: set[str] = set()
         self.hook_errors: dict[str, int] = {}
+        self._frozen = False
+        self._single: tuple[Behavior, Callable[[], None]] | None = None
 
     def finalize(self) -> None:
         """Freeze the per-tick plan (call after behaviors, ports and feeds are all added).
@@ -95,6 +101,30 @@ class Layer:
             for b, inh, hyst in zip(self.behaviors, self.inhibitors, self._hyst, strict=True)
         ]
         self._resolve = [p.resolve for p in self.ports]
+        if self._frozen:
+            self._select()
+
+    def freeze(self) -> None:
+        """Pick the sense and act variants for what the layer has (after the build is wired:
+        feeds, aggregated sensors and config copies are all bound)."""
+        self._frozen = True
+        self._select()
+
+    def _select(self) -> None:
+        # instance attributes shadow the general methods (which stay the reference semantics)
+        for name in ("sense", "act"):
+            self.__dict__.pop(name, None)
+        if not (self.aggregated or self.functions or self.feeds):
+            self.sense = self._sense_hook if self.sense_hook is not None else self._sense_clock  # type: ignore[method-assign]
+        plan = self._plan
+        self._single = None
+        if not (plan or self._resolve or self.post_act):
+            self.act = self._act_hook if self.actuate_hook is not None else self._act_none  # type: ignore[method-assign]
+        elif len(plan) == 1:
+            b, activation, execute, inhibitors, hyst, nonint = plan[0]
+            if activation is None and not inhibitors and hyst is None and not nonint:
+                self._single = (b, execute)
+                self.act = self._act_single  # type: ignore[method-assign]
 
     # ------------------------------------------------------------------ sense
     def sense(self, t_s: float) -> None:
@@ -114,7 +144,62 @@ class Layer:
         for push in self.feeds:
             push()
 
+    def _sense_hook(self, t_s: float) -> None:
+        """``sense`` of a layer whose only sense work is the agent's hook."""
+        self.agent.t = t_s
+        try:
+            self.sense_hook()  # type: ignore[misc]
+        except Exception as exc:
+            if self.on_error == "raise":
+                raise
+            self._hook_failed("sense", exc)
+
+    def _sense_clock(self, t_s: float) -> None:
+        self.agent.t = t_s
+
     # ------------------------------------------------------------------ act
+    def _act_none(self, t_s: float) -> None:
+        """``act`` of a layer without behaviors, ports, hook or copies (a sensor agent)."""
+
+    def _act_hook(self, t_s: float) -> None:
+        """``act`` of a layer whose only act work is the agent's ``actuate()`` hook."""
+        try:
+            self.actuate_hook()  # type: ignore[misc]
+        except Exception as exc:
+            if self.on_error == "raise":
+                raise
+            self._hook_failed("actuate", exc)
+
+    def _act_single(self, t_s: float) -> None:
+        """``act`` with one behavior of the default activation (1), no inhibitors, no
+        hysteresis, interruptible: ``act`` with its constant arithmetic folded."""
+        b, execute = self._single  # type: ignore[misc]
+        try:
+            b.activation_raw = 1.0
+            b.a = 1.0
+            if not b.running:
+                b.running = True
+                b._latched_a = 1.0
+                b.log("info", f"activated (a={1.0:.3g})")
+                b.on_activate()
+            execute()
+            b.executed = True
+        except Exception as exc:
+            if self.on_error == "raise":
+                raise
+            self._disable(b, exc)
+        for resolve in self._resolve:
+            resolve()
+        if self.actuate_hook is not None:
+            try:
+                self.actuate_hook()
+            except Exception as exc:
+                if self.on_error == "raise":
+                    raise
+                self._hook_failed("actuate", exc)
+        for copy in self.post_act:
+            copy()
+
     def act(self, t_s: float) -> None:
         for b, activation, execute, inhibitors, hyst, nonint in self._plan:
             # try is free in CPython 3.11 until something raises
