@@ -410,3 +410,47 @@ def test_random_inhibition_dags_match_the_reference(tmp_path, seed):
         final[i] = a
     got = {int(b.name[1:]): b.activation for b in rt.views["a"].behaviors}
     assert got == pytest.approx(final, abs=1e-12)
+
+
+def test_frozen_layer_variants_tick_as_the_general_methods(tmp_path):
+    """Layer.freeze() gives each layer the shortest sense/act for what it has (hook only,
+    clock only, nothing, one always-active behavior); a run with them equals a run of the
+    general Layer.sense/act, including a behavior disabled mid-run (on_error: log)."""
+    from fw_helpers import Node
+
+    from framework.layer import Layer
+
+    comp = compose(tmp_path, """
+        run: {on_error: log}
+        agents:
+          a:
+            kind: t_node
+            period_s: 0.01
+            behaviors:
+              boom: {type: t_boom}
+            children:
+              s: {kind: t_node, period_s: 0.005}
+    """)
+
+    def trace(general: bool):
+        rt = runtime(comp, on_error="log")
+        layer = rt.agents["a"].layer
+        assert (layer.act.__name__, rt.agents["s"].layer.sense.__name__) == (
+            "_act_single", "_sense_hook")
+        if general:
+            for ly in rt.layers:
+                ly._frozen = False
+                ly.__dict__.pop("sense", None)
+                ly.__dict__.pop("act", None)
+        Node.trace.clear()
+        seen = []
+        rt.add_observer(lambda inst: seen.append(
+            (inst.t_s, rt.agents["a"].actuators["out"], repr([v.record() for v in inst.layers]))))
+        rt.run(0.05)
+        events = [(e.t_s, e.level, e.source, e.text) for e in rt.events.events]
+        return seen, list(Node.trace), events, getattr(layer.act, "__func__", None)
+
+    fast, general = trace(False), trace(True)
+    assert fast[:3] == general[:3]
+    assert fast[3] is Layer.act and general[3] is Layer.act  # the disabled one: general act
+    assert [out for _, out, _ in fast[0]][:2] == [1.0, 1.0] and fast[2][-1][1] == "error"
