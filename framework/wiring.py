@@ -373,11 +373,18 @@ def _member_getter(agent: Agent, sname: str, spec: ValueSpec) -> Callable[[], An
         view = arr[agent.index]
         return lambda v=view: v  # type: ignore[misc]
     vals = agent.sensors
-    return lambda v=vals, n=sname: v[n]  # type: ignore[misc]
+    get = lambda v=vals, n=sname: v[n]  # type: ignore[misc]  # noqa: E731
+    get.dict_key = (vals, sname)  # type: ignore[attr-defined]  # for _tuple_getter
+    return get
 
 
 def _tuple_getter(getters: list[Callable[[], Any]]) -> Callable[[], tuple[Any, ...]]:
-    return lambda gs=getters: tuple(g() for g in gs)  # type: ignore[misc]
+    # sources that are entries of agents' sensor dicts (camera, compass, trunk for the soccer
+    # percepts) are read by one comprehension over (dict, name) pairs, without a call each
+    keys = [getattr(g, "dict_key", None) for g in getters]
+    if all(k is not None for k in keys):
+        return lambda ks=keys: tuple([d[n] for d, n in ks])  # type: ignore[misc]
+    return lambda gs=getters: tuple([g() for g in gs])  # type: ignore[misc]
 
 
 def _copier(
