@@ -130,12 +130,43 @@ class ServoBank:
         self._ev2_p, self._ev2_d = self._ev2[:n], self._ev2[n:]
         self._data: mujoco.MjData | None = None
         self._qpos = self._qvel = self._ctrl = np.zeros(0)
+        self._fast = None
 
     def _bind(self, data: mujoco.MjData) -> None:
         """Keep views of ``data``'s arrays: each ``data.qpos`` access builds a new array object."""
         self._data = data
         self._qpos, self._qvel = data.qpos, data.qvel
         self._ctrl = data.ctrl[self._ctrl_slice] if self._ctrl_slice is not None else data.ctrl
+        self._fast = (self._make_fast() if self.has_play and self.has_deadband
+                      and self.single_group and self._ctrl_slice is not None else None)
+
+    def _make_fast(self):
+        """``update`` for the usual bank (play, dead band, one control rate, ctrl as a slice)
+        while no servo is relaxed: the same ufunc calls in the same order, with every operand
+        bound once here instead of looked up as an attribute at 300 Hz."""
+        take_v, take_q = self._qvel.take, self._qpos.take
+        dof_adr, qadr2, play_pm, qq = self.dof_adr, self._qpos_adr2, self._play_pm, self._qq
+        motor, lo, hi, target, e = self.motor_pos, self._qq_lo, self._qq_hi, self.target, self._ev_e
+        ev_v, tmp, ndb, db = self._ev_v, self._tmp, self._neg_deadband, self.deadband
+        gains, ev, ev2, ev2_p, ev2_d = self._gains, self._ev, self._ev2, self._ev2_p, self._ev2_d
+        duty, neg_one, one = self.duty, self._neg_one, self._one
+        stall, ctrl = self.stall, self._ctrl
+        add, sub, mul, clip = np.add, np.subtract, np.multiply, clip_ufunc
+
+        def fast() -> None:
+            take_v(dof_adr, out=ev_v)
+            take_q(qadr2, out=qq)
+            add(qq, play_pm, qq)
+            clip(motor, lo, hi, motor)
+            sub(target, motor, e)
+            clip(e, ndb, db, tmp)
+            sub(e, tmp, e)
+            mul(gains, ev, ev2)  # (kp e, -kd v)
+            add(ev2_p, ev2_d, tmp)  # kp e - kd v
+            clip(tmp, neg_one, one, duty)
+            mul(duty, stall, ctrl)
+
+        return fast
 
     def reset(self, data: mujoco.MjData, targets: np.ndarray) -> None:
         """Targets = given pose, duty 0, all servos powered; back-EMF damping restored."""
@@ -160,6 +191,10 @@ class ServoBank:
         """Run the controllers due at physics step ``step`` and write the held torques."""
         if data is not self._data:
             self._bind(data)
+        if self._fast is not None and not self.any_relaxed:
+            self._fast()
+            self.updates += 1
+            return
         e, tmp = self._ev_e, self._tmp
         self._qvel.take(self.dof_adr, out=self._ev_v)
         if self.has_play:

@@ -142,3 +142,26 @@ def test_relaxed_joint_has_no_torque_and_falls(stand):
     b.set_relaxed(np.zeros(19, dtype=bool))
     world.advance_to(world.time_s + 1.0)
     assert world.data.qpos[qa] == pytest.approx(1.4, abs=0.05)  # powered again: back on target
+
+
+def test_bound_update_equals_the_general_update():
+    # Jupp's bank (play, dead band, one rate) runs a pre-bound copy of the controller while
+    # nothing is relaxed; the general code path must give the same bits, relaxing included
+    worlds = [make_world(ball=False)[0] for _ in range(2)]
+    assert worlds[0].servos._fast is not None
+    worlds[1].servos._make_fast = lambda: None  # type: ignore[method-assign]
+    worlds[1].servos._fast = None
+    rng = np.random.default_rng(3)
+    for k in range(1, 300):
+        if k % 30 == 1:
+            target = rng.normal(0.0, 0.3, worlds[0].servos.n)
+            relaxed = rng.random(worlds[0].servos.n) < (0.2 if k > 150 else 0.0)
+            for w in worlds:
+                w.servos.target[:] = target
+                w.servos.relaxed[:] = relaxed
+                w.servos.apply_relaxed()
+        for w in worlds:
+            w.advance_to(k / 300)
+        assert np.array_equal(worlds[0].data.ctrl, worlds[1].data.ctrl), k
+        assert np.array_equal(worlds[0].data.qpos, worlds[1].data.qpos), k
+    assert worlds[0].servos.any_relaxed
