@@ -134,8 +134,6 @@ class Layer:
         if self.sense_hook is not None:
             try:
                 self.sense_hook()
-            except UndeclaredReadError:
-                raise  # a defect of the code, never contained
             except Exception as exc:
                 if self.on_error == "raise":
                     raise
@@ -251,8 +249,6 @@ class Layer:
                     b.executed = b.running = False
                     b.log("info", "deactivated")
                     b.on_deactivate()
-            except UndeclaredReadError:
-                raise  # a defect of the code, never contained
             except Exception as exc:
                 if self.on_error == "raise":
                     raise
@@ -262,8 +258,6 @@ class Layer:
         if self.actuate_hook is not None:
             try:
                 self.actuate_hook()
-            except UndeclaredReadError:
-                raise  # a defect of the code, never contained
             except Exception as exc:
                 if self.on_error == "raise":
                     raise
@@ -277,6 +271,8 @@ class Layer:
         Its writes of this tick are dropped only if it raised before writing; writes already
         made stay (they were made with a valid activation). It counts as inactive from now on,
         so what it inhibited is released."""
+        if isinstance(exc, UndeclaredReadError):
+            raise exc  # a defect of the code (strict runs), never contained
         tb = traceback.extract_tb(exc.__traceback__)
         where = f"{tb[-1].filename}:{tb[-1].lineno}" if tb else "?"
         self.disabled.add(b.name)
@@ -289,6 +285,8 @@ class Layer:
     def _hook_failed(self, hook: str, exc: Exception) -> None:
         """on_error=log: an agent hook raised; log the first time and every 100th, go on (the
         agent's own sensors or outputs keep their previous values for this tick)."""
+        if isinstance(exc, UndeclaredReadError):
+            raise exc  # a defect of the code (strict runs), never contained
         n = self.hook_errors.get(hook, 0) + 1
         self.hook_errors[hook] = n
         if n == 1 or n % 100 == 0:
