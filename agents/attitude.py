@@ -31,7 +31,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from framework import Fields
+
 G_MPS2 = 9.81
+
+#: the attitude's components (REP-103 rotations about the trunk's x and y axes: roll > 0 lifts
+#: the left side, pitch > 0 lowers the nose), and its rate's
+ATTITUDE = Fields(roll_rad="rad", pitch_rad="rad")
+ATTITUDE_RATE = Fields(roll_rad_s="rad/s", pitch_rad_s="rad/s")
 
 
 def tilt_from_accel(a: Sequence[float]) -> tuple[float, float]:

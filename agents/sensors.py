@@ -33,7 +33,7 @@ from typing import ClassVar
 
 from pydantic import Field, PositiveFloat
 
-from agents.attitude import tilt_from_accel
+from agents.attitude import ATTITUDE, ATTITUDE_RATE, tilt_from_accel
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 from framework.backend import DETECTION_KINDS
 
@@ -64,9 +64,9 @@ class Imu(Agent):
     sensors_spec: ClassVar[dict] = {
         "accel_mps2": Sensor(shape=(3,), unit="m/s2", doc="specific force, trunk frame"),
         "gyro_rps": Sensor(shape=(3,), unit="rad/s", doc="angular rate, trunk frame"),
-        "attitude_rad": Sensor(shape=(2,), unit="rad", doc="roll (left up), pitch (nose down)"),
-        "attitude_rate_rad_s": Sensor(shape=(2,), unit="rad/s",
-                                      doc="roll and pitch rate (x, y gyros)"),
+        "attitude_rad": ATTITUDE.spec(frame="trunk", doc="roll (left up), pitch (nose down)"),
+        "attitude_rate_rad_s": ATTITUDE_RATE.spec(frame="trunk",
+                                                  doc="roll and pitch rate (x, y gyros)"),
     }
 
     def setup(self) -> None:

@@ -36,6 +36,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+from agents.attitude import ATTITUDE
 from behaviors.robot.perception import FALLEN_SPEC
 from behaviors.robot.percepts import UPRIGHT
 from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
@@ -71,7 +72,7 @@ class FallGuard(Behavior):
     Params = FallGuardParams
     writes: ClassVar[tuple[str, ...]] = ("gait_enable",)
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {
-        "fallen": FALLEN_SPEC, "attitude_rad": ValueSpec(shape=(2,), unit="rad")}
+        "fallen": FALLEN_SPEC, "attitude_rad": ATTITUDE.read(frame="trunk")}
 
     def setup(self) -> None:
         """Once before t = 0: the number of falls so far (for the log)."""
@@ -85,8 +86,9 @@ class FallGuard(Behavior):
         """The tick the fall is detected: one warning naming the side and the time."""
         self.falls += 1
         att = self.sensors["attitude_rad"]
-        side, roll, pitch = describe_fall(int(self.sensors["fallen"]), float(att[0]),
-                                          float(att[1]))
+        side, roll, pitch = describe_fall(int(self.sensors["fallen"]),
+                                          float(att[ATTITUDE.roll_rad]),
+                                          float(att[ATTITUDE.pitch_rad]))
         self.log("warning", f"fall detected: {side} at t = {self.t:.2f} s "
                             f"(pitch {pitch:.0f} deg, roll {roll:.0f} deg; fall {self.falls}); "
                             "gait stopped")
