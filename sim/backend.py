@@ -278,6 +278,7 @@ class MujocoBackend(Backend):
         cache = self._read_cache
         if not cache or cache[0] is not s:  # a world reset builds new RobotSensors
             cache = self._read_cache = (s, [-1, -1, -1, -1])
+            self._clear_frame()
         last = cache[1]
         sig = s.joints
         k = step - sig.latency
@@ -317,6 +318,21 @@ class MujocoBackend(Backend):
         if f.detections is not dets:
             f.detections = dets
         return f
+
+    def _clear_frame(self) -> None:
+        """The frame as a fresh backend has it, at the first read after a world reset.
+
+        Until a signal's first sample has passed its latency, ``read`` leaves the frame's value
+        alone; after a reset that would be the reading of the previous run (the compass heading
+        of the last run for the first latency), so a reset run would not repeat a fresh one.
+        """
+        f = self.frame
+        f.joint_pos_rad[:] = 0.0
+        f.joint_duty[:] = 0.0
+        f.accel_mps2[:] = 0.0
+        f.gyro_rps[:] = 0.0
+        f.compass_rad = 0.0
+        f.detections = []
 
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
         """Servo targets (rad, joint order), taken as they are.
