@@ -20,6 +20,18 @@ def seconds(text: str) -> float:
     return value
 
 
+def seconds_or_zero(text: str) -> float:
+    """A finite duration >= 0 s (a wait: 0 is no wait; negative or inf is a usage error)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds, e.g. 10, found {text!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(
+            f"expected a finite number of seconds >= 0, found {text}")
+    return value
+
+
 def int_at_least(minimum: int) -> Callable[[str], int]:
     """An integer >= ``minimum`` (seeds: 0, since numpy seeds take no sign; counts: 1)."""
 

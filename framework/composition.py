@@ -166,7 +166,7 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
                     smap.issue(
                         ("plugins", i),
                         "an importable module",
-                        str(cause or exc),
+                        registry.exit_text(cause) if cause is not None else str(exc),
                         note=f"plugins are imported from sys.path (PYTHONPATH, installed "
                         f"packages) and the directory of the file that lists them ({here})"
                         if missing

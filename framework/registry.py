@@ -175,7 +175,22 @@ PLUGIN_GROUP = "jupp.plugins"
 
 
 class PluginError(ImportError):
-    """A plugin module could not be imported (the message names it and the cause)."""
+    """A plugin module could not be imported (the message names it and the cause).
+
+    A plugin that calls ``sys.exit()`` or raises ``KeyboardInterrupt`` while it is imported is
+    a failed import too: letting ``SystemExit`` through would end ``jupp check`` or ``jupp run``
+    with the plugin's exit status and not a word about which plugin did it.
+    """
+
+
+def exit_text(exc: BaseException) -> str:
+    """What an exception from plugin code says, in one line; ``SystemExit`` and
+    ``KeyboardInterrupt`` (which carry no message of their own) say what the code did."""
+    if isinstance(exc, SystemExit):
+        return f"called sys.exit({exc.code!r})"
+    if isinstance(exc, KeyboardInterrupt):
+        return "raised KeyboardInterrupt"
+    return f"{type(exc).__name__}: {exc}"
 
 
 def load_module(dotted: str, search_dir: str | Path | None = None) -> None:
@@ -196,6 +211,8 @@ def load_module(dotted: str, search_dir: str | Path | None = None) -> None:
         raise PluginError(
             f"plugin {dotted!r} failed to import: {type(exc).__name__}: {exc}"
         ) from exc
+    except (SystemExit, KeyboardInterrupt) as exc:
+        raise PluginError(f"plugin {dotted!r} failed to import: {exit_text(exc)}") from exc
     _loaded_plugins.add(dotted)
 
 
@@ -210,10 +227,10 @@ def load_entry_point_plugins() -> list[str]:
             continue
         try:
             ep.load()
-        except Exception as exc:
+        except (Exception, SystemExit, KeyboardInterrupt) as exc:
             raise PluginError(
                 f"plugin {ep.name!r} ({ep.value}) from entry-point group {PLUGIN_GROUP!r} "
-                f"failed to import: {type(exc).__name__}: {exc}"
+                f"failed to import: {exit_text(exc)}"
             ) from exc
         _loaded_plugins.add(ep.value)
         loaded.append(ep.value)

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import signal
 import sys
 import time
 from pathlib import Path
@@ -55,7 +56,7 @@ def _parser() -> argparse.ArgumentParser:
                     help="stream to a native Rerun viewer (needs a display)")
     ap.add_argument("--serve", action="store_true",
                     help="serve a Rerun web viewer on localhost and print its address")
-    ap.add_argument("--serve-seconds", type=float, default=None, metavar="S",
+    ap.add_argument("--serve-seconds", type=argtypes.seconds_or_zero, default=None, metavar="S",
                     help="with --serve: keep serving S seconds after the run (default: until "
                     "Ctrl-C)")
     ap.add_argument("--detail", choices=("default", "full"), default="default",
@@ -117,7 +118,81 @@ def _error_message(exc: BaseException, t_s: float) -> str:
     return f"run failed at t={t_s:.3f} s: {type(exc).__name__}: {text}"
 
 
+class _Stops:
+    """SIGINT and SIGTERM during ``jupp run``: the first ends the run at the next instant, as
+    Ctrl-C always did, so the summary, the recording and the text log are complete.
+
+    While the simulation runs (``session`` set) the handler only sets the session's
+    ``stop_requested``, checked between instants; a second signal, or one outside the run
+    (building, serving), raises ``KeyboardInterrupt`` at once, so a behavior stuck in a loop
+    can still be stopped. A ``KeyboardInterrupt`` seen before any signal came from plugin code.
+    """
+
+    def __init__(self) -> None:
+        self.signum: int | None = None
+        self.session: Any = None
+        self._previous: dict[int, Any] = {}
+
+    def __enter__(self) -> _Stops:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        first = self.signum is None
+        self.signum = signum
+        if first and self.session is not None:
+            self.session.stop_requested = True
+            return
+        raise KeyboardInterrupt
+
+    @property
+    def status(self) -> int:
+        """The conventional exit status of a process ended by the signal: 128 + its number."""
+        return 128 + (self.signum or signal.SIGINT)
+
+    @property
+    def name(self) -> str:
+        return signal.Signals(self.signum or signal.SIGINT).name
+
+
+def _culprit(exc: BaseException) -> str:
+    """The innermost behavior or agent in ``exc``'s traceback, as "behavior 'kick' (type, in
+    module m)", or "plugin code" when none is there (an import, a helper called from elsewhere).
+    """
+    from framework.agent import Agent
+    from framework.behavior import Behavior
+
+    who = "plugin code"
+    tb = exc.__traceback__
+    while tb is not None:
+        obj = tb.tb_frame.f_locals.get("self")
+        if isinstance(obj, Behavior):
+            who = (f"behavior {getattr(obj, 'name', '?')!r} ({obj.type_name}, in module "
+                   f"{type(obj).__module__})")
+        elif isinstance(obj, Agent):
+            who = (f"agent {getattr(obj, 'name', '?')!r} (kind {obj.kind_name}, in module "
+                   f"{type(obj).__module__})")
+        tb = tb.tb_next
+    return who
+
+
 def main(argv: list[str] | None = None) -> int:
+    with _Stops() as stops:
+        try:
+            return _main(argv, stops)
+        except KeyboardInterrupt:
+            if stops.signum is None:
+                raise  # not from a signal we took: the CLI's own handling
+            print(f"jupp run: interrupted ({stops.name})", file=sys.stderr)
+            return stops.status
+
+
+def _main(argv: list[str] | None, stops: _Stops) -> int:
     args = _parser().parse_args(argv)
     path = Path(args.composition)
     problem = _path_problem(path)
@@ -125,8 +200,12 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(problem)
     recording = bool(args.rrd or args.viewer or args.serve)
 
-    from framework.recording import sinks
+    from framework.recording import rrd_file, sinks
 
+    if args.rrd is not None:
+        problem = rrd_file.problem(args.rrd)
+        if problem is not None:
+            return _fail(problem)
     if args.viewer:
         problem = sinks.display_problem()
         if problem is not None:
@@ -137,6 +216,12 @@ def main(argv: list[str] | None = None) -> int:
         session = Session(path, seed=args.seed)
     except ConfigError as exc:
         return _fail(f"{path} is invalid:\n{exc}", 1)
+    except (Exception, SystemExit, KeyboardInterrupt) as exc:
+        if isinstance(exc, KeyboardInterrupt) and stops.signum is not None:
+            raise
+        from framework.registry import exit_text
+
+        return _fail(f"setting up {path} failed: {_culprit(exc)} {exit_text(exc)}", 1)
     if not session.runtimes:
         return _fail(f"{path} has no agents to run (no `agents:` section)")
     for rt in session.runtimes:
@@ -144,25 +229,50 @@ def main(argv: list[str] | None = None) -> int:
     duration = session.sim.composition.run.duration_s if args.duration is None else args.duration
 
     recorder = rec = opened = world_log = None
-    if recording:
-        try:
-            recorder, rec, opened, world_log = _start_recording(session, args)
-        except (sinks.NoDisplayError, sinks.ViewerError) as exc:
-            return _fail(str(exc))
-        for msg in opened.messages:
-            if not msg.startswith("recording saved"):
-                print(msg, flush=True)
+    try:
+        if recording:
+            try:
+                recorder, rec, opened, world_log = _start_recording(session, args)
+            except (sinks.NoDisplayError, sinks.ViewerError, sinks.SinkError) as exc:
+                return _fail(str(exc))
+            for msg in opened.messages:
+                if not msg.startswith("recording saved"):
+                    print(msg, flush=True)
+        return _run(session, args, stops, duration, recorder, rec, opened, world_log)
+    finally:
+        if opened is not None:
+            opened.close()  # the web server never outlives the run, however it ends
+
+
+def _run(session: Any, args: argparse.Namespace, stops: _Stops, duration: float,
+         recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
+    from framework.recording import sinks
+    from framework.registry import exit_text
+
     goals = GoalWatch(session, session.runtimes[0])
     if goals.active:
         session.runtimes[0].add_observer(goals)
     status, failure = 0, None
     t0 = time.perf_counter()
     with _mujoco_warnings([]):
+        stops.session = session
         try:
-            session.run(duration)
-        except KeyboardInterrupt:
-            print("jupp run: interrupted", file=sys.stderr)
-            status = 130
+            if not session.run(duration):
+                print(f"jupp run: interrupted ({stops.name}) at "
+                      f"t={session.sim.world.time_s:.3f} s", file=sys.stderr)
+                status = stops.status
+        except KeyboardInterrupt as exc:
+            if stops.signum is None:  # no signal came: plugin code raised it
+                failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "
+                           f"{_culprit(exc)} {exit_text(exc)}")
+                status = 1
+            else:  # a second signal: stopped inside an instant
+                print(f"jupp run: interrupted ({stops.name})", file=sys.stderr)
+                status = stops.status
+        except SystemExit as exc:
+            failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "
+                       f"{_culprit(exc)} {exit_text(exc)}")
+            status = 1
         except Exception as exc:  # any fault ends the run cleanly, logged and summarised
             failure = _error_message(exc, session.sim.world.time_s)
             status = 1
@@ -172,6 +282,9 @@ def main(argv: list[str] | None = None) -> int:
         session._finish()  # end positions of an interrupted run (the state is still valid)
     if failure is not None:
         session.runtimes[0].events.add(session.sim.world.time_s, "error", "jupp run", failure)
+    elif status:  # stopped by a signal: the recording says so at the instant it ended
+        session.runtimes[0].events.add(session.sim.world.time_s, "info", "jupp run",
+                                       f"interrupted ({stops.name})")
     if recorder is not None:
         _log_ground_truth_falls(session, recorder)
         if world_log is not None:
@@ -180,18 +293,26 @@ def main(argv: list[str] | None = None) -> int:
         problem = sinks.close_recording(rec, opened)
         if problem:
             print(f"jupp run: {problem}", file=sys.stderr)
+        if opened.incomplete and opened.rrd is not None:
+            print(f"jupp run: the recording {opened.rrd} is incomplete (disk full?)",
+                  file=sys.stderr)
+            status = status or 1
     if failure is not None:
         print(f"jupp run: {failure}", file=sys.stderr)
         print("summary up to the failure:")
     print_summary(session, wall, session.sim.world.time_s, recorder, goals, end_known=not lost)
     if opened is not None:
         for msg in opened.messages:
-            if msg.startswith("recording saved"):
+            if msg.startswith("recording saved") and not opened.incomplete:
                 print(msg)
-        if opened.server is not None and status != 130:  # a failed run is worth a look too
+        # a signal during the flush and the summary was only noted (the outputs are whole);
+        # from here on one ends the serving at once
+        stops.session = None
+        if opened.server is not None and stops.signum is None:  # a failed run is worth a look
             _keep_serving(opened, args.serve_seconds)
-        opened.close()
+    stops.session = None
     return status
+
 
 def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any, Any]:
     import rerun as rr

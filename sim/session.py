@@ -21,6 +21,10 @@ tie does not move the physics: it steps only inside ``advance_to``, so a push th
 at ``t`` acts from the same physics step whichever runtime fires first. Resetting one runtime
 resets the shared world; use :meth:`Session.reset`, which resets all of them in order.
 
+Stopping early. ``stop_requested`` (set from a signal handler by ``jupp run`` on SIGINT and
+SIGTERM) is checked once per instant of the lockstep loop, not per agent tick, so an early stop
+costs nothing per tick and never leaves an instant half done.
+
 The per-run statistics that ``jupp sim`` prints (:class:`RobotStats`) come from ground truth,
 sampled every ``sample_s`` of simulated time.
 """
@@ -102,6 +106,8 @@ class Session:
                 self.world_runtime = Runtime(
                     comp, WorldBackend(self.sim.world, self.sim.backends), seed=self.seed,
                     on_error=on_error, roots="world_agents")
+        #: set (by a signal handler, say) to end ``run`` at the next instant, state intact
+        self.stop_requested = False
         self.stats = [RobotStats(b.layout.instance) for b in self.sim.backends]
         self._init_stats()
 
@@ -118,6 +124,7 @@ class Session:
     def reset(self, seed: int) -> None:
         """Reset the world and every runtime (bit-identical rerun for the same seed)."""
         self.seed = seed
+        self.stop_requested = False
         self.sim.world.reset(seed)
         for rt in self.runtimes:
             rt.reset(seed)
@@ -135,13 +142,20 @@ class Session:
             st.start_xy[:] = b.frame.truth["base_pos"][:2]
         self._h0 = [float(b.frame.truth["base_pos"][2]) for b in self.sim.backends]
 
-    def run(self, duration_s: float, sample_s: float = 0.012) -> None:
-        """Advance everything by ``duration_s`` of simulated time, sampling statistics."""
+    def run(self, duration_s: float, sample_s: float = 0.012) -> bool:
+        """Advance everything by ``duration_s`` of simulated time, sampling statistics.
+
+        Returns False when ``stop_requested`` ended it early: checked between instants (never
+        inside one), so the world stays at the last complete instant and its state is valid.
+        """
         world = self.sim.world
         end = world.time_s + duration_s
         next_sample = world.time_s + sample_s
         rts = self.all_runtimes
         while True:
+            if self.stop_requested:
+                self._finish()
+                return False
             if rts:
                 best, t_best = None, math.inf
                 for rt in rts:
@@ -163,6 +177,7 @@ class Session:
                 next_sample += sample_s
         world.advance_to(end)
         self._finish()
+        return True
 
     def _sample(self, t: float) -> None:
         for i, (b, st) in enumerate(zip(self.sim.backends, self.stats, strict=True)):

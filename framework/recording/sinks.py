@@ -17,6 +17,19 @@ Decisions:
   noticed while waiting for it to listen and reported with its own last error line, and its
   stderr goes to a file instead of the terminal. The final flush has a timeout
   (``FLUSH_TIMEOUT_S``): Rerun's default is 1e38 s, i.e. a dead viewer hangs the run forever.
+- No ``--serve`` server outlives its ``jupp`` process. It runs in its own process group
+  (``start_new_session``: the terminal's Ctrl-C reaches jupp only, which stops the run
+  gracefully and then the server) and ``WebServer.stop`` kills that whole group; jupp calls it
+  however the run ends (``finally``, SIGINT and SIGTERM end the run normally). Against a
+  SIGKILL of jupp, which runs no code, the server is tied to it on Linux by a parent-death
+  signal: it is started through a tiny Python launcher that calls
+  ``prctl(PR_SET_PDEATHSIG, SIGKILL)`` and then ``exec``s the Rerun binary (the setting
+  survives ``exec``), so the kernel kills the server when jupp dies. A launcher and not a
+  ``preexec_fn``: Rerun's threads are running by then, and code between fork and exec in a
+  threaded process can deadlock. Elsewhere (macOS, Windows) there is no parent-death signal:
+  every exit jupp sees stops the server, a SIGKILL of jupp leaves it running.
+- The native viewer (``--viewer``) is meant to outlive the run, the user keeps looking at the
+  recording: it gets its own session and no parent-death signal, and jupp never stops it.
 - Several sinks at once (``--rrd`` with ``--serve``) use ``RecordingStream.set_sinks`` so one
   stream feeds all of them; the blueprint is sent to the stream, so the file and the live viewer
   both open on it.
@@ -25,6 +38,7 @@ Decisions:
 from __future__ import annotations
 
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -54,6 +68,31 @@ class NoDisplayError(RuntimeError):
 
 class ViewerError(RuntimeError):
     """The native viewer was spawned but died or never listened."""
+
+
+class SinkError(RuntimeError):
+    """A sink could not be opened (the message is one line, naming what and why)."""
+
+
+# Run by ``sys.executable -I -c`` with (parent pid, program, args...): die with the parent, then
+# become the program. PR_SET_PDEATHSIG is 1 (linux/prctl.h). The parent check closes the race
+# of a parent that died before prctl ran (the launcher would then be an orphan already).
+_TIED_LAUNCHER = (
+    "import ctypes, os, signal, sys\n"
+    "if ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0) != 0:\n"
+    "    sys.exit('prctl(PR_SET_PDEATHSIG) failed: ' + os.strerror(ctypes.get_errno()))\n"
+    "if os.getppid() != int(sys.argv[1]):\n"
+    "    sys.exit(0)\n"
+    "os.execv(sys.argv[2], sys.argv[2:])\n"
+)
+
+
+def tied_to_parent(cmd: list[str]) -> list[str]:
+    """``cmd`` so that it dies with this process (Linux; unchanged elsewhere): see the module
+    docstring."""
+    if not sys.platform.startswith("linux"):
+        return cmd
+    return [sys.executable, "-I", "-c", _TIED_LAUNCHER, str(os.getpid()), *cmd]
 
 
 def display_available() -> bool:
@@ -191,14 +230,23 @@ class WebServer:
         return f"http://{LOCALHOST}:{self.web_port}/?url=rerun%2Bhttp%3A%2F%2F{LOCALHOST}%3A{self.grpc_port}%2Fproxy"
 
     def stop(self) -> None:
-        """Stop the server process (and only it)."""
+        """Stop the server: its process group (its own, see ``start_web_server``)."""
         if self.proc.poll() is None:
-            self.proc.terminate()
+            self._signal(signal.SIGTERM)
             try:
                 self.proc.wait(timeout=5)
             except subprocess.TimeoutExpired:
-                self.proc.kill()
+                self._signal(signal.SIGKILL)
                 self.proc.wait()
+
+    def _signal(self, sig: int) -> None:
+        try:
+            if hasattr(os, "killpg"):
+                os.killpg(self.proc.pid, sig)  # group id = its pid (start_new_session)
+            else:
+                self.proc.send_signal(sig)
+        except ProcessLookupError:
+            pass
 
 
 def start_web_server(
@@ -212,12 +260,16 @@ def start_web_server(
         "--port", str(grpc_port), "--web-viewer-port", str(web_port),
     ]
     proc = subprocess.Popen(
-        cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        tied_to_parent(cmd), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL, start_new_session=True,
     )
     server = WebServer(grpc_port, web_port, proc)
     try:
         _wait_listening(grpc_port, proc, timeout_s)
         _wait_listening(web_port, proc, timeout_s)
+    except RuntimeError as exc:
+        server.stop()
+        raise SinkError(f"--serve: {exc}") from None
     except BaseException:
         server.stop()
         raise
@@ -233,6 +285,8 @@ class Sinks:
     viewer: bool = False
     messages: list[str] = field(default_factory=list)
     viewer_proc: subprocess.Popen[bytes] | None = None
+    #: the final flush failed (a full disk, say): the .rrd file is incomplete
+    incomplete: bool = False
 
     def close(self) -> None:
         if self.server is not None:
@@ -259,7 +313,11 @@ def open_recording(
     targets: list[object] = []
     if rrd is not None:
         path = Path(rrd)
-        path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise SinkError(f"--rrd {path}: cannot create its directory: {exc.strerror}") \
+                from None
         targets.append(rr.FileSink(str(path)))
         sinks.rrd = path
         rerun = _rerun_command()
@@ -286,6 +344,10 @@ def open_recording(
         rec.set_sinks(*targets)
         if blueprint is not None:
             rec.send_blueprint(blueprint)
+    except Exception as exc:  # Rerun's bindings raise RuntimeError (a file that went bad)
+        sinks.close()
+        raise SinkError(f"the recording cannot be written: {' '.join(str(exc).split())}") \
+            from None
     except BaseException:
         sinks.close()
         raise
@@ -342,6 +404,8 @@ def close_recording(
         rec.flush(timeout_sec=timeout_s)
     except Exception as exc:  # reported; the file sink is still closed below
         problem = f"flushing the recording failed: {exc}"
+        if sinks is not None:
+            sinks.incomplete = True
     viewer = sinks.viewer_proc if sinks is not None else None
     if viewer is not None and viewer.poll() is not None:
         problem = (f"the native viewer exited during the run (code {viewer.returncode}); the "
