@@ -19,14 +19,33 @@ A fault during the run (the physics diverging, ``sim.backend.SimulationError``, 
 exception) does not escape as a traceback: it becomes one line on stderr ("jupp run: physics
 diverged at t=... s: ..."), an ``error`` event (so it is in the recording's text log, which is
 flushed with everything buffered before the fault), the summary up to that moment and exit
-status 1. Ctrl-C ends the run the same way with status 130. MuJoCo's warnings are taken by a
+status 1. MuJoCo's warnings are taken by a
 handler for the duration of the run, so MuJoCo writes no MUJOCO_LOG.TXT into the current
 directory. The summary (``jupp.run_summary``) says what happened: seed, falls and get-ups,
 goals, the last distinct warnings and errors.
 
+Stops. SIGINT (Ctrl-C) and SIGTERM end the run the same way: the first one sets the session's
+``stop_requested``, which ends the run at the next instant (between instants, never inside
+one), then the summary prints, the text log reaches the recording with an ``interrupted
+(SIGTERM)`` row and the file is closed whole; the exit status is 128 + the signal number (130,
+143). A second signal, or one while building or serving, stops at once (``KeyboardInterrupt``),
+so a behavior stuck in a loop cannot hold the process.
+
+Plugin code that calls ``sys.exit()`` or raises ``KeyboardInterrupt`` (no signal came) is a
+fault like any other, named by the behavior or agent found innermost in the traceback: at
+import it is a composition error (exit 1, as ``jupp check``), in ``setup()`` one line and exit
+1, during the run the failure line, the summary and the recording as above.
+
+Outputs. ``--rrd FILE`` is probed by opening it for writing before the composition is built
+(:mod:`framework.recording.rrd_file`: a directory, ``/dev/full``, a path under a regular file,
+``/proc``: one line, exit 2; a missing parent directory is created). A disk that fills during
+the run ends it normally, with the summary and "the recording ... is incomplete", exit 1.
+
 With ``--serve`` the recording streams to a web viewer served on 127.0.0.1 only; after the run
-the server keeps the recording until Ctrl-C (or ``--serve-seconds`` elapse), so a browser that
-connects late still sees everything.
+the server keeps the recording until Ctrl-C (or ``--serve-seconds`` elapse, a number >= 0), so
+a browser that connects late still sees everything. The server never outlives jupp, not even a
+SIGKILL of it (see :mod:`framework.recording.sinks`); the native viewer of ``--viewer`` does, on
+purpose: the user keeps looking at the recording after the run.
 """
 
 from __future__ import annotations

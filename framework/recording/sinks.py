@@ -20,13 +20,9 @@ Decisions:
 - No ``--serve`` server outlives its ``jupp`` process. It runs in its own process group
   (``start_new_session``: the terminal's Ctrl-C reaches jupp only, which stops the run
   gracefully and then the server) and ``WebServer.stop`` kills that whole group; jupp calls it
-  however the run ends (``finally``, SIGINT and SIGTERM end the run normally). Against a
+  however the run ends (``finally``; SIGINT and SIGTERM end the run normally). Against a
   SIGKILL of jupp, which runs no code, the server is tied to it on Linux by a parent-death
-  signal: it is started through a tiny Python launcher that calls
-  ``prctl(PR_SET_PDEATHSIG, SIGKILL)`` and then ``exec``s the Rerun binary (the setting
-  survives ``exec``), so the kernel kills the server when jupp dies. A launcher and not a
-  ``preexec_fn``: Rerun's threads are running by then, and code between fork and exec in a
-  threaded process can deadlock. Elsewhere (macOS, Windows) there is no parent-death signal:
+  signal (:mod:`framework.recording.child_process`). Elsewhere (macOS, Windows) there is none:
   every exit jupp sees stops the server, a SIGKILL of jupp leaves it running.
 - The native viewer (``--viewer``) is meant to outlive the run, the user keeps looking at the
   recording: it gets its own session and no parent-death signal, and jupp never stops it.
@@ -51,6 +47,8 @@ from typing import Any
 import rerun as rr
 import rerun.blueprint as rrb
 
+from framework.recording.child_process import tied_to_parent
+
 LOCALHOST = "127.0.0.1"
 
 
@@ -72,27 +70,6 @@ class ViewerError(RuntimeError):
 
 class SinkError(RuntimeError):
     """A sink could not be opened (the message is one line, naming what and why)."""
-
-
-# Run by ``sys.executable -I -c`` with (parent pid, program, args...): die with the parent, then
-# become the program. PR_SET_PDEATHSIG is 1 (linux/prctl.h). The parent check closes the race
-# of a parent that died before prctl ran (the launcher would then be an orphan already).
-_TIED_LAUNCHER = (
-    "import ctypes, os, signal, sys\n"
-    "if ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0) != 0:\n"
-    "    sys.exit('prctl(PR_SET_PDEATHSIG) failed: ' + os.strerror(ctypes.get_errno()))\n"
-    "if os.getppid() != int(sys.argv[1]):\n"
-    "    sys.exit(0)\n"
-    "os.execv(sys.argv[2], sys.argv[2:])\n"
-)
-
-
-def tied_to_parent(cmd: list[str]) -> list[str]:
-    """``cmd`` so that it dies with this process (Linux; unchanged elsewhere): see the module
-    docstring."""
-    if not sys.platform.startswith("linux"):
-        return cmd
-    return [sys.executable, "-I", "-c", _TIED_LAUNCHER, str(os.getpid()), *cmd]
 
 
 def display_available() -> bool:
