@@ -31,10 +31,12 @@ one), then the summary prints, the text log reaches the recording with an ``inte
 143). A second signal, or one while building or serving, stops at once (``KeyboardInterrupt``),
 so a behavior stuck in a loop cannot hold the process.
 
-Plugin code that calls ``sys.exit()`` or raises ``KeyboardInterrupt`` (no signal came) is a
-fault like any other, named by the behavior or agent found innermost in the traceback: at
+Plugin code that calls ``sys.exit()`` or raises ``KeyboardInterrupt`` (no signal came) asked
+for the process to end, so the layers never contain it (whatever ``run.on_error`` says): it
+ends the run as a fault, named by the behavior or agent found innermost in the traceback. At
 import it is a composition error (exit 1, as ``jupp check``), in ``setup()`` one line and exit
-1, during the run the failure line, the summary and the recording as above.
+1 (any other exception there too), during the run the failure line, the summary and the
+recording as for a fault.
 
 Outputs. ``--rrd FILE`` is probed by opening it for writing before the composition is built
 (:mod:`framework.recording.rrd_file`: a directory, ``/dev/full``, a path under a regular file,
@@ -52,15 +54,14 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import signal
 import sys
-import threading
 import time
 from pathlib import Path
 from typing import Any
 
 from framework import argtypes
 from framework.errors import ConfigError
+from jupp.run_stops import Stops, culprit
 from jupp.run_summary import GoalWatch, print_summary
 
 
@@ -138,72 +139,8 @@ def _error_message(exc: BaseException, t_s: float) -> str:
     return f"run failed at t={t_s:.3f} s: {type(exc).__name__}: {text}"
 
 
-class _Stops:
-    """SIGINT and SIGTERM during ``jupp run``: the first ends the run at the next instant, as
-    Ctrl-C always did, so the summary, the recording and the text log are complete.
-
-    While the simulation runs (``session`` set) the handler only sets the session's
-    ``stop_requested``, checked between instants; a second signal, or one outside the run
-    (building, serving), raises ``KeyboardInterrupt`` at once, so a behavior stuck in a loop
-    can still be stopped. A ``KeyboardInterrupt`` seen before any signal came from plugin code.
-    """
-
-    def __init__(self) -> None:
-        self.signum: int | None = None
-        self.session: Any = None
-        self._previous: dict[int, Any] = {}
-
-    def __enter__(self) -> _Stops:
-        if threading.current_thread() is threading.main_thread():  # only there can it
-            for sig in (signal.SIGINT, signal.SIGTERM):
-                self._previous[sig] = signal.signal(sig, self._handle)
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        for sig, handler in self._previous.items():
-            signal.signal(sig, handler)
-
-    def _handle(self, signum: int, frame: Any) -> None:
-        first = self.signum is None
-        self.signum = signum
-        if first and self.session is not None:
-            self.session.stop_requested = True
-            return
-        raise KeyboardInterrupt
-
-    @property
-    def status(self) -> int:
-        """The conventional exit status of a process ended by the signal: 128 + its number."""
-        return 128 + (self.signum or signal.SIGINT)
-
-    @property
-    def name(self) -> str:
-        return signal.Signals(self.signum or signal.SIGINT).name
-
-
-def _culprit(exc: BaseException) -> str:
-    """The innermost behavior or agent in ``exc``'s traceback, as "behavior 'kick' (type, in
-    module m)", or "plugin code" when none is there (an import, a helper called from elsewhere).
-    """
-    from framework.agent import Agent
-    from framework.behavior import Behavior
-
-    who = "plugin code"
-    tb = exc.__traceback__
-    while tb is not None:
-        obj = tb.tb_frame.f_locals.get("self")
-        if isinstance(obj, Behavior):
-            who = (f"behavior {getattr(obj, 'name', '?')!r} ({obj.type_name}, in module "
-                   f"{type(obj).__module__})")
-        elif isinstance(obj, Agent):
-            who = (f"agent {getattr(obj, 'name', '?')!r} (kind {obj.kind_name}, in module "
-                   f"{type(obj).__module__})")
-        tb = tb.tb_next
-    return who
-
-
 def main(argv: list[str] | None = None) -> int:
-    with _Stops() as stops:
+    with Stops() as stops:
         try:
             return _main(argv, stops)
         except KeyboardInterrupt:
@@ -213,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
             return stops.status
 
 
-def _main(argv: list[str] | None, stops: _Stops) -> int:
+def _main(argv: list[str] | None, stops: Stops) -> int:
     args = _parser().parse_args(argv)
     path = Path(args.composition)
     problem = _path_problem(path)
@@ -242,7 +179,7 @@ def _main(argv: list[str] | None, stops: _Stops) -> int:
             raise
         from framework.registry import exit_text
 
-        return _fail(f"setting up {path} failed: {_culprit(exc)} {exit_text(exc)}", 1)
+        return _fail(f"setting up {path} failed: {culprit(exc)} {exit_text(exc)}", 1)
     if not session.runtimes:
         return _fail(f"{path} has no agents to run (no `agents:` section)")
     for rt in session.runtimes:
@@ -265,7 +202,7 @@ def _main(argv: list[str] | None, stops: _Stops) -> int:
             opened.close()  # the web server never outlives the run, however it ends
 
 
-def _run(session: Any, args: argparse.Namespace, stops: _Stops, duration: float,
+def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
          recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
     from framework.recording import sinks
     from framework.registry import exit_text
@@ -285,14 +222,14 @@ def _run(session: Any, args: argparse.Namespace, stops: _Stops, duration: float,
         except KeyboardInterrupt as exc:
             if stops.signum is None:  # no signal came: plugin code raised it
                 failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "
-                           f"{_culprit(exc)} {exit_text(exc)}")
+                           f"{culprit(exc)} {exit_text(exc)}")
                 status = 1
             else:  # a second signal: stopped inside an instant
                 print(f"jupp run: interrupted ({stops.name})", file=sys.stderr)
                 status = stops.status
         except SystemExit as exc:
             failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "
-                       f"{_culprit(exc)} {exit_text(exc)}")
+                       f"{culprit(exc)} {exit_text(exc)}")
             status = 1
         except Exception as exc:  # any fault ends the run cleanly, logged and summarised
             failure = _error_message(exc, session.sim.world.time_s)
