@@ -161,7 +161,7 @@ def _main(argv: list[str] | None, stops: Stops) -> int:
     from framework.recording import rrd_file, sinks
 
     if args.rrd is not None:
-        problem = rrd_file.problem(args.rrd)
+        problem = rrd_file.problem(args.rrd, keep=(path,))
         if problem is not None:
             return _fail(problem)
     if args.viewer:

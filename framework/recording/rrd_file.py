@@ -15,6 +15,8 @@ Decisions:
 - A file that did not exist is removed again after the probe, so a run refused later for
   another reason leaves nothing behind; an existing file is opened for appending, which does
   not change it (the sink then replaces it).
+- The composition being run is never a valid target (arguments swapped by mistake would
+  replace it with a recording).
 - Something that is not a regular file (``/dev/null``, ``/dev/full``, a FIFO) gets one byte
   written, without blocking: ``/dev/null`` takes it, ``/dev/full`` answers "No space left on
   device" and a FIFO nobody reads refuses to open (a sink writing to it would block forever).
@@ -32,8 +34,11 @@ def _why(exc: OSError) -> str:
     return exc.strerror or type(exc).__name__
 
 
-def problem(rrd: str | os.PathLike[str]) -> str | None:
-    """Why the recording cannot be written to ``rrd`` (one line), or None when it can."""
+def problem(rrd: str | os.PathLike[str], keep: tuple[Path, ...] = ()) -> str | None:
+    """Why the recording cannot be written to ``rrd`` (one line), or None when it can.
+
+    ``keep``: files the recording must not replace (the composition being run: ``--rrd`` and
+    the composition swapped on the command line would overwrite it)."""
     path = Path(rrd)
     shown = str(path)
     try:
@@ -42,6 +47,9 @@ def problem(rrd: str | os.PathLike[str]) -> str | None:
         st = None
     except OSError as exc:  # e.g. a path under a regular file: "Not a directory"
         return f"--rrd {shown}: cannot write there: {_why(exc)}"
+    for k in keep:
+        if st is not None and k.exists() and os.path.samefile(path, k):
+            return f"--rrd {shown}: is the composition being run; it would be overwritten"
     if st is not None and stat.S_ISDIR(st.st_mode):
         return f"--rrd {shown}: is a directory; give a file name, e.g. {path / 'run.rrd'}"
     if st is None:

@@ -186,6 +186,11 @@ def test_rrd_paths_that_cannot_be_written_are_refused_up_front(tmp_path, capsys)
     os.mkfifo(fifo)
     assert "no reader" in _rrd_refused(str(fifo), capsys)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo", "file.txt"]
+    comp = tmp_path / "comp.yaml"
+    comp.write_text(f"extends: {JUPP}\n")
+    assert run_main([str(comp), "--rrd", str(comp)]) == 2
+    assert "is the composition being run" in capsys.readouterr().err
+    assert comp.read_text() == f"extends: {JUPP}\n"
 
 
 def test_a_missing_rrd_directory_is_created(tmp_path, capsys):
