@@ -135,15 +135,38 @@ def _server_ports(proc: subprocess.Popen[str]) -> list[int]:
     return ports
 
 
+def _server_pids(ports: list[int]) -> list[int]:
+    """Live (not zombie) processes whose command line serves on exactly these ports."""
+    want = ["--port", str(ports[1]), "--web-viewer-port", str(ports[0])]
+    pids = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            args = (d / "cmdline").read_bytes().decode().split("\0")
+            state = (d / "stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z" and any(args[i:i + 4] == want for i in range(len(args))):
+            pids.append(int(d.name))
+    return pids
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="parent-death signal: Linux")
 def test_a_killed_run_leaves_no_server_listening(tmp_path):
     marker = tmp_path / "marker"
     proc = _jupp(["run", str(_composition(tmp_path)), "--duration", "600", "--serve"],
                  f"marker:{marker}")
     ports = _server_ports(proc)
     _wait_for(marker, proc)
+    assert len(_server_pids(ports)) == 1
     proc.kill()  # SIGKILL: jupp runs no code; the parent-death signal takes the server along
     proc.communicate(timeout=STOP_TIMEOUT_S)
     _wait_closed(ports)
+    deadline = time.monotonic() + STOP_TIMEOUT_S
+    while _server_pids(ports):
+        assert time.monotonic() < deadline, "the server process outlived jupp"
+        time.sleep(0.05)
 
 
 def test_sigterm_while_serving_stops_the_server(tmp_path):
