@@ -19,14 +19,35 @@ A fault during the run (the physics diverging, ``sim.backend.SimulationError``, 
 exception) does not escape as a traceback: it becomes one line on stderr ("jupp run: physics
 diverged at t=... s: ..."), an ``error`` event (so it is in the recording's text log, which is
 flushed with everything buffered before the fault), the summary up to that moment and exit
-status 1. Ctrl-C ends the run the same way with status 130. MuJoCo's warnings are taken by a
+status 1. MuJoCo's warnings are taken by a
 handler for the duration of the run, so MuJoCo writes no MUJOCO_LOG.TXT into the current
 directory. The summary (``jupp.run_summary``) says what happened: seed, falls and get-ups,
 goals, the last distinct warnings and errors.
 
+Stops. SIGINT (Ctrl-C) and SIGTERM end the run the same way: the first one sets the session's
+``stop_requested``, which ends the run at the next instant (between instants, never inside
+one), then the summary prints, the text log reaches the recording with an ``interrupted
+(SIGTERM)`` row and the file is closed whole; the exit status is 128 + the signal number (130,
+143). A second signal, or one while building or serving, stops at once (``KeyboardInterrupt``),
+so a behavior stuck in a loop cannot hold the process.
+
+Plugin code that calls ``sys.exit()`` or raises ``KeyboardInterrupt`` (no signal came) asked
+for the process to end, so the layers never contain it (whatever ``run.on_error`` says): it
+ends the run as a fault, named by the behavior or agent found innermost in the traceback. At
+import it is a composition error (exit 1, as ``jupp check``), in ``setup()`` one line and exit
+1 (any other exception there too), during the run the failure line, the summary and the
+recording as for a fault.
+
+Outputs. ``--rrd FILE`` is probed by opening it for writing before the composition is built
+(:mod:`framework.recording.rrd_file`: a directory, ``/dev/full``, a path under a regular file,
+``/proc``: one line, exit 2; a missing parent directory is created). A disk that fills during
+the run ends it normally, with the summary and "the recording ... is incomplete", exit 1.
+
 With ``--serve`` the recording streams to a web viewer served on 127.0.0.1 only; after the run
-the server keeps the recording until Ctrl-C (or ``--serve-seconds`` elapse), so a browser that
-connects late still sees everything.
+the server keeps the recording until Ctrl-C (or ``--serve-seconds`` elapse, a number >= 0), so
+a browser that connects late still sees everything. The server never outlives jupp, not even a
+SIGKILL of it (see :mod:`framework.recording.sinks`); the native viewer of ``--viewer`` does, on
+purpose: the user keeps looking at the recording after the run.
 """
 
 from __future__ import annotations
@@ -40,6 +61,7 @@ from typing import Any
 
 from framework import argtypes
 from framework.errors import ConfigError
+from jupp.run_stops import Stops, culprit
 from jupp.run_summary import GoalWatch, print_summary
 
 
@@ -55,7 +77,7 @@ def _parser() -> argparse.ArgumentParser:
                     help="stream to a native Rerun viewer (needs a display)")
     ap.add_argument("--serve", action="store_true",
                     help="serve a Rerun web viewer on localhost and print its address")
-    ap.add_argument("--serve-seconds", type=float, default=None, metavar="S",
+    ap.add_argument("--serve-seconds", type=argtypes.seconds_or_zero, default=None, metavar="S",
                     help="with --serve: keep serving S seconds after the run (default: until "
                     "Ctrl-C)")
     ap.add_argument("--detail", choices=("default", "full"), default="default",
@@ -118,6 +140,17 @@ def _error_message(exc: BaseException, t_s: float) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    with Stops() as stops:
+        try:
+            return _main(argv, stops)
+        except KeyboardInterrupt:
+            if stops.signum is None:
+                raise  # not from a signal we took: the CLI's own handling
+            print(f"jupp run: interrupted ({stops.name})", file=sys.stderr)
+            return stops.status
+
+
+def _main(argv: list[str] | None, stops: Stops) -> int:
     args = _parser().parse_args(argv)
     path = Path(args.composition)
     problem = _path_problem(path)
@@ -125,8 +158,12 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(problem)
     recording = bool(args.rrd or args.viewer or args.serve)
 
-    from framework.recording import sinks
+    from framework.recording import rrd_file, sinks
 
+    if args.rrd is not None:
+        problem = rrd_file.problem(args.rrd, keep=(path,))
+        if problem is not None:
+            return _fail(problem)
     if args.viewer:
         problem = sinks.display_problem()
         if problem is not None:
@@ -137,6 +174,12 @@ def main(argv: list[str] | None = None) -> int:
         session = Session(path, seed=args.seed)
     except ConfigError as exc:
         return _fail(f"{path} is invalid:\n{exc}", 1)
+    except (Exception, SystemExit, KeyboardInterrupt) as exc:
+        if isinstance(exc, KeyboardInterrupt) and stops.signum is not None:
+            raise
+        from framework.registry import exit_text
+
+        return _fail(f"setting up {path} failed: {culprit(exc)} {exit_text(exc)}", 1)
     if not session.runtimes:
         return _fail(f"{path} has no agents to run (no `agents:` section)")
     for rt in session.runtimes:
@@ -144,25 +187,50 @@ def main(argv: list[str] | None = None) -> int:
     duration = session.sim.composition.run.duration_s if args.duration is None else args.duration
 
     recorder = rec = opened = world_log = None
-    if recording:
-        try:
-            recorder, rec, opened, world_log = _start_recording(session, args)
-        except (sinks.NoDisplayError, sinks.ViewerError) as exc:
-            return _fail(str(exc))
-        for msg in opened.messages:
-            if not msg.startswith("recording saved"):
-                print(msg, flush=True)
+    try:
+        if recording:
+            try:
+                recorder, rec, opened, world_log = _start_recording(session, args)
+            except (sinks.NoDisplayError, sinks.ViewerError, sinks.SinkError) as exc:
+                return _fail(str(exc))
+            for msg in opened.messages:
+                if not msg.startswith("recording saved"):
+                    print(msg, flush=True)
+        return _run(session, args, stops, duration, recorder, rec, opened, world_log)
+    finally:
+        if opened is not None:
+            opened.close()  # the web server never outlives the run, however it ends
+
+
+def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
+         recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
+    from framework.recording import sinks
+    from framework.registry import exit_text
+
     goals = GoalWatch(session, session.runtimes[0])
     if goals.active:
         session.runtimes[0].add_observer(goals)
     status, failure = 0, None
     t0 = time.perf_counter()
     with _mujoco_warnings([]):
+        stops.session = session
         try:
-            session.run(duration)
-        except KeyboardInterrupt:
-            print("jupp run: interrupted", file=sys.stderr)
-            status = 130
+            if not session.run(duration):
+                print(f"jupp run: interrupted ({stops.name}) at "
+                      f"t={session.sim.world.time_s:.3f} s", file=sys.stderr)
+                status = stops.status
+        except KeyboardInterrupt as exc:
+            if stops.signum is None:  # no signal came: plugin code raised it
+                failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "
+                           f"{culprit(exc)} {exit_text(exc)}")
+                status = 1
+            else:  # a second signal: stopped inside an instant
+                print(f"jupp run: interrupted ({stops.name})", file=sys.stderr)
+                status = stops.status
+        except SystemExit as exc:
+            failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "
+                       f"{culprit(exc)} {exit_text(exc)}")
+            status = 1
         except Exception as exc:  # any fault ends the run cleanly, logged and summarised
             failure = _error_message(exc, session.sim.world.time_s)
             status = 1
@@ -172,6 +240,9 @@ def main(argv: list[str] | None = None) -> int:
         session._finish()  # end positions of an interrupted run (the state is still valid)
     if failure is not None:
         session.runtimes[0].events.add(session.sim.world.time_s, "error", "jupp run", failure)
+    elif status:  # stopped by a signal: the recording says so at the instant it ended
+        session.runtimes[0].events.add(session.sim.world.time_s, "info", "jupp run",
+                                       f"interrupted ({stops.name})")
     if recorder is not None:
         _log_ground_truth_falls(session, recorder)
         if world_log is not None:
@@ -180,18 +251,26 @@ def main(argv: list[str] | None = None) -> int:
         problem = sinks.close_recording(rec, opened)
         if problem:
             print(f"jupp run: {problem}", file=sys.stderr)
+        if opened.incomplete and opened.rrd is not None:
+            print(f"jupp run: the recording {opened.rrd} is incomplete (disk full?)",
+                  file=sys.stderr)
+            status = status or 1
     if failure is not None:
         print(f"jupp run: {failure}", file=sys.stderr)
         print("summary up to the failure:")
     print_summary(session, wall, session.sim.world.time_s, recorder, goals, end_known=not lost)
     if opened is not None:
         for msg in opened.messages:
-            if msg.startswith("recording saved"):
+            if msg.startswith("recording saved") and not opened.incomplete:
                 print(msg)
-        if opened.server is not None and status != 130:  # a failed run is worth a look too
+        # a signal during the flush and the summary was only noted (the outputs are whole);
+        # from here on one ends the serving at once
+        stops.session = None
+        if opened.server is not None and stops.signum is None:  # a failed run is worth a look
             _keep_serving(opened, args.serve_seconds)
-        opened.close()
+    stops.session = None
     return status
+
 
 def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any, Any]:
     import rerun as rr

@@ -17,6 +17,15 @@ Decisions:
   noticed while waiting for it to listen and reported with its own last error line, and its
   stderr goes to a file instead of the terminal. The final flush has a timeout
   (``FLUSH_TIMEOUT_S``): Rerun's default is 1e38 s, i.e. a dead viewer hangs the run forever.
+- No ``--serve`` server outlives its ``jupp`` process. It runs in its own process group
+  (``start_new_session``: the terminal's Ctrl-C reaches jupp only, which stops the run
+  gracefully and then the server) and ``WebServer.stop`` kills that whole group; jupp calls it
+  however the run ends (``finally``; SIGINT and SIGTERM end the run normally). Against a
+  SIGKILL of jupp, which runs no code, the server is tied to it on Linux by a parent-death
+  signal (:mod:`framework.recording.child_process`). Elsewhere (macOS, Windows) there is none:
+  every exit jupp sees stops the server, a SIGKILL of jupp leaves it running.
+- The native viewer (``--viewer``) is meant to outlive the run, the user keeps looking at the
+  recording: it gets its own session and no parent-death signal, and jupp never stops it.
 - Several sinks at once (``--rrd`` with ``--serve``) use ``RecordingStream.set_sinks`` so one
   stream feeds all of them; the blueprint is sent to the stream, so the file and the live viewer
   both open on it.
@@ -25,6 +34,7 @@ Decisions:
 from __future__ import annotations
 
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -36,6 +46,8 @@ from typing import Any
 
 import rerun as rr
 import rerun.blueprint as rrb
+
+from framework.recording.child_process import tied_to_parent
 
 LOCALHOST = "127.0.0.1"
 
@@ -54,6 +66,10 @@ class NoDisplayError(RuntimeError):
 
 class ViewerError(RuntimeError):
     """The native viewer was spawned but died or never listened."""
+
+
+class SinkError(RuntimeError):
+    """A sink could not be opened (the message is one line, naming what and why)."""
 
 
 def display_available() -> bool:
@@ -191,14 +207,23 @@ class WebServer:
         return f"http://{LOCALHOST}:{self.web_port}/?url=rerun%2Bhttp%3A%2F%2F{LOCALHOST}%3A{self.grpc_port}%2Fproxy"
 
     def stop(self) -> None:
-        """Stop the server process (and only it)."""
+        """Stop the server: its process group (its own, see ``start_web_server``)."""
         if self.proc.poll() is None:
-            self.proc.terminate()
+            self._signal(signal.SIGTERM)
             try:
                 self.proc.wait(timeout=5)
             except subprocess.TimeoutExpired:
-                self.proc.kill()
+                self._signal(signal.SIGKILL)
                 self.proc.wait()
+
+    def _signal(self, sig: int) -> None:
+        try:
+            if hasattr(os, "killpg"):
+                os.killpg(self.proc.pid, sig)  # group id = its pid (start_new_session)
+            else:
+                self.proc.send_signal(sig)
+        except ProcessLookupError:
+            pass
 
 
 def start_web_server(
@@ -212,12 +237,16 @@ def start_web_server(
         "--port", str(grpc_port), "--web-viewer-port", str(web_port),
     ]
     proc = subprocess.Popen(
-        cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        tied_to_parent(cmd), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL, start_new_session=True,
     )
     server = WebServer(grpc_port, web_port, proc)
     try:
         _wait_listening(grpc_port, proc, timeout_s)
         _wait_listening(web_port, proc, timeout_s)
+    except RuntimeError as exc:
+        server.stop()
+        raise SinkError(f"--serve: {exc}") from None
     except BaseException:
         server.stop()
         raise
@@ -233,6 +262,8 @@ class Sinks:
     viewer: bool = False
     messages: list[str] = field(default_factory=list)
     viewer_proc: subprocess.Popen[bytes] | None = None
+    #: the final flush failed (a full disk, say): the .rrd file is incomplete
+    incomplete: bool = False
 
     def close(self) -> None:
         if self.server is not None:
@@ -259,7 +290,11 @@ def open_recording(
     targets: list[object] = []
     if rrd is not None:
         path = Path(rrd)
-        path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise SinkError(f"--rrd {path}: cannot create its directory: {exc.strerror}") \
+                from None
         targets.append(rr.FileSink(str(path)))
         sinks.rrd = path
         rerun = _rerun_command()
@@ -286,6 +321,10 @@ def open_recording(
         rec.set_sinks(*targets)
         if blueprint is not None:
             rec.send_blueprint(blueprint)
+    except Exception as exc:  # Rerun's bindings raise RuntimeError (a file that went bad)
+        sinks.close()
+        raise SinkError(f"the recording cannot be written: {' '.join(str(exc).split())}") \
+            from None
     except BaseException:
         sinks.close()
         raise
@@ -342,6 +381,8 @@ def close_recording(
         rec.flush(timeout_sec=timeout_s)
     except Exception as exc:  # reported; the file sink is still closed below
         problem = f"flushing the recording failed: {exc}"
+        if sinks is not None:
+            sinks.incomplete = True
     viewer = sinks.viewer_proc if sinks is not None else None
     if viewer is not None and viewer.poll() is not None:
         problem = (f"the native viewer exited during the run (code {viewer.returncode}); the "
