@@ -35,6 +35,16 @@ from framework.values import ActuatorSpec
 _sum = np.add.reduce  # ufunc reduce: no Python wrapper, works on lists and arrays alike
 
 
+def _check_shape(port: WeightedArrayPort | PriorityArrayPort, value: Any) -> None:
+    """Refuse a write whose shape is not the actuator's: numpy would broadcast a scalar (or a
+    (1,) array) into every element, a silent walk command [v, v, v] from a behavior that meant
+    one number. One attribute read and a tuple compare for the usual ndarray write."""
+    shape = port.target.shape
+    if getattr(value, "shape", None) != shape and np.shape(value) != shape:
+        raise ValueError(f"actuator {port.label!r} takes a value of shape {shape}, "
+                         f"not {np.shape(value)} (no broadcasting)")
+
+
 class WeightedScalarPort:
     """Activation-weighted mean of scalar writes."""
 
@@ -67,16 +77,17 @@ class WeightedScalarPort:
 class WeightedArrayPort:
     """Activation-weighted mean of array writes (preallocated buffers)."""
 
-    __slots__ = ("a0", "acc", "first", "n", "sw", "target", "tmp")
+    __slots__ = ("a0", "acc", "first", "label", "n", "sw", "target", "tmp")
 
-    def __init__(self, target: np.ndarray):
-        self.target = target
+    def __init__(self, target: np.ndarray, label: str = "?"):
+        self.target, self.label = target, label
         self.first = np.zeros_like(target)
         self.acc = np.zeros_like(target)
         self.tmp = np.zeros_like(target)
         self.n, self.sw, self.a0 = 0, 0.0, 0.0
 
     def write(self, value: Any, a: float, priority: int) -> bool:
+        _check_shape(self, value)
         if self.n == 0:  # the tick's first write: `first` holds nothing yet, no staging copy
             first = self.first
             first[...] = value
@@ -138,15 +149,16 @@ class PriorityScalarPort:
 class PriorityArrayPort:
     """Priority arbitration for array actuators (the winning write is copied)."""
 
-    __slots__ = ("best", "best_a", "best_p", "check", "n", "target")
+    __slots__ = ("best", "best_a", "best_p", "check", "label", "n", "target")
 
-    def __init__(self, target: np.ndarray):
-        self.target = target
+    def __init__(self, target: np.ndarray, label: str = "?"):
+        self.target, self.label = target, label
         self.best = np.zeros_like(target)
         self.check = target.dtype.kind == "f"
         self.n, self.best_a, self.best_p = 0, -1.0, 0
 
     def write(self, value: Any, a: float, priority: int) -> bool:
+        _check_shape(self, value)
         if self.check:
             total = float(_sum(value, None))
             if total - total != 0.0:
@@ -211,8 +223,8 @@ def make_port(values: dict[str, Any], name: str, spec: ActuatorSpec) -> Any:
     port: Any
     if isinstance(cur, np.ndarray):
         if hold:
-            return WeightedArrayPort(cur) if weighted else PriorityArrayPort(cur)
-        port = _ReleaseWeightedArray(cur) if weighted else _ReleasePriorityArray(cur)
+            return WeightedArrayPort(cur, name) if weighted else PriorityArrayPort(cur, name)
+        port = (_ReleaseWeightedArray if weighted else _ReleasePriorityArray)(cur, name)
         port.safe = cur.copy()  # the initial value, allocated before any write
         return port
     if hold:

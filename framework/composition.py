@@ -143,6 +143,9 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
     data, smap = load_yaml(path)
     if not isinstance(data, dict):
         raise ConfigError([smap.issue((), "a mapping of top-level keys", describe(data))])
+    if not data:  # nothing to check or run: refused, so `jupp check` and `jupp run` agree
+        raise ConfigError([smap.issue((), "a composition with at least one top-level key",
+                                      "an empty file")])
     issues: list[Issue] = []
     if entry_points:
         try:

@@ -33,6 +33,7 @@ from framework.agent import Agent, AgentGroup
 from framework.backend import Backend
 from framework.build import Builder
 from framework.composition import Composition
+from framework.errors import ConfigError, KeyPath
 from framework.events import EventLog
 from framework.layer import Layer
 from framework.scheduler import Scheduler
@@ -93,10 +94,30 @@ class Runtime:
         self.t_s = 0.0
         self.backend.reset(seed)
         for ly in order:
-            ly.agent.setup()
+            self._setup(ly.agent, ly.agent.setup, ("kind",))
         for ly in order:
             for b in ly.behaviors:
-                b.setup()
+                self._setup(b, b.setup, ("behaviors", b.name, "type"))
+
+    def _setup(self, obj: Any, fn: Callable[[], None], sub: KeyPath) -> None:
+        """Run one ``setup()``; an exception there is a configuration problem of that agent or
+        behavior (its parameters, the robot it met), reported at its YAML line like any other
+        instead of a traceback. A setup that ends the process (SystemExit, Ctrl-C) is not
+        caught here."""
+        try:
+            fn()
+        except ConfigError:
+            raise
+        except Exception as exc:
+            agent = getattr(obj, "agent", obj)
+            node = self.composition.source
+            where = getattr(agent, "decl_path", None) or _decl_path(self.composition,
+                                                                   agent.name, self.roots)
+            what = f"behavior {obj.name!r}" if obj is not agent else f"agent {agent.name!r}"
+            text = " ".join(str(exc).split())
+            raise ConfigError([node.issue(
+                (*where, *sub), f"a {what.split()[0]} whose setup() succeeds",
+                f"{what} raised {type(exc).__name__}: {text}")]) from exc
 
     def close(self) -> None:
         self.backend.close()
@@ -195,6 +216,17 @@ class Runtime:
         )
         for c in a.children:
             self._describe(c, depth + 1, lines)
+
+
+def _decl_path(comp: Composition, name: str, roots: str) -> KeyPath:
+    """Key path of the agent declaration named ``name`` (names are unique in a composition)."""
+    stack = [((roots, n), d, n) for n, d in getattr(comp.decl, roots).items()]
+    while stack:
+        path, decl, n = stack.pop()
+        if n == name:
+            return path
+        stack += [((*path, "children", c), d, c) for c, d in decl.children.items()]
+    return (roots,)
 
 
 def tick_counts(runtime: Runtime) -> dict[str, Any]:

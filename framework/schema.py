@@ -23,18 +23,48 @@ sources, inhibitions) are checked against the registries and the tree in
 
 from __future__ import annotations
 
-from typing import Any, Literal
+import re
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
 from framework.errors import invalid
 from framework.values import ActuatorSpec, ValueSpec
 
 BUILTIN_AGGREGATES = ("last", "mean", "min", "max")
 
+#: bounds of the framework's own numbers, each a mistake beyond it rather than a wish
+MAX_RATE_HZ = 1e6  # a tick per microsecond: far above any controller, and the step limit
+MIN_RATE_HZ = 1e-6  # one tick per ~11 days: below this the agent never ticks in a run
+MAX_DURATION_S = 86_400.0  # a simulated day: longer than any match or benchmark; 1e308 or
+# .inf would run for ever
+
+#: agent, behavior, sensor and actuator names: identifiers, because ``a.b`` addresses sensor b
+#: of child a, ``*.b`` stacks over children, ``/`` joins recording paths, and an empty name
+#: prints as nothing in every message
+NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*\Z")
+NAME_RULE = "a name of letters, digits, '_' and '-', starting with a letter or '_'"
+
+
+def _no_bool(v: Any) -> Any:
+    """YAML reads ``true`` as a bool and Python a bool as 1: refuse it where a number goes."""
+    if isinstance(v, bool):
+        raise invalid("a number (not true/false)", f"the boolean {str(v).lower()}")
+    return v
+
+
+def number(**bounds: float) -> Any:
+    """A finite float written as a number (not a boolean), with pydantic bounds (ge, le, ...)
+    on the float itself, so the JSON Schema shows them as minimum/maximum."""
+    return Annotated[float, Field(allow_inf_nan=False, **bounds), BeforeValidator(_no_bool)]
+
+
+Number = number()
+Integer = Annotated[int, BeforeValidator(_no_bool)]
+
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class SensorDecl(ValueSpec):
@@ -81,8 +111,8 @@ class Hysteresis(_Strict):
     activation reaches ``on_at``, an active one switches off when it falls to ``off_at``
     (not ``on``/``off``: YAML 1.1 reads those words as booleans)."""
 
-    on_at: float = Field(ge=0.0, le=1.0)
-    off_at: float = Field(ge=0.0, le=1.0)
+    on_at: number(ge=0.0, le=1.0)  # type: ignore[valid-type]
+    off_at: number(ge=0.0, le=1.0)  # type: ignore[valid-type]
 
     @model_validator(mode="after")
     def _order(self) -> Hysteresis:
@@ -102,7 +132,8 @@ class BehaviorDecl(_Strict):
     params: dict[str, Any] = Field(
         default_factory=dict, description="validated by the type's Params"
     )
-    priority: int = Field(default=0, description="tie-break for priority arbitration (higher wins)")
+    priority: Integer = Field(
+        default=0, description="tie-break for priority arbitration (higher wins)")
     inhibits: list[str] = Field(default_factory=list, description="behaviors of this layer")
     hysteresis: Hysteresis | None = None
     enabled: bool = Field(default=True, description="false drops it (for overrides)")
@@ -112,8 +143,10 @@ class AgentDecl(_Strict):
     """An agent: kind, rate, layer content and children."""
 
     kind: str = Field(description="registered agent kind")
-    rate_hz: float | None = Field(default=None, gt=0, description="tick rate (exact decimal)")
-    period_s: float | None = Field(default=None, gt=0, description="tick period (exact decimal)")
+    rate_hz: number(ge=MIN_RATE_HZ, le=MAX_RATE_HZ) | None = Field(  # type: ignore[valid-type]
+        default=None, description="tick rate (exact decimal)")
+    period_s: number(ge=1 / MAX_RATE_HZ, le=1 / MIN_RATE_HZ) | None = Field(  # type: ignore[valid-type]
+        default=None, description="tick period (exact decimal)")
     params: dict[str, Any] = Field(
         default_factory=dict, description="validated by the kind's Params"
     )
@@ -142,8 +175,8 @@ class AgentDecl(_Strict):
 class RunDecl(_Strict):
     """How a composition runs by default (CLI flags override)."""
 
-    duration_s: float = Field(default=10.0, gt=0)
-    seed: int = Field(default=0, ge=0, description="random seed (numpy SeedSequence: >= 0)")
+    duration_s: number(gt=0, le=MAX_DURATION_S) = 10.0  # type: ignore[valid-type]
+    seed: Integer = Field(default=0, ge=0, description="random seed (numpy SeedSequence: >= 0)")
     on_error: Literal["raise", "log"] = Field(
         default="log", description="a behavior raising: stop the run, or log and disable it"
     )

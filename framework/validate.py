@@ -29,7 +29,7 @@ from pydantic import ValidationError
 
 from framework import registry
 from framework.errors import Issue, KeyPath, SourceMap, closest, describe
-from framework.schema import BUILTIN_AGGREGATES, AgentDecl
+from framework.schema import BUILTIN_AGGREGATES, NAME_PATTERN, NAME_RULE, AgentDecl
 
 
 def layer_names(decl: AgentDecl) -> tuple[set[str], set[str]]:
@@ -105,6 +105,26 @@ def nonfinite(v: Any, sub: KeyPath = ()) -> list[tuple[KeyPath, float]]:
     return []
 
 
+def _numeric(annotation: Any) -> bool:
+    """True for a field annotated ``float``/``int`` (or ``X | None``): a bool there is a mistake
+    (YAML ``true`` would be read as 1), whatever the Params model says."""
+    if annotation in (float, int):
+        return True
+    args = getattr(annotation, "__args__", None)
+    if args and type(None) in args:
+        return all(a in (float, int) for a in args if a is not type(None))
+    return False
+
+
+def bool_numbers(model: Any, params: Any) -> list[tuple[str, bool]]:
+    """(key, value) of every boolean given to a numeric field of a Params model."""
+    if not isinstance(params, dict):
+        return []
+    fields = getattr(model, "model_fields", {})
+    return [(k, v) for k, v in params.items()
+            if isinstance(v, bool) and k in fields and _numeric(fields[k].annotation)]
+
+
 def cycle_site(
     cyc: list[str], behaviors: dict[str, Any], path: KeyPath, smap: SourceMap
 ) -> KeyPath:
@@ -135,6 +155,10 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             found = pydantic_issues(exc, path, smap, model)
             issues.extend(found)
             reported = {i.path for i in found}
+        for key, v in bool_numbers(model, params):
+            if (*path, key) not in reported:
+                issues.append(smap.issue((*path, key), "a number (not true/false)",
+                                         f"the boolean {str(v).lower()}"))
         # the framework's Params bases forbid NaN/inf (allow_inf_nan=False); a plain pydantic
         # model (a sensor function's, an aggregator's own base) gets the same rule unless it
         # says allow_inf_nan explicitly
@@ -177,9 +201,17 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
                 note="`world_agents:` holds agents of the world; a robot's agents belong in its "
                 "tree under `agents:`"))
 
+    def bad_name(name: Any, path: KeyPath) -> None:
+        if not (isinstance(name, str) and NAME_PATTERN.match(name)):
+            issues.append(smap.issue(path, NAME_RULE, repr(name)))
+
     def walk(name: str, a: AgentDecl, path: KeyPath, world: bool = False) -> None:
         if not a.enabled:
             return
+        bad_name(name, path)
+        for table in ("sensors", "actuators", "behaviors"):
+            for item in getattr(a, table):
+                bad_name(item, (*path, table, item))
         if name in seen:
             issues.append(
                 smap.issue(

@@ -25,6 +25,7 @@ per tick.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Mapping
 from typing import Any, Literal
 
@@ -34,6 +35,10 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from framework.errors import invalid
 
 DType = Literal["float", "int", "bool"]
+#: a value is copied and arbitrated every tick: the largest real one (a camera's object table)
+#: has tens of elements, so a shape beyond this is a typo that would allocate gigabytes
+MAX_ELEMENTS = 100_000
+MAX_DIMS = 4
 _NP = {"float": np.float64, "int": np.int64, "bool": np.bool_}
 _PY = {"float": float, "int": int, "bool": bool}
 
@@ -60,6 +65,9 @@ class ValueSpec(BaseModel):
     def _shape_ok(cls, v: tuple[int, ...]) -> tuple[int, ...]:
         if any(d < 1 for d in v):
             raise ValueError("every dimension must be >= 1")
+        if len(v) > MAX_DIMS or math.prod(v) > MAX_ELEMENTS:
+            raise invalid(f"at most {MAX_DIMS} dimensions and {MAX_ELEMENTS:,} elements",
+                          f"shape {list(v)}")
         return v
 
     @field_validator("fields", mode="before")

@@ -22,6 +22,16 @@ billions of nodes (the "billion laughs" bomb). Before anything is constructed, t
 of the document is computed from the composed node graph (memoized per node, so this costs one
 pass over the text's nodes); above :data:`MAX_EXPANDED_NODES` the file is refused, naming the
 alias use that expands most. A node that contains an alias of itself is refused too.
+
+Bounds on the input itself, checked before the work they would cost: a file larger than
+:data:`MAX_FILE_BYTES` is refused from its size alone (``stat``, then a read of at most that
+many bytes, so a device that never ends, ``/dev/zero``, costs nothing either); only regular
+files are read (a directory, a FIFO or a device named by ``extends:`` or ``!include`` is
+reported at the line that names it); nesting deeper than :data:`MAX_DEPTH` is refused by the
+composer at the node that goes too deep, long before the recursive composer and constructor
+would exhaust the Python stack; ``extends:`` chains are at most :data:`MAX_EXTENDS_DEPTH` files
+deep. A base named by ``extends:`` must hold a mapping (a list or plain text would otherwise
+replace the whole composition).
 """
 
 from __future__ import annotations
@@ -53,6 +63,14 @@ _PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
 #: expanded nodes (mapping keys, values and list items counted once per occurrence) a document
 #: may have after aliases are expanded; the largest real composition has ~5 000
 MAX_EXPANDED_NODES = 1_000_000
+#: bytes a YAML file may have; the largest shipped file has ~25 kB, so this leaves room for
+#: generated compositions while a runaway file is refused in microseconds, before parsing
+MAX_FILE_BYTES = 2 * 1024 * 1024
+#: mapping/list nesting a document may have; real compositions nest ~20 levels (agent trees
+#: inside ``children:``), and the recursive composer would hit Python's stack near 330
+MAX_DEPTH = 100
+#: files in one ``extends:``/``!include`` chain (each level is one recursive load)
+MAX_EXTENDS_DEPTH = 32
 
 
 class _Recursive(Exception):
@@ -74,15 +92,29 @@ class _Loader(yaml.SafeLoader):
         self.key_marks: dict[KeyPath, Mark] = {}
         self.issues: list[Issue] = []
         self.alias_uses: list[tuple[str, yaml.Mark, yaml.Node]] = []  # (anchor, where, node)
+        self.depth = 0
 
     def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
         """Composer hook: remember where each alias is used (the node keeps only the anchor's
-        position) so an oversized expansion can be reported at the alias."""
+        position) so an oversized expansion can be reported at the alias; refuse nesting
+        deeper than :data:`MAX_DEPTH` at the node that goes too deep."""
         if self.check_event(yaml.AliasEvent):
             event = self.peek_event()
             node = super().compose_node(parent, index)
             self.alias_uses.append((event.anchor, event.start_mark, node))
             return node
+        if self.check_event(yaml.MappingStartEvent, yaml.SequenceStartEvent):
+            if self.depth >= MAX_DEPTH:
+                where = self.peek_event().start_mark
+                raise ConfigError([Issue(
+                    (), f"mappings and lists nested at most {MAX_DEPTH} deep",
+                    f"a mapping or list at depth {self.depth + 1}", self.filename,
+                    where.line + 1, column=where.column + 1)])
+            self.depth += 1
+            try:
+                return super().compose_node(parent, index)
+            finally:
+                self.depth -= 1
         return super().compose_node(parent, index)
 
     def check_expansion(self, root: yaml.Node) -> None:
@@ -219,14 +251,43 @@ class _Loader(yaml.SafeLoader):
         return self.construct_object(node, deep=True)
 
 
+def file_problem(path: Path) -> tuple[str, str] | None:
+    """(expected, found) when ``path`` cannot be a YAML file to read, else None: it must be
+    an existing regular file of at most :data:`MAX_FILE_BYTES` (judged from ``stat`` alone,
+    so a device or a FIFO is never opened)."""
+    import stat
+
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        return "an existing YAML file", "no such file"
+    except OSError as exc:
+        return "a readable YAML file", exc.strerror or type(exc).__name__
+    if stat.S_ISDIR(st.st_mode):
+        return "a YAML file", "a directory"
+    if not stat.S_ISREG(st.st_mode):
+        what = ("a FIFO" if stat.S_ISFIFO(st.st_mode) else "a device"
+                if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode) else "a special file")
+        return "a regular YAML file", what
+    if st.st_size > MAX_FILE_BYTES:
+        return (f"a YAML file of at most {MAX_FILE_BYTES // 1024 // 1024} MiB",
+                f"{st.st_size:,} bytes")
+    return None
+
+
 def _parse(path: Path) -> tuple[Any, dict[KeyPath, Mark]]:
     name = str(path)
+    problem = file_problem(path)
+    if problem is not None:
+        raise ConfigError([Issue((), *problem, name)])
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError([Issue((), "an existing YAML file", "no such file", name)]) from None
-    except IsADirectoryError:
-        raise ConfigError([Issue((), "a YAML file", "a directory", name)]) from None
+        with path.open("rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)  # the file may have grown since stat
+        if len(raw) > MAX_FILE_BYTES:
+            raise ConfigError([Issue(
+                (), f"a YAML file of at most {MAX_FILE_BYTES // 1024 // 1024} MiB",
+                "a larger file", name)])
+        text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ConfigError(
             [Issue((), "a UTF-8 text file", f"undecodable byte at offset {exc.start}", name)]
@@ -242,19 +303,36 @@ def _parse(path: Path) -> tuple[Any, dict[KeyPath, Mark]]:
             loader.check_expansion(node)
         data = {} if node is None else loader.build(node, ())
     except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        line = mark.line + 1 if mark else 0
-        col = mark.column + 1 if mark else 0
-        raise ConfigError(
-            [Issue((), "valid YAML", f"{exc.problem or exc}", name, line, column=col)]
-        ) from None
+        raise ConfigError([_syntax_issue(exc, name)]) from None
     except yaml.YAMLError as exc:
         raise ConfigError([Issue((), "valid YAML", str(exc), name)]) from None
+    except RecursionError:  # a construct nested in a way the depth bound did not see
+        raise ConfigError([Issue((), f"mappings and lists nested at most {MAX_DEPTH} deep",
+                                 "deeper nesting", name)]) from None
     finally:
         loader.dispose()
     if loader.issues:
         raise ConfigError(loader.issues)
     return data, loader.key_marks
+
+
+def _syntax_issue(exc: yaml.MarkedYAMLError, name: str) -> Issue:
+    """A YAML syntax error at the construct that is left open (an unclosed ``[`` or ``{``,
+    a quote), where the mistake is, rather than where the parser gave up (often the end of
+    the file); the place it gave up goes in the note."""
+    problem, context = exc.problem_mark, exc.context_mark
+    text = str(exc.problem or exc)
+    opened = context is not None and exc.context and (
+        "flow" in exc.context or "quoted" in exc.context)
+    if opened and problem is not None and context is not None:
+        what = exc.context.removeprefix("while parsing a ").removeprefix("while scanning a ")
+        return Issue((), "valid YAML", f"a {what} opened here and not closed ({text})", name,
+                     context.line + 1, column=context.column + 1,
+                     note=f"the parser gave up at line {problem.line + 1}, column "
+                     f"{problem.column + 1}")
+    mark = problem or context
+    return Issue((), "valid YAML", text, name, mark.line + 1 if mark else 0,
+                 column=mark.column + 1 if mark else 0)
 
 
 def deep_merge(
@@ -344,20 +422,39 @@ def load_yaml(path: str | Path, _stack: tuple[Path, ...] = ()) -> tuple[Any, Sou
         m = marks.get(("extends", i) if isinstance(ext, list) else ("extends",))
         m = m or marks.get(("extends",))
         line = m.line if m else 0
-        if not bpath.exists():
-            raise ConfigError([Issue(("extends",), "an existing file", str(bpath), shown, line)])
+        problem = file_problem(bpath)
+        if problem is not None:
+            raise ConfigError([Issue(("extends",), problem[0].replace("YAML file", "file", 1)
+                                     if problem[1] == "no such file" else problem[0],
+                                     f"{bpath}: {problem[1]}" if problem[1] != "no such file"
+                                     else str(bpath), shown, line)])
+        if len(_stack) + 1 >= MAX_EXTENDS_DEPTH:
+            raise ConfigError([Issue(("extends",), f"extends/!include chains at most "
+                                     f"{MAX_EXTENDS_DEPTH} files deep", f"{len(_stack) + 2} "
+                                     "files", shown, line)])
         if bpath.resolve() in (*_stack, p):  # reported here, at the line that closes the cycle
             chain = " -> ".join(s.name for s in (*_stack, p, bpath.resolve()))
             raise ConfigError(
                 [Issue(("extends",), "no cycle of extends/!include", chain, shown, line)]
             )
         bdata, bmap = load_yaml(_rel(bpath), (*_stack, p))
+        if not isinstance(bdata, dict):  # it would replace the whole composition
+            raise ConfigError([Issue(("extends",), "a base file holding a mapping of top-level "
+                                     "keys", f"{bpath}: {_kind(bdata)}", shown, line)])
         merged = deep_merge(merged, bdata, (), merged_marks, bmap.marks)
     if bases:
         merged = deep_merge(merged, data, (), merged_marks, marks)
         marks = merged_marks
         data = merged
     return data, SourceMap(marks=marks, default_file=shown)
+
+
+def _kind(v: Any) -> str:
+    if isinstance(v, list):
+        return "a list"
+    if isinstance(v, str):
+        return "plain text, not YAML keys"
+    return f"a {type(v).__name__}"
 
 
 def _rel(p: Path) -> Path:
@@ -383,10 +480,16 @@ def _resolve_includes(
                 Issue(path, "no cycle of extends/!include", chain, v.mark.file, v.mark.line)
             )
             return None
-        if not target.exists():
-            issues.append(
-                Issue(path, "an existing file for !include", str(target), v.mark.file, v.mark.line)
-            )
+        problem = file_problem(target)
+        if problem is not None:
+            missing = problem[1] == "no such file"
+            issues.append(Issue(
+                path, "an existing file for !include" if missing else problem[0] + " for !include",
+                str(target) if missing else f"{target}: {problem[1]}", v.mark.file, v.mark.line))
+            return None
+        if len(stack) >= MAX_EXTENDS_DEPTH:
+            issues.append(Issue(path, f"extends/!include chains at most {MAX_EXTENDS_DEPTH} "
+                                "files deep", f"{len(stack) + 1} files", v.mark.file, v.mark.line))
             return None
         sub, smap = load_yaml(_rel(target), stack)
         for sp, m in smap.marks.items():

@@ -378,8 +378,10 @@ def test_yaml_syntax_error_has_line_and_column(tmp_path):
     with pytest.raises(ConfigError) as ei:
         load_composition(c, entry_points=False)
     (issue,) = ei.value.issues
-    assert (issue.line, issue.column) == (3, 4)
-    assert str(issue).startswith(f"{c}:3:4: ")
+    # the unclosed `{` is the mistake; where the parser gave up (line 3) is the note
+    assert (issue.line, issue.column) == (2, 6)
+    assert str(issue).startswith(f"{c}:2:6: ")
+    assert "not closed" in issue.found and "line 3, column 4" in issue.note
 
 
 def test_alias_bomb_is_refused_fast(tmp_path):

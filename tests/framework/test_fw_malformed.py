@@ -28,7 +28,7 @@ BEH = "behaviors:\n"
 
 CASES = [
     # id, yaml, extra files, line, key path, expected fragment, found fragment, suggestion
-    ("yaml_syntax", "agents: {r: [1, 2\n", {}, 2, "<document>", "valid YAML", "", None),
+    ("yaml_syntax", "agents: {r: [1, 2\n", {}, 1, "<document>", "valid YAML", "not closed", None),
     ("tab_indent", "agents:\n\tr: 1\n", {}, 2, "<document>", "valid YAML", "", None),
     ("unsafe_tag", "agents: !!python/object:os.system {}\n", {}, 1, "agents",
      "safe YAML", "tag:yaml.org,2002:python/object:os.system", None),
@@ -51,7 +51,7 @@ CASES = [
     ("no_rate", "agents:\n  r: {kind: t_node}\n", {}, 2, "agents.r",
      "exactly one of `rate_hz` or", "neither", None),
     ("negative_rate", "agents:\n  r: {kind: t_node, rate_hz: -5}\n", {}, 2, "agents.r.rate_hz",
-     "greater than 0", "-5", None),
+     "greater than or equal to", "-5", None),
     ("unknown_kind", "agents:\n  r: {kind: t_nod, rate_hz: 5}\n", {}, 2, "agents.r.kind",
      "a registered agent kind", "'t_nod'", "t_node"),
     ("kind_params_typo", agent("params: {signl: ramp}"), {}, 5, "agents.r.params.signl",
