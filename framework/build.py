@@ -399,3 +399,19 @@ def check_build(comp: Composition) -> None:
         issues += exc.issues
     if issues:
         raise ConfigError(issues)
+
+
+def full_build(comp: Composition) -> None:
+    """Every registered full build (:func:`framework.registry.register_build`), after
+    :func:`check_build` passed: what a run builds, discarded. Raises ConfigError. An exception
+    other than ConfigError out of a build is a problem of the input that no check caught: it is
+    reported as an issue of the file (never a traceback), naming the exception."""
+    for fn in list(registry.BUILDS):
+        try:
+            fn(comp)
+        except ConfigError:
+            raise
+        except (Exception, RecursionError) as exc:
+            text = " ".join(str(exc).split())[:300]
+            raise ConfigError([comp.source.issue(
+                (), "a composition that builds", f"{type(exc).__name__}: {text}")]) from exc

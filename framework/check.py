@@ -1,7 +1,10 @@
 """``jupp check FILE...`` and ``jupp schema``: validate compositions, publish the JSON Schema.
 
-``check`` loads each file exactly as ``jupp run`` would (plugins, ``extends``, every section)
-and builds the hierarchy without a robot (no ``setup()``, nothing runs), and prints every issue as
+``check`` loads each file exactly as ``jupp run`` would (plugins, ``extends``, every section),
+builds the hierarchy without a robot, runs the registered checks and then every registered full
+build (:func:`framework.registry.register_build`: the simulator builds its MuJoCo model and the
+runtimes, ``setup()`` included, nothing is stepped), so a file it accepts never fails ``jupp
+run`` on configuration grounds; it prints every issue as
 ``file:line: key.path: expected ..., found ... (did you mean ...?)``. Exit status 0 when every
 file is valid, 1 otherwise.
 
@@ -35,7 +38,7 @@ def main(argv: list[str]) -> int:
         "--no-entry-points", action="store_true", help="do not import the jupp.plugins entry points"
     )
     args = ap.parse_args(argv)
-    from framework.build import check_build
+    from framework.build import check_build, full_build
     from framework.composition import load_composition
 
     if args.list:
@@ -50,6 +53,7 @@ def main(argv: list[str]) -> int:
         try:
             comp = load_composition(f, entry_points=not args.no_entry_points)
             check_build(comp)
+            full_build(comp)
         except ConfigError as exc:
             bad += 1
             for issue in exc.issues:

@@ -70,16 +70,34 @@ class Composition:
         return self.sections.get(name)
 
 
+_BOUNDS = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
+
+
+def _raw_at(raw: Any, loc: tuple[Any, ...]) -> Any:
+    for key in loc:
+        try:
+            raw = raw[key]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return raw
+
+
 def pydantic_issues(
-    exc: ValidationError, prefix: KeyPath, smap: SourceMap, model: type[BaseModel] | None = None
+    exc: ValidationError, prefix: KeyPath, smap: SourceMap, model: type[BaseModel] | None = None,
+    raw: Any = None,
 ) -> list[Issue]:
-    """Turn pydantic errors into issues with marks, expected/found and key suggestions."""
+    """Turn pydantic errors into issues with marks, expected/found and key suggestions.
+
+    ``raw``: the YAML value that was validated; a bound broken by a value written with a unit
+    (``latency: 1e6 s``, converted to SI before the bound is checked) is reported with the text
+    as written, and the bound said to be in SI units."""
     out = []
     for err in exc.errors():
         loc = tuple(err["loc"])
         path = (*prefix, *loc)
         etype = err["type"]
         found = "nothing" if etype == "missing" else describe(err.get("input"))
+        written = _raw_at(raw, loc) if etype in _BOUNDS else None
         suggestion = None
         if etype == INVALID:  # framework.errors.invalid(): the validator wrote both halves
             ctx = err.get("ctx") or {}
@@ -104,6 +122,8 @@ def pydantic_issues(
                 if msg.startswith(lead):
                     msg = msg[len(lead) :]
             expected = msg
+            if isinstance(written, str) and not isinstance(err.get("input"), str):
+                expected, found = f"{msg} (SI units)", repr(written)
         out.append(smap.issue(path, expected, found, suggestion))
     return out
 
@@ -213,7 +233,7 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
         try:
             sections[name] = model.model_validate(value)
         except ValidationError as exc:
-            issues += pydantic_issues(exc, tuple(parts), smap, model)
+            issues += pydantic_issues(exc, tuple(parts), smap, model, raw=value)
     if decl is not None and decl.run.physics and "run.physics" not in registry.SECTIONS:
         issues.append(
             smap.issue(

@@ -67,6 +67,8 @@ SENSOR_FUNCTIONS = Registry("sensor function")
 SECTIONS = Registry("composition section")
 #: composition checks, in registration order (see :func:`register_check`)
 CHECKS: list[Callable[[Any], Any]] = []
+#: full builds `jupp check` runs after the checks pass (see :func:`register_build`)
+BUILDS: list[Callable[[Any], Any]] = []
 
 
 def register_behavior(name: str) -> Callable[[type[T]], type[T]]:
@@ -167,6 +169,23 @@ def register_check(fn: Callable[[Any], Any]) -> Callable[[Any], Any]:
         raise TypeError(f"register_check needs a callable, got {fn!r}")
     if all(_qualname(f) != _qualname(fn) for f in CHECKS):
         CHECKS.append(fn)
+    return fn
+
+
+def register_build(fn: Callable[[Any], Any]) -> Callable[[Any], Any]:
+    """Register a full build: ``fn(comp)`` builds what a run of the composition would build
+    (a simulator: the physics model, the backends, every runtime with its ``setup()``) and
+    raises :class:`~framework.errors.ConfigError` for what fails, then discards it.
+
+    ``jupp check`` runs every registered build after the robot-less build and the checks
+    passed, so a file it accepts never fails ``jupp run`` on configuration grounds; the checks
+    stay the fast path that needs no physics. A build must return quietly for a composition it
+    does not run (no sections of its package). Registering the same function twice is a no-op.
+    """
+    if not callable(fn):
+        raise TypeError(f"register_build needs a callable, got {fn!r}")
+    if all(_qualname(f) != _qualname(fn) for f in BUILDS):
+        BUILDS.append(fn)
     return fn
 
 

@@ -114,9 +114,10 @@ class Runtime:
             where = getattr(agent, "decl_path", None) or _decl_path(self.composition,
                                                                    agent.name, self.roots)
             what = f"behavior {obj.name!r}" if obj is not agent else f"agent {agent.name!r}"
+            article = "an agent" if obj is agent else "a behavior"
             text = " ".join(str(exc).split())
             raise ConfigError([node.issue(
-                (*where, *sub), f"a {what.split()[0]} whose setup() succeeds",
+                (*where, *sub), f"{article} whose setup() succeeds",
                 f"{what} raised {type(exc).__name__}: {text}")]) from exc
 
     def close(self) -> None:

@@ -137,6 +137,9 @@ def main(argv: list[str] | None = None) -> int:
         session = Session(path, seed=args.seed)
     except ConfigError as exc:
         return _fail(f"{path} is invalid:\n{exc}", 1)
+    except (Exception, RecursionError) as exc:  # no check caught it: still one line, no trace
+        text = " ".join(str(exc).split())[:300]
+        return _fail(f"{path} is invalid: it does not build ({type(exc).__name__}: {text})", 1)
     if not session.runtimes:
         return _fail(f"{path} has no agents to run (no `agents:` section)")
     for rt in session.runtimes:

@@ -2,8 +2,9 @@
 
 Importing ``sim`` (the framework does, through the ``jupp.plugins`` entry point) only registers
 the schemas of the sections this package owns, ``robot``, ``world`` and ``run.physics``, and
-the cross-section check :func:`sim.check.check_composition`, so that ``jupp check`` validates
-robot files without loading MuJoCo. The simulator itself is imported
+the cross-section check :func:`sim.check.check_composition` (no MuJoCo) and the full build
+:func:`sim.loader.full_build`, which ``jupp check`` runs once the checks pass, so that it
+accepts only what ``jupp run`` builds. The simulator itself is imported
 on first use: :func:`sim.loader.load_sim` builds a :class:`sim.backend.MujocoWorld` and one
 :class:`sim.backend.MujocoBackend` per robot from a composition file.
 """
@@ -12,7 +13,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from framework.registry import SECTIONS, register_check, register_section
+from framework.registry import SECTIONS, register_build, register_check, register_section
 from sim.check import check_composition
 from sim.schema import RobotSection
 from sim.world_schema import PhysicsSection, WorldSection
@@ -23,6 +24,17 @@ for _name, _model in _SECTIONS:
         register_section(_name, _model)
 # cross-section validation (robot instances, rates, joint names): `jupp check` = `jupp run`
 register_check(check_composition)
+
+
+def build_composition(comp: Any) -> None:
+    """`jupp check`'s full build (:func:`framework.registry.register_build`): everything
+    `jupp run` builds, MuJoCo model and runtimes included (imported here, on use)."""
+    from sim.loader import full_build
+
+    full_build(comp)
+
+
+register_build(build_composition)
 
 __all__ = ["MujocoBackend", "MujocoWorld", "load_sim"]
 

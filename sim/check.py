@@ -24,6 +24,7 @@ problems the same way. It imports no MuJoCo: ``jupp check`` stays fast.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -33,6 +34,10 @@ from framework.composition import Composition, load_composition
 from framework.errors import ConfigError, Issue, KeyPath, closest, describe
 from sim.schema import RobotSection, joint_order
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
+
+#: the longest cycle of servo and sensor periods (physics steps) the MuJoCo world tabulates
+#: (sim.backend.MujocoWorld refuses a longer one)
+MAX_EVENT_CYCLE = 1 << 16
 
 
 @dataclass
@@ -177,14 +182,33 @@ def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSect
             issues.append(comp.source.issue(
                 rate_path, "a physics rate that is a whole multiple of every servo's control "
                 f"rate ({', '.join(off)})", rate_text))
+        periods = [round(physics.rate / st.control_rate) or 1
+                   for st in sec.servo_types.values()]
         for key in ("joints", "accelerometer", "gyro", "compass", "camera"):
             rate = getattr(sec.sensors, key).rate
+            path = ("robot", "sensors", key, "rate")
             if rate > physics.rate * (1 + 1e-12):
-                path = ("robot", "sensors", key, "rate")
                 issues.append(src.source.issue(
                     path, f"a sample rate at most run.physics.rate ({rate_text}): the "
                     "simulation makes no new sensor values faster",
                     _written(src, path, rate, "Hz")))
+                continue
+            steps = physics.rate / rate
+            if abs(steps - round(steps)) > 1e-6 * steps:
+                # sampled in whole physics steps: say what it would become, not round it quietly
+                near = physics.rate / max(1, round(steps))
+                issues.append(src.source.issue(
+                    path, f"a sample rate that divides run.physics.rate ({rate_text}) into "
+                    f"whole physics steps (the nearest is {near:.6g} Hz, every "
+                    f"{max(1, round(steps))} steps)", _written(src, path, rate, "Hz")))
+                continue
+            periods.append(round(steps))
+        cycle = math.lcm(*periods) if periods else 1
+        if cycle > MAX_EVENT_CYCLE:
+            issues.append(src.source.issue(
+                ("robot", "sensors"), f"servo and sensor periods whose common cycle is at most "
+                f"{MAX_EVENT_CYCLE} physics steps (the simulation tabulates one cycle)",
+                f"periods {sorted(set(periods))} steps, repeating every {cycle} steps"))
 
 
 def _agent_nodes(agents: dict[str, Any], path: KeyPath = ("agents",)):
@@ -211,7 +235,24 @@ def _check_agents(comp: Composition, robots: list[Instance], physics: PhysicsSec
     limit = Fraction(physics.rate).limit_denominator(10**6)
     nodes = [*_agent_nodes(comp.agents),
              *_agent_nodes(comp.world_agents, ("world_agents",))]  # stepped with the physics too
+    roots = [n for n, d in comp.agents.items() if d.enabled]
+    if own is not None and len(roots) > 1:
+        issues.append(comp.source.issue(
+            ("agents", roots[1]), f"one root agent under agents: (the robot {own.name!r}; "
+            f"{roots[0]!r} is it)", f"another root {roots[1]!r}",
+            note="a robot has one hierarchy; agents of the world (a referee) go under "
+            "world_agents:, other robots are world.robots entries with their own files"))
+    driven: dict[str, KeyPath] = {}
     for _name, decl, path in nodes:
+        if decl.kind == "joint" and joints is not None and path[0] == "agents":
+            joint = decl.params.get("joint")
+            if isinstance(joint, str) and joint in joints:
+                if joint in driven:
+                    issues.append(comp.source.issue(
+                        (*path, "params", "joint"), "a joint no other joint agent drives "
+                        f"({'.'.join(map(str, driven[joint]))} drives {joint!r})",
+                        repr(joint)))
+                driven.setdefault(joint, path)
         rate = (Fraction(str(decl.rate_hz)) if decl.rate_hz is not None
                 else 1 / Fraction(str(decl.period_s)))
         if rate > limit:

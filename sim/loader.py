@@ -70,15 +70,17 @@ def build_from_composition(comp: Composition) -> BuiltWorld:
                                              str(exc))]) from exc
 
 
-def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = True) -> Sim:
+def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = True,
+             composition: Composition | None = None) -> Sim:
     """Load, validate and build: the world at t = 0 and a backend per robot.
 
     ``seed`` (None: ``run.seed``) must be >= 0; a negative one is reported as a command-line
-    problem, since the composition's own seed is checked with the file."""
+    problem, since the composition's own seed is checked with the file. ``composition``: the
+    already loaded composition of ``path`` (it is not loaded again)."""
     if seed is not None and seed < 0:
         raise ConfigError([Issue(("--seed",), "a non-negative integer (numpy seeds take no "
                                  "sign)", str(seed), file="command line")])
-    comp = load_composition(path)
+    comp = load_composition(path) if composition is None else composition
     built = build_from_composition(comp)
     world = MujocoWorld(built, seed=comp.run.seed if seed is None else seed)
     backends = [MujocoBackend(world, i, truth_contacts=truth_contacts)
@@ -86,3 +88,15 @@ def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = T
     for b in backends:
         b.read()
     return Sim(composition=comp, built=built, world=world, backends=backends)
+
+
+def full_build(comp: Composition) -> None:
+    """Build what ``jupp run`` builds for ``comp`` (world, backends, every runtime with its
+    ``setup()``) and discard it; ConfigError for what fails. Nothing when ``comp`` describes no
+    simulated world (a framework-only composition is not sim's to build)."""
+    from sim.check import sim_sections_present
+    from sim.session import Session
+
+    if not sim_sections_present(comp):
+        return
+    Session(comp.path, composition=comp)

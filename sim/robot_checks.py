@@ -37,6 +37,14 @@ def semantic_issues(section: RobotSection) -> list[Problem]:
             if item.mirror and not name.startswith("left_"):
                 out.append(((table, name, "mirror"),
                             "mirror: true only on a name starting 'left_'", name))
+    for table, items in (("segments", section.segments), ("joints", section.joints)):
+        for name, item in items.items():
+            twin = "right_" + name[len("left_"):]
+            if item.mirror and name.startswith("left_") and twin in items:
+                # the generated twin would silently replace the written one (or the reverse)
+                out.append(((table, twin), f"either mirror: true on {name!r} or an explicit "
+                            f"{twin!r}, not both (set mirror: false on {name!r} to write "
+                            "both sides)", twin))
     segs, joints = expand_mirrors(section)
     twins: list[tuple[Problem, str]] = []  # problems of generated right_* twins, with the name
 

@@ -41,6 +41,7 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
+from framework.errors import invalid
 from sim.units import UnitError, parse_vector, quantity_type, vector_type
 
 Length = quantity_type("length")
@@ -57,6 +58,34 @@ Vec3Length = vector_type("length", 3)
 SizeLength = vector_type("length")
 Vec3AngVel = vector_type("angular_velocity", 3)
 
+# Physical bounds. Each is far outside any robot this simulator is for (a KidSize humanoid is
+# 0.3-0.9 m and 1-10 kg) yet far inside what breaks the build or the physics, so a typo (a
+# missing unit prefix, 1e300) is refused with its line instead of producing a model that
+# explodes, allocates gigabytes or hangs.
+MAX_EXTENT_M = 3.0  # any position, size or length: the largest humanoids stand ~2 m
+MAX_SEGMENT_KG = 100.0  # one rigid body; the whole robot at most MAX_ROBOT_KG
+MAX_ROBOT_KG = 500.0
+MAX_JOINT_TURN = 6.2832  # rad, a full turn: a servo-driven hinge turns at most that either way
+PI_BOUND = 3.1416  # rad, half a turn (a bound just above pi, printed short)
+MAX_RATE_HZ = 100_000.0  # servo loops and sensors: a physics step per 10 us at the very most
+MAX_LATENCY_S = 1.0  # delivery buffers hold rate x latency samples; a second-old reading is
+# a broken sensor, and 1e6 s would allocate gigabytes
+MAX_PLAY_RAD = 0.175  # rad, 10 deg: deadband, backlash; a servo with more holds no pose
+
+
+def _within(limit: float, what: str):
+    """AfterValidator: every component of a vector within +-limit (SI)."""
+
+    def check(values: list[float]) -> list[float]:
+        if any(abs(v) > limit for v in values):
+            raise ValueError(f"{what} within +-{limit:g} (SI units)")
+        return values
+
+    return AfterValidator(check)
+
+
+Position = Annotated[Vec3Length, _within(MAX_EXTENT_M, "a position")]
+
 
 def _angle_pair(check, expected: str):
     """Two angles with one unit, checked on the values as written: the error then names the key
@@ -72,7 +101,9 @@ def _angle_pair(check, expected: str):
     return Annotated[list[float], BeforeValidator(parse), schema]
 
 
-RangeAngle = _angle_pair(lambda lo, hi: lo < hi, "a range 'min max' with min < max")
+RangeAngle = _angle_pair(
+    lambda lo, hi: lo < hi and lo >= -MAX_JOINT_TURN and hi <= MAX_JOINT_TURN,
+    "a range 'min max' with min < max, within -360 .. 360 deg")
 # a pinhole camera sees less than a half space along each axis
 Fov = _angle_pair(lambda h, v: 0 < h < math.pi and 0 < v < math.pi,
                   "a field of view 'horizontal vertical', each angle in (0, 180) deg")
@@ -94,20 +125,32 @@ class Strict(BaseModel):
     # NaN/inf in a robot file is always a mistake (YAML .nan/.inf, a copied overflow)
     model_config = ConfigDict(extra="forbid", frozen=False, allow_inf_nan=False)
 
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bool_numbers(cls, data: object) -> object:
+        """``true`` where a plain number goes is a mistake, not 1.0 (YAML reads it as a bool)."""
+        if isinstance(data, dict):
+            for k, v in data.items():
+                f = cls.model_fields.get(k) if isinstance(k, str) else None
+                if isinstance(v, bool) and f is not None and f.annotation in (float, int):
+                    raise invalid("a number (not true/false)", f"the boolean {str(v).lower()}",
+                                  key=k)
+        return data
+
 
 class ServoType(Strict):
     """A servo model's datasheet figures and its position controller (see :mod:`sim.servo`)."""
 
-    stall_torque: Torque = Field(gt=0)
-    no_load_speed: AngVel = Field(gt=0)
-    mass: Mass = Field(gt=0)
-    control_rate: Freq = Field(gt=0)
-    full_duty_error: Angle = Field(gt=0)
-    derivative_time: Time = Field(default=0.0, ge=0)
-    deadband: Angle = Field(default=0.0, ge=0)
-    backlash: Angle = Field(default=0.0, ge=0)
-    armature: Inertia = Field(ge=0)
-    friction: Torque = Field(default=0.0, ge=0)
+    stall_torque: Torque = Field(gt=0, le=1000.0)  # N m: an industrial arm's joint
+    no_load_speed: AngVel = Field(gt=0, le=200.0)  # rad/s: ~20x the fastest hobby servo
+    mass: Mass = Field(gt=0, le=MAX_SEGMENT_KG)
+    control_rate: Freq = Field(gt=0, le=MAX_RATE_HZ)
+    full_duty_error: Angle = Field(gt=0, le=1.6)  # rad: beyond ~90 deg nothing is "near"
+    derivative_time: Time = Field(default=0.0, ge=0, le=1.0)  # D over a second is no D term
+    deadband: Angle = Field(default=0.0, ge=0, le=MAX_PLAY_RAD)
+    backlash: Angle = Field(default=0.0, ge=0, le=MAX_PLAY_RAD)
+    armature: Inertia = Field(ge=0, le=10.0)  # kg m2: a flywheel, not a gearbox
+    friction: Torque = Field(default=0.0, ge=0, le=1000.0)
     source: str = ""
 
 
@@ -115,25 +158,24 @@ class Segment(Strict):
     """A rigid body with one collision/visual shape and a mass at the shape's centre."""
 
     parent: str | None
-    pos: Vec3Length
+    pos: Position
     shape: Literal["box", "capsule", "cylinder", "sphere"]
     size: SizeLength
-    geom_pos: Vec3Length = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    mass: Mass = Field(gt=0)
+    geom_pos: Position = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    mass: Mass = Field(gt=0, le=MAX_SEGMENT_KG)
     color: Color = Field(default_factory=lambda: [0.6, 0.6, 0.65, 1.0])
     mirror: bool = False
 
     @model_validator(mode="after")
     def _check_size(self) -> Segment:
         need = {"box": 3, "capsule": 2, "cylinder": 2, "sphere": 1}[self.shape]
+        what = "x y z extents" if need == 3 else "radius length" if need == 2 else "radius"
         if len(self.size) != need:
-            raise ValueError(
-                f"a {self.shape} needs {need} size value(s) "
-                f"({'x y z extents' if need == 3 else 'radius length' if need == 2 else 'radius'}),"
-                f" found {len(self.size)}"
-            )
-        if any(s <= 0 for s in self.size):
-            raise ValueError(f"shape sizes must be positive, found {self.size}")
+            raise invalid(f"a {self.shape} needs {need} size value(s) ({what})",
+                          f"{len(self.size)} value(s)", key="size")
+        if any(not 0 < s <= MAX_EXTENT_M for s in self.size):
+            raise invalid(f"sizes in (0, {MAX_EXTENT_M:g}] m ({what})",
+                          " ".join(f"{s:g}" for s in self.size) + " m", key="size")
         return self
 
 
@@ -150,50 +192,55 @@ class JointSpec(Strict):
 class NoisySensor(Strict):
     """Common sensor timing: sampled at ``rate``, delivered ``latency`` later."""
 
-    rate: Freq = Field(gt=0)
-    latency: Time = Field(default=0.0, ge=0)
+    rate: Freq = Field(gt=0, le=MAX_RATE_HZ)
+    latency: Time = Field(default=0.0, ge=0, le=MAX_LATENCY_S)
 
 
 class JointSensors(NoisySensor):
     """Potentiometer readings and the duty estimate of Jupp's microcontrollers."""
 
-    noise: Angle = Field(ge=0)
-    resolution: Angle = Field(default=0.0, ge=0)
-    range: Angle = Field(default=math.pi, gt=0)  # potentiometer travel: +-range, saturates beyond
-    duty_noise: float = Field(default=0.0, ge=0)
+    noise: Angle = Field(ge=0, le=PI_BOUND)
+    resolution: Angle = Field(default=0.0, ge=0, le=PI_BOUND)
+    # potentiometer travel: +-range, saturates beyond; at most a full turn, as a joint range
+    range: Angle = Field(default=math.pi, gt=0, le=MAX_JOINT_TURN)
+    duty_noise: float = Field(default=0.0, ge=0, le=1.0)  # duty is in [-1, 1]
+
+
+MAX_ACCEL = 10_000.0  # m/s2, ~1000 g: beyond any MEMS part
+MAX_ANG_VEL = 1_000.0  # rad/s, ~57 000 deg/s: beyond any gyro
 
 
 class Accelerometer(NoisySensor):
     segment: str
-    pos: Vec3Length
+    pos: Position
     axes: list[Literal["x", "y", "z"]]
-    range: Accel = Field(gt=0)
-    noise: Accel = Field(ge=0)
+    range: Accel = Field(gt=0, le=MAX_ACCEL)
+    noise: Accel = Field(ge=0, le=MAX_ACCEL)
 
 
 class Gyro(NoisySensor):
     segment: str
-    pos: Vec3Length
-    range: Vec3AngVel
-    noise: AngVel = Field(ge=0)
+    pos: Position
+    range: Annotated[Vec3AngVel, _within(MAX_ANG_VEL, "a range")]
+    noise: AngVel = Field(ge=0, le=MAX_ANG_VEL)
     axes: list[Literal["x", "y", "z"]]
 
 
 class Compass(NoisySensor):
     segment: str
-    noise: Angle = Field(ge=0)
+    noise: Angle = Field(ge=0, le=PI_BOUND)
 
 
 class CameraSpec(NoisySensor):
     """Perception of field objects: which lie inside the field of view, at what angle/distance."""
 
     segment: str
-    pos: Vec3Length
-    pitch: Angle
+    pos: Position
+    pitch: Angle = Field(ge=-PI_BOUND, le=PI_BOUND)
     fov: Fov  # horizontal, vertical
-    angle_noise: Angle = Field(ge=0)
-    distance_noise: Ratio = Field(ge=0)
-    max_distance: Length = Field(gt=0)
+    angle_noise: Angle = Field(ge=0, le=PI_BOUND)
+    distance_noise: Ratio = Field(ge=0, le=10.0)  # a relative error of 1000 % sees nothing
+    max_distance: Length = Field(gt=0, le=1000.0)
     detection_probability: float = Field(default=1.0, ge=0, le=1)
 
 
@@ -210,14 +257,14 @@ class RobotSection(Strict):
 
     name: str
     kind: Literal["humanoid"] = "humanoid"
-    height: Length = Field(gt=0)
-    mass: Mass = Field(gt=0)
-    leg_length: Length = Field(gt=0)
+    height: Length = Field(gt=0, le=MAX_EXTENT_M)
+    mass: Mass = Field(gt=0, le=MAX_ROBOT_KG)
+    leg_length: Length = Field(gt=0, le=MAX_EXTENT_M)
     servo_types: dict[str, ServoType] = Field(min_length=1)
     segments: dict[str, Segment] = Field(min_length=1)
     joints: dict[str, JointSpec] = Field(min_length=1)
     sensors: Sensors
-    stand_pose: dict[str, Angle] = Field(default_factory=dict)
+    stand_pose: dict[str, Angle] = Field(default_factory=dict)  # inside the joint ranges
     color: Color = Field(default_factory=lambda: [0.25, 0.25, 0.3, 1.0])
 
     @model_validator(mode="after")

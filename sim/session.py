@@ -74,8 +74,8 @@ class Session:
     """Robots, world and runtimes of one composition (see module docstring)."""
 
     def __init__(self, path: str | Path, seed: int | None = None, agents: bool = True,
-                 on_error: str | None = None):
-        self.sim: Sim = load_sim(path, seed=seed)
+                 on_error: str | None = None, composition: Composition | None = None):
+        self.sim: Sim = load_sim(path, seed=seed, composition=composition)
         comp = self.sim.composition
         self.seed = comp.run.seed if seed is None else seed
         self.runtimes: list[Runtime] = []

@@ -14,6 +14,7 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
+from framework.errors import invalid
 from sim.units import quantity_type, vector_type
 
 Length = quantity_type("length")
@@ -22,6 +23,14 @@ Angle = quantity_type("angle")
 Time = quantity_type("time")
 Freq = quantity_type("frequency")
 Vec2Length = vector_type("length", 2)
+
+# Bounds, each a mistake beyond it: a field is a room-sized carpet (the KidSize field is 6 x 4 m,
+# the largest RoboCup field 22 x 14 m), a ball something a humanoid kicks; beyond them the
+# model is nonsense and a 1e300 m field overflows the geometry.
+MAX_FIELD_M = 100.0
+MAX_BALL_M = 1.0
+MAX_PHYSICS_HZ = 100_000.0  # a step per 10 us; 1e308 Hz overflows the step arithmetic
+MIN_PHYSICS_HZ = 10.0  # below, no servo loop or sensor fits in whole steps
 Color = Annotated[list[Annotated[float, Field(ge=0, le=1)]], Field(min_length=4, max_length=4)]
 
 
@@ -29,43 +38,55 @@ class Strict(BaseModel):
     # NaN/inf is always a mistake here (YAML .nan/.inf)
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bool_numbers(cls, data: object) -> object:
+        """``true`` where a plain number goes is a mistake, not 1.0 (YAML reads it as a bool)."""
+        if isinstance(data, dict):
+            for k, v in data.items():
+                f = cls.model_fields.get(k) if isinstance(k, str) else None
+                if isinstance(v, bool) and f is not None and f.annotation in (float, int):
+                    raise invalid("a number (not true/false)", f"the boolean {str(v).lower()}",
+                                  key=k)
+        return data
+
 
 class Carpet(Strict):
     """Carpet contact: friction and a soft, damped contact (MuJoCo solref/solimp)."""
 
-    friction: float = Field(default=1.0, gt=0)
-    contact_time_constant: Time = Field(default=0.02, gt=0)
-    contact_damping_ratio: float = Field(default=1.0, gt=0)
+    friction: float = Field(default=1.0, gt=0, le=10.0)  # rubber on carpet ~1
+    contact_time_constant: Time = Field(default=0.02, gt=0, le=1.0)  # a second: no contact
+    contact_damping_ratio: float = Field(default=1.0, gt=0, le=100.0)
     color: Color = Field(default_factory=lambda: [0.1, 0.45, 0.15, 1.0])
 
 
 class FieldSpec(Strict):
-    length: Length = Field(default=6.0, gt=0)
-    width: Length = Field(default=4.0, gt=0)
-    border: Length = Field(default=0.7, ge=0)
-    line_width: Length = Field(default=0.05, gt=0)
-    center_circle_diameter: Length = Field(default=1.2, gt=0)
+    length: Length = Field(default=6.0, gt=0, le=MAX_FIELD_M)
+    width: Length = Field(default=4.0, gt=0, le=MAX_FIELD_M)
+    border: Length = Field(default=0.7, ge=0, le=MAX_FIELD_M)
+    line_width: Length = Field(default=0.05, gt=0, le=1.0)
+    center_circle_diameter: Length = Field(default=1.2, gt=0, le=MAX_FIELD_M)
     source: str = ""
     carpet: Carpet = Field(default_factory=Carpet)
 
 
 class GoalSpec(Strict):
-    width: Length = Field(default=1.5, gt=0)
-    height: Length = Field(default=0.9, gt=0)
-    depth: Length = Field(default=0.5, gt=0)
-    post_diameter: Length = Field(default=0.1, gt=0)
-    wall_height: Length = Field(default=0.4, gt=0)
+    width: Length = Field(default=1.5, gt=0, le=MAX_FIELD_M)
+    height: Length = Field(default=0.9, gt=0, le=10.0)
+    depth: Length = Field(default=0.5, gt=0, le=10.0)
+    post_diameter: Length = Field(default=0.1, gt=0, le=1.0)
+    wall_height: Length = Field(default=0.4, gt=0, le=10.0)
     colors: dict[Literal["yellow", "blue"], Color] = Field(
         default_factory=lambda: {"yellow": [0.95, 0.85, 0.1, 1.0], "blue": [0.1, 0.3, 0.9, 1.0]}
     )
 
 
 class BallSpec(Strict):
-    radius: Length = Field(default=0.0325, gt=0)
-    mass: Mass = Field(default=0.057, gt=0)
+    radius: Length = Field(default=0.0325, gt=0, le=MAX_BALL_M)
+    mass: Mass = Field(default=0.057, gt=0, le=10.0)
     pos: Vec2Length = Field(default_factory=lambda: [0.5, 0.0])
-    rolling_friction: Length = Field(default=0.0015, ge=0)
-    sliding_friction: float = Field(default=0.8, gt=0)
+    rolling_friction: Length = Field(default=0.0015, ge=0, le=MAX_BALL_M)
+    sliding_friction: float = Field(default=0.8, gt=0, le=10.0)
     color: Color = Field(default_factory=lambda: [1.0, 0.45, 0.0, 1.0])
 
 
@@ -78,7 +99,7 @@ class RobotInstance(Strict):
     # welded to the world ``lift`` above its standing height (a test stand: servo step
     # responses without the robot falling over)
     fixed: bool = False
-    lift: Length = Field(default=0.3, ge=0)
+    lift: Length = Field(default=0.3, ge=0, le=10.0)
 
 
 class WorldSection(Strict):
@@ -120,7 +141,8 @@ class WorldSection(Strict):
 class PhysicsSection(Strict):
     """``run.physics``: the physics step and solver (the servo loop must be a whole multiple)."""
 
-    rate: Freq = Field(default=900.0, gt=0)
+    rate: Freq = Field(default=900.0, ge=MIN_PHYSICS_HZ, le=MAX_PHYSICS_HZ)
     integrator: Literal["implicitfast", "implicit", "euler", "rk4"] = "implicitfast"
-    solver_iterations: int = Field(default=50, gt=0)
+    # strict: `true` is not 1 iteration; 10 000 iterations per step would stall every run
+    solver_iterations: int = Field(default=50, gt=0, le=10_000, strict=True)
     cone: Literal["pyramidal", "elliptic"] = "pyramidal"
