@@ -38,11 +38,17 @@ _sum = np.add.reduce  # ufunc reduce: no Python wrapper, works on lists and arra
 def _check_shape(port: WeightedArrayPort | PriorityArrayPort, value: Any) -> None:
     """Refuse a write whose shape is not the actuator's: numpy would broadcast a scalar (or a
     (1,) array) into every element, a silent walk command [v, v, v] from a behavior that meant
-    one number. One attribute read and a tuple compare for the usual ndarray write."""
+    one number. A per-child actuator also takes one row, meant for every child (``row``). One
+    attribute read and a tuple compare for the usual ndarray write."""
     shape = port.target.shape
-    if getattr(value, "shape", None) != shape and np.shape(value) != shape:
-        raise ValueError(f"actuator {port.label!r} takes a value of shape {shape}, "
-                         f"not {np.shape(value)} (no broadcasting)")
+    got = getattr(value, "shape", None)
+    if got == shape or got == port.row:
+        return
+    got = np.shape(value)
+    if got != shape and got != port.row:
+        rows = f" or one row of shape {port.row}" if port.row is not None else ""
+        raise ValueError(f"actuator {port.label!r} takes a value of shape {shape}{rows}, "
+                         f"not {got} (no broadcasting)")
 
 
 class WeightedScalarPort:
@@ -77,10 +83,10 @@ class WeightedScalarPort:
 class WeightedArrayPort:
     """Activation-weighted mean of array writes (preallocated buffers)."""
 
-    __slots__ = ("a0", "acc", "first", "label", "n", "sw", "target", "tmp")
+    __slots__ = ("a0", "acc", "first", "label", "n", "row", "sw", "target", "tmp")
 
-    def __init__(self, target: np.ndarray, label: str = "?"):
-        self.target, self.label = target, label
+    def __init__(self, target: np.ndarray, label: str = "?", row: tuple[int, ...] | None = None):
+        self.target, self.label, self.row = target, label, row
         self.first = np.zeros_like(target)
         self.acc = np.zeros_like(target)
         self.tmp = np.zeros_like(target)
@@ -149,10 +155,10 @@ class PriorityScalarPort:
 class PriorityArrayPort:
     """Priority arbitration for array actuators (the winning write is copied)."""
 
-    __slots__ = ("best", "best_a", "best_p", "check", "label", "n", "target")
+    __slots__ = ("best", "best_a", "best_p", "check", "label", "n", "row", "target")
 
-    def __init__(self, target: np.ndarray, label: str = "?"):
-        self.target, self.label = target, label
+    def __init__(self, target: np.ndarray, label: str = "?", row: tuple[int, ...] | None = None):
+        self.target, self.label, self.row = target, label, row
         self.best = np.zeros_like(target)
         self.check = target.dtype.kind == "f"
         self.n, self.best_a, self.best_p = 0, -1.0, 0
@@ -222,9 +228,10 @@ def make_port(values: dict[str, Any], name: str, spec: ActuatorSpec) -> Any:
     hold = spec.hold
     port: Any
     if isinstance(cur, np.ndarray):
+        row = spec.shape if spec.per_child else None  # one row for every child
         if hold:
-            return WeightedArrayPort(cur, name) if weighted else PriorityArrayPort(cur, name)
-        port = (_ReleaseWeightedArray if weighted else _ReleasePriorityArray)(cur, name)
+            return (WeightedArrayPort if weighted else PriorityArrayPort)(cur, name, row)
+        port = (_ReleaseWeightedArray if weighted else _ReleasePriorityArray)(cur, name, row)
         port.safe = cur.copy()  # the initial value, allocated before any write
         return port
     if hold:

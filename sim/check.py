@@ -152,7 +152,8 @@ def _written(comp: Composition, path: KeyPath, si: float, unit: str) -> str:
 
 def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSection,
                  issues: list[Issue]) -> None:
-    """Servo control periods are whole physics steps; sensors sample at most once per step."""
+    """Servo control periods and sensor periods are whole physics steps (a sensor samples at
+    most once per step), and their common cycle is one the world can tabulate."""
     rate_path = ("run", "physics", "rate")
     rate_mark = comp.source.mark(rate_path)
     rate_text = _written(comp, rate_path, physics.rate, "Hz")
@@ -162,7 +163,7 @@ def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSect
             continue
         seen.add(id(r.section))
         src, sec = r.source, r.section
-        off: list[str] = []  # servo types whose period is not whole physics steps
+        off: list[str] = []  # servo types, sensors whose period is not whole physics steps
         for name, st in sec.servo_types.items():
             steps = physics.rate / st.control_rate
             if abs(steps - round(steps)) < 1e-9 and steps >= 1:
@@ -178,10 +179,6 @@ def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSect
                 issues.append(src.source.issue(
                     servo_path, f"a control rate that divides run.physics.rate ({rate_text}) "
                     "into whole physics steps", servo_text))
-        if off:
-            issues.append(comp.source.issue(
-                rate_path, "a physics rate that is a whole multiple of every servo's control "
-                f"rate ({', '.join(off)})", rate_text))
         periods = [round(physics.rate / st.control_rate) or 1
                    for st in sec.servo_types.values()]
         for key in ("joints", "accelerometer", "gyro", "compass", "camera"):
@@ -196,13 +193,23 @@ def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSect
             steps = physics.rate / rate
             if abs(steps - round(steps)) > 1e-6 * steps:
                 # sampled in whole physics steps: say what it would become, not round it quietly
+                text = _written(src, path, rate, "Hz")
+                mark = src.source.mark(path)
+                if (rate_mark is not None and rate_mark.file == comp.source.default_file
+                        and (mark is None or mark.file != rate_mark.file)):
+                    off.append(f"sensors.{key} {text}")
+                    continue
                 near = physics.rate / max(1, round(steps))
                 issues.append(src.source.issue(
                     path, f"a sample rate that divides run.physics.rate ({rate_text}) into "
                     f"whole physics steps (the nearest is {near:.6g} Hz, every "
-                    f"{max(1, round(steps))} steps)", _written(src, path, rate, "Hz")))
+                    f"{max(1, round(steps))} steps)", text))
                 continue
             periods.append(round(steps))
+        if off:
+            issues.append(comp.source.issue(
+                rate_path, "a physics rate that is a whole multiple of every servo's control "
+                f"rate and every sensor's sample rate ({', '.join(off)})", rate_text))
         cycle = math.lcm(*periods) if periods else 1
         if cycle > MAX_EVENT_CYCLE:
             issues.append(src.source.issue(

@@ -92,11 +92,8 @@ def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = T
 
 def full_build(comp: Composition) -> None:
     """Build what ``jupp run`` builds for ``comp`` (world, backends, every runtime with its
-    ``setup()``) and discard it; ConfigError for what fails. Nothing when ``comp`` describes no
-    simulated world (a framework-only composition is not sim's to build)."""
-    from sim.check import sim_sections_present
+    ``setup()``) and discard it; ConfigError for what fails, "no robot" included: ``jupp run``
+    is the simulator's, so a file it cannot run is not accepted by ``jupp check`` either."""
     from sim.session import Session
 
-    if not sim_sections_present(comp):
-        return
     Session(comp.path, composition=comp)

@@ -57,7 +57,7 @@ CASES = [
      "agents.jupp.children.trunk.children.trunk_pitch.params.joint",
      ["a joint of robot 'jupp'", "found 'trunk_pich'", "did you mean 'trunk_pitch'"]),
     ("agent faster than the physics",
-     "agents:\n  jupp:\n    children:\n      camera: {kind: camera, rate_hz: 1.0e9}\n",
+     "agents:\n  jupp:\n    children:\n      camera: {kind: camera, rate_hz: 2000}\n",
      "agents.jupp.children.camera.rate_hz", ["at most run.physics.rate (900 Hz)"]),
     ("sensor faster than the physics", "robot:\n  sensors:\n    gyro: {rate: 2000 Hz}\n",
      "robot.sensors.gyro.rate", ["at most run.physics.rate", "found 2000 Hz"]),
@@ -130,15 +130,19 @@ def test_negative_seed_is_refused_before_numpy_sees_it(tmp_path):
     assert jupp_check.main([str(path)]) == 1
 
 
-@pytest.mark.parametrize("text,found", [("", "an empty file"), ("run: {seed: 3}\n", "no robot"),
-                                        ("world: {}\n", "no robot")])
-def test_a_composition_without_robot_is_a_clear_error(tmp_path, text, found):
+@pytest.mark.parametrize("text,expected,found", [
+    ("", "at least one top-level key", "an empty file"),
+    ("run: {seed: 3}\n", "a robot: section", "no robot"),
+    ("world: {}\n", "a robot: section", "no robot")])
+def test_a_composition_without_robot_is_a_clear_error(tmp_path, capsys, text, expected, found):
     p = tmp_path / "norobot.yaml"
     p.write_text(text)
     with pytest.raises(ConfigError) as info:
         load_sim(p)
     (issue,) = info.value.issues
-    assert "expected a robot: section" in str(issue) and issue.found == found
+    assert expected in issue.expected and issue.found == found
+    assert jupp_check.main([str(p)]) == 1  # `jupp check` refuses what `jupp run` cannot run
+    assert str(issue) in capsys.readouterr().out
 
 
 def test_ball_delete_removes_the_ball(tmp_path):
