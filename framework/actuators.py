@@ -42,13 +42,13 @@ def _check_shape(port: WeightedArrayPort | PriorityArrayPort, value: Any) -> Non
     attribute read and a tuple compare for the usual ndarray write."""
     shape = port.target.shape
     got = getattr(value, "shape", None)
-    if got == shape or got == port.row:
+    if got is None:
+        got = np.shape(value)
+    if got == shape or (port.row is not None and got == port.row):
         return
-    got = np.shape(value)
-    if got != shape and got != port.row:
-        rows = f" or one row of shape {port.row}" if port.row is not None else ""
-        raise ValueError(f"actuator {port.label!r} takes a value of shape {shape}{rows}, "
-                         f"not {got} (no broadcasting)")
+    rows = f" or one row of shape {port.row}" if port.row is not None else ""
+    raise ValueError(f"actuator {port.label!r} takes a value of shape {shape}{rows}, "
+                     f"not {got} (no broadcasting)")
 
 
 class WeightedScalarPort:

@@ -92,8 +92,34 @@ def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = T
 
 def full_build(comp: Composition) -> None:
     """Build what ``jupp run`` builds for ``comp`` (world, backends, every runtime with its
-    ``setup()``) and discard it; ConfigError for what fails, "no robot" included: ``jupp run``
-    is the simulator's, so a file it cannot run is not accepted by ``jupp check`` either."""
+    ``setup()``) and discard it; ConfigError for what fails, "no robot" included, for every
+    composition ``jupp run`` is meant for (:func:`runs_in_sim`)."""
     from sim.session import Session
 
-    Session(comp.path, composition=comp)
+    if runs_in_sim(comp):
+        Session(comp.path, composition=comp)
+
+
+#: packages whose agent kinds drive the simulated robot and world (the project's own plugins)
+ROBOT_PACKAGES = ("agents", "behaviors", "sim")
+
+
+def runs_in_sim(comp: Composition) -> bool:
+    """True for a composition that only the simulator runs: it has a robot, world or physics
+    section, or no agents at all (nothing but ``jupp run`` could take it), or an agent of a
+    kind from :data:`ROBOT_PACKAGES`. A framework-only composition (agents of other kinds, on a
+    backend of its own) is not the simulator's to build."""
+    from framework import registry
+    from sim.check import sim_sections_present
+
+    if sim_sections_present(comp) or not (comp.agents or comp.world_agents):
+        return True
+    stack = [*comp.agents.values(), *comp.world_agents.values()]
+    while stack:
+        decl = stack.pop()
+        if decl.kind in registry.AGENT_KINDS:
+            module = getattr(registry.AGENT_KINDS.get(decl.kind), "__module__", "")
+            if module.split(".")[0] in ROBOT_PACKAGES:
+                return True
+        stack += decl.children.values()
+    return False
