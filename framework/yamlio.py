@@ -263,6 +263,8 @@ def file_problem(path: Path) -> tuple[str, str] | None:
         return "an existing YAML file", "no such file"
     except OSError as exc:
         return "a readable YAML file", exc.strerror or type(exc).__name__
+    except ValueError:  # an embedded NUL byte: no file can have that name
+        return "a file name", "a name with a NUL byte"
     if stat.S_ISDIR(st.st_mode):
         return "a YAML file", "a directory"
     if not stat.S_ISREG(st.st_mode):
@@ -426,8 +428,9 @@ def load_yaml(path: str | Path, _stack: tuple[Path, ...] = ()) -> tuple[Any, Sou
         if problem is not None:
             raise ConfigError([Issue(("extends",), problem[0].replace("YAML file", "file", 1)
                                      if problem[1] == "no such file" else problem[0],
-                                     f"{bpath}: {problem[1]}" if problem[1] != "no such file"
-                                     else str(bpath), shown, line)])
+                                     f"{_shown(bpath)}: {problem[1]}"
+                                     if problem[1] != "no such file" else _shown(bpath),
+                                     shown, line)])
         if len(_stack) + 1 >= MAX_EXTENDS_DEPTH:
             raise ConfigError([Issue(("extends",), f"extends/!include chains at most "
                                      f"{MAX_EXTENDS_DEPTH} files deep", f"{len(_stack) + 2} "
@@ -447,6 +450,12 @@ def load_yaml(path: str | Path, _stack: tuple[Path, ...] = ()) -> tuple[Any, Sou
         marks = merged_marks
         data = merged
     return data, SourceMap(marks=marks, default_file=shown)
+
+
+def _shown(p: Path) -> str:
+    """A path for a message: control characters (a NUL byte) escaped, not printed raw."""
+    text = str(p)
+    return text if text.isprintable() else text.encode("unicode_escape").decode("ascii")
 
 
 def _kind(v: Any) -> str:
@@ -474,18 +483,19 @@ def _resolve_includes(
 ) -> Any:
     if isinstance(v, _Include):
         target = here.parent / v.target
-        if target.resolve() in stack:
+        problem = file_problem(target)  # first: a name that cannot be resolved is refused here
+        if problem is None and target.resolve() in stack:
             chain = " -> ".join(p.name for p in (*stack, target.resolve()))
             issues.append(
                 Issue(path, "no cycle of extends/!include", chain, v.mark.file, v.mark.line)
             )
             return None
-        problem = file_problem(target)
         if problem is not None:
             missing = problem[1] == "no such file"
             issues.append(Issue(
                 path, "an existing file for !include" if missing else problem[0] + " for !include",
-                str(target) if missing else f"{target}: {problem[1]}", v.mark.file, v.mark.line))
+                _shown(target) if missing else f"{_shown(target)}: {problem[1]}", v.mark.file,
+                v.mark.line))
             return None
         if len(stack) >= MAX_EXTENDS_DEPTH:
             issues.append(Issue(path, f"extends/!include chains at most {MAX_EXTENDS_DEPTH} "

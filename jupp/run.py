@@ -79,6 +79,8 @@ def _path_problem(path: Path) -> str | None:
         files = sorted(p.name for p in path.glob("*.yaml"))[:8]
         hint = f"; it holds e.g. {', '.join(files)}" if files else ""
         return f"{str(path)!r} is a directory, not a composition file{hint}"
+    if path.exists():  # a device, a FIFO: reading it could block or never end
+        return f"{str(path)!r} is not a regular file, not a composition file"
     msg = f"composition file {str(path)!r} does not exist"
     if not path.is_absolute() and (ROOT / path).is_file():
         # a demo path from the README, run outside the repo root

@@ -9,8 +9,13 @@ What needs several sections at once is checked here, on the loaded composition:
 - the physics rate against every servo's control rate (the servo loop runs in whole physics
   steps) and against every sensor rate and agent rate (the simulation produces no new values
   faster than it steps, and a 1 GHz agent would only stall the run);
+- sensor periods in whole physics steps too (a rate that does not divide the physics rate is
+  refused with the nearest one that does, not rounded in silence), and one common cycle of all
+  servo and sensor periods short enough for the world to tabulate;
 - the ``joint:`` of every joint agent against the joints of the robot it drives, with the
-  closest name as a suggestion.
+  closest name as a suggestion, and no joint driven by two joint agents;
+- one root under ``agents:`` (a robot has one hierarchy; world agents and other robots have
+  their own places).
 
 (``run.seed`` >= 0, which numpy's generators need, is the framework's ``run`` schema; a
 negative ``--seed`` is refused by :func:`sim.loader.load_sim`.)
@@ -32,6 +37,7 @@ from typing import Any
 
 from framework.composition import Composition, load_composition
 from framework.errors import ConfigError, Issue, KeyPath, closest, describe
+from framework.yamlio import file_problem
 from sim.schema import RobotSection, joint_order
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
 
@@ -79,7 +85,16 @@ def instances(comp: Composition, issues: list[Issue]) -> list[Instance]:
                 continue
             out.append(Instance(own, inst, comp))
             continue
-        path = (Path(comp.path).parent / inst.file).resolve()
+        raw_path = Path(comp.path).parent / inst.file
+        problem = file_problem(raw_path)  # before resolve(): a NUL byte cannot be resolved
+        if problem is not None:
+            issues.append(comp.source.issue(
+                ("world", "robots", i, "file"), "an existing robot file"
+                if problem[1] == "no such file" else problem[0].replace("YAML", "robot"),
+                f"{raw_path!s}".encode("unicode_escape").decode("ascii")
+                + ("" if problem[1] == "no such file" else f": {problem[1]}")))
+            continue
+        path = raw_path.resolve()
         if path not in cache:
             cache[path] = None
             if not path.is_file():

@@ -42,7 +42,7 @@ from pydantic import (
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from framework.errors import invalid
-from sim.units import UnitError, parse_vector, quantity_type, vector_type
+from sim.units import UnitError, parse_vector, quantity_type, refuse_bool_numbers, vector_type
 
 Length = quantity_type("length")
 Mass = quantity_type("mass")
@@ -128,14 +128,7 @@ class Strict(BaseModel):
     @model_validator(mode="before")
     @classmethod
     def _no_bool_numbers(cls, data: object) -> object:
-        """``true`` where a plain number goes is a mistake, not 1.0 (YAML reads it as a bool)."""
-        if isinstance(data, dict):
-            for k, v in data.items():
-                f = cls.model_fields.get(k) if isinstance(k, str) else None
-                if isinstance(v, bool) and f is not None and f.annotation in (float, int):
-                    raise invalid("a number (not true/false)", f"the boolean {str(v).lower()}",
-                                  key=k)
-        return data
+        return refuse_bool_numbers(cls, data)
 
 
 class ServoType(Strict):

@@ -1,7 +1,7 @@
 """Sensor models: what Jupp measures, with range, noise, rate and latency from the robot file.
 
-Every sensor is sampled on its own period, a whole number of physics steps (the file's rate is
-rounded to the nearest divisor of the physics rate; the effective rate is reported), noise is
+Every sensor is sampled on its own period, a whole number of physics steps (a rate that does not
+divide the physics rate is refused by :mod:`sim.check`, naming the nearest one that does), noise is
 added and the range saturated at sampling time, and the sample is delivered ``latency`` later:
 :meth:`SampledSignal.latest` returns the newest sample taken at or before ``now - latency``. All
 randomness comes from one seeded ``numpy.random.Generator`` per sensor (spawned from the run's

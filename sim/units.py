@@ -147,3 +147,16 @@ def vector_type(dimension: str, length: int | None = None) -> Any:
 
     return Annotated[list[float], BeforeValidator(lambda v: parse_vector(v, dimension, length)),
                      WithJsonSchema(_json_schema(dimension, length))]
+
+
+def refuse_bool_numbers(model: Any, data: object) -> object:
+    """A model's before-validator: ``true`` given to a plain ``float``/``int`` field is a
+    mistake, not 1 (YAML reads it as a bool, Python a bool as 1); the error names the key."""
+    from framework.errors import invalid
+
+    if isinstance(data, dict):
+        for k, v in data.items():
+            f = model.model_fields.get(k) if isinstance(k, str) else None
+            if isinstance(v, bool) and f is not None and f.annotation in (float, int):
+                raise invalid("a number (not true/false)", f"the boolean {str(v).lower()}", key=k)
+    return data

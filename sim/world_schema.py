@@ -11,11 +11,19 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    model_validator,
+)
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from framework.errors import invalid
-from sim.units import quantity_type, vector_type
+from framework.schema import NAME_PATTERN, NAME_RULE
+from sim.units import quantity_type, refuse_bool_numbers, vector_type
 
 Length = quantity_type("length")
 Mass = quantity_type("mass")
@@ -41,14 +49,13 @@ class Strict(BaseModel):
     @model_validator(mode="before")
     @classmethod
     def _no_bool_numbers(cls, data: object) -> object:
-        """``true`` where a plain number goes is a mistake, not 1.0 (YAML reads it as a bool)."""
-        if isinstance(data, dict):
-            for k, v in data.items():
-                f = cls.model_fields.get(k) if isinstance(k, str) else None
-                if isinstance(v, bool) and f is not None and f.annotation in (float, int):
-                    raise invalid("a number (not true/false)", f"the boolean {str(v).lower()}",
-                                  key=k)
-        return data
+        return refuse_bool_numbers(cls, data)
+
+
+def _identifier(name: str) -> str:
+    if not NAME_PATTERN.match(name):
+        raise invalid(NAME_RULE, repr(name))
+    return name
 
 
 class Carpet(Strict):
@@ -91,7 +98,8 @@ class BallSpec(Strict):
 
 
 class RobotInstance(Strict):
-    name: str
+    # an identifier, as agent names: it addresses the robot in pushes and recording paths
+    name: Annotated[str, AfterValidator(_identifier)]
     file: str | None = None
     pos: Vec2Length = Field(default_factory=lambda: [0.0, 0.0])
     yaw: Angle = 0.0

@@ -74,6 +74,10 @@ CASES: list[tuple[str, str, dict, tuple[str, int], str, list[str]]] = [
      ["a YAML file", "sub: a directory"]),
     ("include a directory", EXT + "world: !include sub\n", {"sub": "<dir>"}, ("comp.yaml", 2),
      "world", ["for !include", "sub: a directory"]),
+    ("extends a name with NUL", 'extends: "a\\0b"\n', {}, ("comp.yaml", 1), "extends",
+     ["a file name", "a\\x00b: a name with a NUL byte"]),
+    ("include a name with NUL", EXT + 'world: !include "a\\0b"\n', {}, ("comp.yaml", 2),
+     "world", ["a file name for !include", "a name with a NUL byte"]),
     ("extends a missing file", "extends: nothere.yaml\n", {}, ("comp.yaml", 1), "extends",
      ["an existing file", "nothere.yaml"]),
     ("extends a list", "extends: list.yaml\n", {"list.yaml": "- 1\n- 2\n"}, ("comp.yaml", 1),
@@ -194,6 +198,12 @@ CASES: list[tuple[str, str, dict, tuple[str, int], str, list[str]]] = [
     ("behavior named 'x/y'", EXT + "agents:\n  jupp:\n    behaviors:\n"
      "      x/y: {type: fall_guard}\n", {}, ("comp.yaml", 5), "agents.jupp.behaviors.x/y",
      ["a name of letters"]),
+    ("robot instance named ''", EXT + "world:\n  robots:\n    - {name: ''}\n", {},
+     ("comp.yaml", 4), "world.robots[0].name", ["a name of letters, digits", "''"]),
+    ("robot file a device", EXT + "world:\n  robots:\n    - {name: a, file: /dev/zero}\n", {},
+     ("comp.yaml", 4), "world.robots[0].file", ["a regular robot file", "/dev/zero: a device"]),
+    ("robot file name with NUL", EXT + "world:\n  robots:\n    - {name: a, file: \"x\\0y\"}\n",
+     {}, ("comp.yaml", 4), "world.robots[0].file", ["a file name", "a name with a NUL byte"]),
     ("two robot roots", EXT + "agents:\n  jupp2: {kind: robot, period_s: 0.024}\n", {},
      ("comp.yaml", 3), "agents.jupp2", ["one root agent under agents:", "another root"]),
     ("two joint agents on one joint", EXT + LEG + "              left_knee: {params: "
