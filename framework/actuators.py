@@ -38,8 +38,9 @@ _sum = np.add.reduce  # ufunc reduce: no Python wrapper, works on lists and arra
 def _check_shape(port: WeightedArrayPort | PriorityArrayPort, value: Any) -> None:
     """Refuse a write whose shape is not the actuator's: numpy would broadcast a scalar (or a
     (1,) array) into every element, a silent walk command [v, v, v] from a behavior that meant
-    one number. A per-child actuator also takes one row, meant for every child (``row``). One
-    attribute read and a tuple compare for the usual ndarray write."""
+    one number. Stacked storage (a per-child actuator, an agent group's member rows) also takes
+    one row, meant for every child or member (``row``). One attribute read and a tuple compare
+    for the usual ndarray write."""
     shape = port.target.shape
     got = getattr(value, "shape", None)
     if got is None:
@@ -228,7 +229,9 @@ def make_port(values: dict[str, Any], name: str, spec: ActuatorSpec) -> Any:
     hold = spec.hold
     port: Any
     if isinstance(cur, np.ndarray):
-        row = spec.shape if spec.per_child else None  # one row for every child
+        # stacked storage (a per-child actuator, a group's member rows) also takes one row,
+        # the value for every child or member
+        row = spec.shape if cur.shape != spec.shape else None
         if hold:
             return (WeightedArrayPort if weighted else PriorityArrayPort)(cur, name, row)
         port = (_ReleaseWeightedArray if weighted else _ReleasePriorityArray)(cur, name, row)
