@@ -37,6 +37,23 @@ from framework.values import ActuatorSpec
 _sum = np.add.reduce  # ufunc reduce: no Python wrapper, works on lists and arrays alike
 
 
+def _check_shape(port: WeightedArrayPort | PriorityArrayPort, value: Any) -> None:
+    """Refuse a write whose shape is not the actuator's: numpy would broadcast a scalar (or a
+    (1,) array) into every element, a silent walk command [v, v, v] from a behavior that meant
+    one number. Stacked storage (a per-child actuator, an agent group's member rows) also takes
+    one row, meant for every child or member (``row``). One attribute read and a tuple compare
+    for the usual ndarray write."""
+    shape = port.target.shape
+    got = getattr(value, "shape", None)
+    if got is None:
+        got = np.shape(value)
+    if got == shape or (port.row is not None and got == port.row):
+        return
+    rows = f" or one row of shape {port.row}" if port.row is not None else ""
+    raise ValueError(f"actuator {port.label!r} takes a value of shape {shape}{rows}, "
+                     f"not {got} (no broadcasting)")
+
+
 class WeightedScalarPort:
     """Activation-weighted mean of scalar writes."""
 
@@ -69,10 +86,10 @@ class WeightedScalarPort:
 class WeightedArrayPort:
     """Activation-weighted mean of array writes (preallocated buffers)."""
 
-    __slots__ = ("a0", "acc", "first", "n", "ones", "sw", "target", "tmp")
+    __slots__ = ("a0", "acc", "first", "label", "n", "ones", "row", "sw", "target", "tmp")
 
-    def __init__(self, target: np.ndarray):
-        self.target = target
+    def __init__(self, target: np.ndarray, label: str = "?", row: tuple[int, ...] | None = None):
+        self.target, self.label, self.row = target, label, row
         self.first = np.zeros_like(target)
         self.acc = np.zeros_like(target)
         self.tmp = np.zeros_like(target)
@@ -86,6 +103,7 @@ class WeightedArrayPort:
         return math.isfinite(total)
 
     def write(self, value: Any, a: float, priority: int) -> bool:
+        _check_shape(self, value)
         if self.n == 0:  # the tick's first write: `first` holds nothing yet, no staging copy
             first = self.first
             first[...] = value
@@ -147,15 +165,16 @@ class PriorityScalarPort:
 class PriorityArrayPort:
     """Priority arbitration for array actuators (the winning write is copied)."""
 
-    __slots__ = ("best", "best_a", "best_p", "check", "n", "target")
+    __slots__ = ("best", "best_a", "best_p", "check", "label", "n", "row", "target")
 
-    def __init__(self, target: np.ndarray):
-        self.target = target
+    def __init__(self, target: np.ndarray, label: str = "?", row: tuple[int, ...] | None = None):
+        self.target, self.label, self.row = target, label, row
         self.best = np.zeros_like(target)
         self.check = target.dtype.kind == "f"
         self.n, self.best_a, self.best_p = 0, -1.0, 0
 
     def write(self, value: Any, a: float, priority: int) -> bool:
+        _check_shape(self, value)
         if self.check:
             total = float(_sum(value, None))
             if total - total != 0.0:
@@ -219,9 +238,12 @@ def make_port(values: dict[str, Any], name: str, spec: ActuatorSpec) -> Any:
     hold = spec.hold
     port: Any
     if isinstance(cur, np.ndarray):
+        # stacked storage (a per-child actuator, a group's member rows) also takes one row,
+        # the value for every child or member
+        row = spec.shape if cur.shape != spec.shape else None
         if hold:
-            return WeightedArrayPort(cur) if weighted else PriorityArrayPort(cur)
-        port = _ReleaseWeightedArray(cur) if weighted else _ReleasePriorityArray(cur)
+            return (WeightedArrayPort if weighted else PriorityArrayPort)(cur, name, row)
+        port = (_ReleaseWeightedArray if weighted else _ReleasePriorityArray)(cur, name, row)
         port.safe = cur.copy()  # the initial value, allocated before any write
         return port
     if hold:

@@ -9,8 +9,13 @@ What needs several sections at once is checked here, on the loaded composition:
 - the physics rate against every servo's control rate (the servo loop runs in whole physics
   steps) and against every sensor rate and agent rate (the simulation produces no new values
   faster than it steps, and a 1 GHz agent would only stall the run);
+- sensor periods in whole physics steps too (a rate that does not divide the physics rate is
+  refused with the nearest one that does, not rounded in silence), and one common cycle of all
+  servo and sensor periods short enough for the world to tabulate;
 - the ``joint:`` of every joint agent against the joints of the robot it drives, with the
-  closest name as a suggestion.
+  closest name as a suggestion, and no joint driven by two joint agents;
+- one root under ``agents:`` (a robot has one hierarchy; world agents and other robots have
+  their own places).
 
 (``run.seed`` >= 0, which numpy's generators need, is the framework's ``run`` schema; a
 negative ``--seed`` is refused by :func:`sim.loader.load_sim`.)
@@ -24,6 +29,7 @@ problems the same way. It imports no MuJoCo: ``jupp check`` stays fast.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -31,8 +37,13 @@ from typing import Any
 
 from framework.composition import Composition, load_composition
 from framework.errors import ConfigError, Issue, KeyPath, closest, describe
+from framework.yamlio import file_problem
 from sim.schema import RobotSection, joint_order
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
+
+#: the longest cycle of servo and sensor periods (physics steps) the MuJoCo world tabulates
+#: (sim.backend.MujocoWorld refuses a longer one)
+MAX_EVENT_CYCLE = 1 << 16
 
 
 @dataclass
@@ -74,7 +85,16 @@ def instances(comp: Composition, issues: list[Issue]) -> list[Instance]:
                 continue
             out.append(Instance(own, inst, comp))
             continue
-        path = (Path(comp.path).parent / inst.file).resolve()
+        raw_path = Path(comp.path).parent / inst.file
+        problem = file_problem(raw_path)  # before resolve(): a NUL byte cannot be resolved
+        if problem is not None:
+            issues.append(comp.source.issue(
+                ("world", "robots", i, "file"), "an existing robot file"
+                if problem[1] == "no such file" else problem[0].replace("YAML", "robot"),
+                f"{raw_path!s}".encode("unicode_escape").decode("ascii")
+                + ("" if problem[1] == "no such file" else f": {problem[1]}")))
+            continue
+        path = raw_path.resolve()
         if path not in cache:
             cache[path] = None
             if not path.is_file():
@@ -147,7 +167,8 @@ def _written(comp: Composition, path: KeyPath, si: float, unit: str) -> str:
 
 def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSection,
                  issues: list[Issue]) -> None:
-    """Servo control periods are whole physics steps; sensors sample at most once per step."""
+    """Servo control periods and sensor periods are whole physics steps (a sensor samples at
+    most once per step), and their common cycle is one the world can tabulate."""
     rate_path = ("run", "physics", "rate")
     rate_mark = comp.source.mark(rate_path)
     rate_text = _written(comp, rate_path, physics.rate, "Hz")
@@ -157,7 +178,7 @@ def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSect
             continue
         seen.add(id(r.section))
         src, sec = r.source, r.section
-        off: list[str] = []  # servo types whose period is not whole physics steps
+        off: list[str] = []  # servo types, sensors whose period is not whole physics steps
         for name, st in sec.servo_types.items():
             steps = physics.rate / st.control_rate
             if abs(steps - round(steps)) < 1e-9 and steps >= 1:
@@ -173,18 +194,43 @@ def _check_rates(comp: Composition, robots: list[Instance], physics: PhysicsSect
                 issues.append(src.source.issue(
                     servo_path, f"a control rate that divides run.physics.rate ({rate_text}) "
                     "into whole physics steps", servo_text))
-        if off:
-            issues.append(comp.source.issue(
-                rate_path, "a physics rate that is a whole multiple of every servo's control "
-                f"rate ({', '.join(off)})", rate_text))
+        periods = [round(physics.rate / st.control_rate) or 1
+                   for st in sec.servo_types.values()]
         for key in ("joints", "accelerometer", "gyro", "compass", "camera"):
             rate = getattr(sec.sensors, key).rate
+            path = ("robot", "sensors", key, "rate")
             if rate > physics.rate * (1 + 1e-12):
-                path = ("robot", "sensors", key, "rate")
                 issues.append(src.source.issue(
                     path, f"a sample rate at most run.physics.rate ({rate_text}): the "
                     "simulation makes no new sensor values faster",
                     _written(src, path, rate, "Hz")))
+                continue
+            steps = physics.rate / rate
+            if abs(steps - round(steps)) > 1e-6 * steps:
+                # sampled in whole physics steps: say what it would become, not round it quietly
+                text = _written(src, path, rate, "Hz")
+                mark = src.source.mark(path)
+                if (rate_mark is not None and rate_mark.file == comp.source.default_file
+                        and (mark is None or mark.file != rate_mark.file)):
+                    off.append(f"sensors.{key} {text}")
+                    continue
+                near = physics.rate / max(1, round(steps))
+                issues.append(src.source.issue(
+                    path, f"a sample rate that divides run.physics.rate ({rate_text}) into "
+                    f"whole physics steps (the nearest is {near:.6g} Hz, every "
+                    f"{max(1, round(steps))} steps)", text))
+                continue
+            periods.append(round(steps))
+        if off:
+            issues.append(comp.source.issue(
+                rate_path, "a physics rate that is a whole multiple of every servo's control "
+                f"rate and every sensor's sample rate ({', '.join(off)})", rate_text))
+        cycle = math.lcm(*periods) if periods else 1
+        if cycle > MAX_EVENT_CYCLE:
+            issues.append(src.source.issue(
+                ("robot", "sensors"), f"servo and sensor periods whose common cycle is at most "
+                f"{MAX_EVENT_CYCLE} physics steps (the simulation tabulates one cycle)",
+                f"periods {sorted(set(periods))} steps, repeating every {cycle} steps"))
 
 
 def _agent_nodes(agents: dict[str, Any], path: KeyPath = ("agents",)):
@@ -211,7 +257,24 @@ def _check_agents(comp: Composition, robots: list[Instance], physics: PhysicsSec
     limit = Fraction(physics.rate).limit_denominator(10**6)
     nodes = [*_agent_nodes(comp.agents),
              *_agent_nodes(comp.world_agents, ("world_agents",))]  # stepped with the physics too
+    roots = [n for n, d in comp.agents.items() if d.enabled]
+    if own is not None and len(roots) > 1:
+        issues.append(comp.source.issue(
+            ("agents", roots[1]), f"one root agent under agents: (the robot {own.name!r}; "
+            f"{roots[0]!r} is it)", f"another root {roots[1]!r}",
+            note="a robot has one hierarchy; agents of the world (a referee) go under "
+            "world_agents:, other robots are world.robots entries with their own files"))
+    driven: dict[str, KeyPath] = {}
     for _name, decl, path in nodes:
+        if decl.kind == "joint" and joints is not None and path[0] == "agents":
+            joint = decl.params.get("joint")
+            if isinstance(joint, str) and joint in joints:
+                if joint in driven:
+                    issues.append(comp.source.issue(
+                        (*path, "params", "joint"), "a joint no other joint agent drives "
+                        f"({'.'.join(map(str, driven[joint]))} drives {joint!r})",
+                        repr(joint)))
+                driven.setdefault(joint, path)
         rate = (Fraction(str(decl.rate_hz)) if decl.rate_hz is not None
                 else 1 / Fraction(str(decl.period_s)))
         if rate > limit:

@@ -70,15 +70,17 @@ def build_from_composition(comp: Composition) -> BuiltWorld:
                                              str(exc))]) from exc
 
 
-def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = True) -> Sim:
+def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = True,
+             composition: Composition | None = None) -> Sim:
     """Load, validate and build: the world at t = 0 and a backend per robot.
 
     ``seed`` (None: ``run.seed``) must be >= 0; a negative one is reported as a command-line
-    problem, since the composition's own seed is checked with the file."""
+    problem, since the composition's own seed is checked with the file. ``composition``: the
+    already loaded composition of ``path`` (it is not loaded again)."""
     if seed is not None and seed < 0:
         raise ConfigError([Issue(("--seed",), "a non-negative integer (numpy seeds take no "
                                  "sign)", str(seed), file="command line")])
-    comp = load_composition(path)
+    comp = load_composition(path) if composition is None else composition
     built = build_from_composition(comp)
     world = MujocoWorld(built, seed=comp.run.seed if seed is None else seed)
     backends = [MujocoBackend(world, i, truth_contacts=truth_contacts)
@@ -86,3 +88,38 @@ def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = T
     for b in backends:
         b.read()
     return Sim(composition=comp, built=built, world=world, backends=backends)
+
+
+def full_build(comp: Composition) -> None:
+    """Build what ``jupp run`` builds for ``comp`` (world, backends, every runtime with its
+    ``setup()``) and discard it; ConfigError for what fails, "no robot" included, for every
+    composition ``jupp run`` is meant for (:func:`runs_in_sim`)."""
+    from sim.session import Session
+
+    if runs_in_sim(comp):
+        Session(comp.path, composition=comp)
+
+
+#: packages whose agent kinds drive the simulated robot and world (the project's own plugins)
+ROBOT_PACKAGES = ("agents", "behaviors", "sim")
+
+
+def runs_in_sim(comp: Composition) -> bool:
+    """True for a composition that only the simulator runs: it has a robot, world or physics
+    section, or no agents at all (nothing but ``jupp run`` could take it), or an agent of a
+    kind from :data:`ROBOT_PACKAGES`. A framework-only composition (agents of other kinds, on a
+    backend of its own) is not the simulator's to build."""
+    from framework import registry
+    from sim.check import sim_sections_present
+
+    if sim_sections_present(comp) or not (comp.agents or comp.world_agents):
+        return True
+    stack = [*comp.agents.values(), *comp.world_agents.values()]
+    while stack:
+        decl = stack.pop()
+        if decl.kind in registry.AGENT_KINDS:
+            module = getattr(registry.AGENT_KINDS.get(decl.kind), "__module__", "")
+            if module.split(".")[0] in ROBOT_PACKAGES:
+                return True
+        stack += decl.children.values()
+    return False
