@@ -23,6 +23,7 @@ measured joint position is the last target); tests and ``jupp bench framework`` 
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -60,6 +61,15 @@ class SensorFrame:
     gyro_rps: np.ndarray = field(default_factory=lambda: np.zeros(3))
     compass_rad: float = 0.0
     detections: list[Detection] = field(default_factory=list)
+    # capture time (s) of each delivered sample; NaN: the backend does not stamp its samples.
+    # A sample that stops arriving keeps its stamp, which is how a sensor agent tells a dead
+    # sensor from a quiet one (agents/health.py)
+    joints_t_s: float = math.nan
+    accel_t_s: float = math.nan
+    gyro_t_s: float = math.nan
+    compass_t_s: float = math.nan
+    camera_t_s: float = math.nan
+    camera_blank: bool = False  # the image has no texture (a covered or failed lens)
     truth: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -150,7 +160,7 @@ class KinematicBackend(Backend):
 
     def advance_to(self, t_s: float) -> None:
         f = self.frame
-        f.t_s = t_s
+        f.t_s = f.joints_t_s = f.accel_t_s = f.gyro_t_s = f.compass_t_s = t_s
         if self._dirty:  # targets or relax mask changed since the last instant
             np.copyto(f.joint_pos_rad, self._target, where=self._active)
             self._dirty = False

@@ -14,10 +14,12 @@ from typing import Any
 
 from framework.registry import SECTIONS, register_check, register_section
 from sim.check import check_composition
+from sim.fault_schema import FaultsSection
 from sim.schema import RobotSection
 from sim.world_schema import PhysicsSection, WorldSection
 
-_SECTIONS = (("robot", RobotSection), ("world", WorldSection), ("run.physics", PhysicsSection))
+_SECTIONS = (("robot", RobotSection), ("world", WorldSection), ("run.physics", PhysicsSection),
+             ("faults", FaultsSection))
 for _name, _model in _SECTIONS:
     if _name not in SECTIONS:
         register_section(_name, _model)

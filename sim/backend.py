@@ -29,6 +29,8 @@ import mujoco
 import numpy as np
 
 from framework.backend import Backend, SensorFrame
+from sim.fault_schema import FaultSpec
+from sim.faults import FaultSchedule
 from sim.model import BuiltWorld
 from sim.robot_sensors import RobotSensors
 from sim.servo import ServoBank
@@ -60,7 +62,13 @@ class MujocoWorld:
         self.sensors: list[RobotSensors] = []
         self._pushes: list[tuple[int, int, np.ndarray]] = []  # (end step, body id, force)
         self._cam_objects: list[list[tuple[str, np.ndarray]]] = []
+        self.faults: FaultSchedule | None = None
         self.reset(seed)
+
+    def set_faults(self, faults: dict[str, FaultSpec]) -> None:
+        """Inject the composition's ``faults:`` (sim/faults.py) from the next reset on."""
+        self.faults = FaultSchedule(self, faults) if faults else None
+        self.reset(self._seed)
 
     # -- setup -----------------------------------------------------------------------------
     def reset(self, seed: int) -> None:
@@ -78,9 +86,14 @@ class MujocoWorld:
         mujoco.mj_forward(m, d)
         self.servos.reset(d, stand)
         root = np.random.SeedSequence(seed)
-        self.sensors = [RobotSensors(lay, self.rate, ss)
-                        for lay, ss in zip(self.built.robots, root.spawn(len(self.built.robots)),
-                                           strict=True)]
+        fs = self.faults
+        self.sensors = [RobotSensors(lay, self.rate, ss,
+                                     fs.extra_latency_steps(r) if fs is not None else None)
+                        for r, (lay, ss) in enumerate(zip(self.built.robots,
+                                                          root.spawn(len(self.built.robots)),
+                                                          strict=True))]
+        if fs is not None:
+            fs.reset(seed)
         self._periods = sorted({p for s in self.sensors for p in s.periods}
                                | {g.period_steps for g in self.servos.groups})
         self._build_event_table()
@@ -161,6 +174,9 @@ class MujocoWorld:
                         sample(step, d, duty, dt, north, objects)
                 if servo_due[r]:
                     servo_update(d, step)
+        faults = self.faults
+        if faults is not None and step >= faults.next_step:
+            faults.update(step)
         warn = self._warn_number
         for w in _BAD:  # numpy indexing of the counters' view; d.warning[w] builds an object
             if warn[w]:
@@ -279,6 +295,12 @@ class MujocoBackend(Backend):
         if not cache or cache[0] is not s:  # a world reset builds new RobotSensors
             cache = self._read_cache = (s, [-1, -1, -1, -1])
         last = cache[1]
+        faults = w.faults.robots[self.index] if w.faults is not None else None
+        if faults is not None and faults.signals:
+            for k in faults.signals:  # re-copy what a fault changes (see sim/faults.py)
+                if k < 4:
+                    last[k] = -1
+        dt = w.dt
         sig = s.joints
         k = step - sig.latency
         if k >= 0:
@@ -288,6 +310,7 @@ class MujocoBackend(Backend):
                 row, n = sig.rows[i], s.n
                 f.joint_pos_rad[:] = row[:n]
                 f.joint_duty[:] = row[n:]
+                f.joints_t_s = taken * dt
                 last[0] = taken
         sig = s.acc
         k = step - sig.latency
@@ -296,6 +319,7 @@ class MujocoBackend(Backend):
             taken = sig.step[i]
             if taken >= 0 and taken != last[1]:
                 f.accel_mps2[:] = sig.rows[i]
+                f.accel_t_s = taken * dt
                 last[1] = taken
         sig = s.gyro
         k = step - sig.latency
@@ -304,6 +328,7 @@ class MujocoBackend(Backend):
             taken = sig.step[i]
             if taken >= 0 and taken != last[2]:
                 f.gyro_rps[:] = sig.rows[i]
+                f.gyro_t_s = taken * dt
                 last[2] = taken
         sig = s.compass
         k = step - sig.latency
@@ -312,10 +337,19 @@ class MujocoBackend(Backend):
             taken = sig.step[i]
             if taken >= 0 and taken != last[3]:
                 f.compass_rad = sig.rows[i].item(0)
+                f.compass_t_s = taken * dt
                 last[3] = taken
-        dets = s.camera.deliver(step)
+        cam = s.camera
+        dets = cam.deliver(step)
         if f.detections is not dets:
             f.detections = dets
+        if cam.delivered_step >= 0:
+            f.camera_t_s = cam.delivered_step * dt
+        if faults is not None and faults.active:
+            f.camera_blank = False
+            faults.apply(f)
+        elif f.camera_blank:
+            f.camera_blank = False
         return f
 
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
@@ -332,12 +366,19 @@ class MujocoBackend(Backend):
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
             raise ValueError(f"non-finite joint targets for {bad}")
         self._target_view[:] = q_rad
+        sv = self.world.servos
+        if self.world.faults is not None:  # a jammed servo holds where it jammed
+            sl = self._sl
+            np.copyto(self._target_view, sv.stuck_pos[sl], where=sv.stuck[sl])
 
     def set_relaxed(self, mask: np.ndarray) -> None:
-        """True = servo unpowered: no torque and no back-EMF braking."""
+        """True = servo unpowered: no torque and no back-EMF braking (a limp-servo fault keeps
+        its servo unpowered whatever the mask says)."""
         sv = self.world.servos
-        if not np.array_equal(sv.relaxed[self._sl], mask):
-            sv.relaxed[self._sl] = mask
+        sv.requested[self._sl] = mask
+        m = mask | sv.limp[self._sl] if self.world.faults is not None else mask
+        if not np.array_equal(sv.relaxed[self._sl], m):
+            sv.relaxed[self._sl] = m
             sv.apply_relaxed()
 
     # -- extras (scenarios, tests) -------------------------------------------------------------

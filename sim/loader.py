@@ -81,6 +81,9 @@ def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = T
     comp = load_composition(path)
     built = build_from_composition(comp)
     world = MujocoWorld(built, seed=comp.run.seed if seed is None else seed)
+    faults = comp.section("faults")
+    if faults is not None and faults.root:
+        world.set_faults(faults.root)
     backends = [MujocoBackend(world, i, truth_contacts=truth_contacts)
                 for i in range(len(built.robots))]
     for b in backends:

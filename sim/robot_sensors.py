@@ -24,7 +24,8 @@ from sim.sensors import Camera, NoiseBlock, SampledSignal, steps_for, wrap_angle
 class RobotSensors:
     """The sampled sensors of one robot (buffers, noise generators, camera)."""
 
-    def __init__(self, lay: RobotLayout, rate: float, seed_seq: np.random.SeedSequence):
+    def __init__(self, lay: RobotLayout, rate: float, seed_seq: np.random.SeedSequence,
+                 extra_latency: dict[str, int] | None = None):
         s = lay.section.sensors
         n = len(lay.joint_names)
         rngs = [np.random.default_rng(ss) for ss in seed_seq.spawn(5)]
@@ -32,13 +33,17 @@ class RobotSensors:
         self.spec = s
         self.layout = lay
 
-        def signal(dim: int, spec) -> SampledSignal:
-            return SampledSignal(dim, steps_for(spec.rate, rate), round(spec.latency * rate))
+        extra = extra_latency or {}
 
-        self.joints = signal(2 * n, s.joints)
-        self.acc = signal(3, s.accelerometer)
-        self.gyro = signal(3, s.gyro)
-        self.compass = signal(1, s.compass)
+        def signal(dim: int, spec, name: str) -> SampledSignal:
+            # a latency-spike fault (sim/faults.py) needs that much more history
+            return SampledSignal(dim, steps_for(spec.rate, rate), round(spec.latency * rate),
+                                 history_steps=extra.get(name, 0))
+
+        self.joints = signal(2 * n, s.joints, "joints")
+        self.acc = signal(3, s.accelerometer, "accelerometer")
+        self.gyro = signal(3, s.gyro, "gyro")
+        self.compass = signal(1, s.compass, "compass")
         self.camera = Camera(s.camera, rate, rng_cam)
         self.acc_available = np.array([a in s.accelerometer.axes for a in "xyz"])
         self.gyro_range = np.array(s.gyro.range)
@@ -75,6 +80,11 @@ class RobotSensors:
         self._joint_period, self._acc_period = self.joints.period, self.acc.period
         self._gyro_period, self._cam_period = self.gyro.period, self.camera.period
         self._d: mujoco.MjData | None = None
+
+    def signal(self, sensor: str):
+        """The delivery object of a sensor by its robot-file name (its ``latency`` in steps)."""
+        return {"joints": self.joints, "accelerometer": self.acc, "gyro": self.gyro,
+                "compass": self.compass, "camera": self.camera}[sensor]
 
     def _bind(self, d: mujoco.MjData) -> None:
         """Views of the MjData arrays sample() reads (each ``d.qpos`` access builds an object)."""

@@ -43,10 +43,10 @@ class SampledSignal:
     A ring of ``size`` rows; the row views and the capture steps are kept in Python lists, since
     a list index is several times cheaper than indexing a numpy array for a row or a scalar."""
 
-    def __init__(self, dim: int, period_steps: int, latency_steps: int):
+    def __init__(self, dim: int, period_steps: int, latency_steps: int, history_steps: int = 0):
         self.period = max(1, int(period_steps))
         self.latency = max(0, int(latency_steps))
-        self.size = self.latency // self.period + 2
+        self.size = (self.latency + max(0, history_steps)) // self.period + 2
         self.buf = np.zeros((self.size, dim))
         self.rows = list(self.buf)
         self.step = [-1] * self.size
@@ -130,6 +130,7 @@ class Camera:
         # frames in flight: (capture step, detections) oldest first; bounded by latency/period
         self._frames: list[tuple[int, list[Detection]]] = []
         self.delivered: list[Detection] = []
+        self.delivered_step = -1  # capture step of the delivered image
         self._d = np.zeros(3)
         self._ds = np.zeros(3)
 
@@ -168,5 +169,5 @@ class Camera:
     def deliver(self, step_now: int) -> list[Detection]:
         """Detections of the newest image whose latency has elapsed (kept until a newer one)."""
         while self._frames and self._frames[0][0] + self.latency <= step_now:
-            self.delivered = self._frames.pop(0)[1]
+            self.delivered_step, self.delivered = self._frames.pop(0)
         return self.delivered

@@ -88,7 +88,8 @@ class ServoBank:
         self.qpos_adr = np.array(qadr, np.int64)
         self.dof_adr = np.array(dadr, np.int64)
         self.act_id = np.array(act, np.int64)
-        self.stall = np.array(stall)
+        self.stall_nominal = np.array(stall)
+        self.stall = self.stall_nominal.copy()  # a weak-servo fault scales it (sim/faults.py)
         self.kp = np.array(kp)
         self.kd = np.array(kd)
         self.deadband = np.array(dead)
@@ -107,6 +108,12 @@ class ServoBank:
         self.single_group = len(self.groups) == 1
         self.target = np.zeros(self.n)
         self.relaxed = np.zeros(self.n, dtype=bool)
+        # injected faults (sim/faults.py): relaxed = what the backend asked for | limp; a
+        # stuck servo's target is its position at the fault's onset
+        self.requested = np.zeros(self.n, dtype=bool)
+        self.limp = np.zeros(self.n, dtype=bool)
+        self.stuck = np.zeros(self.n, dtype=bool)
+        self.stuck_pos = np.zeros(self.n)
         self.duty = np.zeros(self.n)
         self.motor_pos = np.zeros(self.n)  # controller-side position (differs by the play)
         self.updates = 0
@@ -141,6 +148,10 @@ class ServoBank:
         """Targets = given pose, duty 0, all servos powered; back-EMF damping restored."""
         self.target[:] = targets
         self.relaxed[:] = False
+        self.requested[:] = False
+        self.limp[:] = False
+        self.stuck[:] = False
+        self.stall[:] = self.stall_nominal
         self.duty[:] = 0.0
         data.qpos.take(self.qpos_adr, out=self.motor_pos)
         self.model.dof_damping[self.dof_adr] = self.back_emf

@@ -102,6 +102,10 @@ class Session:
                 self.world_runtime = Runtime(
                     comp, WorldBackend(self.sim.world, self.sim.backends), seed=self.seed,
                     on_error=on_error, roots="world_agents")
+        fs = self.sim.world.faults
+        if fs is not None:  # injected faults log their onsets in their robot's event log
+            for rt, b in zip(self.runtimes, self.controlled, strict=True):
+                fs.events[b.index] = rt.events
         self.stats = [RobotStats(b.layout.instance) for b in self.sim.backends]
         self._init_stats()
 
