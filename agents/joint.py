@@ -38,6 +38,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from agents.health import RowsHealth
 from agents.limb import JOINT_TARGET
 from framework import (
     Actuator,
@@ -95,6 +96,13 @@ class JointParams(AgentParams):
     max_error_rad: float = 0.25      # chosen: tracking error that is logged as a fault
     saturation_duty: float = 0.95    # chosen: |duty| counted as saturated
     monitor_time_s: float = 0.25     # chosen: how long a fault must last before it is logged
+    # measurement checks (agents/health.py), chosen for the 180 Hz boards: a sample older than
+    # max_age_s (6 ms latency + a 5.6 ms period + margin) is stale; position and duty
+    # bit-identical for frozen_s (18 samples; the duty estimate is noisy) is frozen; a position
+    # step above max_step_rad per sample (walking: 0.04 rad) is implausible
+    max_age_s: float = 0.03
+    frozen_s: float = 0.1
+    max_step_rad: float = 0.15
 
 
 @register_agent_kind("joint")
@@ -109,6 +117,8 @@ class Joints(AgentGroup):
         "error_rad": Sensor(unit="rad", doc="target - measured position"),
         "duty": Sensor(unit="1", doc="measured motor duty, -1..1"),
         "saturated": Sensor(dtype="bool", doc="|duty| above saturation_duty for monitor_time_s"),
+        "valid": Sensor(dtype="bool", initial=True, doc="the measurement passes its checks"),
+        "age_s": Sensor(unit="s", doc="age of the latest measurement"),
     }
     actuators_spec: ClassVar[dict] = {
         "relax": Actuator(dtype="bool", doc="True: this joint's servo is unpowered"),
@@ -213,6 +223,12 @@ class Joints(AgentGroup):
         self._single_units = self.parent_period_units  # exact parent period (scheduler units)
         self._seg_k = -1
         self._seg_t0 = 0.0
+        mp = self.member_params
+        self._health = RowsHealth(self, list(self.member_names),
+                                  np.array([p.max_age_s for p in mp]),
+                                  np.array([p.frozen_s for p in mp]),
+                                  np.array([p.max_step_rad for p in mp]))
+        self._hv = np.zeros((2, n))  # the raw measurement: positions, duties
 
     # -- sense: monitoring ---------------------------------------------------------------------
     def sense(self) -> None:
@@ -220,6 +236,13 @@ class Joints(AgentGroup):
         s = self.sensors
         pos = s["pos_rad"]
         self.frame.joint_pos_rad.take(self.idx, out=self._tmp)
+        hv = self._hv
+        hv[0] = self._tmp
+        self.frame.joint_duty.take(self.idx, out=hv[1])
+        h = self._health
+        h.update(self.t, self.frame.joints_t_s, hv, self._tmp)
+        s["valid"][:] = h.valid
+        s["age_s"][:] = h.age_s
         # one reduction instead of an isfinite mask per tick: a NaN/inf anywhere makes the sum so
         if not math.isfinite(self._tmp.dot(self._ones)):
             finite = np.isfinite(self._tmp)

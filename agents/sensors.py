@@ -31,11 +31,17 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+import numpy as np
 from pydantic import Field, PositiveFloat
 
 from agents.attitude import tilt_from_accel
+from agents.health import SignalHealth
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 from framework.backend import DETECTION_KINDS
+
+# failures that leave a sensor in the attitude filter: valid, or a noise burst the filter
+# averages (dropping it would change how the robot takes a fall)
+_SOFT = ("", "noisy")
 
 
 class ImuParams(AgentParams):
@@ -54,6 +60,18 @@ class ImuParams(AgentParams):
     recover_tau_s: float = Field(0.05, gt=0)
     # the x and y gyros' range (robot.sensors.gyro.range); unset: never saturates
     gyro_range_rps: tuple[PositiveFloat, PositiveFloat] | None = None
+    # fault detection (agents/health.py), chosen for Jupp's 180 Hz board cycle: a sample
+    # older than max_age_s (6 ms latency + one 5.6 ms period + margin) is stale; bit-identical
+    # samples for frozen_s (18 samples) are frozen. No step test: a push or a fall hitting the
+    # floor steps the readings as much as a sensor fault would. Instead the roughness (median
+    # |second difference| of the last 9 samples: a shock is one or two samples, the median
+    # ignores it) above accel_rough or gyro_rough is a noise burst (measured maxima, walking
+    # and playing: 3.5 m/s2, 0.09 rad/s; a fall and its get-up: 17.5 m/s2, 0.67 rad/s).
+    # Only these hard failures drop a sensor from the filter; a noise burst is reported
+    max_age_s: float = Field(0.03, gt=0)
+    frozen_s: float = Field(0.1, gt=0)
+    accel_rough_mps2: float = Field(22.0, gt=0)
+    gyro_rough_rps: float = Field(1.0, gt=0)
 
 
 @register_agent_kind("imu")
@@ -67,6 +85,11 @@ class Imu(Agent):
         "attitude_rad": Sensor(shape=(2,), unit="rad", doc="roll (left up), pitch (nose down)"),
         "attitude_rate_rad_s": Sensor(shape=(2,), unit="rad/s",
                                       doc="roll and pitch rate (x, y gyros)"),
+        "valid": Sensor(dtype="bool", initial=True,
+                        doc="the attitude has a usable source (accelerometer or gyros)"),
+        "accel_valid": Sensor(dtype="bool", initial=True, doc="accelerometer passes its checks"),
+        "gyro_valid": Sensor(dtype="bool", initial=True, doc="gyros pass their checks"),
+        "age_s": Sensor(unit="s", doc="age of the older of the two latest samples"),
     }
 
     def setup(self) -> None:
@@ -79,6 +102,10 @@ class Imu(Agent):
         self._recover_ticks = math.ceil(p.recover_s / self.dt - 1e-9)
         self._recover = 0  # ticks left in which the accelerometer re-anchors the attitude
         self._started = False
+        self._acc_health = SignalHealth(self, "accel_mps2", p.max_age_s, p.frozen_s, math.inf,
+                                        max_roughness=p.accel_rough_mps2)
+        self._gyro_health = SignalHealth(self, "gyro_rps", p.max_age_s, p.frozen_s, math.inf,
+                                         max_roughness=p.gyro_rough_rps)
 
     def sense(self) -> None:
         """Sense phase of every tick: copy the readings, update the attitude filter."""
@@ -98,13 +125,29 @@ class Imu(Agent):
         else:
             gv = gyro.tolist()
         rate[0], rate[1] = gv[0], gv[1]
+        t = self.t
+        ah, gh = self._acc_health, self._gyro_health
+        s["accel_valid"] = ah.update(t, f.accel_t_s, f.accel_mps2)
+        s["gyro_valid"] = gh.update(t, f.gyro_t_s, f.gyro_rps)
+        acc_ok, gyro_ok = ah.reason in _SOFT, gh.reason in _SOFT  # usable by the filter
+        s["valid"] = acc_ok or gyro_ok
+        s["age_s"] = max(self._acc_health.age_s, self._gyro_health.age_s)
         tilt_r, tilt_p = tilt_from_accel(av)
         if not self._started:
             att[0], att[1] = tilt_r, tilt_p
             self._started = True
             return
         a = self._alpha
-        if abs(gv[0]) >= self._sat_x or abs(gv[1]) >= self._sat_y:
+        if not (acc_ok and gyro_ok):
+            # degraded: integrate the gyros alone, or follow the accelerometer alone; with
+            # neither, the attitude is held (``valid`` False tells the fall detector)
+            if gyro_ok:
+                a, tilt_r, tilt_p = 1.0, 0.0, 0.0
+            elif acc_ok:
+                gv, a = [0.0, 0.0], self._alpha_recover
+            else:
+                return
+        elif abs(gv[0]) >= self._sat_x or abs(gv[1]) >= self._sat_y:
             # while saturated the gyro is still the better guess (a falling trunk's
             # accelerometer reads nearly free fall); afterwards the accelerometer re-anchors
             self._recover = self._recover_ticks
@@ -117,23 +160,52 @@ class Imu(Agent):
         att[1] = a * (p + gv[1] * dt) + (1 - a) * tilt_p
 
 
+class CompassParams(AgentParams):
+    # chosen for a 15 Hz module with 70 ms latency: older than max_age_s (latency + period +
+    # the agent's period + margin) is stale; identical for frozen_s (7 samples, 2 deg noise) is
+    # frozen; a heading step above max_step (rad, chord of the unit vector; walking: 0.16) is
+    # implausible
+    max_age_s: float = Field(0.3, gt=0)
+    frozen_s: float = Field(0.5, gt=0)
+    max_step: float = Field(0.5, gt=0)
+
+
 @register_agent_kind("compass")
 class Compass(Agent):
     """The compass module: heading from magnetic north (rad, counter-clockwise)."""
 
+    Params = CompassParams
     sensors_spec: ClassVar[dict] = {
         "heading_rad": Sensor(unit="rad", doc="heading from magnetic north, ccw"),
+        "valid": Sensor(dtype="bool", initial=True, doc="the heading passes its checks"),
+        "age_s": Sensor(unit="s", doc="age of the latest heading sample"),
     }
+
+    def setup(self) -> None:
+        """Once before t = 0: the fault checks (on the heading's unit vector: no wrap)."""
+        p = self.params
+        self._health = SignalHealth(self, "heading_rad", p.max_age_s, p.frozen_s, p.max_step)
+        self._cs = np.zeros(2)
 
     def sense(self) -> None:
         """Sense phase: the latest delivered compass reading (non-finite readings are held)."""
-        h = self.frame.compass_rad
+        f, s = self.frame, self.sensors
+        h = f.compass_rad
         if math.isfinite(h):
-            self.sensors["heading_rad"] = float(h)
+            s["heading_rad"] = float(h)
+        self._cs[0], self._cs[1] = math.cos(h), math.sin(h)
+        s["valid"] = self._health.update(self.t, f.compass_t_s, self._cs)
+        s["age_s"] = self._health.age_s
 
 
 def _camera_sensors() -> dict:
-    out = {}
+    out = {
+        "horizon_rad": Sensor(shape=(2,), unit="rad", initial=math.nan,
+                              doc="(roll, pitch) of the trunk from the horizon; NaN: not in view"),
+        "horizon_seen": Sensor(dtype="bool", doc="the horizon is in the latest image"),
+        "valid": Sensor(dtype="bool", initial=True, doc="the camera passes its checks"),
+        "age_s": Sensor(unit="s", doc="age of the latest image"),
+    }
     for k in DETECTION_KINDS:
         out[f"{k}_seen"] = Sensor(dtype="bool", doc=f"{k} in the latest image")
         out[f"{k}_angle_rad"] = Sensor(unit="rad", doc=f"bearing of the {k}, ccw from ahead")
@@ -142,20 +214,80 @@ def _camera_sensors() -> dict:
     return out
 
 
+class CameraParams(AgentParams):
+    # chosen for 25 Hz images with 80 ms latency: an image older than max_age_s (latency +
+    # period + the agent's period + margin; walking: 0.12 s) is stale; identical images with
+    # content (horizon or objects; 2 deg angle noise) for frozen_s (7 images) are frozen; a
+    # horizon or bearing step above max_step (rad) between two images is implausible
+    max_age_s: float = Field(0.2, gt=0)
+    frozen_s: float = Field(0.3, gt=0)
+    max_step: float = Field(0.6, gt=0)
+    step_hold_s: float = Field(0.5, ge=0)
+
+
 @register_agent_kind("camera")
 class Camera(Agent):
     """Field-object perception from the wide-angle camera (latest image's detections)."""
 
+    Params = CameraParams
     sensors_spec: ClassVar[dict] = _camera_sensors()
 
     def setup(self) -> None:
-        """Once before t = 0: name tables (no string formatting per tick)."""
+        """Once before t = 0: name tables (no string formatting per tick), fault checks."""
         self._keys = {k: (f"{k}_seen", f"{k}_angle_rad", f"{k}_distance_m", f"{k}_t_s")
                       for k in DETECTION_KINDS}
         self._last_image = -1.0
+        p = self.params
+        # no step test on the horizon (it moves fast in a fall); bearings per kind in _check
+        steps = np.full(2 + 2 * len(DETECTION_KINDS), math.inf)
+        self._health = SignalHealth(self, "image", p.max_age_s, p.frozen_s, steps,
+                                    p.step_hold_s)  # type: ignore[arg-type]
+        self._v = np.zeros(2 + 2 * len(DETECTION_KINDS))
+        self._bearing = dict.fromkeys(DETECTION_KINDS, math.nan)  # previous image's bearings
+        self._step_t = self._step_prev = -math.inf
+        self._judged = math.nan
+        self._horizon_prev = np.full(2, math.nan)
+
+    def _check(self) -> None:
+        """Validity of the latest image: blank, stale, frozen, non-finite, implausible jump."""
+        f, s, t = self.frame, self.sensors, self.t
+        hz = f.horizon_rad.tolist()
+        seen = hz[0] == hz[0] and hz[1] == hz[1]
+        s["horizon_seen"] = seen
+        s["horizon_rad"][:] = f.horizon_rad
+        v = self._v
+        v[:] = 0.0
+        v[0], v[1] = (hz[0], hz[1]) if seen else (0.0, 0.0)
+        new = f.camera_t_s != self._judged
+        for d in f.detections:
+            i = 2 + 2 * DETECTION_KINDS.index(d.kind)
+            v[i], v[i + 1] = d.angle_rad, d.distance_m
+            if new and d.kind != "robot":  # several robots: the nearest may switch
+                prev = self._bearing[d.kind]
+                da = abs((d.angle_rad - prev + math.pi) % (2 * math.pi) - math.pi)
+                if da > self.params.max_step:  # NaN (not seen before) compares False
+                    self._step_t = t
+        if new:
+            # bearings jump while the robot tumbles: judge them only under a steady horizon
+            if not (seen and self._horizon_prev[0] == self._horizon_prev[0]
+                    and abs(hz[0] - self._horizon_prev[0]) + abs(hz[1] - self._horizon_prev[1])
+                    < 0.1):
+                self._step_t = self._step_prev
+            self._horizon_prev[:] = hz
+            self._step_prev = self._step_t
+            self._judged = f.camera_t_s
+            for k in DETECTION_KINDS:
+                self._bearing[k] = math.nan
+            for d in f.detections:
+                self._bearing[d.kind] = d.angle_rad
+        fault = ("blind" if f.camera_blank else
+                 "implausible step" if t - self._step_t < self.params.step_hold_s else "")
+        s["valid"] = self._health.update(t, f.camera_t_s, v, seen or bool(f.detections), fault)
+        s["age_s"] = self._health.age_s
 
     def sense(self) -> None:
         """Sense phase: turn the latest image's detections into per-kind sensors."""
+        self._check()
         dets = self.frame.detections
         image_t = dets[0].t_s if dets else self._last_image
         s = self.sensors

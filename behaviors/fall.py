@@ -82,6 +82,8 @@ class FallGuard(Behavior):
         self.falls += 1
         att = self.sensors.get("attitude_rad")
         r, p = (float(att[0]), float(att[1])) if att is not None else (math.nan, math.nan)
+        if not self.sensors.get("attitude_valid", True):  # detected from the camera's horizon
+            r = p = math.nan
         side, roll, pitch = describe_fall(int(self.sensors["fallen"]), r, p)
         self.log("warning", f"fall detected: {side} at t = {self.t:.2f} s "
                             f"(pitch {pitch:.0f} deg, roll {roll:.0f} deg; fall {self.falls}); "

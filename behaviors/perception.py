@@ -160,6 +160,12 @@ class FallStateAggregator(_Clocked):
 
     The latest finite sample of the window enters the detector: the attitude is already
     filtered, so averaging the window again would only add latency.
+
+    With four sources (attitude, attitude valid, camera horizon (roll, pitch), camera valid)
+    a failed imu falls back on the camera: while the attitude is invalid the horizon's tilt
+    enters the detector, and a valid camera that does not see the horizon looks at the floor or
+    the ceiling, beyond 60 deg of tilt (its field of view): lying, on the side the horizon left
+    the image (the latest pitch seen). With neither source the state is held.
     """
 
     class Params(_P):
@@ -173,11 +179,29 @@ class FallStateAggregator(_Clocked):
         self.fd = FallDetector(enter_rad=p.enter_rad, exit_rad=p.exit_rad, hold_s=p.hold_s)
         self._att = np.zeros(2)
         self._fresh = False
+        self._last_pitch = 0.0  # the horizon's latest pitch (fallback: which side)
 
     def add(self, sample: Any, t_s: float) -> None:
+        if isinstance(sample, tuple):
+            att, att_valid, horizon, cam_valid = sample
+            if not att_valid:
+                self._fallback(horizon, bool(cam_valid))
+                return
+            sample = att
         if np.isfinite(sample[0]) and np.isfinite(sample[1]):
             self._att[:] = sample[:2]
             self._fresh = True
+
+    def _fallback(self, horizon: np.ndarray, cam_valid: bool) -> None:
+        if not cam_valid:
+            return
+        if np.isfinite(horizon[0]) and np.isfinite(horizon[1]):
+            self._att[:] = horizon
+            self._last_pitch = float(horizon[1])
+        else:  # the horizon left the image: lying on the side it left by
+            self._att[0] = 0.0
+            self._att[1] = math.copysign(math.pi / 2, self._last_pitch)
+        self._fresh = True
 
     def value(self, t_s: float) -> int:
         if self._fresh:

@@ -70,6 +70,9 @@ class SensorFrame:
     compass_t_s: float = math.nan
     camera_t_s: float = math.nan
     camera_blank: bool = False  # the image has no texture (a covered or failed lens)
+    # (roll, pitch) of the camera's segment from the horizon in the image (agents/attitude.py
+    # conventions), NaN while the horizon is out of view; time of the image: camera_t_s
+    horizon_rad: np.ndarray = field(default_factory=lambda: np.full(2, math.nan))
     truth: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:

@@ -308,6 +308,7 @@ class Builder(Grouping, Reads, Wiring):
                 if w not in ports:
                     spec = node.actuator_specs[w]
                     ports[w] = make_port(agent.actuators, w, spec)
+                    layer.safe_values[w] = spec.allocate()  # what a disabled writer leaves
                 b._ports[w] = ports[w]
             made[n] = b
             layer.behaviors.append(b)

@@ -43,6 +43,8 @@ import traceback
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from framework.behavior import Behavior
 from framework.strict_reads import UndeclaredReadError
 
@@ -68,6 +70,10 @@ class Layer:
         self.actuate_hook: Callable[[], None] | None = None
         self.on_error = "raise"
         self.cost_s = 0.0  # wall time of the last tick (sense + act), when timing is on
+        # safe (initial) value of every actuator a behavior writes, and the actuators to
+        # return to it after this tick's arbitration (a behavior was disabled)
+        self.safe_values: dict[str, Any] = {}
+        self._release: list[str] = []
         self.view: LayerView | None = None
         self._hyst: list[tuple[float, float] | None] = []
         self._resolve: list[Callable[[], None]] = []
@@ -174,6 +180,8 @@ class Layer:
                 self._disable(b, exc)
         for resolve in self._resolve:
             resolve()
+        if self._release:
+            self._release_actuators()
         if self.actuate_hook is not None:
             try:
                 self.actuate_hook()
@@ -189,9 +197,11 @@ class Layer:
     def _disable(self, b: Behavior, exc: Exception) -> None:
         """on_error=log: a raising behavior is logged and disabled; the run goes on.
 
-        Its writes of this tick are dropped only if it raised before writing; writes already
-        made stay (they were made with a valid activation). It counts as inactive from now on,
-        so what it inhibited is released."""
+        It counts as inactive from now on, so what it inhibited is released. The actuators it
+        writes and no other enabled behavior of the layer writes return to their declared
+        ``initial`` (safe) value after this tick's arbitration, its writes of this tick
+        included: a crashed skill must not leave its last walking command latched. An actuator
+        another behavior writes follows that behavior."""
         tb = traceback.extract_tb(exc.__traceback__)
         where = f"{tb[-1].filename}:{tb[-1].lineno}" if tb else "?"
         self.disabled.add(b.name)
@@ -199,7 +209,22 @@ class Layer:
         b.a = b.activation_raw = 0.0
         b.running = b.executed = False
         self.finalize()  # rebind the plan to the replaced activation
-        b.log("error", f"{type(exc).__name__}: {exc} (at {where}); behavior disabled")
+        others = {w for o in self.behaviors if o is not b and o.name not in self.disabled
+                  for w in o.writes}
+        release = [w for w in b.writes if w not in others and w in self.safe_values]
+        self._release += release
+        b.log("error", f"{type(exc).__name__}: {exc} (at {where}); behavior disabled"
+                       + (f"; {', '.join(release)} back to the initial value" if release else ""))
+
+    def _release_actuators(self) -> None:
+        acts = self.agent.actuators
+        for w in self._release:
+            safe = self.safe_values[w]
+            if isinstance(safe, np.ndarray):
+                acts[w][...] = safe
+            else:
+                acts[w] = safe
+        self._release.clear()
 
     def _hook_failed(self, hook: str, exc: Exception) -> None:
         """on_error=log: an agent hook raised; log the first time and every 100th, go on (the

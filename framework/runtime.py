@@ -20,11 +20,21 @@ Run-scoped resources. What agents share within one run (e.g. the full joint-targ
 joint groups of different rates write together) is ``runtime.resource(key, factory)``: one
 object per build, created on first use, dropped by ``reset``. A module global keyed by the
 backend would outlive the run and tie two runtimes on one backend together.
+
+Real-time budget. The control of one instant (sense and act of its layers, not the backend's
+physics) must finish before the next instant is due, or the hierarchy cannot keep real time
+on a robot. Every instant is timed as a whole (two clock reads); the first overrun switches on
+per-layer timing (``Layer.tick_timed``) and the next overrun is reported once per episode: a
+warning naming the instant, the factor over the budget and the slowest layer. One overrun
+alone (a first-tick cache, a garbage collection) is no warning: without a second one within
+``_PROBE_INSTANTS`` instants, per-layer timing is switched off again. ``clock`` is the wall clock,
+``time.perf_counter``; tests inject their own.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from fractions import Fraction
 from typing import Any
@@ -40,6 +50,9 @@ from framework.snapshot import Instant, LayerView
 from framework.strict_reads import restrict, strict_by_default
 
 Observer = Callable[[Instant], None]
+
+# instants timed per layer after an overrun, waiting for a second one to report
+_PROBE_INSTANTS = 1000
 
 
 class Runtime:
@@ -65,6 +78,7 @@ class Runtime:
         self.strict_reads = strict_by_default() if strict_reads is None else strict_reads
         self.events = EventLog()
         self._observers: list[Observer] = []
+        self.clock: Callable[[], float] = time.perf_counter
         self.reset(composition.run.seed if seed is None else seed)
 
     # ------------------------------------------------------------------ lifecycle
@@ -91,6 +105,7 @@ class Runtime:
         self._views_of: dict[int, tuple[LayerView, ...]] = {}
         self._end_units = 0
         self.t_s = 0.0
+        self._overrun = 0  # 0: watching, 1: an overrun seen, timing per layer, 2: reported
         self.backend.reset(seed)
         for ly in order:
             ly.agent.setup()
@@ -125,7 +140,8 @@ class Runtime:
         backend = self.backend
         backend.advance_to(t_s)
         backend.read()
-        if self.timing:
+        c0 = self.clock()
+        if self.timing or self._overrun == 1:
             for ly in sense:
                 ly.tick_timed(t_s, "sense")
             for ly in act:
@@ -135,6 +151,13 @@ class Runtime:
                 ly.sense(t_s)
             for ly in act:
                 ly.act(t_s)
+        took = self.clock() - c0
+        if took > (self.scheduler.next_units - units) / self.scheduler.units_per_s:
+            self._overran(t_s, took, units, sense)
+        elif self._overrun == 1:
+            self._probe_left -= 1
+            if self._probe_left <= 0:  # no second overrun soon: it was a hiccup
+                self._overrun = 0
         self.t_s = t_s
         if units > self._end_units:  # a later run(d) covers (this instant, this instant + d)
             self._end_units = units
@@ -160,19 +183,45 @@ class Runtime:
             # the plain loop of step(), with everything it touches bound to locals
             pop, per_s = sched.pop, sched.units_per_s
             advance_to, read = self.backend.advance_to, self.backend.read
+            clock = self.clock
             t_s = self.t_s
             while sched.next_units < end_units:
+                if self._overrun == 1:  # per-layer timing until the next overrun
+                    self.step()
+                    continue
                 units, sense, act = pop()
                 t_s = units / per_s
                 advance_to(t_s)
                 read()
+                c0 = clock()
                 for ly in sense:
                     ly.sense(t_s)
                 for ly in act:
                     ly.act(t_s)
+                took = clock() - c0
+                if took > (sched.next_units - units) / per_s:
+                    self.t_s = t_s
+                    self._overran(t_s, took, units, sense)
+            t_s = max(t_s, self.t_s)
             self.t_s = t_s
         self._end_units = end
         self.backend.advance_to(float(end / sched.units_per_s))
+
+    def _overran(self, t_s: float, took_s: float, units: int, layers: list[Layer]) -> None:
+        """An instant's control took longer than the time to the next instant."""
+        if self._overrun == 0:
+            self._overrun, self._probe_left = 1, _PROBE_INSTANTS
+            return
+        if self._overrun == 2:
+            return
+        self._overrun = 2
+        budget = (self.scheduler.next_units - units) / self.scheduler.units_per_s
+        slow = max(layers, key=lambda ly: ly.cost_s)
+        self.events.add(
+            t_s, "warning", "runtime",
+            f"control overran its real-time budget at t = {t_s:.3f} s: {took_s:.4g} s for "
+            f"{float(budget):.4g} s ({took_s / budget:.3g}x); slowest layer {slow.name} "
+            f"({slow.cost_s:.4g} s, {slow.cost_s / budget:.3g}x); reported once per episode")
 
     def peek_s(self) -> float:
         """Time of the next instant (s): lets several runtimes share one world in lockstep."""

@@ -242,9 +242,15 @@ agents:
     sensors:
       # the trunk's fused attitude (roll > 0 left side up, pitch > 0 nose down; agents/attitude.py)
       attitude_rad: {aggregate: last, source: trunk.attitude_rad}
+      attitude_valid: {aggregate: last, dtype: bool, source: trunk.attitude_valid}
       # 0 upright, 1 face down, 2 face up: tilt of the trunk's attitude, with hysteresis
-      # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too
-      fallen: {aggregate: fall_state, dtype: int, source: trunk.attitude_rad}
+      # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too. While the
+      # attitude is invalid (the imu failed: agents/health.py) the tilt comes from the camera's
+      # horizon, and a valid camera that lost the horizon looks at the floor or the ceiling
+      fallen:
+        aggregate: fall_state
+        dtype: int
+        source: [trunk.attitude_rad, trunk.attitude_valid, camera.horizon_rad, camera.valid]
     behaviors:
       # a fall is logged once and stops the gait (the trunk's stand takes over) while fallen
       fall_guard: {type: fall_guard}
@@ -258,6 +264,8 @@ agents:
           # the robot's one tilt sensor: the imu's fused attitude and its rate, latest sample
           attitude_rad: {aggregate: last, source: imu.attitude_rad}
           attitude_rate_rad_s: {aggregate: last, source: imu.attitude_rate_rad_s}
+          # False while neither the accelerometer nor the gyros pass their checks
+          attitude_valid: {aggregate: last, dtype: bool, source: imu.valid}
         behaviors:
           # The omnidirectional gait engine (behaviors/gait.py): the central clock runs in the
           # trunk (paper V-B) and configures the limbs below. Every constant of eqs (3)-(28)

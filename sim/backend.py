@@ -345,6 +345,7 @@ class MujocoBackend(Backend):
             f.detections = dets
         if cam.delivered_step >= 0:
             f.camera_t_s = cam.delivered_step * dt
+            f.horizon_rad[:] = cam.delivered_horizon
         if faults is not None and faults.active:
             f.camera_blank = False
             faults.apply(f)

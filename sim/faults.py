@@ -29,7 +29,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from framework.backend import SensorFrame
+from framework.backend import DETECTION_KINDS, Detection, SensorFrame
 from sim.fault_schema import FaultSpec
 
 # signal index of each sensor in MujocoBackend's read cache
@@ -130,14 +130,19 @@ def _apply_camera(fl: Fault, f: SensorFrame) -> None:
     if k == "blind":
         f.detections = []
         f.camera_blank = True
+        f.horizon_rad[:] = math.nan
     elif k in ("freeze", "dropout"):
         if fl.held is None:
-            fl.held, fl.held_t = list(f.detections), f.camera_t_s
-        f.detections = fl.held  # type: ignore[assignment]
+            fl.held, fl.held_t = (list(f.detections), f.horizon_rad.copy()), f.camera_t_s
+        f.detections = fl.held[0]  # type: ignore[index]
+        f.horizon_rad[:] = fl.held[1]  # type: ignore[index]
         if k == "dropout":
             f.camera_t_s = fl.held_t
     elif k == "nan":
-        f.detections = [replace(d, angle_rad=math.nan, distance_m=math.nan) for d in f.detections]
+        # vision's output for every object kind reads NaN, as does the horizon
+        f.detections = [Detection(kind=k, angle_rad=math.nan, distance_m=math.nan,
+                                  t_s=f.camera_t_s) for k in DETECTION_KINDS]
+        f.horizon_rad[:] = math.nan
     else:  # bias, noise: on the bearings
         rng = fl.rng
         f.detections = [

@@ -28,8 +28,9 @@ class RobotSensors:
                  extra_latency: dict[str, int] | None = None):
         s = lay.section.sensors
         n = len(lay.joint_names)
-        rngs = [np.random.default_rng(ss) for ss in seed_seq.spawn(5)]
-        self.rng_joint, self.rng_acc, self.rng_gyro, self.rng_comp, rng_cam = rngs
+        # the sixth child came later (the horizon); spawn(6)'s first five are spawn(5)'s
+        rngs = [np.random.default_rng(ss) for ss in seed_seq.spawn(6)]
+        self.rng_joint, self.rng_acc, self.rng_gyro, self.rng_comp, rng_cam, rng_hor = rngs
         self.spec = s
         self.layout = lay
 
@@ -44,7 +45,7 @@ class RobotSensors:
         self.acc = signal(3, s.accelerometer, "accelerometer")
         self.gyro = signal(3, s.gyro, "gyro")
         self.compass = signal(1, s.compass, "compass")
-        self.camera = Camera(s.camera, rate, rng_cam)
+        self.camera = Camera(s.camera, rate, rng_cam, rng_hor)
         self.acc_available = np.array([a in s.accelerometer.axes for a in "xyz"])
         self.gyro_range = np.array(s.gyro.range)
         self.neg_gyro_range = -self.gyro_range

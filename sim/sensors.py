@@ -113,12 +113,18 @@ def wrap_angle(a: float) -> float:
     return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
 
 
+_NO_HORIZON = np.full(2, math.nan)
+
+
 class Camera:
     """Field-object perception of one robot's camera (see module docstring)."""
 
-    def __init__(self, spec, physics_rate: float, rng: np.random.Generator):
+    def __init__(self, spec, physics_rate: float, rng: np.random.Generator,
+                 rng_horizon: np.random.Generator | None = None):
         self.spec = spec
         self.rng = rng
+        # the horizon's noise has its own generator: the detections' stream stays as it was
+        self.rng_horizon = rng_horizon or np.random.default_rng(0)
         self.period = steps_for(spec.rate, physics_rate)
         self.latency = round(spec.latency * physics_rate)
         self.half_h = spec.fov[0] / 2
@@ -131,6 +137,10 @@ class Camera:
         self._frames: list[tuple[int, list[Detection]]] = []
         self.delivered: list[Detection] = []
         self.delivered_step = -1  # capture step of the delivered image
+        self.delivered_horizon = _NO_HORIZON
+        self._horizons: list[np.ndarray] = []
+        # the horizon line must lie this far inside the image's vertical field of view
+        self.horizon_half_v = self.half_v - math.radians(5.0)
         self._d = np.zeros(3)
         self._ds = np.zeros(3)
 
@@ -165,9 +175,26 @@ class Camera:
             dist = max(0.0, ground * (1.0 + sp.distance_noise * nd))
             dets.append(Detection(kind=kind, angle_rad=bearing, distance_m=dist, t_s=t))
         self._frames.append((step, dets))
+        self._horizons.append(self._horizon(cam_mat))
+
+    def _horizon(self, cam_mat: np.ndarray) -> np.ndarray:
+        """(roll, pitch) of the camera's segment from the horizon line in the image, with the
+        accelerometer's conventions (agents/attitude.py: roll > 0 left side up, pitch > 0 nose
+        down; asin of the up vector's components in the segment frame), or NaN when the line
+        is outside the image (the optical axis too steep: the camera looks at the floor or the
+        ceiling). Vision finds the horizon from the field's border and the walls."""
+        up = cam_mat[6:9]  # world z in the segment frame: the third row of R
+        elev = math.asin(max(-1.0, min(1.0, float(self.axis @ up))))
+        if abs(elev) > self.horizon_half_v:
+            return _NO_HORIZON
+        n = self.spec.angle_noise
+        nr, npitch = self.rng_horizon.standard_normal(2).tolist()
+        return np.array([math.asin(max(-1.0, min(1.0, float(up[1])))) + n * nr,
+                         math.asin(max(-1.0, min(1.0, -float(up[0])))) + n * npitch])
 
     def deliver(self, step_now: int) -> list[Detection]:
         """Detections of the newest image whose latency has elapsed (kept until a newer one)."""
         while self._frames and self._frames[0][0] + self.latency <= step_now:
             self.delivered_step, self.delivered = self._frames.pop(0)
+            self.delivered_horizon = self._horizons.pop(0)
         return self.delivered
