@@ -23,11 +23,12 @@ backend would outlive the run and tie two runtimes on one backend together.
 
 Real-time budget. The control of one instant (sense and act of its layers, not the backend's
 physics) must finish before the next instant is due, or the hierarchy cannot keep real time
-on a robot. Every instant is timed as a whole (two clock reads); the first overrun switches on
-per-layer timing (``Layer.tick_timed``) and the next overrun is reported once per episode: a
-warning naming the instant, the factor over the budget and the slowest layer. One overrun
-alone (a first-tick cache, a garbage collection) is no warning: without a second one within
-``_PROBE_INSTANTS`` instants, per-layer timing is switched off again. ``clock`` is the wall clock,
+on a robot. Every instant is timed as a whole (two clock reads); an instant whose control took
+longer than the time to the next one switches on per-layer timing (``Layer.tick_timed``) for
+``_PROBE_S`` of simulated time. If the control of that window took more wall time than the
+window is long, a warning (once per episode) gives the factor and the slowest layer; otherwise
+it was a hiccup (a garbage collection, another process on the core) and per-layer timing
+stops. ``clock`` is the wall clock,
 ``time.perf_counter``; tests inject their own.
 """
 
@@ -51,8 +52,8 @@ from framework.strict_reads import restrict, strict_by_default
 
 Observer = Callable[[Instant], None]
 
-# instants timed per layer after an overrun, waiting for a second one to report
-_PROBE_INSTANTS = 1000
+# simulated time (s) over which the layers are timed after an overrun
+_PROBE_S = 0.25
 
 
 class Runtime:
@@ -105,7 +106,9 @@ class Runtime:
         self._views_of: dict[int, tuple[LayerView, ...]] = {}
         self._end_units = 0
         self.t_s = 0.0
-        self._overrun = 0  # 0: watching, 1: an overrun seen, timing per layer, 2: reported
+        self._overrun = 0  # 0: watching, 1: timing per layer after an overrun, 2: reported
+        self._probe_t0 = self._probe_total = 0.0
+        self._probe_cost: dict[str, float] = {}
         self.backend.reset(seed)
         for ly in order:
             ly.agent.setup()
@@ -152,12 +155,10 @@ class Runtime:
             for ly in act:
                 ly.act(t_s)
         took = self.clock() - c0
-        if took > (self.scheduler.next_units - units) / self.scheduler.units_per_s:
-            self._overran(t_s, took, units, sense)
-        elif self._overrun == 1:
-            self._probe_left -= 1
-            if self._probe_left <= 0:  # no second overrun soon: it was a hiccup
-                self._overrun = 0
+        if self._overrun == 1:
+            self._probe(t_s, took, sense)
+        elif took > (self.scheduler.next_units - units) / self.scheduler.units_per_s:
+            self._overran(t_s)
         self.t_s = t_s
         if units > self._end_units:  # a later run(d) covers (this instant, this instant + d)
             self._end_units = units
@@ -198,30 +199,42 @@ class Runtime:
                     ly.sense(t_s)
                 for ly in act:
                     ly.act(t_s)
-                took = clock() - c0
-                if took > (sched.next_units - units) / per_s:
-                    self.t_s = t_s
-                    self._overran(t_s, took, units, sense)
+                if clock() - c0 > (sched.next_units - units) / per_s:
+                    self._overran(t_s)
             t_s = max(t_s, self.t_s)
             self.t_s = t_s
         self._end_units = end
         self.backend.advance_to(float(end / sched.units_per_s))
 
-    def _overran(self, t_s: float, took_s: float, units: int, layers: list[Layer]) -> None:
-        """An instant's control took longer than the time to the next instant."""
+    def _overran(self, t_s: float) -> None:
+        """An instant's control took longer than the time to the next instant: time the
+        layers for a while (see the module docstring)."""
         if self._overrun == 0:
-            self._overrun, self._probe_left = 1, _PROBE_INSTANTS
+            self._overrun = 1
+            self._probe_t0 = t_s
+            self._probe_total = 0.0
+            self._probe_cost: dict[str, float] = {}
+
+    def _probe(self, t_s: float, took_s: float, layers: list[Layer]) -> None:
+        """One timed instant after an overrun; at the window's end, report or stand down."""
+        self._probe_total += took_s
+        cost = self._probe_cost
+        for ly in layers:
+            cost[ly.name] = cost.get(ly.name, 0.0) + ly.cost_s
+        window = (self.scheduler.next_units / self.scheduler.units_per_s) - self._probe_t0
+        if window < _PROBE_S:
             return
-        if self._overrun == 2:
+        if self._probe_total <= window:  # a hiccup (a collection, another process)
+            self._overrun = 0
             return
         self._overrun = 2
-        budget = (self.scheduler.next_units - units) / self.scheduler.units_per_s
-        slow = max(layers, key=lambda ly: ly.cost_s)
+        slow = max(cost, key=cost.__getitem__)
         self.events.add(
             t_s, "warning", "runtime",
-            f"control overran its real-time budget at t = {t_s:.3f} s: {took_s:.4g} s for "
-            f"{float(budget):.4g} s ({took_s / budget:.3g}x); slowest layer {slow.name} "
-            f"({slow.cost_s:.4g} s, {slow.cost_s / budget:.3g}x); reported once per episode")
+            f"control overran its real-time budget: {self._probe_total:.4g} s of wall time "
+            f"for {float(window):.4g} s from t = {self._probe_t0:.3f} s "
+            f"({self._probe_total / window:.3g}x real time); slowest layer {slow} "
+            f"({cost[slow] / window:.3g}x); reported once per episode")
 
     def peek_s(self) -> float:
         """Time of the next instant (s): lets several runtimes share one world in lockstep."""
