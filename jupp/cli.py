@@ -25,6 +25,7 @@ BENCHES: dict[str, tuple[str, str]] = {
     "walk": ("benchmarks.walk", "the paper's walking speeds, envelope and transitions"),
     "logging": ("benchmarks.logging", "simulation speed with no, default and full Rerun logging"),
     "soccer": ("benchmarks.soccer", "soccer-skill pass rates over many seeds"),
+    "faults": ("benchmarks.faults", "injected sensor and servo faults: detected, and the outcome"),
 }
 
 

@@ -109,7 +109,33 @@ def check_composition(comp: Composition) -> list[Issue]:
     _check_rates(comp, robots, physics, issues)
     _check_agents(comp, robots, physics, issues)
     _check_push_targets(comp, robots, issues)
+    _check_faults(comp, robots, issues)
     return issues
+
+
+def _check_faults(comp: Composition, robots: list[Instance], issues: list[Issue]) -> None:
+    """A fault (``faults:``, sim/fault_schema.py) names a robot of the world and one of its
+    joints: the simulator would otherwise fail when it arms the fault."""
+    faults = comp.section("faults")
+    if faults is None or not robots:
+        return
+    names = [r.inst.name for r in robots]
+    for fname, sp in faults.root.items():
+        r = robots[0]
+        if sp.robot is not None:
+            if sp.robot not in names:
+                issues.append(comp.source.issue(
+                    ("faults", fname, "robot"), "a robot of the world (" + ", ".join(names)
+                    + ")", repr(sp.robot), suggestion=closest(sp.robot, names)))
+                continue
+            r = robots[names.index(sp.robot)]
+        joints = joint_order(r.section)
+        for key in ("servo", "joint"):
+            j = getattr(sp, key)
+            if j is not None and j not in joints:
+                issues.append(comp.source.issue(
+                    ("faults", fname, key), f"a joint of robot {r.inst.name!r}", repr(j),
+                    suggestion=closest(j, joints)))
 
 
 def _check_push_targets(comp: Composition, robots: list[Instance], issues: list[Issue]) -> None:
