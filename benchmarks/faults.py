@@ -100,7 +100,8 @@ def run_row(activity: str, name: str, spec: dict | None, tmp: str) -> dict[str, 
             "detection_s": round(hits[0].t_s - ONSET_S, 4) if hits else None,
             "by": f"{hits[0].source}: {hits[0].text}" if hits else None,
             "outcome": _outcome(st, xy0),
-            "fall_detected_s": round(falls[0].t_s, 3) if falls else None, "wall_s": round(time.perf_counter() - t0, 1)}
+            "fall_detected_s": round(falls[0].t_s, 3) if falls else None,
+            "wall_s": round(time.perf_counter() - t0, 1)}
 
 
 def _outcome(st, xy0: np.ndarray) -> str:

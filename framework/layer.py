@@ -239,15 +239,16 @@ class Layer:
                 f"{hook}() raised {type(exc).__name__}: {exc} (at {where}); {n} time(s) so far",
             )
 
-    def tick_timed(self, t_s: float, phase: str) -> None:
+    def tick_timed(self, t_s: float, phase: str,
+                   clock: Callable[[], float] = time.perf_counter) -> None:
         """Sense or act with wall-time accounting into ``cost_s`` (introspection)."""
-        t0 = time.perf_counter()
+        t0 = clock()
         if phase == "sense":
             self.sense(t_s)
-            self.cost_s = time.perf_counter() - t0
+            self.cost_s = clock() - t0
         else:
             self.act(t_s)
-            self.cost_s += time.perf_counter() - t0
+            self.cost_s += clock() - t0
 
 
 def _zero() -> float:

@@ -145,10 +145,11 @@ class Runtime:
         backend.read()
         c0 = self.clock()
         if self.timing or self._overrun == 1:
+            clock = self.clock
             for ly in sense:
-                ly.tick_timed(t_s, "sense")
+                ly.tick_timed(t_s, "sense", clock)
             for ly in act:
-                ly.tick_timed(t_s, "act")
+                ly.tick_timed(t_s, "act", clock)
         else:
             for ly in sense:
                 ly.sense(t_s)
