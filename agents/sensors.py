@@ -35,7 +35,7 @@ import numpy as np
 from pydantic import Field, PositiveFloat
 
 from agents.attitude import tilt_from_accel
-from agents.health import SignalHealth
+from agents.health import SETTLE_S, SignalHealth
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 from framework.backend import DETECTION_KINDS
 
@@ -70,6 +70,9 @@ class ImuParams(AgentParams):
     # Only these hard failures drop a sensor from the filter; a noise burst is reported
     max_age_s: float = Field(0.03, gt=0)
     frozen_s: float = Field(0.1, gt=0)
+    # the accelerometer's range (robot.sensors.accelerometer.range); unset: never saturates.
+    # A reading at a range is clipped, so its repeats are no sign of a frozen sensor
+    accel_range_mps2: PositiveFloat | None = None
     accel_rough_mps2: float = Field(22.0, gt=0)
     gyro_rough_rps: float = Field(1.0, gt=0)
 
@@ -102,6 +105,8 @@ class Imu(Agent):
         self._recover_ticks = math.ceil(p.recover_s / self.dt - 1e-9)
         self._recover = 0  # ticks left in which the accelerometer re-anchors the attitude
         self._started = False
+        self._acc_xy, self._gyro_xy = self.frame.accel_mps2[:2], self.frame.gyro_rps[:2]
+        self._acc_lim = 0.99 * (p.accel_range_mps2 or math.inf)
         self._acc_health = SignalHealth(self, "accel_mps2", p.max_age_s, p.frozen_s, math.inf,
                                         max_roughness=p.accel_rough_mps2)
         self._gyro_health = SignalHealth(self, "gyro_rps", p.max_age_s, p.frozen_s, math.inf,
@@ -126,9 +131,13 @@ class Imu(Agent):
             gv = gyro.tolist()
         rate[0], rate[1] = gv[0], gv[1]
         t = self.t
+        # the checks see the axes Jupp has (x, y); a clipped reading repeats legitimately
         ah, gh = self._acc_health, self._gyro_health
-        s["accel_valid"] = ah.update(t, f.accel_t_s, f.accel_mps2)
-        s["gyro_valid"] = gh.update(t, f.gyro_t_s, f.gyro_rps)
+        ax, ay = av[0], av[1]
+        s["accel_valid"] = ah.update(t, f.accel_t_s, self._acc_xy,
+                                     content=abs(ax) < self._acc_lim and abs(ay) < self._acc_lim)
+        s["gyro_valid"] = gh.update(t, f.gyro_t_s, self._gyro_xy,
+                                    content=abs(gv[0]) < self._sat_x and abs(gv[1]) < self._sat_y)
         acc_ok, gyro_ok = ah.reason in _SOFT, gh.reason in _SOFT  # usable by the filter
         s["valid"] = acc_ok or gyro_ok
         s["age_s"] = max(self._acc_health.age_s, self._gyro_health.age_s)
@@ -200,8 +209,8 @@ class Compass(Agent):
 
 def _camera_sensors() -> dict:
     out = {
-        "horizon_rad": Sensor(shape=(2,), unit="rad", initial=math.nan,
-                              doc="(roll, pitch) of the trunk from the horizon; NaN: not in view"),
+        "horizon_rad": Sensor(shape=(2,), unit="rad",
+                              doc="(roll, pitch) of the trunk from the horizon (latest seen)"),
         "horizon_seen": Sensor(dtype="bool", doc="the horizon is in the latest image"),
         "valid": Sensor(dtype="bool", initial=True, doc="the camera passes its checks"),
         "age_s": Sensor(unit="s", doc="age of the latest image"),
@@ -254,11 +263,13 @@ class Camera(Agent):
         hz = f.horizon_rad.tolist()
         seen = hz[0] == hz[0] and hz[1] == hz[1]
         s["horizon_seen"] = seen
-        s["horizon_rad"][:] = f.horizon_rad
+        if seen:
+            s["horizon_rad"][:] = f.horizon_rad
         v = self._v
         v[:] = 0.0
         v[0], v[1] = (hz[0], hz[1]) if seen else (0.0, 0.0)
-        new = f.camera_t_s != self._judged
+        # no step test on the first images (the robot settles onto its feet at t = 0)
+        new = f.camera_t_s != self._judged and f.camera_t_s >= SETTLE_S
         for d in f.detections:
             i = 2 + 2 * DETECTION_KINDS.index(d.kind)
             v[i], v[i + 1] = d.angle_rad, d.distance_m

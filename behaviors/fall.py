@@ -35,6 +35,9 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+import numpy as np
+from pydantic import Field
+
 from behaviors.percepts import UPRIGHT
 from framework import Behavior, BehaviorParams, register_behavior
 
@@ -96,3 +99,62 @@ class FallGuard(Behavior):
     def on_deactivate(self) -> None:
         """The tick the robot is upright again."""
         self.log("info", f"upright again at t = {self.t:.2f} s")
+
+
+class AttitudeMonitorParams(BehaviorParams):
+    # chosen: the camera's image is 80 ms old when it arrives; 3 robot ticks (72 ms) back
+    # the attitude describes about the same instant
+    image_lag_ticks: int = Field(3, ge=0, le=20)
+    # chosen: a disagreement beyond this (rad, roll or pitch) for longer than hold_s is a fault:
+    # walking and playing stay below 0.1 rad, while a gyro bias of 0.5 rad/s tilts the filtered
+    # attitude by its time constant times the bias (0.5 rad), an accelerometer bias of b by b / g
+    max_diff_rad: float = Field(0.3, gt=0)
+    hold_s: float = Field(1.0, gt=0)
+
+
+@register_behavior("attitude_monitor")
+class AttitudeMonitor(Behavior):
+    """Robot layer: the imu's attitude against the camera's horizon, the one redundant tilt.
+
+    A bias of the accelerometer or the gyros keeps the imu's own checks (agents/health.py)
+    quiet: the readings stay finite, fresh and noisy. The horizon in the image is an independent
+    measurement of the same tilt, so a lasting disagreement while both are valid is logged once
+    per episode (a warning with both values and the time). It writes nothing and never runs:
+    the check is in ``activation`` (every robot tick), which returns 0.
+
+    Sensors read: ``attitude_rad``, ``attitude_valid``, ``horizon_rad``, ``horizon_seen``,
+    ``camera_valid``.
+    """
+
+    Params = AttitudeMonitorParams
+    writes: ClassVar[tuple[str, ...]] = ()
+
+    def setup(self) -> None:
+        """Once before t = 0: the attitude history (the image lags behind it)."""
+        self._hist = np.zeros((self.params.image_lag_ticks + 1, 2))
+        self._i = 0
+        self._since: float | None = None
+        self._logged = False
+
+    def activation(self) -> float:
+        """Every robot tick: compare, log a lasting disagreement once; never active."""
+        s = self.sensors
+        hist, n = self._hist, len(self._hist)
+        hist[self._i % n] = s["attitude_rad"]
+        self._i += 1
+        past = hist[self._i % n] if self._i >= n else hist[0]
+        hz = s["horizon_rad"]
+        if not (s["attitude_valid"] and s["camera_valid"] and s["horizon_seen"]):
+            self._since = None
+            return 0.0
+        diff = float(np.max(np.abs(past - hz)))
+        if diff <= self.params.max_diff_rad:
+            self._since = None
+        elif self._since is None:
+            self._since = self.t
+        elif self.t - self._since >= self.params.hold_s and not self._logged:
+            self._logged = True
+            self.log("warning", f"sensor attitude_rad invalid (disagrees with the camera's "
+                                f"horizon by {math.degrees(diff):.0f} deg for "
+                                f"{self.t - self._since:.2f} s) at t = {self.t:.3f} s: imu bias?")
+        return 0.0

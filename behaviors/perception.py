@@ -161,7 +161,8 @@ class FallStateAggregator(_Clocked):
     The latest finite sample of the window enters the detector: the attitude is already
     filtered, so averaging the window again would only add latency.
 
-    With four sources (attitude, attitude valid, camera horizon (roll, pitch), camera valid)
+    With five sources (attitude, attitude valid, camera horizon (roll, pitch), horizon seen,
+    camera valid)
     a failed imu falls back on the camera: while the attitude is invalid the horizon's tilt
     enters the detector, and a valid camera that does not see the horizon looks at the floor or
     the ceiling, beyond 60 deg of tilt (its field of view): lying, on the side the horizon left
@@ -183,19 +184,19 @@ class FallStateAggregator(_Clocked):
 
     def add(self, sample: Any, t_s: float) -> None:
         if isinstance(sample, tuple):
-            att, att_valid, horizon, cam_valid = sample
+            att, att_valid, horizon, horizon_seen, cam_valid = sample
             if not att_valid:
-                self._fallback(horizon, bool(cam_valid))
+                self._fallback(horizon, bool(horizon_seen), bool(cam_valid))
                 return
             sample = att
         if np.isfinite(sample[0]) and np.isfinite(sample[1]):
             self._att[:] = sample[:2]
             self._fresh = True
 
-    def _fallback(self, horizon: np.ndarray, cam_valid: bool) -> None:
+    def _fallback(self, horizon: np.ndarray, seen: bool, cam_valid: bool) -> None:
         if not cam_valid:
             return
-        if np.isfinite(horizon[0]) and np.isfinite(horizon[1]):
+        if seen:
             self._att[:] = horizon
             self._last_pitch = float(horizon[1])
         else:  # the horizon left the image: lying on the side it left by

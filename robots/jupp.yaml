@@ -243,6 +243,10 @@ agents:
       # the trunk's fused attitude (roll > 0 left side up, pitch > 0 nose down; agents/attitude.py)
       attitude_rad: {aggregate: last, source: trunk.attitude_rad}
       attitude_valid: {aggregate: last, dtype: bool, source: trunk.attitude_valid}
+      # the camera's horizon: the second, independent measurement of the trunk's tilt
+      horizon_rad: {aggregate: last, source: camera.horizon_rad}
+      horizon_seen: {aggregate: last, dtype: bool, source: camera.horizon_seen}
+      camera_valid: {aggregate: last, dtype: bool, source: camera.valid}
       # 0 upright, 1 face down, 2 face up: tilt of the trunk's attitude, with hysteresis
       # (behaviors/perception.py fall_state); the soccer layer's get_up reads it too. While the
       # attitude is invalid (the imu failed: agents/health.py) the tilt comes from the camera's
@@ -250,10 +254,13 @@ agents:
       fallen:
         aggregate: fall_state
         dtype: int
-        source: [trunk.attitude_rad, trunk.attitude_valid, camera.horizon_rad, camera.valid]
+        source: [trunk.attitude_rad, trunk.attitude_valid, camera.horizon_rad,
+                 camera.horizon_seen, camera.valid]
     behaviors:
       # a fall is logged once and stops the gait (the trunk's stand takes over) while fallen
       fall_guard: {type: fall_guard}
+      # a lasting disagreement of the imu's attitude with the camera's horizon is logged once
+      attitude_monitor: {type: attitude_monitor}
     children:
       compass: {kind: compass, rate_hz: 15}     # the compass module's rate (robot.sensors)
       camera: {kind: camera, rate_hz: 25}       # the camera's frame rate (robot.sensors)
@@ -335,7 +342,8 @@ agents:
         children:
           # gyro_range_rps: robot.sensors.gyro.range x, y (150, 300 deg/s), for the filter's
           # saturation handling (agents/sensors.py)
-          imu: {kind: imu, rate_hz: 180, params: {tau_s: 1.0, gyro_range_rps: [2.618, 5.236]}}
+          imu: {kind: imu, rate_hz: 180, params: {tau_s: 1.0, gyro_range_rps: [2.618, 5.236],
+                                                  accel_range_mps2: 14.71}}
           trunk_pitch: {kind: joint, rate_hz: 180, params: {joint: trunk_pitch}}
           left_leg:
             kind: leg
