@@ -41,10 +41,10 @@ FAULTS: list[tuple[str, dict[str, Any]]] = [
         ("noise", {"std": 0.2}), ("latency", {"delay_s": 0.1}))],
     ("left_knee sensor nan", {"sensor": "joints", "joint": "left_knee", "kind": "nan"}),
     ("left_knee sensor freeze", {"sensor": "joints", "joint": "left_knee", "kind": "freeze"}),
-    *[(f"{s} {k}", {"sensor": s, "kind": k, **x}) for s, noise, delay in (
-        ("accelerometer", 25.0, 0.1), ("gyro", 2.0, 0.1))
-      for k, x in (("nan", {}), ("freeze", {}), ("dropout", {}), ("noise", {"std": noise}),
-                   ("latency", {"delay_s": delay}))],
+    *[(f"{s} {k}", {"sensor": s, "kind": k, **x}) for s, bias, noise, delay in (
+        ("accelerometer", 4.0, 25.0, 0.1), ("gyro", 0.5, 2.0, 0.1))
+      for k, x in (("nan", {}), ("freeze", {}), ("dropout", {}), ("bias", {"value": bias}),
+                   ("noise", {"std": noise}), ("latency", {"delay_s": delay}))],
     *[(f"compass {k}", {"sensor": "compass", "kind": k, **x}) for k, x in (
         ("nan", {}), ("freeze", {}), ("dropout", {}), ("bias", {"value": 1.0}),
         ("noise", {"std": 0.5}), ("latency", {"delay_s": 0.5}))],

@@ -155,3 +155,14 @@ def test_faults_are_deterministic_and_reset_rearms_them(tmp_path):
     a.run(1.5)
     assert np.array_equal(a.sim.backends[0].frame.gyro_rps, fb.gyro_rps)
     assert len(_warnings(a.runtimes[0], "sim/faults", "started")) == 2
+
+
+def test_an_imu_bias_is_caught_by_the_camera_horizon(tmp_path):
+    # the imu's own checks cannot see a bias; the attitude drifts from the horizon
+    s = Session(_comp(tmp_path, "b: {sensor: gyro, kind: bias, value: 0.5, start_s: 1.0}"),
+                seed=0)
+    s.run(5.0)
+    rt = s.runtimes[0]
+    assert not _warnings(rt, "imu", "invalid")
+    (w,) = _warnings(rt, "jupp/attitude_monitor", "disagrees with the camera's horizon")
+    assert 2.0 < w.t_s < 4.0  # the filter drifts within ~tau, then hold_s = 1 s
