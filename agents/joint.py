@@ -28,7 +28,9 @@ difference of the measurement), the target sent, the tracking error (target - po
 measured motor duty, and a ``saturated`` flag (|duty| >= ``saturation_duty`` for longer than
 ``monitor_time_s``). A saturated servo, a tracking error above ``max_error_rad`` for longer than
 ``monitor_time_s`` and a non-finite measurement are logged as warning events once per episode,
-never propagated: a non-finite reading holds the previous value.
+never propagated: a non-finite reading holds the previous value. Per joint ``valid`` and
+``age_s`` report the measurement's checks (agents/health.py: non-finite, stale, frozen,
+implausible step; params ``max_age_s``, ``frozen_s``, ``max_step_rad``).
 """
 
 from __future__ import annotations

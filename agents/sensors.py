@@ -23,7 +23,15 @@ actuators; they never read ``frame.truth``.
   ``<kind>_seen`` flag, ``<kind>_angle_rad`` (bearing, counter-clockwise from straight ahead),
   ``<kind>_distance_m`` and ``<kind>_t_s`` (time of the image); for several robots the nearest.
   Values of an object not in the latest image are held (``_seen`` False), so a robot-layer
-  filter can decide how long to trust them.
+  filter can decide how long to trust them. ``horizon_rad`` (roll, pitch of the trunk from the
+  horizon in the image, the latest seen) and ``horizon_seen``: the second, independent
+  measurement of the trunk's tilt (the fall detector's fallback, the attitude monitor's check).
+
+Every sensor agent also says whether its input can be trusted: ``valid`` and ``age_s`` (the
+imu per sensor: ``accel_valid``, ``gyro_valid``; its ``valid`` = the attitude has a usable
+source). agents/health.py has the tests (non-finite, stale, frozen, implausible step, noisy),
+their bounds are the agents' params; each failure is logged once per episode. A non-finite
+reading is still held, as before; the flags make the holding explicit.
 """
 
 from __future__ import annotations

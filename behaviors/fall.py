@@ -39,7 +39,7 @@ import numpy as np
 from pydantic import Field
 
 from behaviors.percepts import UPRIGHT
-from framework import Behavior, BehaviorParams, register_behavior
+from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
 
 
 class FallGuardParams(BehaviorParams):
@@ -128,6 +128,13 @@ class AttitudeMonitor(Behavior):
 
     Params = AttitudeMonitorParams
     writes: ClassVar[tuple[str, ...]] = ()
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {
+        "attitude_rad": ValueSpec(shape=(2,), unit="rad"),
+        "attitude_valid": ValueSpec(dtype="bool"),
+        "horizon_rad": ValueSpec(shape=(2,), unit="rad"),
+        "horizon_seen": ValueSpec(dtype="bool"),
+        "camera_valid": ValueSpec(dtype="bool"),
+    }
 
     def setup(self) -> None:
         """Once before t = 0: the attitude history (the image lags behind it)."""
