@@ -20,11 +20,22 @@ Run-scoped resources. What agents share within one run (e.g. the full joint-targ
 joint groups of different rates write together) is ``runtime.resource(key, factory)``: one
 object per build, created on first use, dropped by ``reset``. A module global keyed by the
 backend would outlive the run and tie two runtimes on one backend together.
+
+Real-time budget. The control of one instant (sense and act of its layers, not the backend's
+physics) must finish before the next instant is due, or the hierarchy cannot keep real time
+on a robot. Every instant is timed as a whole (two clock reads); an instant whose control took
+longer than the time to the next one switches on per-layer timing (``Layer.tick_timed``) for
+``_PROBE_S`` of simulated time. If the control of that window took more wall time than the
+window is long, a warning (once per episode) gives the factor and the slowest layer; otherwise
+it was a hiccup (a garbage collection, another process on the core) and per-layer timing
+stops. ``clock`` is the wall clock,
+``time.perf_counter``; tests inject their own.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from fractions import Fraction
 from typing import Any
@@ -41,6 +52,9 @@ from framework.snapshot import Instant, LayerView
 from framework.strict_reads import restrict, strict_by_default
 
 Observer = Callable[[Instant], None]
+
+# simulated time (s) over which the layers are timed after an overrun
+_PROBE_S = 0.25
 
 
 class Runtime:
@@ -66,6 +80,7 @@ class Runtime:
         self.strict_reads = strict_by_default() if strict_reads is None else strict_reads
         self.events = EventLog()
         self._observers: list[Observer] = []
+        self.clock: Callable[[], float] = time.perf_counter
         self.reset(composition.run.seed if seed is None else seed)
 
     # ------------------------------------------------------------------ lifecycle
@@ -92,6 +107,9 @@ class Runtime:
         self._views_of: dict[int, tuple[LayerView, ...]] = {}
         self._end_units = 0
         self.t_s = 0.0
+        self._overrun = 0  # 0: watching, 1: timing per layer after an overrun, 2: reported
+        self._probe_t0 = self._probe_total = 0.0
+        self._probe_cost: dict[str, float] = {}
         self.backend.reset(seed)
         for ly in order:
             self._setup(ly.agent, ly.agent.setup, ("kind",))
@@ -147,16 +165,23 @@ class Runtime:
         backend = self.backend
         backend.advance_to(t_s)
         backend.read()
-        if self.timing:
+        c0 = self.clock()
+        if self.timing or self._overrun == 1:
+            clock = self.clock
             for ly in sense:
-                ly.tick_timed(t_s, "sense")
+                ly.tick_timed(t_s, "sense", clock)
             for ly in act:
-                ly.tick_timed(t_s, "act")
+                ly.tick_timed(t_s, "act", clock)
         else:
             for ly in sense:
                 ly.sense(t_s)
             for ly in act:
                 ly.act(t_s)
+        took = self.clock() - c0
+        if self._overrun == 1:
+            self._probe(t_s, took, sense)
+        elif took > (self.scheduler.next_units - units) / self.scheduler.units_per_s:
+            self._overran(t_s)
         self.t_s = t_s
         if units > self._end_units:  # a later run(d) covers (this instant, this instant + d)
             self._end_units = units
@@ -182,19 +207,57 @@ class Runtime:
             # the plain loop of step(), with everything it touches bound to locals
             pop, per_s = sched.pop, sched.units_per_s
             advance_to, read = self.backend.advance_to, self.backend.read
+            clock = self.clock
             t_s = self.t_s
             while sched.next_units < end_units:
+                if self._overrun == 1:  # per-layer timing until the next overrun
+                    self.step()
+                    continue
                 units, sense, act = pop()
                 t_s = units / per_s
                 advance_to(t_s)
                 read()
+                c0 = clock()
                 for ly in sense:
                     ly.sense(t_s)
                 for ly in act:
                     ly.act(t_s)
+                if clock() - c0 > (sched.next_units - units) / per_s:
+                    self._overran(t_s)
+            t_s = max(t_s, self.t_s)
             self.t_s = t_s
         self._end_units = end
         self.backend.advance_to(float(end / sched.units_per_s))
+
+    def _overran(self, t_s: float) -> None:
+        """An instant's control took longer than the time to the next instant: time the
+        layers for a while (see the module docstring)."""
+        if self._overrun == 0:
+            self._overrun = 1
+            self._probe_t0 = t_s
+            self._probe_total = 0.0
+            self._probe_cost: dict[str, float] = {}
+
+    def _probe(self, t_s: float, took_s: float, layers: list[Layer]) -> None:
+        """One timed instant after an overrun; at the window's end, report or stand down."""
+        self._probe_total += took_s
+        cost = self._probe_cost
+        for ly in layers:
+            cost[ly.name] = cost.get(ly.name, 0.0) + ly.cost_s
+        window = (self.scheduler.next_units / self.scheduler.units_per_s) - self._probe_t0
+        if window < _PROBE_S:
+            return
+        if self._probe_total <= window:  # a hiccup (a collection, another process)
+            self._overrun = 0
+            return
+        self._overrun = 2
+        slow = max(cost, key=cost.__getitem__)
+        self.events.add(
+            t_s, "warning", "runtime",
+            f"control overran its real-time budget: {self._probe_total:.4g} s of wall time "
+            f"for {float(window):.4g} s from t = {self._probe_t0:.3f} s "
+            f"({self._probe_total / window:.3g}x real time); slowest layer {slow} "
+            f"({cost[slow] / window:.3g}x); reported once per episode")
 
     def peek_s(self) -> float:
         """Time of the next instant (s): lets several runtimes share one world in lockstep."""

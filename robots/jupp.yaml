@@ -242,12 +242,24 @@ agents:
     sensors:
       # the trunk's fused attitude (roll > 0 left side up, pitch > 0 nose down; agents/attitude.py)
       attitude_rad: {aggregate: last, source: trunk.attitude_rad}
+      attitude_valid: {aggregate: last, dtype: bool, source: trunk.attitude_valid}
+      # the camera's horizon: the second, independent measurement of the trunk's tilt
+      horizon_rad: {aggregate: last, source: camera.horizon_rad}
+      horizon_seen: {aggregate: last, dtype: bool, source: camera.horizon_seen}
+      camera_valid: {aggregate: last, dtype: bool, source: camera.valid}
       # 0 upright, 1 face down, 2 face up: tilt of the trunk's attitude, with hysteresis
-      # (behaviors/robot/perception.py fall_state); the soccer layer's get_up reads it too
-      fallen: {aggregate: fall_state, source: trunk.attitude_rad}
+      # (behaviors/robot/perception.py fall_state); the soccer layer's get_up reads it too. While the
+      # attitude is invalid (the imu failed: agents/health.py) the tilt comes from the camera's
+      # horizon, and a valid camera that lost the horizon looks at the floor or the ceiling
+      fallen:
+        aggregate: fall_state
+        source: [trunk.attitude_rad, trunk.attitude_valid, camera.horizon_rad,
+                 camera.horizon_seen, camera.valid]
     behaviors:
       # a fall is logged once and stops the gait (the trunk's stand takes over) while fallen
       fall_guard: {type: fall_guard}
+      # a lasting disagreement of the imu's attitude with the camera's horizon is logged once
+      attitude_monitor: {type: attitude_monitor}
     children:
       compass: {kind: compass, rate_hz: 15}     # the compass module's rate (robot.sensors)
       camera: {kind: camera, rate_hz: 25}       # the camera's frame rate (robot.sensors)
@@ -258,6 +270,8 @@ agents:
           # the robot's one tilt sensor: the imu's fused attitude and its rate, latest sample
           attitude_rad: {aggregate: last, source: imu.attitude_rad}
           attitude_rate_rad_s: {aggregate: last, source: imu.attitude_rate_rad_s}
+          # False while neither the accelerometer nor the gyros pass their checks
+          attitude_valid: {aggregate: last, dtype: bool, source: imu.valid}
         behaviors:
           # The omnidirectional gait engine (behaviors/body/gait.py): the central clock runs in the
           # trunk (paper V-B) and configures the limbs below. Every constant of eqs (3)-(28)
@@ -327,7 +341,8 @@ agents:
         children:
           # gyro_range_rps: robot.sensors.gyro.range x, y (150, 300 deg/s), for the filter's
           # saturation handling (agents/sensors.py)
-          imu: {kind: imu, rate_hz: 180, params: {tau_s: 1.0, gyro_range_rps: [2.618, 5.236]}}
+          imu: {kind: imu, rate_hz: 180, params: {tau_s: 1.0, gyro_range_rps: [2.618, 5.236],
+                                                  accel_range_mps2: 14.71}}
           trunk_pitch: {kind: joint, rate_hz: 180, params: {joint: trunk_pitch}}
           left_leg:
             kind: leg

@@ -24,22 +24,28 @@ from sim.sensors import Camera, NoiseBlock, PairedNoise, SampledSignal, steps_fo
 class RobotSensors:
     """The sampled sensors of one robot (buffers, noise generators, camera)."""
 
-    def __init__(self, lay: RobotLayout, rate: float, seed_seq: np.random.SeedSequence):
+    def __init__(self, lay: RobotLayout, rate: float, seed_seq: np.random.SeedSequence,
+                 extra_latency: dict[str, int] | None = None):
         s = lay.section.sensors
         n = len(lay.joint_names)
-        rngs = [np.random.default_rng(ss) for ss in seed_seq.spawn(5)]
-        self.rng_joint, self.rng_acc, self.rng_gyro, self.rng_comp, rng_cam = rngs
+        # the sixth child came later (the horizon); spawn(6)'s first five are spawn(5)'s
+        rngs = [np.random.default_rng(ss) for ss in seed_seq.spawn(6)]
+        self.rng_joint, self.rng_acc, self.rng_gyro, self.rng_comp, rng_cam, rng_hor = rngs
         self.spec = s
         self.layout = lay
 
-        def signal(dim: int, spec) -> SampledSignal:
-            return SampledSignal(dim, steps_for(spec.rate, rate), round(spec.latency * rate))
+        extra = extra_latency or {}
 
-        self.joints = signal(2 * n, s.joints)
-        self.acc = signal(3, s.accelerometer)
-        self.gyro = signal(3, s.gyro)
-        self.compass = signal(1, s.compass)
-        self.camera = Camera(s.camera, rate, rng_cam)
+        def signal(dim: int, spec, name: str) -> SampledSignal:
+            # a latency-spike fault (sim/faults.py) needs that much more history
+            return SampledSignal(dim, steps_for(spec.rate, rate), round(spec.latency * rate),
+                                 history_steps=extra.get(name, 0))
+
+        self.joints = signal(2 * n, s.joints, "joints")
+        self.acc = signal(3, s.accelerometer, "accelerometer")
+        self.gyro = signal(3, s.gyro, "gyro")
+        self.compass = signal(1, s.compass, "compass")
+        self.camera = Camera(s.camera, rate, rng_cam, rng_hor)
         self.acc_available = np.array([a in s.accelerometer.axes for a in "xyz"])
         self.gyro_range = np.array(s.gyro.range)
         self.neg_gyro_range = -self.gyro_range
@@ -90,6 +96,11 @@ class RobotSensors:
             self._imu_hi = np.concatenate([self.acc_hi, self.gyro_range])
         self._res = np.full(n, js.resolution) if js.resolution > 0 else None
         self._d: mujoco.MjData | None = None
+
+    def signal(self, sensor: str):
+        """The delivery object of a sensor by its robot-file name (its ``latency`` in steps)."""
+        return {"joints": self.joints, "accelerometer": self.acc, "gyro": self.gyro,
+                "compass": self.compass, "camera": self.camera}[sensor]
 
     def _bind(self, d: mujoco.MjData) -> None:
         """Views of the MjData arrays sample() reads (each ``d.qpos`` access builds an object)."""

@@ -108,6 +108,10 @@ class Session:
                     on_error=on_error, roots="world_agents")
         #: set (by a signal handler, say) to end ``run`` at the next instant, state intact
         self.stop_requested = False
+        fs = self.sim.world.faults
+        if fs is not None:  # injected faults log their onsets in their robot's event log
+            for rt, b in zip(self.runtimes, self.controlled, strict=True):
+                fs.events[b.index] = rt.events
         self.stats = [RobotStats(b.layout.instance) for b in self.sim.backends]
         self._init_stats()
 

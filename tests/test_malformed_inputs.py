@@ -25,6 +25,8 @@ from jupp import run as jupp_run
 
 ROOT = Path(__file__).resolve().parents[1]
 JUPP = ROOT / "robots" / "jupp.yaml"
+# the line of the robot file's left-leg declaration (where a deleted joint is reported)
+LEFT_LEG_LINE = 1 + JUPP.read_text().splitlines().index("          left_leg:")
 STRIKER = ROOT / "demos" / "striker.yaml"
 EXT = f"extends: {JUPP}\n"  # line 1 of most rows
 LEG = "agents:\n  jupp:\n    children:\n      trunk:\n        children:\n          left_leg:\n" \
@@ -214,7 +216,7 @@ CASES: list[tuple[str, str, dict, tuple[str, int], str, list[str]]] = [
      "right_shank, pos: 0 0 -14 cm, shape: box, size: 10 6 1 cm, mass: 100 g}\n", {},
      ("comp.yaml", 4), "robot.segments.right_foot", ["either mirror: true on 'left_foot'"]),
     ("deleted joint agent", EXT + LEG + "              left_knee: !delete\n", {},
-     ("jupp.yaml", 333), "agents.jupp.children.trunk.children.left_leg.kind",
+     ("jupp.yaml", LEFT_LEG_LINE + 1), "agents.jupp.children.trunk.children.left_leg.kind",
      ["an agent whose setup() succeeds", "needs exactly one child joint named '*_knee'"]),
     ("plugin setup raises", EXT + "plugins: [boom_plugin_t10]\nagents:\n  jupp:\n"
      "    behaviors:\n      boom: {type: t_boom_setup}\n", {"boom_plugin_t10.py": PLUGIN},
