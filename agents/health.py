@@ -46,11 +46,12 @@ class SignalHealth:
         self.reset()
 
     def reset(self) -> None:
-        self.prev: np.ndarray | None = None
+        self.prev: list[float] | None = None
+        self._steps: list[float] | None = None
         self.prev_stamp = math.nan
         self.prev_content = False
-        self._d1: np.ndarray | None = None  # previous first difference
-        self._rough = np.zeros(ROUGH_N)  # |second differences| of the last samples (ring)
+        self._d1: list[float] | None = None  # previous first difference
+        self._rough = [0.0] * ROUGH_N  # |second differences| of the last samples (ring)
         self._rough_i = 0
         self.changed_t = math.nan  # last time a sample differed from its predecessor
         self.step_t = -math.inf  # last implausible step
@@ -66,11 +67,15 @@ class SignalHealth:
         ``content`` False: the sample carries nothing to compare (an image with no object in
         it), so a repeat is no sign of a frozen sensor. ``fault``: a failure the sensor itself
         reports (a blank image), the reason of invalidity. Samples without a stamp are not
-        tested for steps (the first delivery replaces the initial zeros)."""
+        tested for steps (the first delivery replaces the initial zeros).
+
+        The vectors are short (2-3 components) and judged at 180 Hz, so the tests run on
+        Python floats: a few microseconds instead of the tens that small-array numpy costs."""
+        v = value.tolist() if isinstance(value, np.ndarray) else [float(x) for x in value]
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
         self.age_s = age
         reason = fault
-        finite = math.isfinite(float(np.sum(value)))
+        finite = all(map(math.isfinite, v))
         if reason:
             pass
         elif not finite:
@@ -81,17 +86,23 @@ class SignalHealth:
         if finite and new:
             prev = self.prev
             if prev is None:
-                self.prev = np.array(value, float)
+                self.prev = v
             else:
-                if not content or not np.array_equal(prev, value):
+                if not content or v != prev:
                     if (content and self.prev_content and t_s >= SETTLE_S
-                            and self.prev_stamp == self.prev_stamp
-                            and bool(np.any(np.abs(value - prev) > self.max_step))):
-                        self.step_t = t_s
+                            and self.prev_stamp == self.prev_stamp):
+                        steps = self._steps
+                        if steps is None:  # the bound per component (a scalar broadcasts)
+                            steps = self._steps = np.broadcast_to(
+                                np.asarray(self.max_step, float), (len(v),)).tolist()
+                        for a, b, m in zip(v, prev, steps, strict=True):
+                            if abs(a - b) > m:
+                                self.step_t = t_s
+                                break
                     self.changed_t = t_s
                 if self.max_roughness < math.inf:
-                    self._roughness(t_s, value - prev)
-                prev[:] = value
+                    self._roughness(t_s, [a - b for a, b in zip(v, prev, strict=True)])
+                self.prev = v
             self.prev_content = content
             self.prev_stamp = stamp_s
         if not reason:
@@ -99,18 +110,20 @@ class SignalHealth:
                 reason = "frozen"
             elif t_s - self.step_t < self.step_hold_s:
                 reason = "implausible step" if self.max_roughness == math.inf else "noisy"
-        self._judge(t_s, reason)
+        if reason or not self.valid:
+            self._judge(t_s, reason)
         return self.valid
 
-    def _roughness(self, t_s: float, d1: np.ndarray) -> None:
+    def _roughness(self, t_s: float, d1: list[float]) -> None:
         """Noise-burst test: the median |second difference| of the last ROUGH_N samples."""
         if self._d1 is None:
-            self._d1 = d1.copy()
+            self._d1 = d1
             return
-        self._rough[self._rough_i] = float(np.max(np.abs(d1 - self._d1)))
+        self._rough[self._rough_i] = max(abs(a - b) for a, b in zip(d1, self._d1, strict=True))
         self._rough_i = (self._rough_i + 1) % ROUGH_N
-        self._d1[:] = d1
-        if t_s >= SETTLE_S and float(np.median(self._rough)) > self.max_roughness:
+        self._d1 = d1
+        # ROUGH_N is odd: the median is the middle of the sorted window (as numpy's median)
+        if t_s >= SETTLE_S and sorted(self._rough)[ROUGH_N // 2] > self.max_roughness:
             self.step_t = t_s
 
     def _judge(self, t_s: float, reason: str) -> None:
@@ -143,36 +156,77 @@ class RowsHealth:
         self.age_s = np.zeros(n)
         self._prev: np.ndarray | None = None
         self._prev_stamp = math.nan
-        self._changed_t = np.full(n, math.nan)
+        self._changed_t = np.full(n, math.inf)  # never changed: never frozen
         self._step_t = np.full(n, -math.inf)
+        self._last_step_t = -math.inf
+        self._min_max_age = float(np.min(max_age_s)) if n else math.inf
+        self._min_frozen = float(np.min(frozen_s)) if n else math.inf
+        self._any_bad = False
+        self._ones_n = np.ones(n)
+        self._ones_k = np.ones(2)  # the quantities per row: position, duty
+        self._ne = np.zeros((2, n), dtype=bool)
+        self._changed = np.zeros(n, dtype=bool)
+        self._d = np.zeros(n)
         self._logged: set[tuple[int, str]] = set()
         self._bad = np.zeros(n, dtype=bool)
 
     def update(self, t_s: float, stamp_s: float, values: np.ndarray, pos: np.ndarray) -> None:
-        """``values`` (k, n) as delivered; ``pos`` (n,) the position row (step test)."""
+        """``values`` (k, n) as delivered; ``pos`` (n,) the position row (step test).
+
+        The common tick (every value finite, a new sample, no row bad or close to a bound) is
+        a handful of whole-array calls; the per-row verdicts below run only when a scalar
+        bound says that some row may fail (the oldest change near ``frozen_s``, a step, a stale
+        stamp, a non-finite value, a row that was bad)."""
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
-        self.age_s[:] = age
-        finite = np.isfinite(values).all(axis=0)
-        if (stamp_s != self._prev_stamp or stamp_s != stamp_s) and finite.any():
-            prev = self._prev
-            if prev is None:
-                self._prev = values.copy()
-            else:
-                changed = (values != prev).any(axis=0) & finite
-                self._changed_t[changed] = t_s
-                with np.errstate(invalid="ignore"):
-                    jump = np.abs(pos - prev[0]) > self.max_step
-                if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
-                    self._step_t[jump & finite & np.isfinite(prev[0])] = t_s
-                np.copyto(prev, values, where=finite)
+        self.age_s.fill(age)
+        all_finite = math.isfinite(values.dot(self._ones_n).dot(self._ones_k))
+        new = stamp_s != self._prev_stamp or stamp_s != stamp_s
+        prev = self._prev
+        if new and prev is not None and all_finite:
+            ne = self._ne
+            np.not_equal(values, prev, out=ne)
+            np.logical_or.reduce(ne, axis=0, out=self._changed)
+            np.copyto(self._changed_t, t_s, where=self._changed)
+            if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
+                d = self._d
+                np.subtract(pos, prev[0], out=d)
+                np.abs(d, out=d)
+                if (d > self.max_step).any():  # NaN in prev[0] compares False: no step
+                    self._step_t[d > self.max_step] = t_s
+                    self._last_step_t = t_s
+            prev[...] = values
             self._prev_stamp = stamp_s
-        with np.errstate(invalid="ignore"):
-            frozen = t_s - self._changed_t > self.frozen_s  # NaN (never changed): False
+            if not (self._any_bad or age > self._min_max_age
+                    or t_s - self._last_step_t < self.step_hold_s
+                    or t_s - np.min(self._changed_t) > self._min_frozen):
+                return  # every row valid, as the general verdict below would find
+        elif (new or stamp_s != stamp_s) and (prev is None or not all_finite):
+            finite = np.isfinite(values).all(axis=0)
+            if finite.any():
+                if prev is None:
+                    self._prev = values.copy()
+                else:
+                    changed = (values != prev).any(axis=0) & finite
+                    self._changed_t[changed] = t_s
+                    jump = np.abs(pos - prev[0]) > self.max_step
+                    if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
+                        hit = jump & finite & np.isfinite(prev[0])
+                        if hit.any():
+                            self._step_t[hit] = t_s
+                            self._last_step_t = t_s
+                    np.copyto(prev, values, where=finite)
+                self._prev_stamp = stamp_s
+        self._verdict(t_s, age, np.isfinite(values).all(axis=0))
+
+    def _verdict(self, t_s: float, age: float, finite: np.ndarray) -> None:
+        """Per-row validity and the once-per-episode log lines."""
+        frozen = t_s - self._changed_t > self.frozen_s  # +inf (never changed): False
         stepped = t_s - self._step_t < self.step_hold_s
         stale = age > self.max_age_s
         bad = ~finite | stale | frozen | stepped
         np.logical_not(bad, out=self.valid)
-        if bad.any() or self._bad.any():
+        self._any_bad = bool(bad.any())
+        if self._any_bad or self._bad.any():
             for i in np.flatnonzero(bad != self._bad):
                 if bad[i]:
                     reason = ("non-finite" if not finite[i] else "stale" if stale[i]
