@@ -63,6 +63,14 @@ GOAL_SPEC = GOAL.spec(frame="robot", doc="the target goal's centre, egocentric")
 FALLEN_SPEC = ValueSpec(dtype="int", doc="0 upright, 1 face down, 2 face up")
 ALIGNMENT_SPEC = ValueSpec(unit="rad", doc="angle between robot->ball and ball->goal")
 
+# the field indices of the per-tick code, looked up once (a Fields attribute is a dictionary
+# look-up behind __getattr__)
+_B_SEEN, _B_ANGLE, _B_DIST, _B_AGE, _B_X, _B_Y = (
+    BALL.seen, BALL.angle_rad, BALL.distance_m, BALL.age_s, BALL.x_m, BALL.y_m)
+_P_X, _P_Y, _P_HEADING, _P_FIXES = POSE.x_m, POSE.y_m, POSE.heading_rad, POSE.fixes
+_O_X, _O_Y, _O_THETA = ODOMETRY.x_m, ODOMETRY.y_m, ODOMETRY.theta_rad
+_G_ANGLE, _G_DIST = GOAL.angle_rad, GOAL.distance_m
+
 
 def field_goal_x(goal_x_m: float | None, composition: Any) -> float:
     """The target goal's x (field frame): ``goal_x_m`` if given, else half the composition's
@@ -124,10 +132,10 @@ class BallFilterAggregator(_Clocked):
     def value(self, t_s: float) -> np.ndarray:
         t = t_s
         f, o = self.f, self._out
-        o[BALL.seen] = 1.0 if f.seen(t) else 0.0
-        o[BALL.angle_rad], o[BALL.distance_m] = f.angle_rad, f.distance_m
-        o[BALL.age_s] = min(f.age_s(t), 1e3)  # "never seen" reads as a large, finite age
-        o[BALL.x_m], o[BALL.y_m] = f.x_m, f.y_m
+        o[_B_SEEN] = 1.0 if f.seen(t) else 0.0
+        o[_B_ANGLE], o[_B_DIST] = f.angle_rad, f.distance_m
+        o[_B_AGE] = min(f.age_s(t), 1e3)  # "never seen" reads as a large, finite age
+        o[_B_X], o[_B_Y] = f.x_m, f.y_m
         return o
 
 
@@ -176,8 +184,8 @@ class SelfLocalizationAggregator(_Clocked):
 
     def value(self, t_s: float) -> np.ndarray:
         o = self._out
-        o[POSE.x_m], o[POSE.y_m], o[POSE.heading_rad] = self.loc.pose
-        o[POSE.fixes] = self.loc.fixes
+        o[_P_X], o[_P_Y], o[_P_HEADING] = self.loc.pose
+        o[_P_FIXES] = self.loc.fixes
         return o
 
 
@@ -198,7 +206,7 @@ class OdometryAggregator(_Clocked):
 
     def value(self, t_s: float) -> np.ndarray:
         o = self._out
-        o[ODOMETRY.x_m], o[ODOMETRY.y_m], o[ODOMETRY.theta_rad] = (
+        o[_O_X], o[_O_Y], o[_O_THETA] = (
             self.od.x_m, self.od.y_m, self.od.theta_rad)
         return o
 
@@ -226,7 +234,7 @@ class FallStateAggregator(_Clocked):
         self._fresh = False
 
     def add(self, sample: Any, t_s: float) -> None:
-        if np.isfinite(sample[0]) and np.isfinite(sample[1]):
+        if math.isfinite(sample[0]) and math.isfinite(sample[1]):
             self._att[:] = sample[:2]
             self._fresh = True
 
@@ -253,9 +261,9 @@ def _bind_goal(specs: list[ValueSpec], params: GoalParams, composition: Any) -> 
 def goal_ego(pose: np.ndarray, params: GoalParams) -> np.ndarray:
     """``GOAL`` (angle rad, distance m) of the target goal's centre, egocentric, from the pose."""
     gx, gy = world_to_ego(
-        (float(pose[POSE.x_m]), float(pose[POSE.y_m]), float(pose[POSE.heading_rad])),
+        (float(pose[_P_X]), float(pose[_P_Y]), float(pose[_P_HEADING])),
         (params.goal_x_m, params.goal_y_m))
-    _GOAL[GOAL.angle_rad], _GOAL[GOAL.distance_m] = math.atan2(gy, gx), math.hypot(gx, gy)
+    _GOAL[_G_ANGLE], _GOAL[_G_DIST] = math.atan2(gy, gx), math.hypot(gx, gy)
     return _GOAL  # copied into the sensor by the framework right away
 
 
@@ -274,6 +282,6 @@ def ball_goal_alignment(ball: np.ndarray, goal: np.ndarray) -> float:
     """Angle between robot->ball and ball->goal (rad; 0 = a straight kick scores).
 
     Inputs: ``ball`` (``BALL``) and ``goal`` (``GOAL``), checked by the bind hook."""
-    a, d = goal[GOAL.angle_rad], goal[GOAL.distance_m]
-    return goal_alignment((float(ball[BALL.x_m]), float(ball[BALL.y_m])),
+    a, d = goal[_G_ANGLE], goal[_G_DIST]
+    return goal_alignment((float(ball[_B_X]), float(ball[_B_Y])),
                           (d * math.cos(a), d * math.sin(a)))

@@ -51,6 +51,7 @@ from behaviors.robot.perception import (
 from behaviors.robot.soccer_geometry import (
     WalkLimits,
     approach_command,
+    clip,
     clip_walk,
     field_return_command,
     wrap_angle,
@@ -62,6 +63,11 @@ from framework.errors import Issue
 SEEN = ValueSpec(dtype="bool")
 DISTANCE = ValueSpec(unit="m")
 ANGLE = ValueSpec(unit="rad")
+# the field indices the skills read every tick, looked up once (a Fields attribute is a
+# dictionary look-up behind __getattr__)
+_BALL_X, _BALL_Y, _BALL_ANGLE = BALL.x_m, BALL.y_m, BALL.angle_rad
+_GOAL_ANGLE, _GOAL_DISTANCE = GOAL.angle_rad, GOAL.distance_m
+_POSE_X, _POSE_Y, _POSE_HEADING = POSE.x_m, POSE.y_m, POSE.heading_rad
 #: what ``_near`` reads
 NEAR_READS: dict[str, ValueSpec] = {"ball_seen": SEEN, "ball_distance_m": DISTANCE}
 
@@ -94,12 +100,12 @@ class _Skill(Behavior):
     def _ball_xy(self) -> tuple[float, float]:
         """The ball, egocentric (m); the skill reads ``ball``."""
         b = self.sensors["ball"]
-        return float(b[BALL.x_m]), float(b[BALL.y_m])
+        return float(b[_BALL_X]), float(b[_BALL_Y])
 
     def _goal_xy(self) -> tuple[float, float]:
         """The target goal's centre, egocentric (m); the skill reads ``goal``."""
         g = self.sensors["goal"]
-        a, d = g[GOAL.angle_rad], g[GOAL.distance_m]
+        a, d = g[_GOAL_ANGLE], g[_GOAL_DISTANCE]
         return d * math.cos(a), d * math.sin(a)
 
 
@@ -224,7 +230,7 @@ class StayInField(_Skill):
         """Every robot tick: how close to a line the robot believes it is."""
         pose = self.sensors["pose"]
         *self._cmd, u = field_return_command(
-            (float(pose[POSE.x_m]), float(pose[POSE.y_m]), float(pose[POSE.heading_rad])),
+            (float(pose[_POSE_X]), float(pose[_POSE_Y]), float(pose[_POSE_HEADING])),
             self._half[0], self._half[1], self.params.margin_m, self.lim)
         return u
 
@@ -257,7 +263,7 @@ class SearchBall(_Skill):
     def on_activate(self) -> None:
         """Ball lost: turn toward the side it was last seen on."""
         self._t0 = self.t
-        self._dir = 1.0 if self.sensors["ball"][BALL.angle_rad] >= 0.0 else -1.0
+        self._dir = 1.0 if self.sensors["ball"][_BALL_ANGLE] >= 0.0 else -1.0
 
     def execute(self) -> None:
         """Every robot tick while active: turn phase, then walk phase, repeating."""
@@ -268,8 +274,8 @@ class SearchBall(_Skill):
         else:
             pose = self.sensors["pose"]
             # the centre spot, field frame offset
-            cx, cy = -float(pose[POSE.x_m]), -float(pose[POSE.y_m])
-            h = float(pose[POSE.heading_rad])
+            cx, cy = -float(pose[_POSE_X]), -float(pose[_POSE_Y])
+            h = float(pose[_POSE_HEADING])
             bearing = wrap_angle(math.atan2(cy, cx) - h)
             self._walk(clip_walk((self.lim.forward_mps * max(0.0, math.cos(bearing)), 0.0,
                                   1.5 * bearing), self.lim))
@@ -296,7 +302,7 @@ class ApproachBall(_Skill):
         if not self.sensors["ball_seen"]:
             return 0.0
         d = float(self.sensors["ball_distance_m"])
-        return float(np.clip((d - self.params.near_m) / self.params.blend_m, 0.0, 1.0))
+        return clip((d - self.params.near_m) / self.params.blend_m, 0.0, 1.0)
 
     def execute(self) -> None:
         """Every robot tick while active: approach command."""
@@ -310,7 +316,7 @@ def _near(b: Behavior) -> float:
     if not b.sensors["ball_seen"]:
         return 0.0
     d = float(b.sensors["ball_distance_m"])
-    return float(np.clip((b.params.near_m + b.params.blend_m - d) / b.params.blend_m, 0.0, 1.0))
+    return clip((b.params.near_m + b.params.blend_m - d) / b.params.blend_m, 0.0, 1.0)
 
 
 class DribbleParams(NearParams):
@@ -335,11 +341,10 @@ class Dribble(_Skill):
     def activation(self) -> float:
         """Every robot tick: ball near, goal behind it."""
         s, p = self.sensors, self.params
-        if float(s["goal"][GOAL.distance_m]) < p.min_goal_m:
+        if float(s["goal"][_GOAL_DISTANCE]) < p.min_goal_m:
             return 0.0
         a = abs(float(s["alignment_rad"]))
-        return _near(self) * float(np.clip((p.align_tol_rad - a) / (0.5 * p.align_tol_rad),
-                                           0.0, 1.0))
+        return _near(self) * clip((p.align_tol_rad - a) / (0.5 * p.align_tol_rad), 0.0, 1.0)
 
     def execute(self) -> None:
         """Every robot tick while active: forward into the ball, steering it at the goal."""

@@ -16,14 +16,21 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-import numpy as np
-
 from behaviors.body.motions import library
-from behaviors.robot.perception import BALL_SPEC, GOAL, GOAL_SPEC
-from behaviors.robot.soccer import ANGLE, NEAR_READS, SEEN, NearParams, _near, _Skill
+from behaviors.robot.perception import BALL_SPEC, GOAL_SPEC
+from behaviors.robot.soccer import (
+    _GOAL_DISTANCE,
+    ANGLE,
+    NEAR_READS,
+    SEEN,
+    NearParams,
+    _near,
+    _Skill,
+)
 from behaviors.robot.soccer_geometry import (
     WalkLimits,
     circle_command,
+    clip,
     in_kick_box,
     kick_pose,
     pose_command,
@@ -62,16 +69,17 @@ class _NearBall(_Skill):
                                    min(p.turn_rps, p.near_turn_rps))
         self.side = "left"
 
-    def _update_side(self) -> str:
-        y = self._ball_xy()[1]
+    def _update_side(self, ball_y: float) -> str:
         h = self.params.side_hysteresis_m
-        if self.side == "left" and y < -h:
+        if self.side == "left" and ball_y < -h:
             self.side = "right"
-        elif self.side == "right" and y > h:
+        elif self.side == "right" and ball_y > h:
             self.side = "left"
         return self.side
 
-    def _aim_xy(self, side: str) -> tuple[float, float]:
+    # The helpers below take the ball (``_ball_xy``) and the aim point from their caller: an
+    # activation reads them once and hands them on instead of each helper reading them again.
+    def _aim_xy(self, side: str, ball: tuple[float, float]) -> tuple[float, float]:
         """The point to line the kick up with: the goal rotated about the ball against the
         direction the kick really takes (``kick_dir_left_rad`` / ``kick_dir_right_rad``: the
         ball's direction ccw from the robot's heading, measured in simulation), so that the
@@ -80,39 +88,39 @@ class _NearBall(_Skill):
         dev = p.kick_dir_left_rad if side == "left" else p.kick_dir_right_rad
         if dev == 0.0:
             return self._goal_xy()
-        bx, by = self._ball_xy()
+        bx, by = ball
         gx, gy = self._goal_xy()
         c, s = math.cos(-dev), math.sin(-dev)
         dx, dy = gx - bx, gy - by
         return bx + c * dx - s * dy, by + s * dx + c * dy
 
-    def _target(self) -> tuple[float, float, float]:
-        """Egocentric kick pose for the current foot (kick deviation accounted for)."""
+    def _target(self, ball: tuple[float, float], aim: tuple[float, float]
+                ) -> tuple[float, float, float]:
+        """Egocentric kick pose for the current foot, ``aim`` = ``_aim_xy(self.side, ball)``."""
         p = self.params
-        return kick_pose(self._ball_xy(), self._aim_xy(self.side), p.behind_m,
-                         p.foot_offset_m, self.side)
+        return kick_pose(ball, aim, p.behind_m, p.foot_offset_m, self.side)
 
-    def _around_error(self) -> float:
+    def _around_error(self, ball: tuple[float, float]) -> float:
         """How far around the ball the robot is from its kick pose (rad): the bearing of the
         robot, seen from the ball, measured from the line through the kick pose parallel to the
         kick direction (so that the foot's sideways offset does not count as misalignment when
         the robot is close). > 0: the robot lies to the left of that line."""
-        bx, by = self._ball_xy()
-        ax, ay = self._aim_xy(self.side)
-        ux, uy = ax - bx, ay - by
+        bx, by = ball
+        aim = self._aim_xy(self.side, ball)
+        ux, uy = aim[0] - bx, aim[1] - by
         n = math.hypot(ux, uy) or 1.0
         ux, uy = ux / n, uy / n
         nx, ny = -uy, ux  # left normal of the kick direction
-        tx, ty, _ = self._target()
+        tx, ty, _ = self._target(ball, aim)
         behind = bx * ux + by * uy  # (robot - ball) . (-u), robot at the origin
         lateral = -(bx * nx + by * ny) - ((tx - bx) * nx + (ty - by) * ny)
         return math.atan2(lateral, behind)
 
-    def _heading_error(self) -> float:
+    def _heading_error(self, ball: tuple[float, float]) -> float:
         """Angle (rad) of the aim point, seen from the ball, in the robot's frame: 0 when the
         robot faces the direction the kick must go."""
-        bx, by = self._ball_xy()
-        ax, ay = self._aim_xy(self.side)
+        bx, by = ball
+        ax, ay = self._aim_xy(self.side, ball)
         return math.atan2(ay - by, ax - bx)
 
 
@@ -149,10 +157,11 @@ class CircleBall(_NearBall):
             return _near(self)
         if not self.sensors["ball_seen"]:
             return 0.0
-        self._update_side()
-        self._err = self._around_error()
-        return _near(self) * float(np.clip((abs(self._err) - p.align_off_rad)
-                                           / (p.align_on_rad - p.align_off_rad), 0.0, 1.0))
+        ball = self._ball_xy()
+        self._update_side(ball[1])
+        self._err = self._around_error(ball)
+        return _near(self) * clip((abs(self._err) - p.align_off_rad)
+                                  / (p.align_on_rad - p.align_off_rad), 0.0, 1.0)
 
     def on_activate(self) -> None:
         """Circling starts: the way round that is shorter now."""
@@ -185,12 +194,13 @@ class PositionForKick(_NearBall):
     def activation(self) -> float:
         """Every robot tick: ball near."""
         if self.sensors["ball_seen"]:
-            self._update_side()
+            self._update_side(self._ball_xy()[1])
         return _near(self)
 
     def execute(self) -> None:
         """Every robot tick while active: omnidirectional walk to the kick pose."""
-        self._walk(pose_command(self._target(), self.lim_near))
+        ball = self._ball_xy()
+        self._walk(pose_command(self._target(ball, self._aim_xy(self.side, ball)), self.lim_near))
 
 
 class KickParams(KickPoseParams):
@@ -226,16 +236,17 @@ class Kick(_NearBall):
     def activation(self) -> float:
         """Every robot tick: ball at a foot and the kick line on the goal."""
         s, p = self.sensors, self.params
-        if not s["ball_seen"] or float(s["goal"][GOAL.distance_m]) > p.max_goal_m:
+        if not s["ball_seen"] or float(s["goal"][_GOAL_DISTANCE]) > p.max_goal_m:
             return 0.0
-        side = self._update_side()
+        ball = self._ball_xy()
+        side = self._update_side(ball[1])
         # the ball's position low-passed over ~ a gait cycle: the trunk's sway moves the camera
         # by +-4 cm sideways, as much as the kick box is wide
-        bx, by = self._ball_xy()
+        bx, by = ball
         k = min(1.0, self.dt / p.smooth_s)
         self._ema[0] += k * (bx - self._ema[0])
         self._ema[1] += k * (by - self._ema[1])
-        if abs(self._heading_error()) > p.align_tol_rad:
+        if abs(self._heading_error(ball)) > p.align_tol_rad:
             return 0.0
         ok = in_kick_box(tuple(self._ema), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
         return 1.0 if ok else 0.0

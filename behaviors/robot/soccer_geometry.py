@@ -18,7 +18,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
+
+def clip(x: float, lo: float, hi: float) -> float:
+    """``float(np.clip(x, lo, hi))`` on plain floats, bit for bit: numpy keeps ``x`` unless it
+    compares below ``lo`` (then above ``hi``), so NaN stays NaN (a NaN activation is reported,
+    never read as 0) and a zero keeps its sign on a tie. The skills clip a few scalars every
+    robot tick, where np.clip's array round trip costs some 30 times the two comparisons."""
+    m = lo if x < lo else x
+    return hi if m > hi else m
 
 
 def wrap_angle(a_rad: float) -> float:
@@ -131,8 +138,8 @@ def approach_command(
     fast walking past the ball) and with the distance inside `slow_m`; stops at `stop_m`."""
     turn = k_turn * ball_angle_rad
     align = max(0.0, math.cos(ball_angle_rad)) ** 4
-    reach = np.clip((ball_distance_m - stop_m) / max(slow_m - stop_m, 1e-6), 0.0, 1.0)
-    forward = lim.forward_mps * align * float(reach)
+    reach = clip((ball_distance_m - stop_m) / max(slow_m - stop_m, 1e-6), 0.0, 1.0)
+    forward = lim.forward_mps * align * reach
     return clip_walk((forward, 0.0, turn), lim)
 
 
@@ -171,7 +178,7 @@ def field_return_command(
     """
     x, y, _ = pose
     depth = min(half_length_m - abs(x), half_width_m - abs(y))
-    urgency = float(np.clip(1.0 - depth / margin_m, 0.0, 1.0))
+    urgency = clip(1.0 - depth / margin_m, 0.0, 1.0)
     cx, cy = world_to_ego(pose, (0.0, 0.0))
     bearing = math.atan2(cy, cx)
     v = clip_walk((1.2 * cx * max(0.0, math.cos(bearing)), 0.6 * cy, 1.5 * bearing), lim)

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from behaviors.robot import soccer_geometry as g
@@ -13,6 +14,19 @@ def test_wrap_angle():
     assert g.wrap_angle(3 * math.pi) == pytest.approx(-math.pi)
     assert g.wrap_angle(-0.5) == pytest.approx(-0.5)
     assert g.wrap_angle(2 * math.pi + 0.25) == pytest.approx(0.25)
+
+
+def test_clip_is_np_clip_bit_for_bit():
+    # the skills' scalar clip replaces np.clip: same value, same zero sign, NaN stays NaN
+    rng = np.random.default_rng(0)
+    special = [0.0, -0.0, 1.0, -1.0, math.inf, -math.inf, math.nan, 0.5, 1e-300]
+    xs = special + rng.normal(0.0, 2.0, 200).tolist()
+    bounds = [(0.0, 1.0), (-0.0, 1.0), (-1.0, 0.0), (-1.0, -0.0), (-0.25, 0.35)]
+    for x in xs:
+        for lo, hi in bounds:
+            want, got = float(np.clip(x, lo, hi)), g.clip(x, lo, hi)
+            assert np.array_equal(np.float64(got), np.float64(want), equal_nan=True), (x, lo, hi)
+            assert math.copysign(1.0, got) == math.copysign(1.0, want), (x, lo, hi)
 
 
 def test_ego_world_round_trip():
