@@ -148,9 +148,11 @@ class Gait(WritesLimbs, Behavior):
         self.engine = GaitEngine(c, ramp)
         self._leg_rows = side_rows(self, "legs")
         self._arm_rows = side_rows(self, "arms")
-        # whole-actuator buffers: rows of children the params do not name stay at 0
-        self._legs = np.zeros_like(self.actuators["leg_command"])
-        self._arms = np.zeros_like(self.actuators["arm_command"])
+        # whole-actuator buffers: rows of children the params do not name stay at 0; None when
+        # the rows are (left, right) = (0, 1) of two: then the engine's arrays are written as
+        # they are, without the copy
+        self._legs = _buffer(self.actuators["leg_command"], self._leg_rows)
+        self._arms = _buffer(self.actuators["arm_command"], self._arm_rows)
 
     def activation(self) -> float:
         """Every trunk tick: 1 while the robot layer asks to step (``gait_enable``)."""
@@ -171,10 +173,17 @@ class Gait(WritesLimbs, Behavior):
         except ValueError as exc:  # a NaN command: keep stepping in place, say so
             self.log("error", f"{exc}; walking command ignored this tick")
             e.step(self.t, self.dt, _ZERO3)
-        self._legs[self._leg_rows] = e.legs
-        self._arms[self._arm_rows] = e.arms
-        self.write("leg_command", self._legs)
-        self.write("arm_command", self._arms)
+        legs, arms = self._legs, self._arms
+        if legs is None:
+            legs = e.legs
+        else:
+            legs[self._leg_rows] = e.legs
+        if arms is None:
+            arms = e.arms
+        else:
+            arms[self._arm_rows] = e.arms
+        self.write("leg_command", legs)
+        self.write("arm_command", arms)
         self.write("trunk_pitch", e.trunk_pitch)
         self.write("phi_trunk", e.phi_trunk)
         self.write("gait_velocity", e.velocity)
@@ -186,6 +195,14 @@ class Gait(WritesLimbs, Behavior):
 
 _ZERO3 = np.zeros(3)
 _ZERO3.flags.writeable = False
+
+
+def _buffer(actuator: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
+    """The buffer :meth:`Gait.execute` assembles the actuator in, or None if the engine's
+    (left, right) arrays are the whole actuator in its row order."""
+    if actuator.shape[0] == len(rows) == 2 and rows.tolist() == [0, 1]:
+        return None
+    return np.zeros_like(actuator)
 
 
 class _FollowParams(BehaviorParams):
@@ -218,11 +235,11 @@ class _Follow(Behavior):
         self._t += self.dt
         fade_s = self.params.fade_s
         if self._t >= fade_s:
-            self._out[...] = target
-        else:
-            f = 0.5 - 0.5 * np.cos(np.pi * self._t / fade_s)
-            np.multiply(target, f, out=self._out)
-            self._out += (1.0 - f) * self._start
+            self.write(self.command, target)  # the write copies: no buffer needed
+            return
+        f = 0.5 - 0.5 * np.cos(np.pi * self._t / fade_s)
+        np.multiply(target, f, out=self._out)
+        self._out += (1.0 - f) * self._start
         self.write(self.command, self._out)
 
 

@@ -41,8 +41,8 @@ import numpy as np
 from behaviors.body.gait_equations import (
     GaitConstants,
     body_targets,
-    limit_amplitudes,
-    swing_amplitudes,
+    limit_amplitudes_of,
+    swing_amplitudes_of,
 )
 
 
@@ -116,17 +116,20 @@ class GaitEngine:
         """Advance by one body-part tick at time ``t_s`` toward the command ``walk``.
 
         ``walk`` = (forward m/s, left m/s, ccw rad/s), REP-103.
-        Non-finite commands raise ``ValueError`` (from :func:`limit_amplitudes`).
+        Non-finite commands raise ``ValueError`` (from :func:`limit_amplitudes_of`).
         """
         c = self.c
-        swing_amplitudes(rep103_to_paper(walk, self.v_robot), c, out=self.a_target)
+        # plain floats through the tick (the arrays are the outputs): the same IEEE operations
+        # as on numpy scalars, without their per-operation cost
+        target = swing_amplitudes_of(*rep103_to_paper(walk, self.v_robot).tolist(), c)
+        self.a_target[:] = target
         a, rate = self.a, self._rate_list
-        cur, target = a.tolist(), self.a_target.tolist()
-        for i in (0, 1, 2):  # per-axis rate limit (plain floats: three values per tick)
+        cur = a.tolist()
+        for i in (0, 1, 2):  # per-axis rate limit
             lim = rate[i] * dt_s
             cur[i] += min(max(target[i] - cur[i], -lim), lim)
-        a[:] = cur
-        limit_amplitudes(a, c, out=a)
+        a_r, a_p, a_y = amp = limit_amplitudes_of(*cur, c)
+        a[:] = amp
 
         # weight 0 at the first tick after start(), 1 after fade_s: a raised cosine
         x = self._fade_t / self.ramp.fade_s if self.ramp.fade_s > 0 else 1.0
@@ -138,7 +141,7 @@ class GaitEngine:
         phi = (self.ramp.phi0 + math.pi * c.psi * t_s + math.pi) % (2.0 * math.pi) - math.pi
         self.phi_trunk = phi
         legs = self.legs
-        body_targets(phi, self.a, c, legs, self.arms)
+        body_targets(phi, amp, c, legs, self.arms)
         trunk = c.trunk_pitch_0
         if f < 1.0:
             legs *= f
@@ -149,7 +152,6 @@ class GaitEngine:
         self.trunk_pitch = trunk
         scale = c.psi * c.leg_length_m * f
         vel = self._v_paper
-        vel[0] = scale * math.sin(a[0])  # inverse of eqs (3)-(4), see velocity_of
-        vel[1] = scale * math.sin(a[1])
-        vel[2] = c.psi * a[2] * f
+        # inverse of eqs (3)-(4), see velocity_of
+        vel[:] = (scale * math.sin(a_r), scale * math.sin(a_p), c.psi * a_y * f)
         paper_to_rep103(vel, self.velocity)

@@ -158,16 +158,22 @@ def swing_amplitudes(v: np.ndarray, c: GaitConstants, out: np.ndarray | None = N
     The asin argument is limited to the envelope first, so any finite command maps to a finite,
     feasible amplitude; :func:`limit_amplitudes` then limits the combination.
     """
-    # Python floats (tolist): the same IEEE operations as on numpy scalars, without their
-    # per-operation cost (this runs every gait tick)
     v_x, v_y, v_theta = np.asarray(v, dtype=float).tolist()
     if out is None:
         out = np.empty(3)
+    out[0], out[1], out[2] = swing_amplitudes_of(v_x, v_y, v_theta, c)
+    return out
+
+
+def swing_amplitudes_of(v_x: float, v_y: float, v_theta: float, c: GaitConstants
+                        ) -> tuple[float, float, float]:
+    """:func:`swing_amplitudes` on plain floats, the form the gait's tick calls: Python floats
+    do the same IEEE operations as numpy scalars without their per-operation cost."""
     scale = c.psi * c.leg_length_m
-    out[0] = math.asin(min(max(v_x / scale, -math.sin(c.a_r_max)), math.sin(c.a_r_max)))
-    out[1] = math.asin(min(max(v_y / scale, math.sin(c.a_p_min)), math.sin(c.a_p_max)))
-    out[2] = v_theta / c.psi
-    return limit_amplitudes(out, c, out=out)
+    return limit_amplitudes_of(
+        math.asin(min(max(v_x / scale, -math.sin(c.a_r_max)), math.sin(c.a_r_max))),
+        math.asin(min(max(v_y / scale, math.sin(c.a_p_min)), math.sin(c.a_p_max))),
+        v_theta / c.psi, c)
 
 
 def velocity_of(a: np.ndarray, c: GaitConstants) -> np.ndarray:
@@ -186,16 +192,22 @@ def limit_amplitudes(a: np.ndarray, c: GaitConstants, out: np.ndarray | None = N
     if out is None:
         out = np.empty(3)
     a0, a1, a2 = a.tolist() if isinstance(a, np.ndarray) else (float(x) for x in a)
+    out[0], out[1], out[2] = limit_amplitudes_of(a0, a1, a2, c)
+    return out
+
+
+def limit_amplitudes_of(a0: float, a1: float, a2: float, c: GaitConstants
+                        ) -> tuple[float, float, float]:
+    """:func:`limit_amplitudes` on plain floats (a_r, a_p, a_y)."""
     if not math.isfinite(a0 + a1 + a2):
-        raise ValueError(f"gait command a_Robot is not finite: {a!r}")
+        raise ValueError(f"gait command a_Robot is not finite: {np.array([a0, a1, a2])!r}")
     a_r = min(max(a0, -c.a_r_max), c.a_r_max)
     a_p = min(max(a1, c.a_p_min), c.a_p_max)
     a_y = min(max(a2, -c.a_y_max), c.a_y_max)
     p_lim = c.a_p_max if a_p >= 0.0 else -c.a_p_min
     norm = abs(a_r) / c.a_r_max + abs(a_p) / p_lim + abs(a_y) / c.a_y_max
     k = 1.0 / norm if norm > 1.0 else 1.0
-    out[0], out[1], out[2] = a_r * k, a_p * k, a_y * k
-    return out
+    return a_r * k, a_p * k, a_y * k
 
 
 def _wrap_scalar(x: float, lo: float) -> float:
@@ -285,8 +297,8 @@ def _arm_row(th_contra: float, a_p: float, c: GaitConstants, arm: np.ndarray) ->
     arm[2] = c.arm_extension_0
 
 
-def body_targets(phi_trunk: float, a: np.ndarray, c: GaitConstants, legs: np.ndarray,
-                 arms: np.ndarray) -> None:
+def body_targets(phi_trunk: float, a: np.ndarray | tuple[float, float, float], c: GaitConstants,
+                 legs: np.ndarray, arms: np.ndarray) -> None:
     """The gait's tick: fill ``legs[2, 6]`` (see :func:`leg_row`) and ``arms[2, 3]`` (roll, pitch,
     extension) for (left, right) at trunk phase ``phi_trunk``.
 
