@@ -282,6 +282,6 @@ def ball_goal_alignment(ball: np.ndarray, goal: np.ndarray) -> float:
     """Angle between robot->ball and ball->goal (rad; 0 = a straight kick scores).
 
     Inputs: ``ball`` (``BALL``) and ``goal`` (``GOAL``), checked by the bind hook."""
-    a, d = goal[_G_ANGLE], goal[_G_DIST]
+    a, d = float(goal[_G_ANGLE]), float(goal[_G_DIST])
     return goal_alignment((float(ball[_B_X]), float(ball[_B_Y])),
                           (d * math.cos(a), d * math.sin(a)))

@@ -105,7 +105,9 @@ class _Skill(Behavior):
     def _goal_xy(self) -> tuple[float, float]:
         """The target goal's centre, egocentric (m); the skill reads ``goal``."""
         g = self.sensors["goal"]
-        a, d = g[_GOAL_ANGLE], g[_GOAL_DISTANCE]
+        # as Python floats: the same products as on numpy scalars, and every use downstream
+        # does plain float arithmetic
+        a, d = float(g[_GOAL_ANGLE]), float(g[_GOAL_DISTANCE])
         return d * math.cos(a), d * math.sin(a)
 
 
