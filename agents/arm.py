@@ -47,10 +47,11 @@ def arm_interface_to_joints(command: np.ndarray, eta_min: float, elbow_flex_sign
 
     gamma is clipped to [gamma_min, 0]: never longer than straight, never beyond the elbow.
     """
-    g = min(max(float(command[_EXT]), gamma_min), 0.0)
+    v = command.tolist()  # Python floats: the same operations as on numpy scalars, cheaper
+    g = min(max(v[_EXT], gamma_min), 0.0)
     half = math.acos(max(-1.0, 1.0 + (1.0 - eta_min) * g))
-    out[0] = command[_PITCH] - half
-    out[1] = command[_ROLL]
+    out[0] = v[_PITCH] - half
+    out[1] = v[_ROLL]
     out[2] = elbow_flex_sign * 2.0 * half
     return out
 

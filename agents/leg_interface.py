@@ -149,7 +149,9 @@ def joints_to_leg_interface(
     # (d_r, d_p) = R (a_r, a_p)
     d_r = c * a_r + s * a_p
     d_p = -s * a_r + c * a_p
+    gamma = (np.cos(half) - 1.0) / (1.0 - eta_min)
+    if q.ndim == 1:  # one leg (a motion's tick): the same values, without np.stack's generality
+        return np.array((leg_r, leg_p, yaw)), np.array((leg_r + d_r, leg_p + d_p)), gamma
     leg = np.stack([leg_r, leg_p, yaw], axis=-1)
     foot = np.stack([leg_r + d_r, leg_p + d_p], axis=-1)
-    gamma = (np.cos(half) - 1.0) / (1.0 - eta_min)
     return leg, foot, gamma
