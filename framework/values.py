@@ -178,17 +178,16 @@ class Fields:
     ``b[2]`` costs. ``BALL.spec(...)``, ``BALL.actuator(...)`` and ``BALL.read(...)`` declare a
     value of shape ``(len(BALL),)`` carrying these fields (extra keywords go to the spec)."""
 
-    __slots__ = ("_index", "_units")
-
     def __init__(self, **units: str):
         object.__setattr__(self, "_units", dict(units))
         object.__setattr__(self, "_index", {n: i for i, n in enumerate(units)})
+        for i, n in enumerate(units):  # plain instance attributes: a read is a dict lookup
+            if n.startswith("_") or hasattr(type(self), n):
+                raise ValueError(f"field name {n!r} is reserved (Fields' own attributes)")
+            object.__setattr__(self, n, i)
 
-    def __getattr__(self, name: str) -> int:
-        try:
-            return self._index[name]
-        except KeyError:
-            raise AttributeError(f"no field {name!r} (fields: {', '.join(self._index)})") from None
+    def __getattr__(self, name: str) -> int:  # only for names that are not fields
+        raise AttributeError(f"no field {name!r} (fields: {', '.join(self._index)})")
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError("Fields is immutable")
