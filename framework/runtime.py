@@ -21,15 +21,16 @@ joint groups of different rates write together) is ``runtime.resource(key, facto
 object per build, created on first use, dropped by ``reset``. A module global keyed by the
 backend would outlive the run and tie two runtimes on one backend together.
 
-Real-time budget. The control of one instant (sense and act of its layers, not the backend's
-physics) must finish before the next instant is due, or the hierarchy cannot keep real time
-on a robot. Every instant is timed as a whole (two clock reads); an instant whose control took
-longer than the time to the next one switches on per-layer timing (``Layer.tick_timed``) for
-``_PROBE_S`` of simulated time. If the control of that window took more wall time than the
-window is long, a warning (once per episode) gives the factor and the slowest layer; otherwise
-it was a hiccup (a garbage collection, another process on the core) and per-layer timing
-stops. ``clock`` is the wall clock,
-``time.perf_counter``; tests inject their own.
+Real-time budget. The control (sense and act of the layers, not the backend's physics) must
+keep up with simulated time, or the hierarchy cannot keep real time on a robot. Every instant
+is timed as a whole (two clock reads) and the times are summed over windows of ``_PROBE_S`` of
+simulated time. A window whose control took more wall time than it lasted switches on
+per-layer timing (``Layer.tick_timed``) for the next window; if that one overruns too, a
+warning (once per episode) gives the factor and the slowest layer, otherwise it was a hiccup
+(a garbage collection, another process on the core) and per-layer timing stops. A single
+instant may take longer than the gap to the next one (instants of different rates can lie a
+fraction of a millisecond apart): what a robot needs is the budget over a window, not per
+instant. ``clock`` is the wall clock, ``time.perf_counter``; tests inject their own.
 """
 
 from __future__ import annotations
@@ -109,6 +110,7 @@ class Runtime:
         self.t_s = 0.0
         self._overrun = 0  # 0: watching, 1: timing per layer after an overrun, 2: reported
         self._probe_t0 = self._probe_total = 0.0
+        self._watch_t0 = self._watch_took = 0.0
         self._probe_cost: dict[str, float] = {}
         self.backend.reset(seed)
         for ly in order:
@@ -180,8 +182,8 @@ class Runtime:
         took = self.clock() - c0
         if self._overrun == 1:
             self._probe(t_s, took, sense)
-        elif took > (self.scheduler.next_units - units) / self.scheduler.units_per_s:
-            self._overran(t_s)
+        else:
+            self._watch(t_s, took)
         self.t_s = t_s
         if units > self._end_units:  # a later run(d) covers (this instant, this instant + d)
             self._end_units = units
@@ -209,9 +211,12 @@ class Runtime:
             advance_to, read = self.backend.advance_to, self.backend.read
             clock = self.clock
             t_s = self.t_s
+            w_t0, w_took = self._watch_t0, self._watch_took  # the real-time watch, as locals
             while sched.next_units < end_units:
-                if self._overrun == 1:  # per-layer timing until the next overrun
+                if self._overrun == 1:  # per-layer timing until the window is judged
+                    self._watch_t0, self._watch_took = w_t0, w_took
                     self.step()
+                    w_t0, w_took = self._watch_t0, self._watch_took
                     continue
                 units, sense, act = pop()
                 t_s = units / per_s
@@ -222,16 +227,30 @@ class Runtime:
                     ly.sense(t_s)
                 for ly in act:
                     ly.act(t_s)
-                if clock() - c0 > (sched.next_units - units) / per_s:
-                    self._overran(t_s)
+                w_took += clock() - c0
+                if t_s - w_t0 >= _PROBE_S:
+                    if w_took > t_s - w_t0 and self._overrun == 0:
+                        self._overran(t_s)
+                    w_t0, w_took = t_s, 0.0
+            self._watch_t0, self._watch_took = w_t0, w_took
             t_s = max(t_s, self.t_s)
             self.t_s = t_s
         self._end_units = end
         self.backend.advance_to(float(end / sched.units_per_s))
 
+    def _watch(self, t_s: float, took_s: float) -> None:
+        """The real-time watch: wall time of the control summed over windows of ``_PROBE_S``
+        of simulated time; a window slower than real time starts the timed probe."""
+        self._watch_took += took_s
+        window = t_s - self._watch_t0
+        if window >= _PROBE_S:
+            if self._watch_took > window and self._overrun == 0:
+                self._overran(t_s)
+            self._watch_t0, self._watch_took = t_s, 0.0
+
     def _overran(self, t_s: float) -> None:
-        """An instant's control took longer than the time to the next instant: time the
-        layers for a while (see the module docstring)."""
+        """A window's control took longer than the window lasted: time the layers for the
+        next window (see the module docstring)."""
         if self._overrun == 0:
             self._overrun = 1
             self._probe_t0 = t_s
