@@ -196,11 +196,7 @@ class RowsHealth:
                     self._last_step_t = t_s
             prev[...] = values
             self._prev_stamp = stamp_s
-            if not (self._any_bad or age > self._min_max_age
-                    or t_s - self._last_step_t < self.step_hold_s
-                    or t_s - np.min(self._changed_t) > self._min_frozen):
-                return  # every row valid, as the general verdict below would find
-        elif (new or stamp_s != stamp_s) and (prev is None or not all_finite):
+        elif new and (prev is None or not all_finite):
             finite = np.isfinite(values).all(axis=0)
             if finite.any():
                 if prev is None:
@@ -216,6 +212,10 @@ class RowsHealth:
                             self._last_step_t = t_s
                     np.copyto(prev, values, where=finite)
                 self._prev_stamp = stamp_s
+        if all_finite and not (self._any_bad or age > self._min_max_age
+                               or t_s - self._last_step_t < self.step_hold_s
+                               or t_s - self._changed_t.min() > self._min_frozen):
+            return  # every row valid, as the general verdict below would find
         self._verdict(t_s, age, np.isfinite(values).all(axis=0))
 
     def _verdict(self, t_s: float, age: float, finite: np.ndarray) -> None:
