@@ -20,9 +20,12 @@ Runs after the structural (pydantic) pass. Checks, for every enabled agent (path
 
 from __future__ import annotations
 
+import collections.abc
 import heapq
 import itertools
 import math
+import types
+import typing
 from typing import Any
 
 from pydantic import ValidationError
@@ -116,13 +119,41 @@ def _numeric(annotation: Any) -> bool:
     return False
 
 
-def bool_numbers(model: Any, params: Any) -> list[tuple[str, bool]]:
-    """(key, value) of every boolean given to a numeric field of a Params model."""
+def _bools_in(annotation: Any, value: Any, sub: tuple) -> list[tuple[tuple, bool]]:
+    """Booleans inside ``value`` where ``annotation`` expects a number, at any depth: the
+    elements of ``list[float]``, ``tuple[float, ...]``, ``dict[str, float]``, nested models and
+    unions of these (a push row ``[true, 40, 0, 0, 0.15]`` must not start at t = 1 s)."""
+    if isinstance(value, bool):
+        return [(sub, value)] if _numeric(annotation) else []
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if origin is typing.Annotated:
+        return _bools_in(args[0], value, sub)
+    if origin in (typing.Union, types.UnionType):
+        for a in args:  # the first container reading of the value
+            if a is not type(None) and (found := _bools_in(a, value, sub)):
+                return found
+        return []
+    if isinstance(value, list) and origin in (list, tuple, collections.abc.Sequence):
+        if origin is tuple and args and args[-1] is not Ellipsis:
+            pairs = zip(args, value, strict=False)
+        else:
+            pairs = ((args[0] if args else Any, v) for v in value)
+        return [x for i, (a, v) in enumerate(pairs) for x in _bools_in(a, v, (*sub, i))]
+    if isinstance(value, dict):
+        if origin is dict and len(args) == 2:
+            return [x for k, v in value.items() for x in _bools_in(args[1], v, (*sub, k))]
+        fields = getattr(annotation, "model_fields", None)
+        if isinstance(annotation, type) and fields:
+            return [x for k, v in value.items() if k in fields
+                    for x in _bools_in(fields[k].annotation, v, (*sub, k))]
+    return []
+
+
+def bool_numbers(model: Any, params: Any) -> list[tuple[tuple, bool]]:
+    """(key path, value) of every boolean given where a Params model expects a number."""
     if not isinstance(params, dict):
         return []
-    fields = getattr(model, "model_fields", {})
-    return [(k, v) for k, v in params.items()
-            if isinstance(v, bool) and k in fields and _numeric(fields[k].annotation)]
+    return _bools_in(model, params, ())
 
 
 def cycle_site(
@@ -156,8 +187,8 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
             issues.extend(found)
             reported = {i.path for i in found}
         for key, v in bool_numbers(model, params):
-            if (*path, key) not in reported:
-                issues.append(smap.issue((*path, key), "a number (not true/false)",
+            if (*path, *key) not in reported and (*path, *key[:1]) not in reported:
+                issues.append(smap.issue((*path, *key), "a number (not true/false)",
                                          f"the boolean {str(v).lower()}"))
         # the framework's Params bases forbid NaN/inf (allow_inf_nan=False); a plain pydantic
         # model (a sensor function's, an aggregator's own base) gets the same rule unless it

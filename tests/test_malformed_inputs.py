@@ -215,6 +215,14 @@ CASES: list[tuple[str, str, dict, tuple[str, int], str, list[str]]] = [
     ("explicit twin beside a mirror", EXT + "robot:\n  segments:\n    right_foot: {parent: "
      "right_shank, pos: 0 0 -14 cm, shape: box, size: 10 6 1 cm, mass: 100 g}\n", {},
      ("comp.yaml", 4), "robot.segments.right_foot", ["either mirror: true on 'left_foot'"]),
+    ("boolean inside a list param", EXT + "world_agents:\n  referee:\n    kind: scenario\n"
+     "    rate_hz: 25\n    params: {pushes: [[true, 40.0, 0.0, 0.0, 0.15]]}\n", {},
+     ("comp.yaml", 6), "world_agents.referee.params.pushes[0][0]",
+     ["a number (not true/false)", "the boolean true"]),
+    ("boolean for a float param", EXT + TRUNK + "          left_leg:\n            behaviors:\n"
+     "              gait: {params: {fade_s: false}}\n", {}, ("comp.yaml", 9),
+     "agents.jupp.children.trunk.children.left_leg.behaviors.gait.params.fade_s",
+     ["a number (not true/false)", "the boolean false"]),
     ("deleted joint agent", EXT + LEG + "              left_knee: !delete\n", {},
      ("jupp.yaml", LEFT_LEG_LINE + 1), "agents.jupp.children.trunk.children.left_leg.kind",
      ["an agent whose setup() succeeds", "needs exactly one child joint named '*_knee'"]),
