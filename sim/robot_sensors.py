@@ -86,6 +86,7 @@ class RobotSensors:
         # add of the model values and the noise pair and one clip to the ranges
         self._imu_rows: list[np.ndarray] | None = None
         if (self.acc.period == self.gyro.period and self.acc.latency == self.gyro.latency
+                and self.acc.size == self.gyro.size  # a latency fault on one sizes its ring
                 and lay.gyro_adr == lay.accel_adr + 3):
             imu = np.zeros((self.acc.size, 6))
             self.acc.buf, self.gyro.buf = imu[:, :3], imu[:, 3:]

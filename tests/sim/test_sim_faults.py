@@ -100,6 +100,9 @@ def test_imu_nan_is_detected_once_and_a_push_is_caught_by_the_horizon(tmp_path):
      "accel_mps2 invalid (stale)", 0.03 + 2 / 180),
     ("{sensor: compass, kind: latency, delay_s: 0.5, start_s: 1.0}", "compass",
      "heading_rad invalid (stale)", 0.3 + 2 / 15),
+    # a latency spike on one of the two imu sensors gives its ring more rows than the other's
+    ("{sensor: accelerometer, kind: latency, delay_s: 0.1, start_s: 1.0}", "imu",
+     "accel_mps2 invalid (stale)", 0.03 + 2 / 180),
     ("{sensor: camera, kind: blind, start_s: 1.0}", "camera", "image invalid (blind)", 0.04),
     ("{sensor: joints, joint: left_knee, kind: bias, value: 0.3, start_s: 1.0}", "joint_group",
      "left_knee invalid (implausible step)", 0.006 + 2 / 180),
