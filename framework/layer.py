@@ -195,19 +195,7 @@ class Layer:
             if self.on_error == "raise":
                 raise
             self._disable(b, exc)
-        for resolve in self._resolve:
-            resolve()
-        if self._release:  # the behavior was disabled at this tick
-            self._release_actuators()
-        if self.actuate_hook is not None:
-            try:
-                self.actuate_hook()
-            except Exception as exc:
-                if self.on_error == "raise":
-                    raise
-                self._hook_failed("actuate", exc)
-        for copy in self.post_act:
-            copy()
+        self._after_behaviors()
 
     def act(self, t_s: float) -> None:
         for b, activation, execute, inhibitors, hyst, nonint in self._plan:
@@ -261,6 +249,11 @@ class Layer:
                 if self.on_error == "raise":
                     raise
                 self._disable(b, exc)
+        self._after_behaviors()
+
+    def _after_behaviors(self) -> None:
+        """The end of every act phase: arbitration, safe values of a behavior disabled at this
+        tick, the agent's ``actuate()`` hook, then the copies to the children's config."""
         for resolve in self._resolve:
             resolve()
         if self._release:
