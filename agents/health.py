@@ -74,14 +74,9 @@ class SignalHealth:
         v = value.tolist() if isinstance(value, np.ndarray) else [float(x) for x in value]
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
         self.age_s = age
-        reason = fault
         finite = all(map(math.isfinite, v))
-        if reason:
-            pass
-        elif not finite:
-            reason = "non-finite"
-        elif age > self.max_age_s:
-            reason = "stale"
+        reason = fault or ("non-finite" if not finite else
+                           "stale" if age > self.max_age_s else "")
         new = stamp_s != self.prev_stamp or stamp_s != stamp_s
         if finite and new:
             prev = self.prev
@@ -163,8 +158,8 @@ class RowsHealth:
         self._min_frozen = float(np.min(frozen_s)) if n else math.inf
         self._any_bad = False
         self._ones_n = np.ones(n)
-        self._ones_k = np.ones(2)  # the quantities per row: position, duty
-        self._ne = np.zeros((2, n), dtype=bool)
+        self._ones_k: np.ndarray | None = None  # one per quantity of a row, from the first sample
+        self._ne: np.ndarray | None = None
         self._changed = np.zeros(n, dtype=bool)
         self._d = np.zeros(n)
         self._logged: set[tuple[int, str]] = set()
@@ -179,6 +174,9 @@ class RowsHealth:
         stamp, a non-finite value, a row that was bad)."""
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
         self.age_s.fill(age)
+        if self._ones_k is None:
+            self._ones_k = np.ones(values.shape[0])
+            self._ne = np.zeros(values.shape, dtype=bool)
         all_finite = math.isfinite(values.dot(self._ones_n).dot(self._ones_k))
         new = stamp_s != self._prev_stamp or stamp_s != stamp_s
         prev = self._prev

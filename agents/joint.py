@@ -241,10 +241,10 @@ class Joints(AgentGroup):
     def sense(self) -> None:
         """Sense phase of every 180 Hz tick: measured state and fault monitoring."""
         s = self.sensors
-        pos, vel, tmp = s["pos_rad"], s["vel_rad_s"], self._tmp
-        self.frame.joint_pos_rad.take(self.idx, out=tmp)
+        # the raw measurement is taken once, into the rows the health check judges
         hv = self._hv
-        hv[0] = tmp
+        pos, vel, tmp = s["pos_rad"], s["vel_rad_s"], hv[0]
+        self.frame.joint_pos_rad.take(self.idx, out=tmp)
         self.frame.joint_duty.take(self.idx, out=hv[1])
         h = self._health
         h.update(self.t, self.frame.joints_t_s, hv, tmp)
@@ -273,7 +273,7 @@ class Joints(AgentGroup):
                 self._first = False
             np.subtract(pos, prev, out=vel)
         np.divide(vel, self._dt_n, out=vel)
-        self.frame.joint_duty.take(self.idx, out=s["duty"])
+        s["duty"][:] = hv[1]
         np.subtract(s["target_rad"], pos, out=s["error_rad"])
         self._monitor(s)
 
