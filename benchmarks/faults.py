@@ -12,7 +12,7 @@ log line from the simulator does not count), the **time to detection** from the 
 warning's text, and the **outcome** from ground truth: ``walked on`` (upright, the trunk moved
 more than 0.1 m after the onset), ``stood`` (upright, moved less), ``fell and got up``,
 ``fell and stayed``, and when the hierarchy detected a fall (``fall_detected_s``). The runs
-use seed 0; rows run in two processes.
+use seed 0; rows run in parallel through the rollout runner (framework/rollouts.py).
 """
 
 from __future__ import annotations
@@ -21,12 +21,13 @@ import argparse
 import json
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
+
+from framework.rollouts import Job, run_jobs
 
 ROOT = Path(__file__).resolve().parent.parent
 ONSET_S = 2.0
@@ -110,21 +111,23 @@ def _outcome(st, xy0: np.ndarray) -> str:
     return "walked on" if float(np.hypot(*(st.end_xy - xy0))) > 0.1 else "stood"
 
 
-def _row(args: tuple) -> dict[str, Any]:
-    return run_row(*args)
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="jupp bench faults", description=__doc__.split("\n\n")[0])
     ap.add_argument("--json", action="store_true", help="print the rows as JSON")
     ap.add_argument("--only", default="", help="run the rows whose fault name contains this")
+    ap.add_argument("--workers", type=int, default=None,
+                    help="worker processes (default: one per core)")
+    ap.add_argument("--ray", default=None, metavar="ADDRESS",
+                    help="run the rows on a Ray cluster ('local': a local Ray runtime)")
     args = ap.parse_args(argv)
     rows_in = [("walking", n, sp) for n, sp in [*FAULTS, IMU_PUSH]]
     rows_in += [("playing", n, sp) for n, sp in FAULTS]
     rows_in = [r for r in rows_in if args.only in r[1]]
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory() as tmp, ProcessPoolExecutor(2) as pool:
-        rows = list(pool.map(_row, [(*r, tmp) for r in rows_in]))
+    with tempfile.TemporaryDirectory() as tmp:
+        jobs = [Job(f"{a}: {n}", "benchmarks.faults:run_row",
+                    {"activity": a, "name": n, "spec": sp, "tmp": tmp}) for a, n, sp in rows_in]
+        rows = run_jobs(jobs, workers=args.workers, ray_address=args.ray, progress="faults")
     undetected = [f"{r['activity']}: {r['fault']}" for r in rows if not r["detected"]]
     out = {"onset_s": ONSET_S, "duration_s": DURATION_S, "rows": rows,
            "undetected": undetected, "wall_s": round(time.perf_counter() - t0, 1)}
