@@ -35,8 +35,10 @@ and ``self.log(level, text)`` for the text event log.
 Declarations checked at build (never per tick): ``writes`` (actuators of its layer),
 ``config_reads`` (the parent's actuators it reads, :class:`framework.values.ValueSpec` or an
 optional :class:`framework.values.ReadSpec`), ``sensor_reads`` (its layer's sensors) and
-``requires_capabilities`` (optional backend capabilities). A per-child actuator of the parent
-named in ``config_reads`` gets a row for this behavior's agent. The parent's row of a child is
+``requires_capabilities`` (optional backend capabilities); a behavior whose sensor reads
+depend on its params declares them in the classmethod ``sensor_reads_for(params)``. A
+per-child actuator of the parent named in ``config_reads`` gets a row for this behavior's
+agent. The parent's row of a child is
 ``self.agent.slot_index(actuator, child)``.
 """
 
@@ -97,6 +99,14 @@ class Behavior:
         self._ports: dict[str, Any] = {}
         self._nonfinite_writes: set[str] = set()  # actuators last written with NaN/inf
         self._nan_activations = 0  # ticks whose activation() was NaN (warned on the first)
+
+    @classmethod
+    def sensor_reads_for(cls, params: Any) -> Mapping[str, ValueSpec | None]:
+        """The sensors this behavior reads with ``params`` (validated): ``sensor_reads``, unless
+        what it reads depends on its params (a sequence's predicates name sensors). ``None``
+        declares a read that the behavior checks itself in ``setup`` (that the sensor exists,
+        its shape), reporting a ConfigError at the YAML line that names it."""
+        return cls.sensor_reads
 
     # ---- lifecycle hooks (override) ----
     def setup(self) -> None:

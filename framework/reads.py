@@ -24,7 +24,7 @@ when it builds for a real run (``jupp check`` builds without a robot and skips t
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
 from framework import registry
@@ -96,6 +96,13 @@ class Reads:
                 )
         return out
 
+    @staticmethod
+    def _sensor_reads(node: Node, path: KeyPath, cls: Any) -> Mapping[str, ValueSpec | None]:
+        """A kind's ``sensor_reads``; a behavior's ``sensor_reads_for`` its params."""
+        if path == node.path:
+            return cls.sensor_reads
+        return cls.sensor_reads_for(cls.Params.model_validate(node.decl.behaviors[path[-1]].params))
+
     def config_reads_of(self, node: Node) -> dict[str, ValueSpec]:
         """Every parent actuator the node's kind or behaviors read (first declaration wins)."""
         out: dict[str, ValueSpec] = {}
@@ -109,8 +116,10 @@ class Reads:
             for path, who, cls in self._readers(node):
                 for name, want in cls.config_reads.items():
                     self._check_config_read(node, path, who, name, want)
-                for name, want in cls.sensor_reads.items():
+                for name, want in self._sensor_reads(node, path, cls).items():
                     have = node.sensor_specs.get(name)
+                    if want is None:  # the behavior checks it itself (setup)
+                        continue
                     if have is None:
                         if not is_optional(want):
                             self.fail(

@@ -85,4 +85,4 @@ def restrict(layers: list[Layer]) -> None:
             who = f"behavior {agent.name}/{b.name} ({b.type_name})"
             b.config = DeclaredValues(b.config, frozenset(cls.config_reads), who, "config_reads")
             b.sensors = DeclaredValues(  # type: ignore[assignment]
-                b.sensors, frozenset(cls.sensor_reads), who, "sensor_reads")
+                b.sensors, frozenset(cls.sensor_reads_for(b.params)), who, "sensor_reads")
