@@ -35,8 +35,9 @@ agents:
               timeout_s: 60
             - name: kick
               release: [search_ball, approach_ball, circle_ball, position_for_kick, kick]
-              # the kick ended with the ball away from the foot (an aborted kick: try again)
-              until: [{completed: kick}, {sensor: ball_distance_m, above: 0.3}]
+              # a kick that played its motion (6.3 s; one aborted because the ball left the
+              # foot ends after 2.6 s: the skills try again) and left the ball away
+              until: [{completed: kick, min_s: 4.0}, {sensor: ball_distance_m, above: 0.3}]
               timeout_s: 100
 world_agents:  # the ball somewhere to the robot's left once it has walked and turned (seeded)
   referee:

@@ -13,9 +13,11 @@ abstract signals the framework computes exactly:
   nothing accumulates float error. Time the sequence spends inhibited does not count;
 * **completion**: ``until: {completed: kick}`` holds on the tick the named behavior of the
   same layer is seen stopped after it ran (one activation episode) within the step, the "done"
-  flag of a step that delegates to a skill. It is an edge: beside a predicate (``until:
-  [{completed: kick}, {sensor: ball_distance_m, above: 0.3}]``) it asks whether the episode
-  ended well, and an episode that did not lets the step wait for the next one;
+  flag of a step that delegates to a skill; ``min_s`` counts only an episode that lasted
+  that long (ticks seen running), e.g. a kick that played its motion rather than one aborted
+  before it. It is an edge: beside a predicate (``until: [{completed: kick}, {sensor:
+  ball_distance_m, above: 0.3}]``) it asks for the sensor's state at the episode's end, and
+  an episode that does not qualify lets the step wait for the next one;
 * **sensor predicates**: ``until: {sensor: heading_rad, change: true, wrap: true, above:
   1.5708}`` on any sensor of the layer (a named ``field`` of a vector sensor), compared with its
   value when the step began where ``change`` is set (``wrap``: an angle, the change wrapped to
@@ -91,6 +93,8 @@ class Condition(_Strict):
     wrap: bool = Field(default=False, description="an angle: the change wrapped to [-pi, pi)")
     completed: str | None = Field(default=None,
                                   description="a behavior of the layer: holds when it ended")
+    min_s: float | None = Field(default=None, gt=0, le=1e6,
+                                description="with completed: only an episode this long, s")
 
     @model_validator(mode="after")
     def _one_kind(self) -> Condition:
@@ -98,6 +102,9 @@ class Condition(_Strict):
             raise invalid("a condition with `sensor` or `completed` (one of them)",
                           "both" if self.sensor is not None else "neither")
         given = [k for k in ("above", "below", "equals") if getattr(self, k) is not None]
+        if self.completed is None and self.min_s is not None:
+            raise invalid("min_s only with `completed`", "min_s on a sensor predicate",
+                          key="min_s")
         if self.completed is not None:
             extra = [*given, *(k for k in ("field", "change", "wrap") if getattr(self, k))]
             if extra:
@@ -216,24 +223,25 @@ class _Check:
 
 class _Done:
     """A bound completion: true on the one tick the sequence sees the behavior stopped after
-    it ran (``running``) within the step; an edge, not a state, so that ``until: [{completed:
-    kick}, {sensor: ...}]`` asks for the sensor's state at the end of that episode (a kick
-    that ended with the ball still at the foot was no kick)."""
+    it ran (``running``) for at least ``need`` of its ticks within the step; an edge, not a
+    state, so that ``until: [{completed: kick}, {sensor: ...}]`` asks for the sensor's state
+    at the end of that episode, and an episode too short (a kick aborted before it played)
+    lets the step wait for the next one."""
 
-    __slots__ = ("b", "seen")
+    __slots__ = ("b", "need", "seen")
 
-    def __init__(self, b: Behavior):
-        self.b, self.seen = b, False
+    def __init__(self, b: Behavior, need: int):
+        self.b, self.need, self.seen = b, need, 0
 
     def begin(self) -> None:
-        self.seen = False
+        self.seen = 0
 
     def holds(self) -> bool:
         if self.b.running:
-            self.seen = True
+            self.seen += 1
             return False
-        ended, self.seen = self.seen, False
-        return ended
+        ended, self.seen = self.seen, 0
+        return ended > 0 and ended >= self.need
 
 
 class Sequence(Behavior):
@@ -269,7 +277,8 @@ class Sequence(Behavior):
             bound: list[_Check | _Done] = []
             for j, c in enumerate(s.conditions()):
                 if c.completed is not None:
-                    bound.append(_Done(layer[c.completed]))
+                    need = 0 if c.min_s is None else ticks_for(c.min_s, period)
+                    bound.append(_Done(layer[c.completed], need))
                 else:
                     bound.append(_Check(c, self.sensors, self._field_index(c, i, j)))
             self._conds.append(bound)
@@ -406,6 +415,23 @@ class Sequence(Behavior):
         self.step = len(self._steps)
         self.open = frozenset()
         self.log("info" if status == "done" else "warning", f"sequence {status}")
+
+    def describe(self) -> str:
+        """One line of what the sequence did (the run summary): status, each step entered
+        with its simulated start and end and how it ended."""
+        parts = []
+        for i, r in enumerate(self.history):
+            if r.outcome:
+                how = "" if r.outcome == "done" else f" ({r.outcome})"
+            elif i == len(self.history) - 1 and self.status == "running":
+                how = " (running)"
+            else:
+                how = " (restarted)"  # on_interrupt: a record left open by a restart
+            end = "" if r.end_s is None else f"{r.end_s:.2f}"
+            parts.append(f"{r.name} {r.start_s:.2f}-{end} s{how}")
+        done = sum(r.outcome == "done" for r in self.history)
+        return (f"{self.status}, {done}/{len(self._steps)} steps done"
+                + (": " + ", ".join(parts) if parts else ""))
 
     # ------------------------------------------------------------------ subclass hooks
     def act(self, step: Step) -> None:

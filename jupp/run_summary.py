@@ -15,6 +15,9 @@ runtime's event log (the same events the recording's text log holds) and a goal 
   the ball crosses the line far slower). A goal is the ball entering a goal (whole ball behind
   the line, between the posts); it is logged as an ``info`` event, so it appears in the
   recording's text log at its time too.
+- **Sequences** (framework/sequence.py): one line per sequencing behavior with its status and
+  every step it entered, with start and end times and how each ended (the same steps as the
+  ``step k/n`` events of the text log and the ``sequence_step`` actuator of the recording).
 - **World agents** (``world_agents:``, e.g. the referee) have their own runtime and event log:
   one line names them and what they logged (pushes), with their warnings and errors.
 - **Warnings and errors** are shown as the last few *distinct* messages with counts: messages
@@ -27,6 +30,8 @@ from __future__ import annotations
 import re
 from collections import OrderedDict
 from typing import Any
+
+from framework.sequence import Sequence
 
 _NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
 # distinct warning/error kinds shown in the summary (chosen: enough for a screen, the rest is in
@@ -152,6 +157,10 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
                                for b in v.behaviors):
             print(f"  falls detected: {len(falls)}" + (f" ({_times(falls)})" if falls else "")
                   + f"; got up: {len(ups)}" + (f" ({_times(ups)})" if ups else ""), file=out)
+        for ly in rt.layers:
+            for b in ly.behaviors:
+                if isinstance(b, Sequence):
+                    print(f"  sequence {ly.agent.name}:{b.name}: {b.describe()}", file=out)
         active = [f"{v.agent}:{b.name}" for v in rt.views.values() for b in v.behaviors
                   if b.activation > 0]
         print(f"  active behaviors at the end: {', '.join(active) or 'none'}", file=out)

@@ -351,6 +351,10 @@ BAD = [
     ("- {name: a, release: [cc], for_s: 1}",
      r"steps\[0\].release\[0\]: expected an enabled behavior of the same agent \(c\), found "
      "'cc' \\(did you mean 'c'"),
+    ("- {name: a, until: {sensor: x, above: 1, min_s: 1}}",
+     "steps[0].until[0].min_s: expected min_s only with `completed`"),
+    ("- {name: a, until: {completed: c, min_s: -1}}",
+     "steps[0].until[0].min_s: expected greater than 0"),
     ("- {name: a, until: {completed: c, above: 1}}",
      "steps[0].until[0].completed: expected `completed` alone, found above"),
     ("- {name: a, until: {field: x_m, above: 1}}",
@@ -397,3 +401,40 @@ def test_a_runtime_without_the_checks_reports_an_unknown_sensor_at_its_line(tmp_
                                           r"steps\[0\]\.until\[0\]\.sensor: expected a sensor of "
                                           r"agent 'a'"):
         runtime(comp)
+
+
+def test_describe_says_what_ran(tmp_path):
+    rt = make(tmp_path, """
+      guard: {type: t_sched, inhibits: [s], params: {schedule: [[0, 0], [0.05, 1], [0.1, 0]]}}
+      s:
+        type: t_seq
+        params:
+          on_interrupt: restart_step
+          steps:
+            - {name: one, out: 1.0, for_s: 0.1}
+            - {name: two, out: 2.0, until: {sensor: x, below: -1}, timeout_s: 0.1}
+    """)
+    rt.run(0.3)
+    assert seq(rt).describe() == (
+        "running, 1/2 steps done: one 0.00- s (restarted), one 0.12-0.24 s, two 0.24- s "
+        "(running)")
+    rt.run(0.2)
+    assert seq(rt).describe() == (
+        "failed, 1/2 steps done: one 0.00- s (restarted), one 0.12-0.24 s, two 0.24-0.36 s "
+        "(timeout)")
+
+
+def test_completion_with_min_s_counts_only_long_episodes(tmp_path):
+    # m's first episode lasts 4 ticks (0-0.072 s), its second 8 (0.24-0.408 s); min_s 0.15 s
+    # is 7 ticks; the sequence, before m in the order, sees it stopped one tick after it did
+    rt = make(tmp_path, """
+      s:
+        type: t_seq
+        params:
+          steps:
+            - {name: move, release: [m], until: {completed: m, min_s: 0.15}, timeout_s: 2}
+      m: {type: t_sched, params: {schedule: [[0, 1], [0.096, 0], [0.24, 1], [0.432, 0]]}}
+    """)
+    rt.run(1.0)
+    ((_, outcome, _, end),) = steps(rt)
+    assert outcome == "done" and end == pytest.approx(0.456)
