@@ -42,6 +42,10 @@ and its ``change`` references kept), ``restart_step`` (time and references anew)
 the sequence active doing its subclass's idle action with every gate closed, ``after:
 release`` deactivates it and opens every gate, handing the layer back to its skills.
 
+A sequence that raises is disabled like any behavior (framework/layer.py): its gates stay as
+they were, so the skills of the step it was in go on, and its own actuators return to their
+initial values where no other behavior writes them.
+
 What the sequence did is public state: ``step`` (index of the active step, -1 before the
 start), ``status`` (``idle``, ``running``, ``done``, ``failed``) and ``history`` (one
 :class:`StepRecord` per step entered), and every edge is an ``info`` event ("step 2/4 'turn'
