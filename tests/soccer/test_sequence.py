@@ -9,6 +9,7 @@ robot layer are errors at their line.
 
 from __future__ import annotations
 
+import io
 import textwrap
 from pathlib import Path
 
@@ -34,6 +35,7 @@ def test_demo_does_its_four_steps_in_order_in_nine_of_ten_seeds() -> None:
 
 def test_a_fall_interrupts_the_sequence_and_it_resumes() -> None:
     from framework.sequence import Sequence
+    from jupp.run_summary import print_summary
     from sim.session import Session
 
     s = Session(HERE / "sequence_push.yaml", seed=0, on_error="log")
@@ -49,6 +51,10 @@ def test_a_fall_interrupts_the_sequence_and_it_resumes() -> None:
     # the walk's 5.016 s of active time, the inhibited time not counted
     assert walk.end_s - walk.start_s == pytest.approx(5.016 + (t_on - t_off), abs=1e-9)
     assert [r.name for r in seq.history][:3] == list(STEPS)[:3]
+    out = io.StringIO()
+    print_summary(s, 1.0, 20.0, out=out)
+    line = next(x for x in out.getvalue().splitlines() if "sequence jupp:sequence:" in x)
+    assert f"walk_forward 0.00-{walk.end_s:.2f} s, turn_left" in line, line
 
 
 def _bad(tmp_path: Path, steps: str) -> str:
