@@ -22,7 +22,7 @@ def _yaw(quat: object) -> float:
     return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
-def sequence_trial(seed: int, duration_s: float = 180.0, path: Path = DEMO) -> dict:
+def sequence_trial(seed: int, duration_s: float = 240.0, path: Path = DEMO) -> dict:
     """Run the demo until the sequence ends (or ``duration_s``); what happened, as a dict."""
     from framework.sequence import Sequence
     from sim.session import Session

@@ -38,11 +38,11 @@ agents:
               # a kick that played its motion (6.3 s; one aborted because the ball left the
               # foot ends after 2.6 s: the skills try again) and left the ball away
               until: [{completed: kick, min_s: 4.0}, {sensor: ball_distance_m, above: 0.3}]
-              timeout_s: 100
+              timeout_s: 150  # positioning behind the ball took 24-106 s over 20 seeds
 world_agents:  # the ball somewhere to the robot's left once it has walked and turned (seeded)
   referee:
     kind: scenario
     rate_hz: 25
     params: {ball_box: [[0.5, 0.9], [1.3, 1.3]]}
 run:
-  duration_s: 180
+  duration_s: 240
