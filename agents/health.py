@@ -27,6 +27,8 @@ import math
 
 import numpy as np
 
+from framework.ufuncs import count_nonzero
+
 # the first samples after power-on (or t = 0 in simulation: the contacts settling) step
 # legitimately; no step test before this time
 SETTLE_S = 0.1
@@ -138,20 +140,27 @@ class SignalHealth:
 class RowsHealth:
     """Per-row validity of ``n`` signals sampled together (the joint group's joints).
 
-    ``values`` of :meth:`update` is (k, n): k quantities per row (position, duty), judged
-    together: a row is frozen when all its quantities repeat."""
+    ``values`` of :meth:`update` is (k, n): k quantities per row, judged together (a row is
+    frozen when all its quantities repeat); row 0 is the one the step test watches (the
+    joints' positions). ``valid`` and ``age_s`` are written in place: pass the agent's sensor
+    arrays and they need no copy per tick."""
 
     def __init__(self, agent, names: list[str], max_age_s: np.ndarray, frozen_s: np.ndarray,
-                 max_step: np.ndarray, step_hold_s: float = 0.5):
+                 max_step: np.ndarray, step_hold_s: float = 0.5, *,
+                 valid: np.ndarray | None = None, age_s: np.ndarray | None = None):
         self.agent, self.names = agent, names
         self.max_age_s, self.frozen_s, self.max_step = max_age_s, frozen_s, max_step
         self.step_hold_s = step_hold_s
-        n = len(names)
-        self.valid = np.ones(n, dtype=bool)
-        self.age_s = np.zeros(n)
+        n = self.n = len(names)
+        self.valid = valid if valid is not None else np.ones(n, dtype=bool)
+        self.valid[:] = True
+        self.age_s = age_s if age_s is not None else np.zeros(n)
+        self.age_s[:] = 0.0
+        self._age = 0.0  # the value age_s holds (filled only when it changes)
         self._prev: np.ndarray | None = None
         self._prev_stamp = math.nan
         self._changed_t = np.full(n, math.inf)  # never changed: never frozen
+        self._oldest = math.inf  # min(_changed_t), kept when _changed_t changes
         self._step_t = np.full(n, -math.inf)
         self._last_step_t = -math.inf
         self._min_max_age = float(np.min(max_age_s)) if n else math.inf
@@ -161,30 +170,99 @@ class RowsHealth:
         self._ones_k: np.ndarray | None = None  # one per quantity of a row, from the first sample
         self._ne: np.ndarray | None = None
         self._changed = np.zeros(n, dtype=bool)
+        self._stepped = np.zeros(n, dtype=bool)
+        self._all_rows = np.ones(n, dtype=bool)
         self._d = np.zeros(n)
         self._logged: set[tuple[int, str]] = set()
         self._bad = np.zeros(n, dtype=bool)
+        self._src: np.ndarray | None = None  # the values array the flat views below belong to
 
-    def update(self, t_s: float, stamp_s: float, values: np.ndarray, pos: np.ndarray) -> None:
-        """``values`` (k, n) as delivered; ``pos`` (n,) the position row (step test).
+    def _views(self, values: np.ndarray) -> None:
+        """Flat views of ``values`` and of the previous sample, and a buffer of their size, so
+        the common tick works on the whole (k, n) block with one call per operation."""
+        self._src = values
+        k = values.shape[0]
+        flat = values.reshape(-1)
+        self._flat = flat if np.shares_memory(flat, values) else None  # a copy would go stale
+        self._prev_flat = self._prev.reshape(-1)  # type: ignore[union-attr]
+        self._diff = np.zeros(k * self.n)
+        self._diff_rows = self._diff.reshape(k, self.n)
+        self._ones_kn = np.ones(k * self.n)
 
-        The common tick (every value finite, a new sample, no row bad or close to a bound) is
-        a handful of whole-array calls; the per-row verdicts below run only when a scalar
-        bound says that some row may fail (the oldest change near ``frozen_s``, a step, a stale
-        stamp, a non-finite value, a row that was bad)."""
+    def update(self, t_s: float, stamp_s: float, values: np.ndarray) -> bool:
+        """Judge ``values`` (k, n) as delivered at ``t_s`` (captured at ``stamp_s``); returns
+        whether every value is finite.
+
+        The common tick (a new sample, every value finite, no row bad or close to a bound) is a
+        handful of whole-block calls on |values - previous| (zero exactly where a value
+        repeats, its row 0 the step of the positions); the per-row verdicts run only when a
+        scalar bound says that some row may fail (the oldest change near ``frozen_s``, a step,
+        a stale stamp, a non-finite value, a row that was bad)."""
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
-        self.age_s.fill(age)
+        if age != self._age:
+            self.age_s.fill(age)
+            self._age = age
+        prev = self._prev
+        if prev is not None and (stamp_s != self._prev_stamp or stamp_s != stamp_s):
+            if values is not self._src:
+                self._views(values)
+            flat, d = self._flat, self._diff
+            if flat is not None:
+                np.subtract(flat, self._prev_flat, out=d)
+                np.abs(d, out=d)
+                # finite: both samples are (NaN and inf propagate; an overflow takes the
+                # general path, which judges it)
+                if math.isfinite(d.dot(self._ones_kn)):
+                    return self._update_fast(t_s, stamp_s, age)
+        return self._update_general(t_s, stamp_s, age, values)
+
+    def _update_fast(self, t_s: float, stamp_s: float, age: float) -> bool:
+        """A new sample, it and the previous one finite: the general path's first branch and
+        verdict gate, on |values - previous| (``_diff``, computed by :meth:`update`)."""
+        rows, changed, n = self._diff_rows, self._changed, self.n
+        if len(rows) == 2:
+            np.logical_or(rows[0], rows[1], out=changed)  # |diff| != 0: the value changed
+        else:
+            np.logical_or.reduce(rows, axis=0, out=changed)
+        n_changed = count_nonzero(changed)
+        if n_changed == n:
+            self._changed_t.fill(t_s)
+            self._oldest = t_s
+        elif n_changed:
+            np.copyto(self._changed_t, t_s, where=changed)
+            self._oldest = float(self._changed_t.min())
+        if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
+            stepped = self._stepped
+            np.greater(rows[0], self.max_step, out=stepped)  # rows[0] = |pos - previous pos|
+            if count_nonzero(stepped):
+                self._step_t[stepped] = t_s
+                self._last_step_t = t_s
+        self._prev_flat[:] = self._flat
+        self._prev_stamp = stamp_s
+        if not (self._any_bad or age > self._min_max_age
+                or t_s - self._last_step_t < self.step_hold_s
+                or t_s - self._oldest > self._min_frozen):
+            return True  # every row valid, as the verdict would find
+        self._verdict(t_s, age, self._all_rows)
+        return True
+
+    def _update_general(self, t_s: float, stamp_s: float, age: float,
+                        values: np.ndarray) -> bool:
+        """Every case: the first sample, non-finite values, no new sample (the reference
+        semantics of :meth:`_update_fast`)."""
         if self._ones_k is None:
             self._ones_k = np.ones(values.shape[0])
             self._ne = np.zeros(values.shape, dtype=bool)
         all_finite = math.isfinite(values.dot(self._ones_n).dot(self._ones_k))
         new = stamp_s != self._prev_stamp or stamp_s != stamp_s
         prev = self._prev
+        pos = values[0]
         if new and prev is not None and all_finite:
             ne = self._ne
             np.not_equal(values, prev, out=ne)
             np.logical_or.reduce(ne, axis=0, out=self._changed)
             np.copyto(self._changed_t, t_s, where=self._changed)
+            self._oldest = float(self._changed_t.min())
             if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
                 d = self._d
                 np.subtract(pos, prev[0], out=d)
@@ -202,6 +280,7 @@ class RowsHealth:
                 else:
                     changed = (values != prev).any(axis=0) & finite
                     self._changed_t[changed] = t_s
+                    self._oldest = float(self._changed_t.min())
                     jump = np.abs(pos - prev[0]) > self.max_step
                     if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
                         hit = jump & finite & np.isfinite(prev[0])
@@ -212,9 +291,10 @@ class RowsHealth:
                 self._prev_stamp = stamp_s
         if all_finite and not (self._any_bad or age > self._min_max_age
                                or t_s - self._last_step_t < self.step_hold_s
-                               or t_s - self._changed_t.min() > self._min_frozen):
-            return  # every row valid, as the general verdict below would find
+                               or t_s - self._oldest > self._min_frozen):
+            return True  # every row valid, as the general verdict below would find
         self._verdict(t_s, age, np.isfinite(values).all(axis=0))
+        return all_finite
 
     def _verdict(self, t_s: float, age: float, finite: np.ndarray) -> None:
         """Per-row validity and the once-per-episode log lines."""

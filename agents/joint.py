@@ -51,7 +51,7 @@ from framework import (
     ValueSpec,
     register_agent_kind,
 )
-from framework.ufuncs import clip_ufunc
+from framework.ufuncs import clip_ufunc, count_nonzero
 
 RELAX = "joint_relax"  # optional per-child bool actuator of the body-part parent
 
@@ -231,62 +231,70 @@ class Joints(AgentGroup):
         self._seg_k = -1
         self._seg_t0 = 0.0
         mp = self.member_params
+        s = self.sensors
         self._health = RowsHealth(self, list(self.member_names),
                                   np.array([p.max_age_s for p in mp]),
                                   np.array([p.frozen_s for p in mp]),
-                                  np.array([p.max_step_rad for p in mp]))
-        self._hv = np.zeros((2, n))  # the raw measurement: positions, duties
+                                  np.array([p.max_step_rad for p in mp]),
+                                  valid=s["valid"], age_s=s["age_s"])
+        # the raw measurement (positions, duties): the frame's own rows when this group has
+        # every backend joint in backend order (the usual case), else gathered into _hv
+        self._hv = np.zeros((2, n))
+        self._frame_rows = (self.frame.joint_rows
+                            if np.array_equal(self.idx, np.arange(len(names))) else None)
+        self._pos, self._vel, self._duty = s["pos_rad"], s["vel_rad_s"], s["duty"]
+        self._target_s, self._error = s["target_rad"], s["error_rad"]
 
     # -- sense: monitoring ---------------------------------------------------------------------
     def sense(self) -> None:
         """Sense phase of every 180 Hz tick: measured state and fault monitoring."""
-        s = self.sensors
-        # the raw measurement is taken once, into the rows the health check judges
-        hv = self._hv
-        pos, vel, tmp = s["pos_rad"], s["vel_rad_s"], hv[0]
-        self.frame.joint_pos_rad.take(self.idx, out=tmp)
-        self.frame.joint_duty.take(self.idx, out=hv[1])
-        h = self._health
-        h.update(self.t, self.frame.joints_t_s, hv, tmp)
-        s["valid"][:] = h.valid
-        s["age_s"][:] = h.age_s
-        # one reduction instead of an isfinite mask per tick: a NaN/inf anywhere makes the sum so
-        if math.isfinite(tmp.dot(self._ones)):
+        hv = self._frame_rows
+        if hv is None:  # the raw measurement is gathered once, into the rows the check judges
+            hv = self._hv
+            self.frame.joint_pos_rad.take(self.idx, out=hv[0])
+            self.frame.joint_duty.take(self.idx, out=hv[1])
+        meas = hv[0]
+        pos, vel = self._pos, self._vel
+        # the health check judges the rows (valid, age_s in place) and says whether all are
+        # finite
+        if self._health.update(self.t, self.frame.joints_t_s, hv):
             self._logged_nan = False
             if self._first:
-                pos[:] = tmp
+                pos[:] = meas
                 self._first = False
             # pos still holds the previous tick's measurement: no separate copy of it is kept
-            np.subtract(tmp, pos, out=vel)
-            pos[:] = tmp
+            np.subtract(meas, pos, out=vel)
+            pos[:] = meas
         else:
-            finite = np.isfinite(tmp)
-            if not self._logged_nan:
+            finite = np.isfinite(meas)  # (a non-finite duty alone holds no position)
+            if finite.all():
+                self._logged_nan = False
+            elif not self._logged_nan:
                 bad = [self.member_names[i] for i in np.flatnonzero(~finite)]
                 self.log("warning", f"non-finite joint measurement held: {bad}")
                 self._logged_nan = True
             prev = self._prev_pos
             prev[:] = pos
-            np.copyto(pos, tmp, where=finite)
+            np.copyto(pos, meas, where=finite)
             if self._first:
                 prev[:] = pos
                 self._first = False
             np.subtract(pos, prev, out=vel)
         np.divide(vel, self._dt_n, out=vel)
-        s["duty"][:] = hv[1]
-        np.subtract(s["target_rad"], pos, out=s["error_rad"])
-        self._monitor(s)
+        self._duty[:] = hv[1]
+        np.subtract(self._target_s, pos, out=self._error)
+        self._monitor(self.sensors)
 
     def _monitor(self, s: dict) -> None:
         # consecutive-tick counters of each fault (reset to 0 when the fault is absent)
         n = self.n
         mabs, flag, c = self._mon_abs, self._mon_flag, self._mon_count
-        np.abs(s["duty"], out=self._mon_abs_duty)
-        np.abs(s["error_rad"], out=self._mon_abs_err)
+        np.abs(self._duty, out=self._mon_abs_duty)
+        np.abs(self._error, out=self._mon_abs_err)
         np.greater_equal(mabs, self._mon_thresh, out=flag)
         if not self._all_active:
             flag &= self._mon_active
-        if not (self._counting or np.count_nonzero(flag) or self._sat_any
+        if not (self._counting or count_nonzero(flag) or self._sat_any
                 or self._logged_sat_any or self._logged_err_any):
             # no fault now, no counter running, nothing flagged or logged: the counters stay
             # 0 and every flag False, which is what the general path below would compute

@@ -56,6 +56,9 @@ class SensorFrame:
     t_s: float = 0.0
     joint_pos_rad: np.ndarray = field(init=False)
     joint_duty: np.ndarray = field(init=False)  # -1..1, motor duty as the servo reports it
+    # (2, n): the rows are joint_pos_rad and joint_duty (views), so a backend fills both and a
+    # joint agent reads both with one array operation; fill in place, never rebind
+    joint_rows: np.ndarray = field(init=False)
     accel_mps2: np.ndarray = field(default_factory=lambda: np.zeros(3))
     accel_available: np.ndarray = field(default_factory=lambda: np.ones(3, dtype=bool))
     gyro_rps: np.ndarray = field(default_factory=lambda: np.zeros(3))
@@ -76,8 +79,8 @@ class SensorFrame:
     truth: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        self.joint_pos_rad = np.zeros(self.n_joints)
-        self.joint_duty = np.zeros(self.n_joints)
+        self.joint_rows = np.zeros((2, self.n_joints))
+        self.joint_pos_rad, self.joint_duty = self.joint_rows
 
 
 class Backend(ABC):

@@ -256,6 +256,7 @@ class MujocoBackend(Backend):
         self.joint_names = self.layout.joint_names
         n = len(self.joint_names)
         self.frame = SensorFrame(n)
+        self._joint_flat = self.frame.joint_rows.reshape(-1)  # a view, in the ring's row layout
         self._off = world.servos.offsets[robot]
         self._sl = slice(self._off, self._off + n)
         self._target_view = world.servos.target[self._sl]
@@ -308,8 +309,7 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[0]:
-                f.joint_pos_rad[:] = s.joint_pos_rows[i]  # the row's halves, as fixed views
-                f.joint_duty[:] = s.joint_duty_rows[i]
+                self._joint_flat[:] = s.joints.rows[i]  # (positions, duties): one copy
                 f.joints_t_s = taken * dt
                 last[0] = taken
         sig = s.acc

@@ -70,8 +70,8 @@ class RobotSensors:
         self._joint_noise = NoiseBlock(self.rng_joint, scale) if hi_i > lo_i else None
         jrows = self.joints.rows
         self._joint_noised = [r[lo_i:hi_i] for r in jrows]
-        self._joint_pos = self.joint_pos_rows = [r[:n] for r in jrows]
-        self._joint_duty = self.joint_duty_rows = [r[n:] for r in jrows]
+        self._joint_pos = [r[:n] for r in jrows]
+        self._joint_duty = [r[n:] for r in jrows]
         self.joint_hi = np.concatenate([np.full(n, js.range), np.ones(n)])
         self.joint_lo = -self.joint_hi
         self.acc_hi = np.full(3, s.accelerometer.range)
