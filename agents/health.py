@@ -24,6 +24,8 @@ few scalar operations per sample: cheap enough for every sensor at its own rate.
 from __future__ import annotations
 
 import math
+from math import isfinite
+from operator import sub
 
 import numpy as np
 
@@ -45,6 +47,9 @@ class SignalHealth:
         self.max_age_s, self.frozen_s, self.max_step = max_age_s, frozen_s, max_step
         self.step_hold_s = step_hold_s
         self.max_roughness = max_roughness
+        self._rough_on = max_roughness < math.inf
+        # no bound on any component (the imu): the step test can never fire, so it is skipped
+        self._no_step = bool(np.all(np.asarray(max_step, float) == math.inf))
         self.reset()
 
     def reset(self) -> None:
@@ -55,6 +60,7 @@ class SignalHealth:
         self._d1: list[float] | None = None  # previous first difference
         self._rough = [0.0] * ROUGH_N  # |second differences| of the last samples (ring)
         self._rough_i = 0
+        self._rough_over = ROUGH_N if self.max_roughness < 0.0 else 0  # ring entries above it
         self.changed_t = math.nan  # last time a sample differed from its predecessor
         self.step_t = -math.inf  # last implausible step
         self.valid = True
@@ -76,18 +82,17 @@ class SignalHealth:
         v = value.tolist() if isinstance(value, np.ndarray) else [float(x) for x in value]
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
         self.age_s = age
-        finite = all(map(math.isfinite, v))
+        finite = all(map(isfinite, v))
         reason = fault or ("non-finite" if not finite else
                            "stale" if age > self.max_age_s else "")
-        new = stamp_s != self.prev_stamp or stamp_s != stamp_s
-        if finite and new:
+        if finite and (stamp_s != self.prev_stamp or stamp_s != stamp_s):  # a new sample
             prev = self.prev
             if prev is None:
                 self.prev = v
             else:
                 if not content or v != prev:
-                    if (content and self.prev_content and t_s >= SETTLE_S
-                            and self.prev_stamp == self.prev_stamp):
+                    if (not self._no_step and content and self.prev_content
+                            and t_s >= SETTLE_S and self.prev_stamp == self.prev_stamp):
                         steps = self._steps
                         if steps is None:  # the bound per component (a scalar broadcasts)
                             steps = self._steps = np.broadcast_to(
@@ -97,8 +102,8 @@ class SignalHealth:
                                 self.step_t = t_s
                                 break
                     self.changed_t = t_s
-                if self.max_roughness < math.inf:
-                    self._roughness(t_s, [a - b for a, b in zip(v, prev, strict=True)])
+                if self._rough_on:
+                    self._roughness(t_s, list(map(sub, v, prev)))
                 self.prev = v
             self.prev_content = content
             self.prev_stamp = stamp_s
@@ -106,21 +111,27 @@ class SignalHealth:
             if self.changed_t == self.changed_t and t_s - self.changed_t > self.frozen_s:
                 reason = "frozen"
             elif t_s - self.step_t < self.step_hold_s:
-                reason = "implausible step" if self.max_roughness == math.inf else "noisy"
+                reason = "implausible step" if not self._rough_on else "noisy"
         if reason or not self.valid:
             self._judge(t_s, reason)
         return self.valid
 
     def _roughness(self, t_s: float, d1: list[float]) -> None:
-        """Noise-burst test: the median |second difference| of the last ROUGH_N samples."""
+        """Noise-burst test: the median |second difference| of the last ROUGH_N samples.
+
+        ROUGH_N is odd, so the median (the middle of the sorted window, as numpy's) is above
+        the bound exactly when more than half of the window is: a count kept per sample."""
         if self._d1 is None:
             self._d1 = d1
             return
-        self._rough[self._rough_i] = max(abs(a - b) for a, b in zip(d1, self._d1, strict=True))
-        self._rough_i = (self._rough_i + 1) % ROUGH_N
+        r = max(map(abs, map(sub, d1, self._d1)))
+        i = self._rough_i
+        bound = self.max_roughness
+        self._rough_over += (r > bound) - (self._rough[i] > bound)
+        self._rough[i] = r
+        self._rough_i = i + 1 if i + 1 < ROUGH_N else 0
         self._d1 = d1
-        # ROUGH_N is odd: the median is the middle of the sorted window (as numpy's median)
-        if t_s >= SETTLE_S and sorted(self._rough)[ROUGH_N // 2] > self.max_roughness:
+        if t_s >= SETTLE_S and self._rough_over > ROUGH_N // 2:
             self.step_t = t_s
 
     def _judge(self, t_s: float, reason: str) -> None:
@@ -153,9 +164,9 @@ class RowsHealth:
         self.step_hold_s = step_hold_s
         n = self.n = len(names)
         self.valid = valid if valid is not None else np.ones(n, dtype=bool)
-        self.valid[:] = True
+        self.valid[...] = True
         self.age_s = age_s if age_s is not None else np.zeros(n)
-        self.age_s[:] = 0.0
+        self.age_s[...] = 0.0
         self._age = 0.0  # the value age_s holds (filled only when it changes)
         self._prev: np.ndarray | None = None
         self._prev_stamp = math.nan
@@ -208,8 +219,8 @@ class RowsHealth:
                 self._views(values)
             flat, d = self._flat, self._diff
             if flat is not None:
-                np.subtract(flat, self._prev_flat, out=d)
-                np.abs(d, out=d)
+                np.subtract(flat, self._prev_flat, d)
+                np.abs(d, d)
                 # finite: both samples are (NaN and inf propagate; an overflow takes the
                 # general path, which judges it)
                 if math.isfinite(d.dot(self._ones_kn)):
@@ -221,7 +232,7 @@ class RowsHealth:
         verdict gate, on |values - previous| (``_diff``, computed by :meth:`update`)."""
         rows, changed, n = self._diff_rows, self._changed, self.n
         if len(rows) == 2:
-            np.logical_or(rows[0], rows[1], out=changed)  # |diff| != 0: the value changed
+            np.logical_or(rows[0], rows[1], changed)  # |diff| != 0: the value changed
         else:
             np.logical_or.reduce(rows, axis=0, out=changed)
         n_changed = count_nonzero(changed)
@@ -233,11 +244,11 @@ class RowsHealth:
             self._oldest = float(self._changed_t.min())
         if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
             stepped = self._stepped
-            np.greater(rows[0], self.max_step, out=stepped)  # rows[0] = |pos - previous pos|
+            np.greater(rows[0], self.max_step, stepped)  # rows[0] = |pos - previous pos|
             if count_nonzero(stepped):
                 self._step_t[stepped] = t_s
                 self._last_step_t = t_s
-        self._prev_flat[:] = self._flat
+        self._prev_flat[...] = self._flat
         self._prev_stamp = stamp_s
         if not (self._any_bad or age > self._min_max_age
                 or t_s - self._last_step_t < self.step_hold_s
@@ -259,14 +270,14 @@ class RowsHealth:
         pos = values[0]
         if new and prev is not None and all_finite:
             ne = self._ne
-            np.not_equal(values, prev, out=ne)
+            np.not_equal(values, prev, ne)
             np.logical_or.reduce(ne, axis=0, out=self._changed)
             np.copyto(self._changed_t, t_s, where=self._changed)
             self._oldest = float(self._changed_t.min())
             if self._prev_stamp == self._prev_stamp and t_s >= SETTLE_S:
                 d = self._d
-                np.subtract(pos, prev[0], out=d)
-                np.abs(d, out=d)
+                np.subtract(pos, prev[0], d)
+                np.abs(d, d)
                 if (d > self.max_step).any():  # NaN in prev[0] compares False: no step
                     self._step_t[d > self.max_step] = t_s
                     self._last_step_t = t_s
@@ -302,7 +313,7 @@ class RowsHealth:
         stepped = t_s - self._step_t < self.step_hold_s
         stale = age > self.max_age_s
         bad = ~finite | stale | frozen | stepped
-        np.logical_not(bad, out=self.valid)
+        np.logical_not(bad, self.valid)
         self._any_bad = bool(bad.any())
         if self._any_bad or self._bad.any():
             for i in np.flatnonzero(bad != self._bad):
@@ -315,4 +326,4 @@ class RowsHealth:
                         self.agent.log("warning", f"sensor pos_rad of joint {self.names[i]} "
                                                   f"invalid ({reason}) at t = {t_s:.3f} s, "
                                                   f"age {age:.3f} s")
-            self._bad[:] = bad
+            self._bad[...] = bad

@@ -69,7 +69,7 @@ class _JointBus:
     def __init__(self, backend):
         n = len(backend.joint_names)
         self.targets = np.zeros(n)
-        self.targets[:] = backend.joint_targets()  # the servos' current targets
+        self.targets[...] = backend.joint_targets()  # the servos' current targets
         self.relax = np.zeros(n, dtype=bool)
 
 
@@ -260,11 +260,11 @@ class Joints(AgentGroup):
         if self._health.update(self.t, self.frame.joints_t_s, hv):
             self._logged_nan = False
             if self._first:
-                pos[:] = meas
+                pos[...] = meas
                 self._first = False
             # pos still holds the previous tick's measurement: no separate copy of it is kept
-            np.subtract(meas, pos, out=vel)
-            pos[:] = meas
+            np.subtract(meas, pos, vel)
+            pos[...] = meas
         else:
             finite = np.isfinite(meas)  # (a non-finite duty alone holds no position)
             if finite.all():
@@ -274,24 +274,24 @@ class Joints(AgentGroup):
                 self.log("warning", f"non-finite joint measurement held: {bad}")
                 self._logged_nan = True
             prev = self._prev_pos
-            prev[:] = pos
+            prev[...] = pos
             np.copyto(pos, meas, where=finite)
             if self._first:
-                prev[:] = pos
+                prev[...] = pos
                 self._first = False
-            np.subtract(pos, prev, out=vel)
-        np.divide(vel, self._dt_n, out=vel)
-        self._duty[:] = hv[1]
-        np.subtract(self._target_s, pos, out=self._error)
+            np.subtract(pos, prev, vel)
+        np.divide(vel, self._dt_n, vel)
+        self._duty[...] = hv[1]
+        np.subtract(self._target_s, pos, self._error)
         self._monitor(self.sensors)
 
     def _monitor(self, s: dict) -> None:
         # consecutive-tick counters of each fault (reset to 0 when the fault is absent)
         n = self.n
         mabs, flag, c = self._mon_abs, self._mon_flag, self._mon_count
-        np.abs(self._duty, out=self._mon_abs_duty)
-        np.abs(self._error, out=self._mon_abs_err)
-        np.greater_equal(mabs, self._mon_thresh, out=flag)
+        np.abs(self._duty, self._mon_abs_duty)
+        np.abs(self._error, self._mon_abs_err)
+        np.greater_equal(mabs, self._mon_thresh, flag)
         if not self._all_active:
             flag &= self._mon_active
         if not (self._counting or count_nonzero(flag) or self._sat_any
@@ -302,9 +302,9 @@ class Joints(AgentGroup):
         c += 1
         c *= flag
         self._counting = bool(np.count_nonzero(c))
-        np.greater_equal(c, self._mon_ticks, out=flag)  # flag = fault held long enough
+        np.greater_equal(c, self._mon_ticks, flag)  # flag = fault held long enough
         sat = s["saturated"]
-        sat[:] = flag[:n]
+        sat[...] = flag[:n]
         self._sat_any = bool(np.count_nonzero(sat))
         if not (np.count_nonzero(flag) or self._logged_sat_any or self._logged_err_any):
             return
@@ -313,13 +313,13 @@ class Joints(AgentGroup):
             for i in np.flatnonzero(sat > self._logged_sat):
                 self.log("warning", f"servo saturated: {self.member_names[i]} duty "
                          f"{s['duty'][i]:+.2f} for {self.monitor_ticks[i] * self.dt:.2f} s")
-            self._logged_sat[:] = sat
+            self._logged_sat[...] = sat
             self._logged_sat_any = bool(sat.any())
         if err.any() or self._logged_err_any:
             for i in np.flatnonzero(err > self._logged_err):
                 self.log("warning", f"tracking error: {self.member_names[i]} target "
                          f"{s['target_rad'][i]:+.3f} rad, measured {s['pos_rad'][i]:+.3f} rad")
-            self._logged_err[:] = err
+            self._logged_err[...] = err
             self._logged_err_any = bool(err.any())
 
     # -- act: interpolation, limits, relax, write ---------------------------------------------
@@ -327,7 +327,7 @@ class Joints(AgentGroup):
         """Act phase of every 180 Hz tick: interpolate the 12 ms targets, limit, write."""
         t = self.t
         goal = self._goal
-        goal[:] = self.config[JOINT_TARGET]
+        goal[...] = self.config[JOINT_TARGET]
         if not math.isfinite(goal.dot(self._ones)):
             bad = ~np.isfinite(goal)
             self.log("warning", "non-finite joint target ignored: "
@@ -338,7 +338,7 @@ class Joints(AgentGroup):
             k = self.tick_units // self._single_units  # the parent's latest tick, exact
             if k != self._seg_k:
                 self._seg_k, self._seg_t0 = k, k * P
-                self._start[:] = self._out
+                self._start[...] = self._out
             # alpha = min(1, (t - t_k + dt) / P); out_des = start + alpha (goal - start)
             alpha = min(1.0, (t - self._seg_t0 + self.dt) / P)
             if alpha < 1.0:
@@ -347,25 +347,25 @@ class Joints(AgentGroup):
                 goal += self._start
         else:  # members with parents of different rates: the same per member, as arrays
             k_arr = self._k
-            np.floor_divide(self.tick_units, self.member_parent_period_units, out=k_arr)
+            np.floor_divide(self.tick_units, self.member_parent_period_units, k_arr)
             new = k_arr != self._seg_index
             if new.any():
                 self._seg_index[new] = k_arr[new]
                 self._seg_t[new] = k_arr[new] * self._parent_period[new]
                 self._start[new] = self._out[new]
             alpha_arr = self._tmp
-            np.subtract(t + self.dt, self._seg_t, out=alpha_arr)
+            np.subtract(t + self.dt, self._seg_t, alpha_arr)
             alpha_arr /= self._parent_period
-            np.minimum(alpha_arr, 1.0, out=alpha_arr)
-            np.subtract(goal, self._start, out=goal)
+            np.minimum(alpha_arr, 1.0, alpha_arr)
+            np.subtract(goal, self._start, goal)
             goal *= alpha_arr
             goal += self._start
         # speed limit per tick, then range: the only clip of the range on the way to the
         # servo (the backend takes targets as they are; the MuJoCo joint stop is physics)
-        np.subtract(goal, self._out, out=goal)
-        clip_ufunc(goal, self._neg_step_max, self.step_max, out=goal)
+        np.subtract(goal, self._out, goal)
+        clip_ufunc(goal, self._neg_step_max, self.step_max, goal)
         self._out += goal
-        clip_ufunc(self._out, self.q_min, self.q_max, out=self._out)
+        clip_ufunc(self._out, self.q_min, self.q_max, self._out)
         # relaxed joints follow their measured position (no jump when powered again)
         bus = self._bus
         own = self.actuators["relax"]
@@ -378,7 +378,7 @@ class Joints(AgentGroup):
         if relax_now:
             # (nothing relaxed now or before: the block below would only recompute "none")
             relax = self._relax
-            relax[:] = own
+            relax[...] = own
             for arr, rows, child_rows in self._parents:
                 relax[rows] |= arr[child_rows]
             any_relaxed = bool(relax.any())
@@ -387,14 +387,14 @@ class Joints(AgentGroup):
             if (any_relaxed or self._relaxed_any) and (relax != self._relax_prev).any():
                 bus.relax[self.idx] = relax
                 self.backend.set_relaxed(bus.relax)
-                self._relax_prev[:] = relax
-                np.logical_not(relax, out=self._active)
+                self._relax_prev[...] = relax
+                np.logical_not(relax, self._active)
                 self._mon_active[self.n:] = self._active
                 self._all_active = not any_relaxed
             self._relaxed_any = any_relaxed
-        self.sensors["target_rad"][:] = self._out
+        self.sensors["target_rad"][...] = self._out
         if self._bus_view is not None:
-            self._bus_view[:] = self._out
+            self._bus_view[...] = self._out
         else:
             bus.targets[self.idx] = self._out
         self.backend.write_joint_targets(bus.targets)

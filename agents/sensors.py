@@ -129,12 +129,12 @@ class Imu(Agent):
                                 s["attitude_rate_rad_s"])
         av = f.accel_mps2.tolist()
         if math.isfinite(av[0]) and math.isfinite(av[1]) and math.isfinite(av[2]):
-            acc[:] = f.accel_mps2
+            acc[...] = f.accel_mps2
         else:  # a non-finite reading holds the previous one
             av = acc.tolist()
         gv = f.gyro_rps.tolist()
         if math.isfinite(gv[0]) and math.isfinite(gv[1]) and math.isfinite(gv[2]):
-            gyro[:] = f.gyro_rps
+            gyro[...] = f.gyro_rps
         else:
             gv = gyro.tolist()
         rate[0], rate[1] = gv[0], gv[1]
@@ -272,9 +272,9 @@ class Camera(Agent):
         seen = hz[0] == hz[0] and hz[1] == hz[1]
         s["horizon_seen"] = seen
         if seen:
-            s["horizon_rad"][:] = f.horizon_rad
+            s["horizon_rad"][...] = f.horizon_rad
         v = self._v
-        v[:] = 0.0
+        v[...] = 0.0
         v[0], v[1] = (hz[0], hz[1]) if seen else (0.0, 0.0)
         # no step test on the first images (the robot settles onto its feet at t = 0)
         new = f.camera_t_s != self._judged and f.camera_t_s >= SETTLE_S
@@ -292,7 +292,7 @@ class Camera(Agent):
                     and abs(hz[0] - self._horizon_prev[0]) + abs(hz[1] - self._horizon_prev[1])
                     < 0.1):
                 self._step_t = self._step_prev
-            self._horizon_prev[:] = hz
+            self._horizon_prev[...] = hz
             self._step_prev = self._step_t
             self._judged = f.camera_t_s
             for k in DETECTION_KINDS:

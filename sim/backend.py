@@ -271,13 +271,13 @@ class MujocoBackend(Backend):
         self._truth = TruthSource(world.built, world.data, self.layout, truth_contacts)
         self._read_cache: tuple = ()
         self.frame.truth = self._truth.truth
-        self.frame.accel_available[:] = world.sensors[robot].acc_available
+        self.frame.accel_available[...] = world.sensors[robot].acc_available
 
     # -- Backend interface -------------------------------------------------------------------
     def reset(self, seed: int) -> None:
         """Reset the whole world (all robots) to t = 0 with ``seed``; runs before t = 0."""
         self.world.reset(seed)
-        self.frame.accel_available[:] = self.world.sensors[self.index].acc_available
+        self.frame.accel_available[...] = self.world.sensors[self.index].acc_available
         self.read()
 
     def advance_to(self, t_s: float) -> None:
@@ -309,7 +309,7 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[0]:
-                self._joint_flat[:] = s.joints.rows[i]  # (positions, duties): one copy
+                self._joint_flat[...] = s.joints.rows[i]  # (positions, duties): one copy
                 f.joints_t_s = taken * dt
                 last[0] = taken
         sig = s.acc
@@ -318,7 +318,7 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[1]:
-                f.accel_mps2[:] = sig.rows[i]
+                f.accel_mps2[...] = sig.rows[i]
                 f.accel_t_s = taken * dt
                 last[1] = taken
         sig = s.gyro
@@ -327,7 +327,7 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[2]:
-                f.gyro_rps[:] = sig.rows[i]
+                f.gyro_rps[...] = sig.rows[i]
                 f.gyro_t_s = taken * dt
                 last[2] = taken
         sig = s.compass
@@ -345,7 +345,7 @@ class MujocoBackend(Backend):
             f.detections = dets
         if cam.delivered_step >= 0:
             f.camera_t_s = cam.delivered_step * dt
-            f.horizon_rad[:] = cam.delivered_horizon
+            f.horizon_rad[...] = cam.delivered_horizon
         if faults is not None and faults.active:
             f.camera_blank = False
             faults.apply(f)
@@ -361,15 +361,15 @@ class MujocoBackend(Backend):
         of the last run for the first latency), so a reset run would not repeat a fresh one.
         """
         f = self.frame
-        f.joint_pos_rad[:] = 0.0
-        f.joint_duty[:] = 0.0
-        f.accel_mps2[:] = 0.0
-        f.gyro_rps[:] = 0.0
+        f.joint_pos_rad[...] = 0.0
+        f.joint_duty[...] = 0.0
+        f.accel_mps2[...] = 0.0
+        f.gyro_rps[...] = 0.0
         f.compass_rad = 0.0
         f.detections = []
         f.joints_t_s = f.accel_t_s = f.gyro_t_s = f.compass_t_s = f.camera_t_s = math.nan
         f.camera_blank = False
-        f.horizon_rad[:] = math.nan
+        f.horizon_rad[...] = math.nan
 
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
         """Servo targets (rad, joint order), taken as they are.
@@ -384,7 +384,7 @@ class MujocoBackend(Backend):
         if not math.isfinite(q_rad.dot(self._ones)):  # one dot product (NaN/inf propagate)
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
             raise ValueError(f"non-finite joint targets for {bad}")
-        self._target_view[:] = q_rad
+        self._target_view[...] = q_rad
         sv = self.world.servos
         if self.world.faults is not None:  # a jammed servo holds where it jammed
             sl = self._sl

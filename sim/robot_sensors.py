@@ -133,15 +133,15 @@ class RobotSensors:
             row = sig.rows[i]
             pos = s._joint_pos[i]
             s._qpos.take(s.layout.qpos_adr, out=pos)
-            s._joint_duty[i][:] = duty
+            s._joint_duty[i][...] = duty
             if s._joint_noise is not None:
                 noised = s._joint_noised[i]
                 noised += s._joint_noise.next()
             if s._res is not None:  # the A/D steps (array operand: no Python-float conversion)
                 pos /= s._res
-                np.rint(pos, out=pos)  # what np.round(decimals=0) calls, without its wrapper
+                np.rint(pos, pos)  # what np.round(decimals=0) calls, without its wrapper
                 pos *= s._res
-            clip_ufunc(row, s.joint_lo, s.joint_hi, out=row)
+            clip_ufunc(row, s.joint_lo, s.joint_hi, row)
         if s._imu_rows is not None:
             if step % s._acc_period == 0:  # both sensors at once (see __init__)
                 acc, gyro = s.acc, s.gyro
@@ -151,7 +151,7 @@ class RobotSensors:
                 gyro.count += 1
                 row = s._imu_rows[i]
                 np.add(s._imu_src, s._imu_noise.next(), out=row)
-                clip_ufunc(row, s._imu_lo, s._imu_hi, out=row)
+                clip_ufunc(row, s._imu_lo, s._imu_hi, row)
         elif step % s._acc_period == 0:  # model value + seeded noise, saturated at the range
             sig = s.acc
             i = (step // sig.period) % sig.size
@@ -159,7 +159,7 @@ class RobotSensors:
             sig.count += 1
             row = sig.rows[i]
             np.add(s._acc_src, s._acc_noise.next(), out=row)
-            clip_ufunc(row, s.acc_lo, s.acc_hi, out=row)
+            clip_ufunc(row, s.acc_lo, s.acc_hi, row)
         if s._imu_rows is None and step % s._gyro_period == 0:
             sig = s.gyro
             i = (step // sig.period) % sig.size
@@ -167,7 +167,7 @@ class RobotSensors:
             sig.count += 1
             row = sig.rows[i]
             np.add(s._gyro_src, s._gyro_noise.next(), out=row)
-            clip_ufunc(row, s.neg_gyro_range, s.gyro_range, out=row)
+            clip_ufunc(row, s.neg_gyro_range, s.gyro_range, row)
         if step % s._compass_period == 0:
             row = s.compass.slot(step)
             R = s._compass_R

@@ -181,7 +181,7 @@ class Camera:
         d, ds, axis, up = self._d, self._ds, self.axis, self.up
         max_dist, half_h, half_v = sp.max_distance, self.half_h, self.half_v
         for kind, pos in objects:
-            np.subtract(pos, cam_pos, out=d)
+            np.subtract(pos, cam_pos, d)
             dx, dy, _ = d.tolist()  # Python floats: the same values, cheaper than np scalars
             ground = math.hypot(dx, dy)
             if ground > max_dist:

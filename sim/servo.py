@@ -177,13 +177,13 @@ class ServoBank:
 
     def reset(self, data: mujoco.MjData, targets: np.ndarray) -> None:
         """Targets = given pose, duty 0, all servos powered; back-EMF damping restored."""
-        self.target[:] = targets
-        self.relaxed[:] = False
-        self.requested[:] = False
-        self.limp[:] = False
-        self.stuck[:] = False
-        self.stall[:] = self.stall_nominal
-        self.duty[:] = 0.0
+        self.target[...] = targets
+        self.relaxed[...] = False
+        self.requested[...] = False
+        self.limp[...] = False
+        self.stuck[...] = False
+        self.stall[...] = self.stall_nominal
+        self.duty[...] = 0.0
         data.qpos.take(self.qpos_adr, out=self.motor_pos)
         self.model.dof_damping[self.dof_adr] = self.back_emf
         self.any_relaxed = False
@@ -213,19 +213,19 @@ class ServoBank:
             # (clip = max with the lower bound, then min with the upper one)
             qq = self._qq
             self._qpos.take(self._qpos_adr2, out=qq)
-            np.add(qq, self._play_pm, out=qq)
-            clip_ufunc(self.motor_pos, self._qq_lo, self._qq_hi, out=self.motor_pos)
-            np.subtract(self.target, self.motor_pos, out=e)
+            np.add(qq, self._play_pm, qq)
+            clip_ufunc(self.motor_pos, self._qq_lo, self._qq_hi, self.motor_pos)
+            np.subtract(self.target, self.motor_pos, e)
         else:
             self._qpos.take(self.qpos_adr, out=self._q)
-            np.subtract(self.target, self._q, out=e)
+            np.subtract(self.target, self._q, e)
         if self.has_deadband:
             # no reaction to errors smaller than the band: e - clip(e, -band, band) is
             # sign(e) (|e| - band) outside it, bit for bit (rounding is symmetric), and 0 inside
-            clip_ufunc(e, self._neg_deadband, self.deadband, out=tmp)
-            np.subtract(e, tmp, out=e)
-        np.multiply(self._gains, self._ev, out=self._ev2)  # (kp e, -kd v)
-        np.add(self._ev2_p, self._ev2_d, out=tmp)  # kp e - kd v
+            clip_ufunc(e, self._neg_deadband, self.deadband, tmp)
+            np.subtract(e, tmp, e)
+        np.multiply(self._gains, self._ev, self._ev2)  # (kp e, -kd v)
+        np.add(self._ev2_p, self._ev2_d, tmp)  # kp e - kd v
         duty = self.duty
         whole = self.single_group and not self.any_relaxed
         clip_ufunc(tmp, self._neg_one, self._one, out=duty if whole else tmp)
@@ -233,14 +233,14 @@ class ServoBank:
             if self.any_relaxed:
                 tmp[self.relaxed] = 0.0
             if self.single_group:
-                duty[:] = tmp
+                duty[...] = tmp
             else:
                 for g in self.groups:
                     if step % g.period_steps == 0:
                         duty[g.idx] = tmp[g.idx]
         if self._ctrl_slice is not None:
-            np.multiply(duty, self.stall, out=self._ctrl)
+            np.multiply(duty, self.stall, self._ctrl)
         else:
-            np.multiply(duty, self.stall, out=tmp)
+            np.multiply(duty, self.stall, tmp)
             self._ctrl[self.act_id] = tmp
         self.updates += 1
