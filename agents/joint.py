@@ -244,6 +244,8 @@ class Joints(AgentGroup):
                             if np.array_equal(self.idx, np.arange(len(names))) else None)
         self._pos, self._vel, self._duty = s["pos_rad"], s["vel_rad_s"], s["duty"]
         self._target_s, self._error = s["target_rad"], s["error_rad"]
+        self._own_relax = self.actuators["relax"]
+        self._sched = self.runtime.scheduler  # tick: the exact instant (a reset builds anew)
 
     # -- sense: monitoring ---------------------------------------------------------------------
     def sense(self) -> None:
@@ -335,16 +337,17 @@ class Joints(AgentGroup):
             goal[bad] = self._out[bad]
         P = self._single_period
         if P is not None:
-            k = self.tick_units // self._single_units  # the parent's latest tick, exact
+            k = self._sched.tick // self._single_units  # the parent's latest tick, exact
             if k != self._seg_k:
                 self._seg_k, self._seg_t0 = k, k * P
                 self._start[...] = self._out
             # alpha = min(1, (t - t_k + dt) / P); out_des = start + alpha (goal - start)
             alpha = min(1.0, (t - self._seg_t0 + self.dt) / P)
             if alpha < 1.0:
-                goal -= self._start
-                goal *= alpha
-                goal += self._start
+                start = self._start
+                np.subtract(goal, start, goal)
+                np.multiply(goal, alpha, goal)
+                np.add(goal, start, goal)
         else:  # members with parents of different rates: the same per member, as arrays
             k_arr = self._k
             np.floor_divide(self.tick_units, self.member_parent_period_units, k_arr)
@@ -362,17 +365,18 @@ class Joints(AgentGroup):
             goal += self._start
         # speed limit per tick, then range: the only clip of the range on the way to the
         # servo (the backend takes targets as they are; the MuJoCo joint stop is physics)
-        np.subtract(goal, self._out, goal)
+        out = self._out
+        np.subtract(goal, out, goal)
         clip_ufunc(goal, self._neg_step_max, self.step_max, goal)
-        self._out += goal
-        clip_ufunc(self._out, self.q_min, self.q_max, self._out)
+        np.add(out, goal, out)
+        clip_ufunc(out, self.q_min, self.q_max, out)
         # relaxed joints follow their measured position (no jump when powered again)
         bus = self._bus
-        own = self.actuators["relax"]
-        relax_now = self._relaxed_any or np.count_nonzero(own)
+        own = self._own_relax
+        relax_now = self._relaxed_any or count_nonzero(own)
         if not relax_now:
             for arr in self._parent_relax:
-                if np.count_nonzero(arr):
+                if count_nonzero(arr):
                     relax_now = True
                     break
         if relax_now:
@@ -392,9 +396,9 @@ class Joints(AgentGroup):
                 self._mon_active[self.n:] = self._active
                 self._all_active = not any_relaxed
             self._relaxed_any = any_relaxed
-        self.sensors["target_rad"][...] = self._out
+        self._target_s[...] = out
         if self._bus_view is not None:
-            self._bus_view[...] = self._out
+            self._bus_view[...] = out
         else:
-            bus.targets[self.idx] = self._out
+            bus.targets[self.idx] = out
         self.backend.write_joint_targets(bus.targets)
