@@ -108,6 +108,7 @@ class RobotSensors:
         lay = self.layout
         self._d = d
         self._qpos = d.qpos
+        self._qpos_adr = lay.qpos_adr
         self._acc_src = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
         self._imu_src = d.sensordata[lay.accel_adr:lay.accel_adr + 6]  # (acc, gyro) if paired
         self._gyro_src = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
@@ -132,15 +133,16 @@ class RobotSensors:
             sig.count += 1
             row = sig.rows[i]
             pos = s._joint_pos[i]
-            s._qpos.take(s.layout.qpos_adr, out=pos)
+            s._qpos.take(s._qpos_adr, out=pos)
             s._joint_duty[i][...] = duty
             if s._joint_noise is not None:
                 noised = s._joint_noised[i]
-                noised += s._joint_noise.next()
-            if s._res is not None:  # the A/D steps (array operand: no Python-float conversion)
-                pos /= s._res
+                np.add(noised, s._joint_noise.next(), noised)
+            res = s._res
+            if res is not None:  # the A/D steps (array operand: no Python-float conversion)
+                np.divide(pos, res, pos)
                 np.rint(pos, pos)  # what np.round(decimals=0) calls, without its wrapper
-                pos *= s._res
+                np.multiply(pos, res, pos)
             clip_ufunc(row, s.joint_lo, s.joint_hi, row)
         if s._imu_rows is not None:
             if step % s._acc_period == 0:  # both sensors at once (see __init__)
