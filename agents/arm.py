@@ -71,9 +71,17 @@ class Arm(Agent):
         self._rows = match_children(self, ARM_JOINTS)
         self._gamma_min = arm_gamma_limit(self.params.eta_min, self.params.elbow_max_rad)
         self._q = np.zeros(3)
+        self._command, self._targets = self.actuators["arm_command"], self.actuators[JOINT_TARGET]
+        # children in ARM_JOINTS order (the usual case): the targets are computed into the rows
+        self._in_order = self._rows.tolist() == list(range(3))
+        p = self.params
+        self._consts = (p.eta_min, p.elbow_flex_sign)
 
     def actuate(self) -> None:
         """Act phase, after arbitration: arm interface -> the children's joint targets."""
-        arm_interface_to_joints(self.actuators["arm_command"], self.params.eta_min,
-                                self.params.elbow_flex_sign, self._q, self._gamma_min)
-        self.actuators[JOINT_TARGET][self._rows] = self._q
+        eta_min, flex = self._consts
+        if self._in_order:
+            arm_interface_to_joints(self._command, eta_min, flex, self._targets, self._gamma_min)
+        else:
+            arm_interface_to_joints(self._command, eta_min, flex, self._q, self._gamma_min)
+            self._targets[self._rows] = self._q

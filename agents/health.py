@@ -78,8 +78,11 @@ class SignalHealth:
         tested for steps (the first delivery replaces the initial zeros).
 
         The vectors are short (2-3 components) and judged at 180 Hz, so the tests run on
-        Python floats: a few microseconds instead of the tens that small-array numpy costs."""
-        v = value.tolist() if isinstance(value, np.ndarray) else [float(x) for x in value]
+        Python floats: a few microseconds instead of the tens that small-array numpy costs.
+        A list ``value`` is taken as it is (Python floats, not copied: the caller's own)."""
+        tv = type(value)
+        v = (value.tolist() if tv is np.ndarray else value if tv is list  # type: ignore[assignment]
+             else [float(x) for x in value])
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
         self.age_s = age
         finite = all(map(isfinite, v))

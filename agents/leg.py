@@ -49,10 +49,17 @@ class Leg(Agent):
         self._rows = match_children(self, LEG_JOINTS)
         self._gamma_min = gamma_limit(self.params.eta_min, self.params.knee_min_rad)
         self._q = np.zeros(6)
+        # children in LEG_JOINTS order (the usual case): the targets go straight into the rows
+        self._in_order = self._rows.tolist() == list(range(6))
+        self._command, self._targets = self.actuators["leg_command"], self.actuators[JOINT_TARGET]
+        self._eta_min = self.params.eta_min
 
     def actuate(self) -> None:
         """Act phase, after arbitration: eqs (1)-(2) -> the children's joint targets."""
         # LEG_COMMAND's field order is leg_to_joints' argument order
-        self._q[:] = leg_to_joints(*self.actuators["leg_command"].tolist(), self.params.eta_min,
-                                   self._gamma_min)
-        self.actuators[JOINT_TARGET][self._rows] = self._q
+        q = leg_to_joints(*self._command.tolist(), self._eta_min, self._gamma_min)
+        if self._in_order:
+            self._targets[...] = q
+        else:
+            self._q[...] = q
+            self._targets[self._rows] = self._q

@@ -113,7 +113,6 @@ class Imu(Agent):
         self._recover_ticks = math.ceil(p.recover_s / self.dt - 1e-9)
         self._recover = 0  # ticks left in which the accelerometer re-anchors the attitude
         self._started = False
-        self._acc_xy, self._gyro_xy = self.frame.accel_mps2[:2], self.frame.gyro_rps[:2]
         self._acc_lim = 0.99 * (p.accel_range_mps2 or math.inf)
         self._acc_health = SignalHealth(self, "accel_mps2", p.max_age_s, p.frozen_s, math.inf,
                                         max_roughness=p.accel_rough_mps2)
@@ -127,24 +126,25 @@ class Imu(Agent):
         f, s = self.frame, self.sensors
         acc, gyro, att, rate = (s["accel_mps2"], s["gyro_rps"], s["attitude_rad"],
                                 s["attitude_rate_rad_s"])
-        av = f.accel_mps2.tolist()
+        fa = av = f.accel_mps2.tolist()
         if math.isfinite(av[0]) and math.isfinite(av[1]) and math.isfinite(av[2]):
             acc[...] = f.accel_mps2
         else:  # a non-finite reading holds the previous one
             av = acc.tolist()
-        gv = f.gyro_rps.tolist()
+        fg = gv = f.gyro_rps.tolist()
         if math.isfinite(gv[0]) and math.isfinite(gv[1]) and math.isfinite(gv[2]):
             gyro[...] = f.gyro_rps
         else:
             gv = gyro.tolist()
         rate[0], rate[1] = gv[0], gv[1]
         t = self.t
-        # the checks see the axes Jupp has (x, y); a clipped reading repeats legitimately
+        # the checks see the axes Jupp has (x, y) as delivered; a clipped reading repeats
+        # legitimately
         ah, gh = self._acc_health, self._gyro_health
         ax, ay = av[0], av[1]
-        s["accel_valid"] = ah.update(t, f.accel_t_s, self._acc_xy,
+        s["accel_valid"] = ah.update(t, f.accel_t_s, fa[:2],
                                      content=abs(ax) < self._acc_lim and abs(ay) < self._acc_lim)
-        s["gyro_valid"] = gh.update(t, f.gyro_t_s, self._gyro_xy,
+        s["gyro_valid"] = gh.update(t, f.gyro_t_s, fg[:2],
                                     content=abs(gv[0]) < self._sat_x and abs(gv[1]) < self._sat_y)
         acc_ok, gyro_ok = ah.reason in _SOFT, gh.reason in _SOFT  # usable by the filter
         s["valid"] = acc_ok or gyro_ok
