@@ -159,21 +159,30 @@ class MujocoWorld:
                 self._cycle, self._next, self._servo_due, self._sense_due)
             samplers, servo_update, mj_step = self._sample_args, self.servos.update, mujoco.mj_step
             while step < target:
-                nxt = step + nxt_tab[step % cycle]
-                if self._pushes:
-                    nxt = min(nxt, min(end for end, _, _ in self._pushes))
-                n = min(nxt, target) - step
-                mj_step(m, d, nstep=n)
-                step += n
-                self.step = step
-                if self._pushes:
+                if self._pushes:  # a push ends at its own step (not an event of the table)
+                    nxt = min(step + nxt_tab[step % cycle],
+                              min(end for end, _, _ in self._pushes))
+                    n = min(nxt, target) - step
+                    mj_step(m, d, nstep=n)
+                    step += n
+                    self.step = step
                     self._expire_pushes()
+                else:
+                    nxt = step + nxt_tab[step % cycle]
+                    if nxt > target:  # the stretch ends before the next event step
+                        mj_step(m, d, nstep=target - step)
+                        step = target
+                        break
+                    mj_step(m, d, nstep=nxt - step)
+                    step = nxt
+                self.step = step
                 r = step % cycle
                 if sense_due[r]:  # = self._sample(step), inlined
                     for sample, duty, objects in samplers:
                         sample(step, d, duty, dt, north, objects)
                 if servo_due[r]:
                     servo_update(d, step)
+            self.step = step
         faults = self.faults
         if faults is not None and step >= faults.next_step:
             faults.update(step)
