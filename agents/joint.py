@@ -245,6 +245,17 @@ class Joints(AgentGroup):
         self._pos, self._vel, self._duty = s["pos_rad"], s["vel_rad_s"], s["duty"]
         self._target_s, self._error = s["target_rad"], s["error_rad"]
         self._own_relax = self.actuators["relax"]
+        self._saturated = s["saturated"]
+        self._flag_sat, self._flag_err = self._mon_flag[:n], self._mon_flag[n:]
+        self._one_i = np.ones(2 * n, np.int64)
+        # a group that has every backend joint (the usual case): one gather of positions and
+        # duties from the frame's (2, n) rows, and one scatter of the targets into the bus
+        nb = len(names)
+        perm = n == nb and np.array_equal(np.sort(self.idx), np.arange(nb))
+        self._frame_flat = self.frame.joint_rows.reshape(-1) if perm else None
+        self._gather2 = np.concatenate([self.idx, self.idx + nb]) if perm else None
+        self._hv_flat = self._hv.reshape(-1)
+        self._scatter = np.argsort(self.idx) if perm and self._bus_view is None else None
         self._sched = self.runtime.scheduler  # tick: the exact instant (a reset builds anew)
 
     # -- sense: monitoring ---------------------------------------------------------------------
@@ -253,8 +264,11 @@ class Joints(AgentGroup):
         hv = self._frame_rows
         if hv is None:  # the raw measurement is gathered once, into the rows the check judges
             hv = self._hv
-            self.frame.joint_pos_rad.take(self.idx, out=hv[0])
-            self.frame.joint_duty.take(self.idx, out=hv[1])
+            if self._gather2 is not None:
+                self._frame_flat.take(self._gather2, out=self._hv_flat)  # type: ignore[union-attr]
+            else:
+                self.frame.joint_pos_rad.take(self.idx, out=hv[0])
+                self.frame.joint_duty.take(self.idx, out=hv[1])
         meas = hv[0]
         pos, vel = self._pos, self._vel
         # the health check judges the rows (valid, age_s in place) and says whether all are
@@ -289,7 +303,6 @@ class Joints(AgentGroup):
 
     def _monitor(self, s: dict) -> None:
         # consecutive-tick counters of each fault (reset to 0 when the fault is absent)
-        n = self.n
         mabs, flag, c = self._mon_abs, self._mon_flag, self._mon_count
         np.abs(self._duty, self._mon_abs_duty)
         np.abs(self._error, self._mon_abs_err)
@@ -301,28 +314,28 @@ class Joints(AgentGroup):
             # no fault now, no counter running, nothing flagged or logged: the counters stay
             # 0 and every flag False, which is what the general path below would compute
             return
-        c += 1
-        c *= flag
-        self._counting = bool(np.count_nonzero(c))
+        np.add(c, self._one_i, c)
+        np.multiply(c, flag, c)
+        self._counting = bool(count_nonzero(c))
         np.greater_equal(c, self._mon_ticks, flag)  # flag = fault held long enough
-        sat = s["saturated"]
-        sat[...] = flag[:n]
-        self._sat_any = bool(np.count_nonzero(sat))
-        if not (np.count_nonzero(flag) or self._logged_sat_any or self._logged_err_any):
+        sat = self._saturated
+        sat[...] = self._flag_sat
+        self._sat_any = bool(count_nonzero(sat))
+        if not (count_nonzero(flag) or self._logged_sat_any or self._logged_err_any):
             return
-        err = flag[n:]
-        if sat.any() or self._logged_sat_any:
+        err = self._flag_err
+        if self._sat_any or self._logged_sat_any:
             for i in np.flatnonzero(sat > self._logged_sat):
                 self.log("warning", f"servo saturated: {self.member_names[i]} duty "
                          f"{s['duty'][i]:+.2f} for {self.monitor_ticks[i] * self.dt:.2f} s")
             self._logged_sat[...] = sat
-            self._logged_sat_any = bool(sat.any())
-        if err.any() or self._logged_err_any:
+            self._logged_sat_any = self._sat_any
+        if count_nonzero(err) or self._logged_err_any:
             for i in np.flatnonzero(err > self._logged_err):
                 self.log("warning", f"tracking error: {self.member_names[i]} target "
                          f"{s['target_rad'][i]:+.3f} rad, measured {s['pos_rad'][i]:+.3f} rad")
             self._logged_err[...] = err
-            self._logged_err_any = bool(err.any())
+            self._logged_err_any = bool(count_nonzero(err))
 
     # -- act: interpolation, limits, relax, write ---------------------------------------------
     def actuate(self) -> None:
@@ -399,6 +412,8 @@ class Joints(AgentGroup):
         self._target_s[...] = out
         if self._bus_view is not None:
             self._bus_view[...] = out
+        elif self._scatter is not None:  # bus.targets[idx] = out, as one gather
+            out.take(self._scatter, out=bus.targets)
         else:
             bus.targets[self.idx] = out
         self.backend.write_joint_targets(bus.targets)
