@@ -51,7 +51,7 @@ from framework import (
     ValueSpec,
     register_agent_kind,
 )
-from framework.ufuncs import clip_ufunc
+from framework.ufuncs import clip_ufunc, count_nonzero
 
 RELAX = "joint_relax"  # optional per-child bool actuator of the body-part parent
 
@@ -69,7 +69,7 @@ class _JointBus:
     def __init__(self, backend):
         n = len(backend.joint_names)
         self.targets = np.zeros(n)
-        self.targets[:] = backend.joint_targets()  # the servos' current targets
+        self.targets[...] = backend.joint_targets()  # the servos' current targets
         self.relax = np.zeros(n, dtype=bool)
 
 
@@ -231,95 +231,118 @@ class Joints(AgentGroup):
         self._seg_k = -1
         self._seg_t0 = 0.0
         mp = self.member_params
+        s = self.sensors
         self._health = RowsHealth(self, list(self.member_names),
                                   np.array([p.max_age_s for p in mp]),
                                   np.array([p.frozen_s for p in mp]),
-                                  np.array([p.max_step_rad for p in mp]))
-        self._hv = np.zeros((2, n))  # the raw measurement: positions, duties
+                                  np.array([p.max_step_rad for p in mp]),
+                                  valid=s["valid"], age_s=s["age_s"])
+        # the raw measurement (positions, duties): the frame's own rows when this group has
+        # every backend joint in backend order (the usual case), else gathered into _hv
+        self._hv = np.zeros((2, n))
+        self._frame_rows = (self.frame.joint_rows
+                            if np.array_equal(self.idx, np.arange(len(names))) else None)
+        self._pos, self._vel, self._duty = s["pos_rad"], s["vel_rad_s"], s["duty"]
+        self._target_s, self._error = s["target_rad"], s["error_rad"]
+        self._own_relax = self.actuators["relax"]
+        self._saturated = s["saturated"]
+        self._flag_sat, self._flag_err = self._mon_flag[:n], self._mon_flag[n:]
+        self._one_i = np.ones(2 * n, np.int64)
+        # a group that has every backend joint (the usual case): one gather of positions and
+        # duties from the frame's (2, n) rows, and one scatter of the targets into the bus
+        nb = len(names)
+        perm = n == nb and np.array_equal(np.sort(self.idx), np.arange(nb))
+        self._frame_flat = self.frame.joint_rows.reshape(-1) if perm else None
+        self._gather2 = np.concatenate([self.idx, self.idx + nb]) if perm else None
+        self._hv_flat = self._hv.reshape(-1)
+        self._scatter = np.argsort(self.idx) if perm and self._bus_view is None else None
+        self._sched = self.runtime.scheduler  # tick: the exact instant (a reset builds anew)
 
     # -- sense: monitoring ---------------------------------------------------------------------
     def sense(self) -> None:
         """Sense phase of every 180 Hz tick: measured state and fault monitoring."""
-        s = self.sensors
-        # the raw measurement is taken once, into the rows the health check judges
-        hv = self._hv
-        pos, vel, tmp = s["pos_rad"], s["vel_rad_s"], hv[0]
-        self.frame.joint_pos_rad.take(self.idx, out=tmp)
-        self.frame.joint_duty.take(self.idx, out=hv[1])
-        h = self._health
-        h.update(self.t, self.frame.joints_t_s, hv, tmp)
-        s["valid"][:] = h.valid
-        s["age_s"][:] = h.age_s
-        # one reduction instead of an isfinite mask per tick: a NaN/inf anywhere makes the sum so
-        if math.isfinite(tmp.dot(self._ones)):
+        hv = self._frame_rows
+        if hv is None:  # the raw measurement is gathered once, into the rows the check judges
+            hv = self._hv
+            if self._gather2 is not None:
+                self._frame_flat.take(self._gather2, out=self._hv_flat)  # type: ignore[union-attr]
+            else:
+                self.frame.joint_pos_rad.take(self.idx, out=hv[0])
+                self.frame.joint_duty.take(self.idx, out=hv[1])
+        meas = hv[0]
+        pos, vel = self._pos, self._vel
+        # the health check judges the rows (valid, age_s in place) and says whether all are
+        # finite
+        if self._health.update(self.t, self.frame.joints_t_s, hv):
             self._logged_nan = False
             if self._first:
-                pos[:] = tmp
+                pos[...] = meas
                 self._first = False
             # pos still holds the previous tick's measurement: no separate copy of it is kept
-            np.subtract(tmp, pos, out=vel)
-            pos[:] = tmp
+            np.subtract(meas, pos, vel)
+            pos[...] = meas
         else:
-            finite = np.isfinite(tmp)
-            if not self._logged_nan:
+            finite = np.isfinite(meas)  # (a non-finite duty alone holds no position)
+            if finite.all():
+                self._logged_nan = False
+            elif not self._logged_nan:
                 bad = [self.member_names[i] for i in np.flatnonzero(~finite)]
                 self.log("warning", f"non-finite joint measurement held: {bad}")
                 self._logged_nan = True
             prev = self._prev_pos
-            prev[:] = pos
-            np.copyto(pos, tmp, where=finite)
+            prev[...] = pos
+            np.copyto(pos, meas, where=finite)
             if self._first:
-                prev[:] = pos
+                prev[...] = pos
                 self._first = False
-            np.subtract(pos, prev, out=vel)
-        np.divide(vel, self._dt_n, out=vel)
-        s["duty"][:] = hv[1]
-        np.subtract(s["target_rad"], pos, out=s["error_rad"])
-        self._monitor(s)
+            np.subtract(pos, prev, vel)
+        np.divide(vel, self._dt_n, vel)
+        self._duty[...] = hv[1]
+        np.subtract(self._target_s, pos, self._error)
+        self._monitor(self.sensors)
 
     def _monitor(self, s: dict) -> None:
         # consecutive-tick counters of each fault (reset to 0 when the fault is absent)
-        n = self.n
         mabs, flag, c = self._mon_abs, self._mon_flag, self._mon_count
-        np.abs(s["duty"], out=self._mon_abs_duty)
-        np.abs(s["error_rad"], out=self._mon_abs_err)
-        np.greater_equal(mabs, self._mon_thresh, out=flag)
+        np.abs(self._duty, self._mon_abs_duty)
+        np.abs(self._error, self._mon_abs_err)
+        np.greater_equal(mabs, self._mon_thresh, flag)
         if not self._all_active:
             flag &= self._mon_active
-        if not (self._counting or np.count_nonzero(flag) or self._sat_any
+        if not (self._counting or count_nonzero(flag) or self._sat_any
                 or self._logged_sat_any or self._logged_err_any):
             # no fault now, no counter running, nothing flagged or logged: the counters stay
             # 0 and every flag False, which is what the general path below would compute
             return
-        c += 1
-        c *= flag
-        self._counting = bool(np.count_nonzero(c))
-        np.greater_equal(c, self._mon_ticks, out=flag)  # flag = fault held long enough
-        sat = s["saturated"]
-        sat[:] = flag[:n]
-        self._sat_any = bool(np.count_nonzero(sat))
-        if not (np.count_nonzero(flag) or self._logged_sat_any or self._logged_err_any):
+        np.add(c, self._one_i, c)
+        np.multiply(c, flag, c)
+        self._counting = bool(count_nonzero(c))
+        np.greater_equal(c, self._mon_ticks, flag)  # flag = fault held long enough
+        sat = self._saturated
+        sat[...] = self._flag_sat
+        self._sat_any = bool(count_nonzero(sat))
+        if not (count_nonzero(flag) or self._logged_sat_any or self._logged_err_any):
             return
-        err = flag[n:]
-        if sat.any() or self._logged_sat_any:
+        err = self._flag_err
+        if self._sat_any or self._logged_sat_any:
             for i in np.flatnonzero(sat > self._logged_sat):
                 self.log("warning", f"servo saturated: {self.member_names[i]} duty "
                          f"{s['duty'][i]:+.2f} for {self.monitor_ticks[i] * self.dt:.2f} s")
-            self._logged_sat[:] = sat
-            self._logged_sat_any = bool(sat.any())
-        if err.any() or self._logged_err_any:
+            self._logged_sat[...] = sat
+            self._logged_sat_any = self._sat_any
+        if count_nonzero(err) or self._logged_err_any:
             for i in np.flatnonzero(err > self._logged_err):
                 self.log("warning", f"tracking error: {self.member_names[i]} target "
                          f"{s['target_rad'][i]:+.3f} rad, measured {s['pos_rad'][i]:+.3f} rad")
-            self._logged_err[:] = err
-            self._logged_err_any = bool(err.any())
+            self._logged_err[...] = err
+            self._logged_err_any = bool(count_nonzero(err))
 
     # -- act: interpolation, limits, relax, write ---------------------------------------------
     def actuate(self) -> None:
         """Act phase of every 180 Hz tick: interpolate the 12 ms targets, limit, write."""
         t = self.t
         goal = self._goal
-        goal[:] = self.config[JOINT_TARGET]
+        goal[...] = self.config[JOINT_TARGET]
         if not math.isfinite(goal.dot(self._ones)):
             bad = ~np.isfinite(goal)
             self.log("warning", "non-finite joint target ignored: "
@@ -327,50 +350,52 @@ class Joints(AgentGroup):
             goal[bad] = self._out[bad]
         P = self._single_period
         if P is not None:
-            k = self.tick_units // self._single_units  # the parent's latest tick, exact
+            k = self._sched.tick // self._single_units  # the parent's latest tick, exact
             if k != self._seg_k:
                 self._seg_k, self._seg_t0 = k, k * P
-                self._start[:] = self._out
+                self._start[...] = self._out
             # alpha = min(1, (t - t_k + dt) / P); out_des = start + alpha (goal - start)
             alpha = min(1.0, (t - self._seg_t0 + self.dt) / P)
             if alpha < 1.0:
-                goal -= self._start
-                goal *= alpha
-                goal += self._start
+                start = self._start
+                np.subtract(goal, start, goal)
+                np.multiply(goal, alpha, goal)
+                np.add(goal, start, goal)
         else:  # members with parents of different rates: the same per member, as arrays
             k_arr = self._k
-            np.floor_divide(self.tick_units, self.member_parent_period_units, out=k_arr)
+            np.floor_divide(self.tick_units, self.member_parent_period_units, k_arr)
             new = k_arr != self._seg_index
             if new.any():
                 self._seg_index[new] = k_arr[new]
                 self._seg_t[new] = k_arr[new] * self._parent_period[new]
                 self._start[new] = self._out[new]
             alpha_arr = self._tmp
-            np.subtract(t + self.dt, self._seg_t, out=alpha_arr)
+            np.subtract(t + self.dt, self._seg_t, alpha_arr)
             alpha_arr /= self._parent_period
-            np.minimum(alpha_arr, 1.0, out=alpha_arr)
-            np.subtract(goal, self._start, out=goal)
+            np.minimum(alpha_arr, 1.0, alpha_arr)
+            np.subtract(goal, self._start, goal)
             goal *= alpha_arr
             goal += self._start
         # speed limit per tick, then range: the only clip of the range on the way to the
         # servo (the backend takes targets as they are; the MuJoCo joint stop is physics)
-        np.subtract(goal, self._out, out=goal)
-        clip_ufunc(goal, self._neg_step_max, self.step_max, out=goal)
-        self._out += goal
-        clip_ufunc(self._out, self.q_min, self.q_max, out=self._out)
+        out = self._out
+        np.subtract(goal, out, goal)
+        clip_ufunc(goal, self._neg_step_max, self.step_max, goal)
+        np.add(out, goal, out)
+        clip_ufunc(out, self.q_min, self.q_max, out)
         # relaxed joints follow their measured position (no jump when powered again)
         bus = self._bus
-        own = self.actuators["relax"]
-        relax_now = self._relaxed_any or np.count_nonzero(own)
+        own = self._own_relax
+        relax_now = self._relaxed_any or count_nonzero(own)
         if not relax_now:
             for arr in self._parent_relax:
-                if np.count_nonzero(arr):
+                if count_nonzero(arr):
                     relax_now = True
                     break
         if relax_now:
             # (nothing relaxed now or before: the block below would only recompute "none")
             relax = self._relax
-            relax[:] = own
+            relax[...] = own
             for arr, rows, child_rows in self._parents:
                 relax[rows] |= arr[child_rows]
             any_relaxed = bool(relax.any())
@@ -379,14 +404,16 @@ class Joints(AgentGroup):
             if (any_relaxed or self._relaxed_any) and (relax != self._relax_prev).any():
                 bus.relax[self.idx] = relax
                 self.backend.set_relaxed(bus.relax)
-                self._relax_prev[:] = relax
-                np.logical_not(relax, out=self._active)
+                self._relax_prev[...] = relax
+                np.logical_not(relax, self._active)
                 self._mon_active[self.n:] = self._active
                 self._all_active = not any_relaxed
             self._relaxed_any = any_relaxed
-        self.sensors["target_rad"][:] = self._out
+        self._target_s[...] = out
         if self._bus_view is not None:
-            self._bus_view[:] = self._out
+            self._bus_view[...] = out
+        elif self._scatter is not None:  # bus.targets[idx] = out, as one gather
+            out.take(self._scatter, out=bus.targets)
         else:
-            bus.targets[self.idx] = self._out
+            bus.targets[self.idx] = out
         self.backend.write_joint_targets(bus.targets)

@@ -159,21 +159,30 @@ class MujocoWorld:
                 self._cycle, self._next, self._servo_due, self._sense_due)
             samplers, servo_update, mj_step = self._sample_args, self.servos.update, mujoco.mj_step
             while step < target:
-                nxt = step + nxt_tab[step % cycle]
-                if self._pushes:
-                    nxt = min(nxt, min(end for end, _, _ in self._pushes))
-                n = min(nxt, target) - step
-                mj_step(m, d, nstep=n)
-                step += n
-                self.step = step
-                if self._pushes:
+                if self._pushes:  # a push ends at its own step (not an event of the table)
+                    nxt = min(step + nxt_tab[step % cycle],
+                              min(end for end, _, _ in self._pushes))
+                    n = min(nxt, target) - step
+                    mj_step(m, d, nstep=n)
+                    step += n
+                    self.step = step
                     self._expire_pushes()
+                else:
+                    nxt = step + nxt_tab[step % cycle]
+                    if nxt > target:  # the stretch ends before the next event step
+                        mj_step(m, d, nstep=target - step)
+                        step = target
+                        break
+                    mj_step(m, d, nstep=nxt - step)
+                    step = nxt
+                self.step = step
                 r = step % cycle
                 if sense_due[r]:  # = self._sample(step), inlined
                     for sample, duty, objects in samplers:
                         sample(step, d, duty, dt, north, objects)
                 if servo_due[r]:
                     servo_update(d, step)
+            self.step = step
         faults = self.faults
         if faults is not None and step >= faults.next_step:
             faults.update(step)
@@ -256,6 +265,7 @@ class MujocoBackend(Backend):
         self.joint_names = self.layout.joint_names
         n = len(self.joint_names)
         self.frame = SensorFrame(n)
+        self._joint_flat = self.frame.joint_rows.reshape(-1)  # a view, in the ring's row layout
         self._off = world.servos.offsets[robot]
         self._sl = slice(self._off, self._off + n)
         self._target_view = world.servos.target[self._sl]
@@ -270,13 +280,13 @@ class MujocoBackend(Backend):
         self._truth = TruthSource(world.built, world.data, self.layout, truth_contacts)
         self._read_cache: tuple = ()
         self.frame.truth = self._truth.truth
-        self.frame.accel_available[:] = world.sensors[robot].acc_available
+        self.frame.accel_available[...] = world.sensors[robot].acc_available
 
     # -- Backend interface -------------------------------------------------------------------
     def reset(self, seed: int) -> None:
         """Reset the whole world (all robots) to t = 0 with ``seed``; runs before t = 0."""
         self.world.reset(seed)
-        self.frame.accel_available[:] = self.world.sensors[self.index].acc_available
+        self.frame.accel_available[...] = self.world.sensors[self.index].acc_available
         self.read()
 
     def advance_to(self, t_s: float) -> None:
@@ -308,8 +318,7 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[0]:
-                f.joint_pos_rad[:] = s.joint_pos_rows[i]  # the row's halves, as fixed views
-                f.joint_duty[:] = s.joint_duty_rows[i]
+                self._joint_flat[...] = s.joints.rows[i]  # (positions, duties): one copy
                 f.joints_t_s = taken * dt
                 last[0] = taken
         sig = s.acc
@@ -318,7 +327,7 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[1]:
-                f.accel_mps2[:] = sig.rows[i]
+                f.accel_mps2[...] = sig.rows[i]
                 f.accel_t_s = taken * dt
                 last[1] = taken
         sig = s.gyro
@@ -327,7 +336,7 @@ class MujocoBackend(Backend):
             i = (k // sig.period) % sig.size
             taken = sig.step[i]
             if taken >= 0 and taken != last[2]:
-                f.gyro_rps[:] = sig.rows[i]
+                f.gyro_rps[...] = sig.rows[i]
                 f.gyro_t_s = taken * dt
                 last[2] = taken
         sig = s.compass
@@ -345,7 +354,7 @@ class MujocoBackend(Backend):
             f.detections = dets
         if cam.delivered_step >= 0:
             f.camera_t_s = cam.delivered_step * dt
-            f.horizon_rad[:] = cam.delivered_horizon
+            f.horizon_rad[...] = cam.delivered_horizon
         if faults is not None and faults.active:
             f.camera_blank = False
             faults.apply(f)
@@ -361,15 +370,15 @@ class MujocoBackend(Backend):
         of the last run for the first latency), so a reset run would not repeat a fresh one.
         """
         f = self.frame
-        f.joint_pos_rad[:] = 0.0
-        f.joint_duty[:] = 0.0
-        f.accel_mps2[:] = 0.0
-        f.gyro_rps[:] = 0.0
+        f.joint_pos_rad[...] = 0.0
+        f.joint_duty[...] = 0.0
+        f.accel_mps2[...] = 0.0
+        f.gyro_rps[...] = 0.0
         f.compass_rad = 0.0
         f.detections = []
         f.joints_t_s = f.accel_t_s = f.gyro_t_s = f.compass_t_s = f.camera_t_s = math.nan
         f.camera_blank = False
-        f.horizon_rad[:] = math.nan
+        f.horizon_rad[...] = math.nan
 
     def write_joint_targets(self, q_rad: np.ndarray) -> None:
         """Servo targets (rad, joint order), taken as they are.
@@ -384,7 +393,7 @@ class MujocoBackend(Backend):
         if not math.isfinite(q_rad.dot(self._ones)):  # one dot product (NaN/inf propagate)
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(q_rad))]
             raise ValueError(f"non-finite joint targets for {bad}")
-        self._target_view[:] = q_rad
+        self._target_view[...] = q_rad
         sv = self.world.servos
         if self.world.faults is not None:  # a jammed servo holds where it jammed
             sl = self._sl

@@ -70,8 +70,8 @@ class RobotSensors:
         self._joint_noise = NoiseBlock(self.rng_joint, scale) if hi_i > lo_i else None
         jrows = self.joints.rows
         self._joint_noised = [r[lo_i:hi_i] for r in jrows]
-        self._joint_pos = self.joint_pos_rows = [r[:n] for r in jrows]
-        self._joint_duty = self.joint_duty_rows = [r[n:] for r in jrows]
+        self._joint_pos = [r[:n] for r in jrows]
+        self._joint_duty = [r[n:] for r in jrows]
         self.joint_hi = np.concatenate([np.full(n, js.range), np.ones(n)])
         self.joint_lo = -self.joint_hi
         self.acc_hi = np.full(3, s.accelerometer.range)
@@ -108,6 +108,7 @@ class RobotSensors:
         lay = self.layout
         self._d = d
         self._qpos = d.qpos
+        self._qpos_adr = lay.qpos_adr
         self._acc_src = d.sensordata[lay.accel_adr:lay.accel_adr + 3]
         self._imu_src = d.sensordata[lay.accel_adr:lay.accel_adr + 6]  # (acc, gyro) if paired
         self._gyro_src = d.sensordata[lay.gyro_adr:lay.gyro_adr + 3]
@@ -132,16 +133,17 @@ class RobotSensors:
             sig.count += 1
             row = sig.rows[i]
             pos = s._joint_pos[i]
-            s._qpos.take(s.layout.qpos_adr, out=pos)
-            s._joint_duty[i][:] = duty
+            s._qpos.take(s._qpos_adr, out=pos)
+            s._joint_duty[i][...] = duty
             if s._joint_noise is not None:
                 noised = s._joint_noised[i]
-                noised += s._joint_noise.next()
-            if s._res is not None:  # the A/D steps (array operand: no Python-float conversion)
-                pos /= s._res
-                np.rint(pos, out=pos)  # what np.round(decimals=0) calls, without its wrapper
-                pos *= s._res
-            clip_ufunc(row, s.joint_lo, s.joint_hi, out=row)
+                np.add(noised, s._joint_noise.next(), noised)
+            res = s._res
+            if res is not None:  # the A/D steps (array operand: no Python-float conversion)
+                np.divide(pos, res, pos)
+                np.rint(pos, pos)  # what np.round(decimals=0) calls, without its wrapper
+                np.multiply(pos, res, pos)
+            clip_ufunc(row, s.joint_lo, s.joint_hi, row)
         if s._imu_rows is not None:
             if step % s._acc_period == 0:  # both sensors at once (see __init__)
                 acc, gyro = s.acc, s.gyro
@@ -151,7 +153,7 @@ class RobotSensors:
                 gyro.count += 1
                 row = s._imu_rows[i]
                 np.add(s._imu_src, s._imu_noise.next(), out=row)
-                clip_ufunc(row, s._imu_lo, s._imu_hi, out=row)
+                clip_ufunc(row, s._imu_lo, s._imu_hi, row)
         elif step % s._acc_period == 0:  # model value + seeded noise, saturated at the range
             sig = s.acc
             i = (step // sig.period) % sig.size
@@ -159,7 +161,7 @@ class RobotSensors:
             sig.count += 1
             row = sig.rows[i]
             np.add(s._acc_src, s._acc_noise.next(), out=row)
-            clip_ufunc(row, s.acc_lo, s.acc_hi, out=row)
+            clip_ufunc(row, s.acc_lo, s.acc_hi, row)
         if s._imu_rows is None and step % s._gyro_period == 0:
             sig = s.gyro
             i = (step // sig.period) % sig.size
@@ -167,7 +169,7 @@ class RobotSensors:
             sig.count += 1
             row = sig.rows[i]
             np.add(s._gyro_src, s._gyro_noise.next(), out=row)
-            clip_ufunc(row, s.neg_gyro_range, s.gyro_range, out=row)
+            clip_ufunc(row, s.neg_gyro_range, s.gyro_range, row)
         if step % s._compass_period == 0:
             row = s.compass.slot(step)
             R = s._compass_R
