@@ -155,3 +155,25 @@ def joints_to_leg_interface(
     leg = np.stack([leg_r, leg_p, yaw], axis=-1)
     foot = np.stack([leg_r + d_r, leg_p + d_p], axis=-1)
     return leg, foot, gamma
+
+
+def ankle_position(leg_angle: np.ndarray, leg_extension: np.ndarray, ls: np.ndarray,
+                   leg_length_m: float, eta_min: float = ETA_MIN) -> np.ndarray:
+    """The leg interface's forward kinematics: the ankle relative to the hip, REP-103 trunk
+    frame (x forward, y left, z up), ``[..., 3]`` in m.
+
+    The hip-to-ankle line has the leg angle's roll and pitch (yaw turns the leg about that line
+    and moves no ankle) and the length ``eta * leg_length_m``, eta = 1 + (1 - eta_min) gamma.
+    ``ls`` is the leg sign (-1 left, +1 right): roll > 0 is outward, i.e. +y on the left leg and
+    -y on the right; pitch > 0 moves the ankle forward on both.
+    """
+    leg_angle = np.asarray(leg_angle, dtype=float)
+    eta = 1.0 + (1.0 - eta_min) * np.asarray(leg_extension, dtype=float)
+    length = eta * leg_length_m
+    roll, pitch = leg_angle[..., 0], leg_angle[..., 1]
+    outward = -np.asarray(ls, dtype=float)  # +1 on the left leg: outward is +y
+    out = np.empty((*np.broadcast_shapes(roll.shape, length.shape), 3))
+    out[..., 0] = length * np.sin(pitch)
+    out[..., 1] = outward * length * np.cos(pitch) * np.sin(roll)
+    out[..., 2] = -length * np.cos(pitch) * np.cos(roll)
+    return out

@@ -27,7 +27,7 @@ class CdpError(RuntimeError):
 class WebSocket:
     """A blocking client WebSocket (``ws://`` only: CDP listens on localhost)."""
 
-    def __init__(self, url: str, timeout_s: float = 30.0) -> None:
+    def __init__(self, url: str, timeout_s: float = 120.0) -> None:
         if not url.startswith("ws://"):
             raise ValueError(f"only ws:// URLs are supported, not {url!r}")
         hostport, _, path = url[len("ws://"):].partition("/")

@@ -36,6 +36,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -57,6 +59,10 @@ MIN_COLOURED = 0.002
 MIN_STD = 12.0
 # Two tabs must differ in at least this mean absolute grey level, else the switch failed.
 MIN_TAB_DIFF = 2.0
+# The viewer has caught up when two screenshots STEADY_S apart differ by less than this mean
+# absolute grey level (a moving time cursor and a growing plot differ by more).
+STEADY_S = 2.0
+MAX_STEADY_DIFF = 0.3
 
 
 class ScreenshotError(RuntimeError):
@@ -83,7 +89,6 @@ def ensure_chromium() -> str:
 
 def judge(png: bytes) -> tuple[bool, dict[str, float]]:
     """Whether a screenshot shows a loaded viewer; the statistics it is judged by."""
-    import numpy as np
     from PIL import Image
 
     img = Image.open(io.BytesIO(png)).convert("RGB")
@@ -94,8 +99,7 @@ def judge(png: bytes) -> tuple[bool, dict[str, float]]:
     return coloured >= MIN_COLOURED and stats["std"] >= MIN_STD, stats
 
 
-def _grey(png: bytes):
-    import numpy as np
+def _grey(png: bytes) -> np.ndarray:
     from PIL import Image
 
     return np.asarray(Image.open(io.BytesIO(png)).convert("L"), dtype=np.float64)
@@ -135,28 +139,47 @@ def blueprints(composition: str, seed: int) -> list:
 
     session = Session(ROOT / composition, seed=seed)
     agents = describe(session.runtimes[0])
-    focus = MujocoWorldLog(session.sim.world.model, session.sim.world.data).focus_path
+    world = MujocoWorldLog(session.sim.world.model, session.sim.world.data)
     names = tab_names(agents)
-    return [(n, build_blueprint(agents, focus=focus, active_tab=i)) for i, n in enumerate(names)]
+    return [(n, build_blueprint(agents, focus=world.focus_path, focus_at=world.focus_at,
+                                active_tab=i)) for i, n in enumerate(names)]
 
 
 def _slug(name: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", name.lower()).strip("_")
 
 
-def _wait_loaded(page: Page, timeout_s: float, settle_s: float) -> bytes:
-    """The first screenshot judged loaded after ``settle_s``; raises if none in ``timeout_s``."""
+def _wait_loaded(page: Page, timeout_s: float, settle_s: float,
+                 unlike: np.ndarray | None = None) -> bytes:
+    """A screenshot judged loaded, and steady: two in a row, ``STEADY_S`` apart, alike (the
+    viewer has caught up with the stream; the time cursor moves while it ingests). With
+    ``unlike``, it must also differ from that earlier picture (the tab switch took effect).
+    Raises if none comes in ``timeout_s``."""
     deadline = time.monotonic() + timeout_s
     time.sleep(settle_s)
+    last, why = None, "no screenshot"
     while True:
-        png = page.screenshot_png()
+        try:
+            png = page.screenshot_png()
+        except TimeoutError:  # a browser starved of CPU by other processes: ask again
+            if time.monotonic() > deadline:
+                raise ScreenshotError(f"the browser gave no screenshot within {timeout_s:g} s"
+                                      ) from None
+            continue
         ok, stats = judge(png)
-        if ok:
+        grey = _grey(png)
+        steady = last is not None and float(np.abs(grey - last).mean()) < MAX_STEADY_DIFF
+        new = unlike is None or float(np.abs(grey - unlike).mean()) >= MIN_TAB_DIFF
+        if ok and steady and new:
             return png
+        why = (f"coloured {stats['coloured']:.4f}, std {stats['std']:.1f}" if not ok
+               else "the picture kept changing" if not steady
+               else "it looks like the previous tab")
         if time.monotonic() > deadline:
-            raise ScreenshotError(f"the viewer stayed blank or unloaded for {timeout_s:g} s "
-                                  f"(coloured {stats['coloured']:.4f}, std {stats['std']:.1f})")
-        time.sleep(1.0)
+            raise ScreenshotError(f"the viewer did not show a loaded, steady new tab within "
+                                  f"{timeout_s:g} s ({why})")
+        last = grey
+        time.sleep(STEADY_S)
 
 
 def take(out: Path, composition: str, duration: float, seed: int, width: int, height: int,
@@ -179,7 +202,7 @@ def take(out: Path, composition: str, duration: float, seed: int, width: int, he
         page.call("Emulation.setDeviceMetricsOverride", width=width, height=height,
                   deviceScaleFactor=1, mobile=False)
         page.call("Page.navigate", url=web_url)
-        _wait_loaded(page, timeout_s, settle_s=5.0)
+        _wait_loaded(page, timeout_s * 3, settle_s=5.0)  # the first load streams the run
         # the run's own recording (jupp run names it <composition stem>-<seed>): another id
         # would open a second, empty recording in the viewer
         rec = rr.RecordingStream("jupp", recording_id=f"{Path(composition).stem}-{seed}")
@@ -189,15 +212,8 @@ def take(out: Path, composition: str, duration: float, seed: int, width: int, he
         for i, (name, bp) in enumerate(tabs):
             rec.send_blueprint(bp, make_active=True)
             rec.flush()
-            png = _wait_loaded(page, timeout_s, settle_s=4.0)
-            grey = _grey(png)
-            if previous is not None and abs(grey - previous).mean() < MIN_TAB_DIFF:
-                time.sleep(4.0)  # a slow machine: give the viewer one more chance
-                png = _wait_loaded(page, timeout_s, settle_s=0.0)
-                grey = _grey(png)
-                if abs(grey - previous).mean() < MIN_TAB_DIFF:
-                    raise ScreenshotError(f"tab {name!r} looks like the previous tab")
-            previous = grey
+            png = _wait_loaded(page, timeout_s, settle_s=2.0, unlike=previous)
+            previous = _grey(png)
             path = out / f"{i}_{_slug(name)}.png"
             path.write_bytes(png)
             written.append(path)

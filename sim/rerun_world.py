@@ -24,12 +24,14 @@ column with one ``send_columns`` when the block is full or the run ends. MuJoCo 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import mujoco
 import numpy as np
 import rerun as rr
 
 from framework.recording.buffers import changed_rows
+from sim.rerun_world_colours import geom_colours
 
 TIMELINE = "sim_time"  # same name as framework.recording.paths.TIMELINE (duration, ns)
 WORLD = "world"
@@ -65,11 +67,13 @@ def _xyzw(wxyz: np.ndarray) -> list[float]:
     return [float(wxyz[1]), float(wxyz[2]), float(wxyz[3]), float(wxyz[0])]
 
 
-def geom_archetype(model: mujoco.MjModel, g: int) -> rr.AsComponents | None:
-    """The Rerun shape of geom ``g`` in its own frame (``None`` for types not drawn)."""
+def geom_archetype(model: mujoco.MjModel, g: int, color: list[int] | None = None
+                   ) -> rr.AsComponents | None:
+    """The Rerun shape of geom ``g`` in its own frame (``None`` for types not drawn), in the
+    model's colour unless ``color`` (RGBA 0-255) is given."""
     kind = model.geom_type[g]
     size = model.geom_size[g]
-    color = _rgba_u8(model.geom_rgba[g])
+    color = _rgba_u8(model.geom_rgba[g]) if color is None else color
     T = mujoco.mjtGeom
     if kind == T.mjGEOM_BOX:
         return rr.Boxes3D(half_sizes=[size], colors=[color], fill_mode="solid")
@@ -119,9 +123,12 @@ class MujocoWorldLog:
         *,
         capacity: int = 2048,
         frustum_distance_m: float = _FRUSTUM_DISTANCE_M,
+        core_rgb: Mapping[str, tuple[int, int, int]] | None = None,
     ) -> None:
         self.model = model
         self.data = data
+        # robots coloured by body part, the core per robot (the team hook: sim/rerun_world_colours)
+        self.geom_rgba = geom_colours(model, core_rgb)
         self.frustum_distance_m = float(frustum_distance_m)
         # Bodies that can move get a pose per sample: those with a joint between them and the
         # world (``body_weldid != 0``) and mocap bodies. Bodies welded to the world (goals) get
@@ -139,7 +146,7 @@ class MujocoWorldLog:
             if moving and moving == list(range(moving[0], moving[-1] + 1)) else None
         )
         self.body_paths = [f"{WORLD}/bodies/{_name(model, _BODY, b, 'body')}" for b in moving]
-        self.focus_path = self._focus(model)
+        self.focus_path, self.focus_at = self._focus(model, data)
         nb = len(moving)
         self._t_ns = np.empty(capacity, dtype=np.int64)
         self._pos = np.empty((capacity, nb, 3))
@@ -152,8 +159,10 @@ class MujocoWorldLog:
         self.drop_repeats = False
 
     @staticmethod
-    def _focus(model: mujoco.MjModel) -> str | None:
-        """The root body of the largest free-moving subtree (the first robot, not the ball)."""
+    def _focus(model: mujoco.MjModel, data: mujoco.MjData
+               ) -> tuple[str | None, list[float] | None]:
+        """The root body of the largest free-moving subtree (the first robot, not the ball) and
+        where it is now (world frame, m): the 3D views follow it from there."""
         sizes = np.zeros(model.nbody, dtype=np.int64)
         for b in range(model.nbody - 1, 0, -1):  # children have larger ids than parents
             sizes[b] += 1
@@ -161,9 +170,15 @@ class MujocoWorldLog:
         roots = [b for b in range(1, model.nbody)
                  if model.body_parentid[b] == 0 and model.body_weldid[b] != 0]
         if not roots:
-            return None
+            return None, None
         best = max(roots, key=lambda b: (sizes[b], -b))
-        return f"{WORLD}/bodies/{_name(model, _BODY, best, 'body')}"
+        # where the robot is placed (qpos), computed on a private MjData: the simulation's own
+        # poses may not be computed yet, and the logger never touches its state
+        d = mujoco.MjData(model)
+        d.qpos[:] = data.qpos
+        mujoco.mj_kinematics(model, d)
+        at = [float(v) for v in d.xpos[best]]
+        return f"{WORLD}/bodies/{_name(model, _BODY, best, 'body')}", at
 
     # -- protocol used by framework.recording.Recorder -------------------------------------
 
@@ -184,7 +199,7 @@ class MujocoWorldLog:
                     static=True,
                 )
         for g in range(m.ngeom):
-            shape = geom_archetype(m, g)
+            shape = geom_archetype(m, g, self.geom_rgba.get(g))
             if shape is None:
                 continue
             b = int(m.geom_bodyid[g])

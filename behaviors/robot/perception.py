@@ -52,7 +52,7 @@ from framework.functions import BindError
 from framework.sensors import AggregatorParams
 
 BALL = Fields(seen="1", angle_rad="rad", distance_m="m", age_s="s", x_m="m", y_m="m")
-POSE = Fields(x_m="m", y_m="m", heading_rad="rad", fixes="1")
+POSE = Fields(x_m="m", y_m="m", heading_rad="rad", fixes="count")
 ODOMETRY = Fields(x_m="m", y_m="m", theta_rad="rad")
 GOAL = Fields(angle_rad="rad", distance_m="m")
 

@@ -1,152 +1,207 @@
 """The default Rerun blueprint: the recording opens ready to read.
 
-Layout (built from the ``AgentInfo`` list, so any agent tree gets it without robot code):
+Built from the ``AgentInfo`` list, so any agent tree gets it without robot code. Tabs:
 
-    Tabs
-      overview   | 3D world + text log | hierarchy graph + per-layer tick cost         |
-      robot      | 3D world + text log | one column of series per robot-layer agent,    |
-                 |                     | the hierarchy graph below them                 |
-      body part  | 3D world + text log | one column per body-part agent (per leg: gait  |
-                 |                     | phase and leg interface values side by side)   |
-      joint      | 3D world + text log | a grid, one cell per joint agent               |
+    overview       3D world + text log | hierarchy graph + per-layer tick cost
+    robot          3D world + text log | a grid of the robot layer's plots, one per family
+    <body parts>   one tab per body-part kind (``trunk``, ``legs``, ``arms``): one column per
+                   agent of that kind, side by side (left and right leg compare at a glance)
+    joints         one column per parent (a limb), one row per joint quantity (position,
+                   target, error, velocity, duty), a series per joint
+    <other leaves> the leaves outside batched groups (``imu · compass · camera``)
 
-Every layer tab has its own 3D view beside its series, as the issue asks ("each with its series
-beside the 3D view"): a Rerun view lives in one container, so each tab gets its own instance of
-the same world view. An agent's column stacks its plots: its sensors, its actuators (per-child
-actuators apart), and its behaviors' activations (after inhibition, with the raw activation
-before inhibition in a second plot when the agent has more than one behavior, since only then can
-inhibition change anything). When an agent's parent is in the same layer (Jupp's legs and arms
-under the trunk), the parent's sensors head the column: the state the body part is configured
-from. So each leg's column shows the gait phase (the trunk's central clock ``phi_trunk``, and the
-leg's own phase if the leg kind exposes one as a sensor) beside that leg's interface values
-(``leg_command``): grouped per leg, without robot-specific code.
+Why this shape (it answers what a reader of the viewer saw, in headless Chromium):
 
-Layers with many agents (19 joints) get a grid of one compact plot per agent (sensors and
-actuators together) instead of columns, so the tab stays legible.
+- One plot shows one quantity family (``families.py``): a plot of 25 series in bool, m, rad
+  and counts has no readable scale, and a counter that climbs to 1000 flattens everything else.
+- Tabs per kind instead of one tab per layer: five body parts in one tab made 5x5 tiny plots with
+  titles cut to a few letters; per kind, a leg tab has two wide columns.
+- Joints are compared across a limb, not shown one agent at a time: 19 cells each mixing
+  position, velocity, target, error, duty and saturation read as noise.
+- Titles carry the agent and the quantity (``left_leg leg_command · angle [rad]``), since a
+  container's name is not shown; legends sit in a corner, only one per joint column (every row
+  of a column shows the same joints).
+- The 3D views follow the robot (``focus``) from behind-left, looking at where it starts.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import rerun.blueprint as rrb
 
+from framework.recording.families import title
 from framework.recording.layout import LAYER_NAMES, AgentInfo, layers
 from framework.recording.paths import COST, HIERARCHY, LOG, WORLD
 
-# Above this many agents a layer is drawn as a compact grid (chosen: five body parts fit as
-# columns on a laptop screen; 19 joints do not).
-_MAX_COLUMNS = 6
-# Where the 3D eye starts when it follows a robot (chosen: 1.5 m behind-left, 1 m up, so a
-# 60 cm robot fills about a third of the view).
-_FOCUS_EYE_M = [-1.2, 1.2, 1.0]
+# Where the 3D eye sits relative to the followed robot's start (chosen: 1.3 m behind, 1.1 m
+# to the left, 0.9 m up: a 60 cm robot fills about a third of the view's height).
+_FOCUS_EYE_M = (-1.3, 1.1, 0.9)
+# Joint quantities drawn in the joints tab, in this order (the others, flags and ages, stay in
+# the recording and its entity tree: they are flat for a healthy run).
+_JOINT_ROWS = ("pos_rad", "target_rad", "error_rad", "vel_rad_s", "duty")
+# Plots per row of a grid of one agent's plots (chosen: three 400 px wide plots fit beside the
+# 3D view on a 1600 px screen).
+_GRID_COLUMNS = 3
+_LEGEND = rrb.PlotLegend(corner=rrb.Corner2D.LeftTop)
+_NO_LEGEND = rrb.PlotLegend(visible=False)
 
 
-def _world(focus: str | None, name: str = "3D world") -> rrb.Spatial3DView:
+def _world(focus: str | None, at: Sequence[float] | None, name: str = "3D world"
+           ) -> rrb.Spatial3DView:
     if focus is None:
         return rrb.Spatial3DView(origin=WORLD, name=name)
-    # follow the robot: a small robot on a whole field is a few pixels from the default eye
-    eye = rrb.EyeControls3D(
-        kind=rrb.Eye3DKind.Orbital, tracking_entity=focus,
-        position=_FOCUS_EYE_M, look_target=[0.0, 0.0, 0.0], eye_up=[0.0, 0.0, 1.0],
-    )
+    # follow the robot: a small robot on a whole field is a few pixels from the default eye.
+    # Only the tracked entity is given: a fixed eye position in the blueprint would hold the
+    # eye still (the viewer re-reads it), and the tracking eye starts near the robot anyway.
+    eye = rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, tracking_entity=focus)
     return rrb.Spatial3DView(origin=WORLD, name=name, eye_controls=eye)
 
 
-def _left(name: str, focus: str | None) -> rrb.Vertical:
-    return rrb.Vertical(_world(focus), rrb.TextLogView(origin=LOG, name="log"),
-                        row_shares=[3, 1], name=name)
+def _left(focus: str | None, at: Sequence[float] | None) -> rrb.Vertical:
+    return rrb.Vertical(_world(focus, at), rrb.TextLogView(origin=LOG, name="log"),
+                        row_shares=[3, 1], name="3D world and log")
 
 
-def _agent_column(a: AgentInfo, context: AgentInfo | None = None) -> rrb.Vertical:
-    views: list[rrb.View] = []
-    if context is not None:
-        # the parent body part's sensors on top: the state this body part is configured from
-        # (for a leg under Jupp's trunk: the gait's central clock and velocity)
-        views.append(
-            rrb.TimeSeriesView(origin=context.sensor_path, name=f"{a.name}: {context.name} sensors")
-        )
-    if a.sensors:
-        views.append(rrb.TimeSeriesView(origin=a.sensor_path, name=f"{a.name}: sensors"))
-    if a.own_actuators():
-        views.append(
-            rrb.TimeSeriesView(origin=a.actuator_path, name=f"{a.name}: actuators")
-        )
-    if a.per_child_actuators():
-        views.append(
-            rrb.TimeSeriesView(origin=a.per_child_path, name=f"{a.name}: to its children")
-        )
-    if a.behaviors:
-        views.append(
-            rrb.TimeSeriesView(
-                origin=a.activation_path(), contents="$origin",
-                name=f"{a.name}: activation (after inhibition)",
-            )
-        )
-        if len(a.behaviors) > 1:
-            views.append(
-                rrb.TimeSeriesView(
-                    origin=a.activation_path(raw=True), contents="$origin",
-                    name=f"{a.name}: activation before inhibition",
-                )
-            )
-    return rrb.Vertical(*views, name=a.name)
+def _plot(path: str, name: str, legend: bool = True) -> rrb.TimeSeriesView:
+    return rrb.TimeSeriesView(origin=path, contents="$origin", name=name,
+                              plot_legend=_LEGEND if legend else _NO_LEGEND)
 
 
-def _agent_cell(a: AgentInfo) -> rrb.TimeSeriesView:
-    return rrb.TimeSeriesView(
-        origin=a.path,
-        contents=["$origin/sensors", "$origin/actuators", "$origin/activation"],
-        name=a.name,
-        # a legend would cover a grid cell; the series names show on hover
-        plot_legend=rrb.PlotLegend(visible=False),
+def _what(values: tuple[str, ...], fallback: str) -> str:
+    """What an entity shows: its values' names if one or two (``leg_command``), else the
+    section's name."""
+    return ", ".join(values) if len(values) <= 2 else fallback
+
+
+def agent_plots(a: AgentInfo, *, per_child: bool = True) -> list[rrb.TimeSeriesView]:
+    """One plot per entity of ``a`` (families, see ``layout.AgentInfo.entities``), then its
+    activations (if it has a choice)."""
+    views = []
+    sections = [("sensors", "sensors"), ("actuators", "actuators")]
+    if per_child:
+        sections.append(("per_child", "to its children"))
+    for which, label in sections:
+        for e in a.entities(which):
+            views.append(_plot(e.path, f"{a.name} {_what(e.values, label)} · {title(e.family)}"))
+    if len(a.behaviors) > 1:  # one behavior: its activation is the graph's node colour
+        views.append(_plot(a.activation_path(), f"{a.name} activation (after inhibition)"))
+        views.append(_plot(a.activation_path(raw=True), f"{a.name} activation before inhibition"))
+    return views
+
+
+def _grid(views: list[rrb.TimeSeriesView], name: str) -> rrb.Container:
+    if len(views) <= 3:
+        return rrb.Vertical(*views, name=name)
+    return rrb.Grid(*views, grid_columns=_GRID_COLUMNS, name=name)
+
+
+def _tab(name: str, right: rrb.Container, focus: str | None, at: Sequence[float] | None,
+         share: tuple[float, float] = (1, 2)) -> rrb.Horizontal:
+    return rrb.Horizontal(_left(focus, at), right, column_shares=list(share), name=name)
+
+
+def _columns(agents: list[AgentInfo], per_child: bool, name: str) -> rrb.Container:
+    if len(agents) == 1:  # the tab may be named like its agent: the grid gets its own name
+        return _grid(agent_plots(agents[0], per_child=per_child), f"{agents[0].name} plots")
+    return rrb.Horizontal(
+        *[rrb.Vertical(*agent_plots(a, per_child=per_child), name=a.name) for a in agents],
+        name=name,
     )
 
 
-def _layer_tab(name: str, agents: list[AgentInfo], focus: str | None) -> rrb.Horizontal:
-    if len(agents) > _MAX_COLUMNS:
-        series: rrb.Container = rrb.Grid(*[_agent_cell(a) for a in agents], name="agents")
-    else:
-        by_path = {a.path: a for a in agents}
-        columns = []
-        for a in agents:
-            parent = by_path.get(a.parent_path or "")
-            context = parent if parent is not None and parent.sensors else None
-            columns.append(_agent_column(a, context))
-        series = rrb.Horizontal(*columns, name="agents")
-    if name == LAYER_NAMES[0]:
-        # the robot layer decides: its behaviors are easiest to follow with the graph beside
-        series = rrb.Vertical(
-            series, rrb.GraphView(origin=HIERARCHY, name="agent hierarchy"), row_shares=[2, 1]
-        )
-    return rrb.Horizontal(_left(name, focus), series, column_shares=[2, 3], name=name)
+def _joint_columns(members: list[AgentInfo], by_path: dict[str, AgentInfo]) -> rrb.Horizontal:
+    parents: dict[str, list[AgentInfo]] = {}
+    for m in members:
+        parents.setdefault(m.parent_path or "", []).append(m)
+    values = [v.name for v in members[0].sensors]
+    rows = [r for r in _JOINT_ROWS if r in values] or values
+    columns = []
+    for parent, kids in parents.items():
+        label = by_path[parent].name if parent in by_path else parent
+        units = {v.name: title(v.families[0]) for v in kids[0].sensors}
+        views = [
+            _plot(kids[0].group_value_path(r), f"{label} {r} · {units[r]}", legend=i == 0)
+            for i, r in enumerate(rows)
+        ]
+        columns.append(rrb.Vertical(*views, name=f"{label} {members[0].group_kind}s"))
+    return rrb.Horizontal(*columns, name=f"{members[0].group_kind}s")
 
 
-def overview_tab(focus: str | None = None) -> rrb.Horizontal:
+def _plural(kind: str, n: int) -> str:
+    return f"{kind}s" if n > 1 else kind
+
+
+def tabs_of(agents: list[AgentInfo]) -> list[tuple[str, str, list[AgentInfo]]]:
+    """``(tab name, what, agents)`` after the overview, in order: the robot layer, body-part
+    kinds, batched groups, the other leaves (what: ``robot``, ``kind``, ``group``, ``leaves``)."""
+    out: list[tuple[str, str, list[AgentInfo]]] = []
+    by_layer = layers(agents)
+    if LAYER_NAMES[0] in by_layer:
+        out.append(("robot", "robot", by_layer[LAYER_NAMES[0]]))
+    kinds: dict[str, list[AgentInfo]] = {}
+    for a in by_layer.get(LAYER_NAMES[1], []):
+        kinds.setdefault(a.kind, []).append(a)
+    out += [(_plural(k, len(v)), "kind", v) for k, v in kinds.items()]
+    groups: dict[str, list[AgentInfo]] = {}
+    leaves: list[AgentInfo] = []
+    for a in by_layer.get(LAYER_NAMES[2], []):
+        if a.group_kind is not None:
+            groups.setdefault(a.group_kind, []).append(a)
+        else:
+            leaves.append(a)
+    out += [(_plural(k, len(v)), "group", v) for k, v in groups.items()]
+    if leaves:
+        out.append((" · ".join(dict.fromkeys(a.name for a in leaves)), "leaves", leaves))
+    return out
+
+
+def overview_tab(focus: str | None = None, at: Sequence[float] | None = None) -> rrb.Horizontal:
     right = rrb.Vertical(
-        rrb.GraphView(origin=HIERARCHY, name="agent hierarchy (active behaviors lit)"),
-        rrb.TimeSeriesView(origin=COST, name="tick cost per layer (wall ms)"),
-        row_shares=[2, 1],
+        rrb.GraphView(origin=HIERARCHY, name="agent hierarchy (active behaviors green; "
+                      "red: inhibits)"),
+        rrb.TimeSeriesView(origin=COST, name="tick cost per layer [wall ms]",
+                           plot_legend=_LEGEND),
+        row_shares=[3, 1], name="hierarchy and cost",
     )
-    return rrb.Horizontal(_left("overview", focus), right, column_shares=[1, 1],
-                          name="overview")
+    return _tab("overview", right, focus, at, share=(1, 1))
 
 
 def build_blueprint(
-    agents: list[AgentInfo], *, focus: str | None = None, active_tab: int | str = 0
+    agents: list[AgentInfo], *, focus: str | None = None, active_tab: int | str = 0,
+    focus_at: Sequence[float] | None = None,
 ) -> rrb.Blueprint:
-    """The blueprint for a recording of ``agents``: overview tab, then one tab per layer.
+    """The blueprint for a recording of ``agents``: the overview, then the tabs of ``tabs_of``.
 
-    ``focus``: an entity the 3D views follow (the world logger's robot root body), if any.
+    ``focus``: an entity the 3D views follow (the world logger's robot root body), if any;
+    ``focus_at``: where it starts (world frame, m), so the eye looks at it from the first frame.
     """
-    tabs = [overview_tab(focus)]
-    tabs += [_layer_tab(name, members, focus) for name, members in layers(agents).items()]
+    by_path = {a.path: a for a in agents}
+    tabs = [overview_tab(focus, focus_at)]
+    for name, what, members in tabs_of(agents):
+        if what == "group":
+            right: rrb.Container = _joint_columns(members, by_path)
+            tabs.append(_tab(name, right, focus, focus_at, share=(1, 3)))
+            continue
+        # a body part's per-child actuators are its children's own values when the children
+        # are body parts too (the trunk's leg commands are the legs' tab); joint targets are not
+        per_child = what != "kind" or not _children_in_layer(members, agents)
+        right = _columns(members, per_child, name)
+        tabs.append(_tab(name, right, focus, focus_at))
     return rrb.Blueprint(
         rrb.Tabs(*tabs, active_tab=active_tab),
-        rrb.TimePanel(state="expanded"),
+        rrb.TimePanel(state="collapsed"),
+        rrb.BlueprintPanel(state="collapsed"),
         rrb.SelectionPanel(state="collapsed"),
         collapse_panels=False,
     )
 
 
+def _children_in_layer(members: list[AgentInfo], agents: list[AgentInfo]) -> bool:
+    paths = {m.path for m in members}
+    return any(a.parent_path in paths and a.layer == members[0].layer for a in agents)
+
+
 def tab_names(agents: list[AgentInfo]) -> list[str]:
-    """The tab titles ``build_blueprint`` produces (tests and docs use it)."""
-    return ["overview", *layers(agents)]
+    """The tab titles ``build_blueprint`` produces (tests, docs, the screenshot script)."""
+    return ["overview", *(name for name, _, _ in tabs_of(agents))]

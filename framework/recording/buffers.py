@@ -44,11 +44,14 @@ def time_column(t_ns: np.ndarray) -> rr.TimeColumn:
 
 @dataclass(frozen=True)
 class Series:
-    """One entity of a block: its path, the series names (legend) and its column slice."""
+    """One entity of a block: its path, the series names (legend) and its columns: the slice
+    from ``start``, or the column indices ``cols`` (an entity of one quantity family gathers
+    its columns from a row laid out value by value, see ``families.py``)."""
 
     path: str
     names: tuple[str, ...]
     start: int
+    cols: tuple[int, ...] | None = None
 
     @property
     def width(self) -> int:
@@ -100,6 +103,28 @@ class ScalarBlock:
         self._width = s.stop
         return s
 
+    def reserve(self, width: int) -> int:
+        """Storage for ``width`` columns that no entity shows as laid out (``add_view`` shows
+        them regrouped); returns the first column."""
+        if self.n or self.values.shape[1]:
+            raise RuntimeError("ScalarBlock.reserve after finalize")
+        start = self._width
+        self._width += int(width)
+        return start
+
+    def add_view(self, path: str, names: Sequence[str], cols: Sequence[int]) -> Series:
+        """Declare an entity showing the columns ``cols`` (any order, gathered at flush, never
+        on the tick path)."""
+        cols = tuple(int(c) for c in cols)
+        if len(cols) != len(names) or not cols:
+            raise ValueError(f"entity {path!r}: {len(names)} names for {len(cols)} columns")
+        if cols == tuple(range(cols[0], cols[0] + len(cols))):
+            s = Series(path, tuple(str(n) for n in names), cols[0])  # contiguous: a slice
+        else:
+            s = Series(path, tuple(str(n) for n in names), cols[0], cols)
+        self.series.append(s)
+        return s
+
     def finalize(self) -> np.ndarray:
         """Allocate the storage after the last ``add``; returns the (capacity, width) matrix.
 
@@ -142,7 +167,8 @@ class ScalarBlock:
         t = self.t_ns[:n]
         times = [time_column(t)]
         for s in self.series:
-            values = self.values[:n, s.start : s.stop]
+            values = (self.values[:n, s.start : s.stop] if s.cols is None
+                      else self.values[:n, s.cols])
             index = times
             if self.drop_repeats and n > 2:
                 keep = changed_rows(values)

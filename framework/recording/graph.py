@@ -1,10 +1,14 @@
 """The agent hierarchy as a Rerun graph whose nodes light up with the active behaviors.
 
 Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``).
-Edges (static): parent agent -> child agent, agent -> each of its behaviors, inhibitor ->
-inhibited behavior. Positions are a fixed tree layout (depth down the y axis, leaves spread
-along x, behaviors fanned out below their agent) so the picture is the same in every run and does
-not wobble as a force layout would.
+Edges (static), on two entities so they look different: ``hierarchy`` holds the tree (parent
+agent -> child agent, agent -> each of its behaviors, directed); ``hierarchy/inhibits`` holds
+inhibitor -> inhibited behavior, each edge through a red dot at its middle (Rerun draws every
+edge in one colour, so the dot marks an inhibition; the entity's copies of the end nodes are
+transparent and unlabelled). Positions are a fixed tree layout (depth down the y axis, leaves
+spread along x, an agent's behaviors staggered on two rows below it so labels and the
+inhibition edges between siblings do not run into each other), the same in every run, not
+wobbling as a force layout would.
 
 Only node colours change over time: a behavior node is green while its activation after
 inhibition is > 0 and grey while it is inactive (the activation values themselves are in the
@@ -28,9 +32,13 @@ _IDLE_RGBA = (90, 90, 90, 255)
 _ACTIVE_RGBA = (60, 220, 60, 255)
 # Layout in graph units (the viewer fits the whole graph into the view, so only ratios matter):
 # a leaf without behaviors takes 0.9 of a slot; the joints of a limb are stacked in a column.
-_X_STEP = 100.0  # slot per behavior of a leaf agent
-_Y_STEP = 120.0  # between depths
-_BEHAVIOR_DY = 45.0
+_X_STEP = 150.0  # slot per behavior of a leaf agent (a 17-letter label fits)
+_Y_STEP = 150.0  # between depths
+_BEHAVIOR_DY = 40.0  # first row of behaviors below their agent; the second is twice as far
+_JOINT_SLOT = 1.5  # slots per column of joints (their names are long)
+_INHIBIT_RGBA = (220, 40, 40, 255)
+_HIDDEN_RGBA = (0, 0, 0, 0)
+INHIBITS = f"{HIERARCHY}/inhibits"
 
 
 def node_id(chain: Sequence[str], behavior: str | None = None) -> str:
@@ -76,7 +84,7 @@ class HierarchyGraph:
                 # joints of a limb: a column under their parent, not a row (19 joints in a row
                 # would make the graph too wide to read)
                 x = x_next[0]
-                x_next[0] += _X_STEP * max(1, len(a.behaviors))
+                x_next[0] += _X_STEP * max(_JOINT_SLOT, len(a.behaviors))
                 for i, k in enumerate(kids):
                     self._add_agent(k, x + _X_STEP * 0.3, (k.depth + i * 0.35) * _Y_STEP)
             elif kids:
@@ -90,9 +98,10 @@ class HierarchyGraph:
 
         for r in roots:
             place(r)
+        self.inhibits: list[tuple[str, str]] = []
         for a in self.agents:
             for inhibitor, inhibited in a.inhibits:
-                self.edges.append((node_id(a.chain, inhibitor), node_id(a.chain, inhibited)))
+                self.inhibits.append((node_id(a.chain, inhibitor), node_id(a.chain, inhibited)))
 
     def _add_agent(self, a: AgentInfo, x: float, y: float | None = None) -> None:
         aid = node_id(a.chain)
@@ -108,7 +117,7 @@ class HierarchyGraph:
             self._behavior_index[(aid, b)] = len(self.ids)
             self.ids.append(node_id(a.chain, b))
             self.labels.append(b)
-            self.positions.append((bx, y + _BEHAVIOR_DY))
+            self.positions.append((bx, y + _BEHAVIOR_DY * (1 + j % 2)))
             self.edges.append((aid, node_id(a.chain, b)))
 
     def behavior_slots(self, a: AgentInfo) -> np.ndarray:
@@ -119,6 +128,22 @@ class HierarchyGraph:
     def log_static(self, rec: rr.RecordingStream) -> None:
         """Edges once; node states are time-varying rows (the first one at t = 0)."""
         rec.log(HIERARCHY, rr.GraphEdges(self.edges, graph_type="directed"), static=True)
+        if not self.inhibits:
+            return
+        pos = dict(zip(self.ids, self.positions, strict=True))
+        ends = list(dict.fromkeys(n for e in self.inhibits for n in e))
+        ids, xy, colors, edges = list(ends), [pos[n] for n in ends], [_HIDDEN_RGBA] * len(ends), []
+        for a, b in self.inhibits:
+            mid = f"{a} inhibits {b}"
+            (xa, ya), (xb, yb) = pos[a], pos[b]
+            ids.append(mid)
+            xy.append(((xa + xb) / 2, (ya + yb) / 2))
+            colors.append(_INHIBIT_RGBA)
+            edges += [(a, mid), (mid, b)]
+        rec.log(INHIBITS, rr.GraphNodes(ids, positions=xy, colors=colors,
+                                        radii=[2.0] * len(ends) + [5.0] * len(self.inhibits),
+                                        show_labels=False),
+                rr.GraphEdges(edges, graph_type="directed"), static=True)
 
     def update(self, t_ns: int, slots: np.ndarray, activation: np.ndarray) -> bool:
         """Record the activations of the behaviors at node ``slots``; True if a row was added."""

@@ -22,10 +22,13 @@ from typing import Any
 import numpy as np
 
 from framework.agent import AgentGroup
+from framework.recording.families import VALUE, families_of, unit_from_name
 from framework.recording.paths import (
     activation_path,
     actuator_path,
     agent_path,
+    family_path,
+    group_value_path,
     per_child_path,
     sensor_path,
 )
@@ -43,15 +46,40 @@ def layer_of(a: AgentInfo) -> str:
 
 @dataclass(frozen=True)
 class ValueInfo:
-    """A sensor or actuator: its name and the names of its scalar components (legend)."""
+    """A sensor or actuator: its name, the names of its scalar components (legend) and each
+    component's quantity family (``families.py``: which plot it goes to)."""
 
     name: str
     components: tuple[str, ...]
     per_child: bool = False  # an actuator stacked over the agent's children
+    families: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.families:
+            object.__setattr__(self, "families", (VALUE,) * len(self.components))
+        if len(self.families) != len(self.components):
+            raise ValueError(f"{self.name}: {len(self.families)} families for "
+                             f"{len(self.components)} components")
 
     @property
     def width(self) -> int:
         return len(self.components)
+
+
+# Series per plot at most (chosen: a legend of five names covers a corner of a plot, not the
+# plot; more values of one family get a second entity).
+MAX_SERIES = 5
+
+
+@dataclass(frozen=True)
+class Entity:
+    """A logged entity of an agent's section: path, family, the values it shows, and the
+    indices of its components within the section (the concatenated components)."""
+
+    path: str
+    family: str
+    values: tuple[str, ...]
+    cols: tuple[int, ...]
 
 
 @dataclass
@@ -66,6 +94,9 @@ class AgentInfo:
     behaviors: list[str] = field(default_factory=list)
     inhibits: list[tuple[str, str]] = field(default_factory=list)  # (inhibitor, inhibited)
     has_children: bool = False
+    #: the kind of the batched group this agent is a member of (``joint``), else ``None``:
+    #: a group's values are logged per quantity across the members under each parent
+    group_kind: str | None = None
 
     @property
     def name(self) -> str:
@@ -119,6 +150,44 @@ class AgentInfo:
     def activation_path(self, *, raw: bool = False) -> str:
         return activation_path(self.path, raw=raw)
 
+    def entities(self, which: str) -> list[Entity]:
+        """The logged entities of the ``sensors``, ``actuators`` or ``per_child`` section: one
+        per quantity family, a family of more than ``MAX_SERIES`` series split between whole
+        values (``sensors/angle``, ``sensors/angle_2``). The recorder's and the blueprint's one
+        rule."""
+        if self.group_kind is not None:
+            raise ValueError(f"{self.path} is a group member: see group_value_path")
+        vinfos, base = {
+            "sensors": (self.sensors, self.sensor_path),
+            "actuators": (self.own_actuators(), self.actuator_path),
+            "per_child": (self.per_child_actuators(), self.per_child_path),
+        }[which]
+        fams = list(dict.fromkeys(f for v in vinfos for f in v.families))
+        out = []
+        for fam in fams:
+            chunks: list[tuple[list[str], list[int]]] = []
+            j = 0
+            for v in vinfos:
+                idx = [j + k for k, f in enumerate(v.families) if f == fam]
+                j += v.width
+                if not idx:
+                    continue
+                if not chunks or len(chunks[-1][1]) + len(idx) > MAX_SERIES:
+                    chunks.append(([], []))
+                chunks[-1][0].append(v.name)
+                chunks[-1][1].extend(idx)
+            for n, (values, cols) in enumerate(chunks):
+                name = fam if n == 0 else f"{fam}_{n + 1}"
+                out.append(Entity(family_path(base, name), fam, tuple(values), tuple(cols)))
+        return out
+
+    def group_value_path(self, value: str) -> str:
+        """Entity of a group value across this member and its siblings of the same group:
+        ``agents/jupp/trunk/left_leg/joints/pos_rad``."""
+        if self.group_kind is None or self.parent_path is None:
+            raise ValueError(f"{self.path} is not a member of a batched group")
+        return group_value_path(self.parent_path, self.group_kind, value)
+
 
 def layers(agents: list[AgentInfo]) -> dict[str, list[AgentInfo]]:
     """Agents grouped by layer, robot layer first, agents in the order given (tree order)."""
@@ -138,7 +207,9 @@ def _components(
     field with its unit (``ball/distance_m [m]``)."""
     arr = np.asarray(value)
     if arr.ndim == 0:
-        return (name,)
+        unit = getattr(spec, "unit", "") if spec is not None else ""
+        # a unit the name does not already say (``pos_rad`` does) goes into the legend
+        return (f"{name} [{unit}]",) if unit and not unit_from_name(name) else (name,)
     if child_names is not None and arr.shape[0] == len(child_names):
         rest = arr.shape[1:]
         if not rest:
@@ -196,28 +267,30 @@ def unit_infos(ly: Any) -> list[AgentInfo]:
         out = []
         ss, aspecs = _specs(agent, "sensor_specs"), _specs(agent, "actuator_specs")
         for m in members:
-            sensors = [
-                ValueInfo(k, _components(k, v[0], None, ss.get(k))) for k, v in stacked_s.items()
-            ]
-            actuators = [
-                ValueInfo(k, _components(k, v[0], None, aspecs.get(k)))
-                for k, v in stacked_a.items()
-            ]
-            out.append(_info(m, sensors, actuators, behaviors, inhibits))
+            sensors = [_value(k, v[0], None, ss.get(k)) for k, v in stacked_s.items()]
+            actuators = [_value(k, v[0], None, aspecs.get(k)) for k, v in stacked_a.items()]
+            out.append(_info(m, sensors, actuators, behaviors, inhibits,
+                             group_kind=agent.kind_name))
         return out
     ss, aspecs = _specs(agent, "sensor_specs"), _specs(agent, "actuator_specs")
-    sensors = [ValueInfo(k, _components(k, v, None, ss.get(k))) for k, v in agent.sensors.items()]
+    sensors = [_value(k, v, None, ss.get(k)) for k, v in agent.sensors.items()]
     actuators = []
     for k, v in agent.actuators.items():
         pc = _per_child(agent, k)
         kids = list(agent.slots(k)) if pc else None  # rows: the children that read it
-        actuators.append(
-            ValueInfo(k, _components(k, v, kids, aspecs.get(k)), per_child=pc)
-        )
+        actuators.append(_value(k, v, kids, aspecs.get(k), per_child=pc))
     return [_info(agent, sensors, actuators, behaviors, inhibits)]
 
 
-def _info(agent: Any, sensors, actuators, behaviors, inhibits) -> AgentInfo:
+def _value(name: str, value: Any, kids: list[str] | None, spec: Any,
+           per_child: bool = False) -> ValueInfo:
+    comps = _components(name, value, kids, spec)
+    return ValueInfo(name, comps, per_child=per_child,
+                     families=families_of(name, spec, len(comps)))
+
+
+def _info(agent: Any, sensors, actuators, behaviors, inhibits,
+          group_kind: str | None = None) -> AgentInfo:
     chain = tuple(agent.path.split("/"))
     return AgentInfo(
         chain=chain,
@@ -228,4 +301,5 @@ def _info(agent: Any, sensors, actuators, behaviors, inhibits) -> AgentInfo:
         behaviors=list(behaviors),
         inhibits=list(inhibits),
         has_children=bool(agent.children),
+        group_kind=group_kind,
     )

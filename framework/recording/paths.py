@@ -3,9 +3,12 @@
 One scheme, used by the recorder, the blueprint and the tests, so a path is spelled once:
 
     agents/<root>/<child>/...     one entity subtree per agent, nested like the hierarchy
-        .../sensors               all the agent's sensors, one series per scalar component
-        .../actuators             all the agent's actuators after arbitration, likewise
-        .../actuators_per_child   per-child actuators (one row per child: a leg's joint targets)
+        .../sensors/<family>      the agent's sensor components of one quantity family
+                                  (``angle``, ``distance``, ``flag``: families.py), one series each
+        .../actuators/<family>    the agent's actuators after arbitration, likewise
+        .../actuators_per_child/<family>  per-child actuators (a leg's joint targets)
+        .../<kind>s/<value>       for a batched group (the joints): one value of the members
+                                  under this parent, one series per member (``joints/pos_rad``)
         .../activation            every behavior's activation after inhibition
         .../activation_raw        every behavior's activation before inhibition (clamped)
     hierarchy                     GraphNodes/GraphEdges: agents and behaviors
@@ -20,8 +23,11 @@ its values, and every entity adds a chunk per flush, so one entity per sensor ma
 several times larger for the same values (measured: 30 MB per simulated minute at default detail
 against about 5 with this scheme); the legend still names every series (``pos_rad``,
 ``accel_mps2[0]``), and the behaviors of one agent compete, so they belong in one plot anyway.
-Series names: a scalar value keeps its name, an array's components get ``name[i]`` (``[i,j]``
-for 2-D), per-child actuators ``name[child]``.
+Series names: a scalar value keeps its name (with `` [unit]`` if the spec has a unit the name
+does not carry), a value with fields gets ``name/field [unit]`` (``walk/forward [m/s]``), other
+arrays ``name[i]``, per-child actuators ``name[child]``. Splitting an agent's values by family
+adds a few entities per agent; the row layout and the tick path are unchanged (the families are
+gathered from the block at flush time).
 
 Time: everything is on one timeline, ``sim_time`` (a duration). The scheduler's times are exact
 ``Fraction`` seconds; Rerun stores integer nanoseconds, so a time is rounded once, here, to the
@@ -71,6 +77,17 @@ def actuator_path(agent: str) -> str:
 def per_child_path(agent: str) -> str:
     """Per-child actuators apart, so a leg's plot shows its leg interface values alone."""
     return f"{agent}/actuators_per_child"
+
+
+def family_path(base: str, family: str) -> str:
+    """``agents/jupp/sensors/angle``: one entity per quantity family (``families.py``)."""
+    return f"{base}/{part(family)}"
+
+
+def group_value_path(parent: str, kind: str, value: str) -> str:
+    """``agents/jupp/trunk/left_leg/joints/pos_rad``: one value of a batched group's members
+    under one parent, a series per member (the joint tab compares joints, not values)."""
+    return f"{parent}/{part(kind + 's')}/{part(value)}"
 
 
 def activation_path(agent: str, *, raw: bool = False) -> str:

@@ -53,7 +53,8 @@ _LIVE_FLUSH_S = 0.5
 class WorldLog(Protocol):
     """The 3D world logger the recorder drives (sim/rerun_world.MujocoWorldLog).
 
-    It may also have a ``focus_path`` attribute (an entity the blueprint's 3D views follow) and
+    It may also have a ``focus_path`` attribute (an entity the blueprint's 3D views follow), a
+    ``focus_at`` attribute (where that entity starts, world frame, m) and
     a ``drop_repeats`` attribute, which the recorder sets from the detail level (leave out poses
     equal to both neighbours, as the scalar blocks do).
     """
@@ -105,7 +106,8 @@ class Recorder:
             world.drop_repeats = self.policy.drop_repeats  # type: ignore[attr-defined]
         self.live = live
         self.agents = describe(runtime)
-        self.blueprint = build_blueprint(self.agents, focus=getattr(world, "focus_path", None))
+        self.blueprint = build_blueprint(self.agents, focus=getattr(world, "focus_path", None),
+                                         focus_at=getattr(world, "focus_at", None))
         self.graph = HierarchyGraph(self.agents)
         self.text = EventColumns(LOG)
         self._ups = int(runtime.scheduler.units_per_s)
@@ -161,18 +163,19 @@ class Recorder:
         sections = []
         first = infos[0]
         kinds = (
-            (agent.sensors, first.sensors, lambda i: i.sensor_path),
-            (agent.actuators, first.own_actuators(), lambda i: i.actuator_path),
-            (agent.actuators, first.per_child_actuators(), lambda i: i.per_child_path),
+            (agent.sensors, first.sensors, "sensors"),
+            (agent.actuators, first.own_actuators(), "actuators"),
+            (agent.actuators, first.per_child_actuators(), "per_child"),
         )
-        for store, vinfos, path_of in kinds:
+        for store, vinfos, which in kinds:
             width = sum(v.width for v in vinfos)
             if not width:
                 continue
-            base = block.width
-            names = [c for v in vinfos for c in v.components]
-            for i in infos:
-                block.add(path_of(i), names)
+            base = block.reserve(n * width)
+            if group:
+                _group_views(block, infos, vinfos, base, width)
+            else:
+                _family_views(block, infos[0], vinfos, which, base)
             sections.append((store, vinfos, base, width))
         if ly.behaviors:
             names = [b.name for b in ly.behaviors]
@@ -358,6 +361,51 @@ class Recorder:
         """Every time-series entity the recorder writes (tests)."""
         out = [s.path for u in self._units for s in u.block.series]
         return out + [s.path for s in self._cost.series]
+
+
+def _family_views(block: ScalarBlock, info: AgentInfo, vinfos: list, which: str,
+                  base: int) -> None:
+    """The section's entities (``AgentInfo.entities``), its row laid out from column ``base``.
+    An entity of one value names its series without the value's name, which its plot's title
+    carries (``leg_roll_rad [rad]``, ``left_knee`` for ``joint_target[left_knee]``)."""
+    names = [c for v in vinfos for c in v.components]
+    for e in info.entities(which):
+        shown = [names[j] for j in e.cols]
+        if len(e.values) == 1:
+            shown = [_short(n, e.values[0]) for n in shown]
+        block.add_view(e.path, shown, [base + j for j in e.cols])
+
+
+def _short(name: str, value: str) -> str:
+    rest = name[len(value):] if name.startswith(value) else ""
+    if rest.startswith("/"):
+        return rest[1:]
+    if rest.startswith("[") and "]" in rest:
+        inner, _, tail = rest[1:].partition("]")
+        if inner.replace(",", "").isdigit():
+            return name  # an array index (``angle[0]``) says nothing without its value's name
+        return inner + tail.replace("/", " ", 1) if tail else inner  # a per-child row
+    return name
+
+
+def _group_views(block: ScalarBlock, infos: list[AgentInfo], vinfos: list, base: int,
+                 width: int) -> None:
+    """A batched group's section (member-major from ``base``): one entity per value and
+    parent, a series per member (per member and component for a vector value)."""
+    by_parent: dict[str, list[int]] = {}
+    for m, i in enumerate(infos):
+        by_parent.setdefault(i.parent_path or "", []).append(m)
+    off = 0
+    for v in vinfos:
+        for members in by_parent.values():
+            names, cols = [], []
+            for m in members:
+                for c, comp in enumerate(v.components):
+                    names.append(infos[m].name if v.width == 1
+                                 else f"{infos[m].name}{comp[len(v.name):]}")
+                    cols.append(base + m * width + off + c)
+            block.add_view(infos[members[0]].group_value_path(v.name), names, cols)
+        off += v.width
 
 
 def _layer_rank(name: str) -> int:

@@ -70,18 +70,31 @@ def default(tmp_path_factory):
     return _record(tmp_path_factory.mktemp("default"), "default")
 
 
-EXPECTED_AGENTS = ["bot", "bot/limb_a", "bot/limb_b", *MEMBER_PATH.values()]
+# entities of one quantity family each (framework/recording/families.py), per agent
+FAMILIES = {
+    "bot": {"sensors/time": ["clock_s"], "sensors/value": ["grid"],
+            "actuators/velocity": ["walk"], "actuators/state": ["mode"],
+            "actuators/flag": ["enable"]},
+    "bot/limb_a": {"sensors/angle": ["phase_rad"], "actuators/angle": ["angle"],
+                   "actuators/value": ["extension"], "actuators_per_child/angle": ["target"]},
+}
+FAMILIES["bot/limb_b"] = FAMILIES["bot/limb_a"]
+GROUP_VALUES = ("pos_rad", "err_rad", "limit")
+LIMB_MEMBERS = {"bot/limb_a": ["ja1", "ja2", "ja3"], "bot/limb_b": ["jb1", "jb2"]}
 
 
 def test_entity_paths(full):
     _, _, _, rec, _ = full
     expected = set()
-    for a in EXPECTED_AGENTS:
-        expected |= {f"agents/{a}/sensors", f"agents/{a}/actuators",
-                     f"agents/{a}/activation", f"agents/{a}/activation_raw"}
-    expected |= {"agents/bot/limb_a/actuators_per_child", "agents/bot/limb_b/actuators_per_child"}
-    expected |= {"hierarchy", "log", "cost/robot", "cost/body_part", "cost/joint",
-                 "cost/recording"}
+    for a, fams in FAMILIES.items():
+        expected |= {f"agents/{a}/{f}" for f in fams}
+        expected |= {f"agents/{a}/activation", f"agents/{a}/activation_raw"}
+    for limb in LIMB_MEMBERS:  # the joint group: one entity per value and limb, across joints
+        expected |= {f"agents/{limb}/ti_joints/{v}" for v in (*GROUP_VALUES, "relax")}
+    for m in MEMBER_PATH.values():
+        expected |= {f"agents/{m}/activation", f"agents/{m}/activation_raw"}
+    expected |= {"hierarchy", "hierarchy/inhibits", "log", "cost/robot", "cost/body_part",
+                 "cost/joint", "cost/recording"}
     assert expected <= set(rec)
     assert not {p for p in rec if p.startswith("agents/")} - expected
 
@@ -89,16 +102,17 @@ def test_entity_paths(full):
 def test_series_names(full):
     _, _, _, rec, _ = full
     names = lambda p: rec[p]["SeriesLines:names"][1][0]  # noqa: E731
-    assert names("agents/bot/sensors") == ["clock_s", "grid[0,0]", "grid[0,1]", "grid[1,0]",
-                                           "grid[1,1]"]
-    assert names("agents/bot/actuators") == ["walk[0]", "walk[1]", "walk[2]", "mode", "enable"]
-    assert names("agents/bot/limb_a/actuators") == ["angle[0]", "angle[1]", "angle[2]",
-                                                     "extension"]
-    assert names("agents/bot/limb_a/actuators_per_child") == ["target[ja1]", "target[ja2]",
-                                                              "target[ja3]"]
+    # one value per entity: its name is the plot's title, the legend names the components
+    assert names("agents/bot/sensors/time") == ["clock_s"]
+    assert names("agents/bot/sensors/value") == ["grid[0,0]", "grid[0,1]", "grid[1,0]",
+                                                 "grid[1,1]"]
+    assert names("agents/bot/actuators/velocity") == ["walk[0]", "walk[1]", "walk[2]"]
+    assert names("agents/bot/actuators/flag") == ["enable"]
+    assert names("agents/bot/limb_a/actuators/value") == ["extension [1]"]
+    assert names("agents/bot/limb_a/actuators_per_child/angle") == ["ja1", "ja2", "ja3"]
     assert names("agents/bot/activation") == names("agents/bot/activation_raw") == ["rest",
                                                                                       "seek"]
-    assert names("agents/bot/limb_b/jb2/sensors") == ["pos_rad", "err_rad", "limit"]
+    assert names("agents/bot/limb_b/ti_joints/pos_rad") == ["jb1", "jb2"]
 
 
 def test_values_equal_snapshots_at_the_same_times(full):
@@ -107,23 +121,20 @@ def test_values_equal_snapshots_at_the_same_times(full):
     for (path, tn), snap in snaps.items():
         if path == "ti_joint_group":
             members = list(MEMBER_PATH)
-            for i, m in enumerate(members):
-                got = at(rec[f"agents/{MEMBER_PATH[m]}/sensors"]["Scalars:scalars"], tn)
-                want = [float(snap["sensors"][k][i]) for k in ("pos_rad", "err_rad", "limit")]
-                assert got == want, (m, tn)
+            for limb, kids in LIMB_MEMBERS.items():
+                for v in GROUP_VALUES:
+                    got = at(rec[f"agents/{limb}/ti_joints/{v}"]["Scalars:scalars"], tn)
+                    want = [float(snap["sensors"][v][members.index(k)]) for k in kids]
+                    assert got == want, (limb, v, tn)
+            for m in members:
                 got = at(rec[f"agents/{MEMBER_PATH[m]}/activation"]["Scalars:scalars"], tn)
                 assert got == [snap["behaviors"]["hold"][1]]
             checked += 1
             continue
-        names = list(snap["sensors"])
-        got = at(rec[f"agents/{path}/sensors"]["Scalars:scalars"], tn)
-        assert got == _flat(snap["sensors"], names), (path, tn)
-        own = [k for k in snap["actuators"] if k != "target"]  # limbs: `target` is per child
-        got = at(rec[f"agents/{path}/actuators"]["Scalars:scalars"], tn)
-        assert got == _flat(snap["actuators"], own), (path, tn)
-        if path != "bot":
-            got = at(rec[f"agents/{path}/actuators_per_child"]["Scalars:scalars"], tn)
-            assert got == _flat(snap["actuators"], ["target"]), (path, tn)
+        for fam, values in FAMILIES[path].items():
+            store = snap["sensors"] if fam.startswith("sensors") else snap["actuators"]
+            got = at(rec[f"agents/{path}/{fam}"]["Scalars:scalars"], tn)
+            assert got == _flat(store, values), (path, fam, tn)
         behaviors = sorted(snap["behaviors"])  # the layer's order is topological: rest first
         raw = at(rec[f"agents/{path}/activation_raw"]["Scalars:scalars"], tn)
         final = at(rec[f"agents/{path}/activation"]["Scalars:scalars"], tn)
@@ -161,7 +172,12 @@ def test_text_log_and_graph(full):
     assert t_rest in change_times
     assert t_ns(0.25) in change_times  # hold switches on
     edges = {(e["first"], e["second"]) for e in rec["hierarchy"]["GraphEdges:edges"][1][0]}
-    assert {("bot", "bot/limb_a"), ("bot", "bot:seek"), ("bot:rest", "bot:seek")} <= edges
+    assert {("bot", "bot/limb_a"), ("bot", "bot:seek")} <= edges
+    # inhibition on its own entity, through a (red) middle node, never as a tree edge
+    assert ("bot:rest", "bot:seek") not in edges
+    inh = {(e["first"], e["second"]) for e in rec["hierarchy/inhibits"]["GraphEdges:edges"][1][0]}
+    mid = "bot:rest inhibits bot:seek"
+    assert {("bot:rest", mid), (mid, "bot:seek")} == inh
 
 
 def test_cost_series(full):
@@ -172,15 +188,20 @@ def test_cost_series(full):
     assert all(0 < v < 50 for v in finite)  # wall ms per tick
 
 
-def test_blueprint_is_present_with_one_tab_per_layer(full):
-    _, _recorder, _, _, path = full
-    names = blueprint_strings(path, "ContainerBlueprint:display_name")
-    for tab in ("overview", "robot", "body part", "joint"):
-        assert tab in names
+def test_blueprint_is_present_with_its_tabs(full):
+    from framework.recording.blueprint import tab_names
+
+    _, recorder, _, _, path = full
+    tabs = tab_names(recorder.agents)
+    assert tabs == ["overview", "robot", "ti_limbs", "ti_joints"]  # robot layer, body-part
+    names = blueprint_strings(path, "ContainerBlueprint:display_name")  # kind, the group
+    assert set(tabs) <= set(names)
     origins = blueprint_strings(path, "ViewBlueprint:space_origin")
-    assert origins.count("world") == 4  # a 3D view beside the series in every tab
-    for a in ("bot", "bot/limb_a", "bot/limb_b"):
-        assert f"agents/{a}/sensors" in origins
+    assert origins.count("world") == len(tabs)  # a 3D view beside the series in every tab
+    for a, fams in FAMILIES.items():
+        assert {f"agents/{a}/{f}" for f in fams if "per_child" not in f} <= set(origins)
+    # the joints tab compares joints: one plot per value and limb
+    assert {f"agents/{limb}/ti_joints/pos_rad" for limb in LIMB_MEMBERS} <= set(origins)
     assert "hierarchy" in origins and "cost" in origins
 
 
@@ -191,10 +212,11 @@ def test_default_detail_samples_whole_ticks(default, full):
     # that grid holding its first and last tick, and the value the viewer shows (latest-at) at
     # every tick of the grid is the snapshot's
     grids = {
-        "agents/bot/sensors": ("bot", [Fraction(48 * k, 1000) for k in range(25)]),
-        "agents/bot/limb_a/sensors": ("bot/limb_a", [Fraction(36 * k, 1000) for k in range(34)]),
-        "agents/bot/limb_a/ja1/sensors": ("ti_joint_group",
-                                          [Fraction(12 * k, 180) for k in range(18)]),
+        "agents/bot/sensors/time": ("bot", [Fraction(48 * k, 1000) for k in range(25)]),
+        "agents/bot/limb_a/sensors/angle": ("bot/limb_a",
+                                            [Fraction(36 * k, 1000) for k in range(34)]),
+        "agents/bot/limb_a/ti_joints/pos_rad": ("ti_joint_group",
+                                                [Fraction(12 * k, 180) for k in range(18)]),
     }
     for entity, (layer, grid) in grids.items():
         series = rec[entity]["Scalars:scalars"]
@@ -205,13 +227,13 @@ def test_default_detail_samples_whole_ticks(default, full):
         for tn in grid_ns:
             snap = snaps[(layer, tn)]["sensors"]
             if layer == "ti_joint_group":
-                want = [float(snap[k][0]) for k in ("pos_rad", "err_rad", "limit")]
+                want = [float(snap["pos_rad"][i]) for i in range(3)]  # ja1, ja2, ja3
             else:
-                want = _flat(snap, list(snap))
+                want = _flat(snap, [next(iter(snap))])
             assert latest_at(series, tn) == want, (entity, tn)
     # a constant series is sent as its first and last row only; `hold` switching on once at
     # 0.25 s: the ends of its two constant runs
-    assert len(rec["agents/bot/limb_a/ja1/actuators"]["Scalars:scalars"][0]) == 2
+    assert len(rec["agents/bot/limb_a/ti_joints/relax"]["Scalars:scalars"][0]) == 2
     hold = rec["agents/bot/limb_a/ja1/activation"]["Scalars:scalars"]
     assert [v[0] for v in hold[1]] == [0.0, 0.0, 1.0, 1.0]
     assert int(hold[0][2]) == t_ns(Fraction(48, 180))  # the first sampled tick after it
@@ -232,7 +254,8 @@ def test_changed_rows_keeps_runs_ends_and_nan():
 
 def test_recording_is_deterministic(tmp_path, full):
     again = _record(tmp_path, "full")[3]
-    for p in ("agents/bot/actuators", "agents/bot/limb_b/jb1/sensors", "hierarchy"):
+    for p in ("agents/bot/actuators/velocity", "agents/bot/limb_b/ti_joints/pos_rad",
+              "hierarchy", "hierarchy/inhibits"):
         for comp, (ts, vals) in full[3][p].items():
             ts2, vals2 = again[p][comp]
             assert vals == vals2

@@ -61,30 +61,39 @@ def jupp_recording(tmp_path_factory):
 
 def test_jupp_entities_and_layers(jupp_recording):
     _, _, rec, path = jupp_recording
-    for a in ("jupp", "jupp/trunk", "jupp/trunk/left_leg", "jupp/trunk/left_leg/left_knee",
-              "jupp/trunk/imu", "jupp/camera", "jupp/trunk/trunk_pitch"):
-        assert f"agents/{a}/sensors" in rec or f"agents/{a}/actuators" in rec, a
+    for a in ("jupp", "jupp/trunk", "jupp/trunk/left_leg", "jupp/trunk/imu", "jupp/camera"):
+        assert any(k.startswith(f"agents/{a}/sensors/") or k.startswith(f"agents/{a}/actuators/")
+                   for k in rec), a
+    # the joints: one entity per quantity and limb, a series per joint
+    assert rec["agents/jupp/trunk/left_leg/joints/pos_rad"]["SeriesLines:names"][1][0] == [
+        "left_thigh_yaw", "left_hip_roll", "left_hip_pitch", "left_knee", "left_ankle_pitch",
+        "left_ankle_roll"]
+    assert rec["agents/jupp/trunk/joints/pos_rad"]["SeriesLines:names"][1][0] == ["trunk_pitch"]
     assert "agents/jupp/trunk/activation" in rec
     assert "world/bodies/jupp.pelvis" in rec and "world/bodies/jupp.pelvis/jupp.pelvis" in rec
-    names = rec["agents/jupp/trunk/left_leg/actuators"]["SeriesLines:names"][1][0]
-    assert names == ["leg_command/leg_roll_rad [rad]", "leg_command/leg_pitch_rad [rad]",
-                     "leg_command/leg_yaw_rad [rad]", "leg_command/foot_roll_rad [rad]",
-                     "leg_command/foot_pitch_rad [rad]", "leg_command/leg_extension [1]"]
-    names = rec["agents/jupp/trunk/sensors"]["SeriesLines:names"][1][0]
-    assert "gait_velocity/forward [m/s]" in names and "gait_velocity/ccw [rad/s]" in names
-    per_child = rec["agents/jupp/trunk/left_leg/actuators_per_child"]["SeriesLines:names"][1][0]
-    assert "joint_target[left_knee]" in per_child
+    # a plot of one value: named by field with unit, one unit per plot
+    names = rec["agents/jupp/trunk/left_leg/actuators/angle"]["SeriesLines:names"][1][0]
+    assert names == ["leg_roll_rad [rad]", "leg_pitch_rad [rad]", "leg_yaw_rad [rad]",
+                     "foot_roll_rad [rad]", "foot_pitch_rad [rad]"]
+    assert rec["agents/jupp/trunk/left_leg/actuators/value"]["SeriesLines:names"][1][0] == [
+        "leg_extension [1]"]
+    assert rec["agents/jupp/trunk/sensors/velocity"]["SeriesLines:names"][1][0] == [
+        "forward [m/s]", "left [m/s]"]  # gait_velocity, the plot's title
+    assert "gait_velocity/ccw [rad/s]" in rec["agents/jupp/trunk/sensors/angular_velocity"][
+        "SeriesLines:names"][1][0]  # beside attitude rates: a plot of several values
+    per_child = rec["agents/jupp/trunk/left_leg/actuators_per_child/angle"]["SeriesLines:names"]
+    assert "left_knee" in per_child[1][0]
     tabs = blueprint_strings(path, "ContainerBlueprint:display_name")
-    assert {"overview", "robot", "body part", "joint"} <= set(tabs)
-    # body-part tab: one column per body part, named after it
-    assert {"trunk", "left_leg", "right_leg", "left_arm", "right_arm"} <= set(tabs)
+    assert {"overview", "robot", "trunk", "legs", "arms", "joints"} <= set(tabs)
+    # the legs tab: one column per leg, named after it
+    assert {"left_leg", "right_leg", "left_arm", "right_arm"} <= set(tabs)
 
 
 def test_jupp_values_equal_snapshots(jupp_recording):
     snaps, poses, rec, _ = jupp_recording
-    legs = rec["agents/jupp/trunk/left_leg/actuators"]["Scalars:scalars"]
-    knee = rec["agents/jupp/trunk/left_leg/left_knee/sensors"]
-    knee_names = knee["SeriesLines:names"][1][0]
+    legs = rec["agents/jupp/trunk/left_leg/actuators/angle"]["Scalars:scalars"]
+    knees = rec["agents/jupp/trunk/left_leg/joints/pos_rad"]
+    knee = knees["SeriesLines:names"][1][0].index("left_knee")
     # default detail: body parts (83.3 Hz) every 3rd tick, joints (180 Hz) every 12th, rows
     # equal to both neighbours left out: the latest-at value at every sampled tick is the
     # snapshot's
@@ -92,15 +101,14 @@ def test_jupp_values_equal_snapshots(jupp_recording):
     assert {int(t) for t in legs[0]} <= set(leg_grid) and int(legs[0][0]) == 0
     for tn in leg_grid:
         snap = snaps[("jupp/trunk/left_leg", tn)]["actuators"]
-        own = [k for k in snap if k != "joint_target"]
-        want = np.concatenate([np.ravel(snap[k]) for k in own]).astype(float).tolist()
+        want = np.ravel(snap["leg_command"])[:5].astype(float).tolist()  # the angles
         assert latest_at(legs, tn) == want, tn
     knee_grid = [t_ns(Fraction(12 * k, 180)) for k in range(8)]
-    assert [int(t) for t in knee["Scalars:scalars"][0]] == knee_grid  # a moving joint: all kept
+    assert [int(t) for t in knees["Scalars:scalars"][0]] == knee_grid  # moving joints: all kept
     for tn in knee_grid:
         group, i = snaps[("left_knee", tn)]
-        want = [float(np.asarray(group["sensors"][n.split("[")[0]])[i]) for n in knee_names]
-        assert at(knee["Scalars:scalars"], tn) == want
+        want = float(np.asarray(group["sensors"]["pos_rad"])[i])
+        assert at(knees["Scalars:scalars"], tn)[knee] == want
     body = rec["world/bodies/jupp.pelvis"]["Transform3D:translation"]
     assert len(body[0]) >= 10  # 20 Hz over 0.5 s
     for tn in body[0]:
@@ -115,7 +123,7 @@ def test_run_records_and_says_how_to_open(tmp_path, capsys):
     assert "--serve-web --bind 127.0.0.1" in text
     assert "simulated 0.300 s" in text
     rec = read_recording(out)
-    assert "agents/jupp/trunk/actuators" in rec and "log" in rec
+    assert "agents/jupp/trunk/actuators/velocity" in rec and "log" in rec
 
 
 def test_missing_demo_is_a_clear_error(tmp_path, capsys, monkeypatch):
@@ -229,11 +237,14 @@ def test_blueprint_groups_each_legs_series(jupp_recording):
     for leg in ("left_leg", "right_leg"):
         origins = containers[leg]
         base = f"agents/jupp/trunk/{leg}"
-        # the leg interface values (leg_command) and the leg's
-        # behaviors in one column, apart from the joint targets it sends down
-        assert f"{base}/actuators" in origins and f"{base}/activation" in origins
-        assert f"{base}/actuators_per_child" in origins
-        # the gait phase (the trunk's central clock) heads each leg's column
-        assert origins[0] == "agents/jupp/trunk/sensors"
-    # and the trunk's own column
-    assert "agents/jupp/trunk/sensors" in containers["trunk"]
+        # the leg interface values (leg_command) by family, and the joint targets it sends down
+        assert f"{base}/actuators/angle" in origins and f"{base}/actuators/value" in origins
+        assert f"{base}/actuators_per_child/angle" in origins
+    # the trunk's tab leaves out its per-leg commands: they are the legs' own values, next tab
+    trunk = containers["trunk plots"]
+    assert "agents/jupp/trunk/sensors/angle" in trunk  # phi_trunk, the central clock
+    assert not [o for o in trunk if "actuators_per_child" in o]
+    # the joints tab: a column per limb, a row per joint quantity
+    assert containers["left_leg joints"] == [
+        f"agents/jupp/trunk/left_leg/joints/{v}"
+        for v in ("pos_rad", "target_rad", "error_rad", "vel_rad_s", "duty")]
