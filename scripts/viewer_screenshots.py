@@ -62,7 +62,7 @@ MIN_TAB_DIFF = 2.0
 # The viewer has caught up when two screenshots STEADY_S apart differ by less than this mean
 # absolute grey level (a moving time cursor and a growing plot differ by more).
 STEADY_S = 2.0
-MAX_STEADY_DIFF = 0.3
+MAX_STEADY_DIFF = 0.5
 
 
 class ScreenshotError(RuntimeError):
@@ -141,8 +141,8 @@ def blueprints(composition: str, seed: int) -> list:
     agents = describe(session.runtimes[0])
     world = MujocoWorldLog(session.sim.world.model, session.sim.world.data)
     names = tab_names(agents)
-    return [(n, build_blueprint(agents, focus=world.focus_path, focus_at=world.focus_at,
-                                active_tab=i)) for i, n in enumerate(names)]
+    return [(n, build_blueprint(agents, focus=world.focus_path, active_tab=i))
+            for i, n in enumerate(names)]
 
 
 def _slug(name: str) -> str:
@@ -171,6 +171,11 @@ def _wait_loaded(page: Page, timeout_s: float, settle_s: float,
         steady = last is not None and float(np.abs(grey - last).mean()) < MAX_STEADY_DIFF
         new = unlike is None or float(np.abs(grey - unlike).mean()) >= MIN_TAB_DIFF
         if ok and steady and new:
+            return png
+        if ok and new and time.monotonic() > deadline:
+            # loaded and switched, but something keeps moving (a live time cursor): take it
+            print(f"viewer_screenshots: not steady after {timeout_s:g} s, taking it as it is",
+                  file=sys.stderr, flush=True)
             return png
         why = (f"coloured {stats['coloured']:.4f}, std {stats['std']:.1f}" if not ok
                else "the picture kept changing" if not steady
@@ -202,7 +207,9 @@ def take(out: Path, composition: str, duration: float, seed: int, width: int, he
         page.call("Emulation.setDeviceMetricsOverride", width=width, height=height,
                   deviceScaleFactor=1, mobile=False)
         page.call("Page.navigate", url=web_url)
-        _wait_loaded(page, timeout_s * 3, settle_s=5.0)  # the first load streams the run
+        # the first load streams the whole run into the viewer: wait until it has caught up
+        # (steady), else a tab switch queues behind the data
+        _wait_loaded(page, timeout_s * 5, settle_s=5.0)
         # the run's own recording (jupp run names it <composition stem>-<seed>): another id
         # would open a second, empty recording in the viewer
         rec = rr.RecordingStream("jupp", recording_id=f"{Path(composition).stem}-{seed}")
@@ -243,8 +250,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     ap.add_argument("--size", default="1600x1000",
                     help="window size WIDTHxHEIGHT in pixels (default: 1600x1000)")
-    ap.add_argument("--timeout", type=float, default=60.0,
-                    help="wall seconds a tab may take to load (default: 60)")
+    ap.add_argument("--timeout", type=float, default=90.0,
+                    help="wall seconds a tab may take to load (default: 90)")
     args = ap.parse_args(argv)
     width, height = (int(x) for x in args.size.lower().split("x"))
     try:

@@ -14,6 +14,12 @@ Entity layout (all under ``world/``, the 3D view's origin):
 - ``world/bodies/<body>/<camera>``   static transform and ``Pinhole``: the camera's field of view
   (a frustum drawn by the viewer; MuJoCo cameras look along -Z with +Y up, Rerun's ``RUB``)
 - ``world/static/<geom>``            geoms of the world body (field plane, goals): static only
+- ``world/follow/<robot>``           time-varying translation: the point on the ground under the
+  robot's root body, not rotating. The blueprint's 3D views use it as their *origin*, so the eye
+  stays behind-left of the robot wherever it walks (Rerun 0.41's ``tracking_entity`` did not move
+  an eye the blueprint places: measured in headless Chromium); one per robot, so a team
+  recording can give each robot a view of its own (``follow_paths``).
+- robots are coloured by body part (:mod:`sim.rerun_world_colours`, ``core_rgb`` per robot)
 
 Cost: poses are not logged one call per body per tick. ``record`` copies ``xpos`` and ``xquat``
 of all bodies into one preallocated block (numpy, no allocation); ``flush`` sends each body's
@@ -146,7 +152,7 @@ class MujocoWorldLog:
             if moving and moving == list(range(moving[0], moving[-1] + 1)) else None
         )
         self.body_paths = [f"{WORLD}/bodies/{_name(model, _BODY, b, 'body')}" for b in moving]
-        self.focus_path, self.focus_at = self._focus(model, data)
+        self._follow(model)
         nb = len(moving)
         self._t_ns = np.empty(capacity, dtype=np.int64)
         self._pos = np.empty((capacity, nb, 3))
@@ -158,27 +164,27 @@ class MujocoWorldLog:
         # whose float64 pose still jitters by 1e-14 m
         self.drop_repeats = False
 
-    @staticmethod
-    def _focus(model: mujoco.MjModel, data: mujoco.MjData
-               ) -> tuple[str | None, list[float] | None]:
-        """The root body of the largest free-moving subtree (the first robot, not the ball) and
-        where it is now (world frame, m): the 3D views follow it from there."""
+    def _follow(self, model: mujoco.MjModel) -> None:
+        """A follow frame per robot (every free-moving subtree of more than one body; the
+        ball is one) and ``focus_path``, the largest robot's, which the 3D views use as their
+        origin."""
         sizes = np.zeros(model.nbody, dtype=np.int64)
         for b in range(model.nbody - 1, 0, -1):  # children have larger ids than parents
             sizes[b] += 1
             sizes[model.body_parentid[b]] += sizes[b]
         roots = [b for b in range(1, model.nbody)
-                 if model.body_parentid[b] == 0 and model.body_weldid[b] != 0]
-        if not roots:
-            return None, None
-        best = max(roots, key=lambda b: (sizes[b], -b))
-        # where the robot is placed (qpos), computed on a private MjData: the simulation's own
-        # poses may not be computed yet, and the logger never touches its state
-        d = mujoco.MjData(model)
-        d.qpos[:] = data.qpos
-        mujoco.mj_kinematics(model, d)
-        at = [float(v) for v in d.xpos[best]]
-        return f"{WORLD}/bodies/{_name(model, _BODY, best, 'body')}", at
+                 if model.body_parentid[b] == 0 and model.body_weldid[b] != 0 and sizes[b] > 1]
+        moving = {int(b): j for j, b in enumerate(self.moving)}
+        self.follow_paths: dict[str, str] = {}
+        self._follow_cols: list[tuple[str, int]] = []
+        for b in roots:
+            name = mujoco.mj_id2name(model, _BODY, b) or f"body{b}"
+            robot = name.split("/", 1)[0]
+            path = f"{WORLD}/follow/{rr.escape_entity_path_part(robot)}"
+            self.follow_paths[robot] = path
+            self._follow_cols.append((path, moving[b]))
+        best = max(roots, key=lambda b: (sizes[b], -b), default=None)
+        self.focus_path = None if best is None else self._follow_cols[roots.index(best)][0]
 
     # -- protocol used by framework.recording.Recorder -------------------------------------
 
@@ -274,4 +280,9 @@ class MujocoWorldLog:
                 path, indexes=index,
                 columns=rr.Transform3D.columns(translation=pos, quaternion=quat),
             )
+        for path, j in self._follow_cols:
+            ground = self._pos[:n, j].copy()
+            ground[:, 2] = 0.0  # on the carpet under the robot, never tilted with it
+            self._rec.send_columns(path, indexes=times,
+                                   columns=rr.Transform3D.columns(translation=ground))
         self._n = 0

@@ -21,12 +21,10 @@ Why this shape (it answers what a reader of the viewer saw, in headless Chromium
 - Titles carry the agent and the quantity (``left_leg leg_command · angle [rad]``), since a
   container's name is not shown; legends sit in a corner, only one per joint column (every row
   of a column shows the same joints).
-- The 3D views follow the robot (``focus``) from behind-left, looking at where it starts.
+- The 3D views follow the robot from behind-left: their origin is a frame that moves with it.
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import rerun.blueprint as rrb
 
@@ -34,9 +32,11 @@ from framework.recording.families import title
 from framework.recording.layout import LAYER_NAMES, AgentInfo, layers
 from framework.recording.paths import COST, HIERARCHY, LOG, WORLD
 
-# Where the 3D eye sits relative to the followed robot's start (chosen: 1.3 m behind, 1.1 m
-# to the left, 0.9 m up: a 60 cm robot fills about a third of the view's height).
-_FOCUS_EYE_M = (-1.3, 1.1, 0.9)
+# Where the 3D eye sits relative to the ground under the followed robot (chosen: 1.6 m behind,
+# 1.3 m to the left, 1.1 m up: a 60 cm robot fills about a third of the view's height, with
+# the ball and a goal often in sight), looking at its hips.
+_FOCUS_EYE_M = (-1.6, 1.3, 1.1)
+_FOCUS_AT_M = 0.3
 # Joint quantities drawn in the joints tab, in this order (the others, flags and ages, stay in
 # the recording and its entity tree: they are flat for a healthy run).
 _JOINT_ROWS = ("pos_rad", "target_rad", "error_rad", "vel_rad_s", "duty")
@@ -47,19 +47,18 @@ _LEGEND = rrb.PlotLegend(corner=rrb.Corner2D.LeftTop)
 _NO_LEGEND = rrb.PlotLegend(visible=False)
 
 
-def _world(focus: str | None, at: Sequence[float] | None, name: str = "3D world"
-           ) -> rrb.Spatial3DView:
+def _world(focus: str | None, name: str = "3D world") -> rrb.Spatial3DView:
     if focus is None:
         return rrb.Spatial3DView(origin=WORLD, name=name)
-    # follow the robot: a small robot on a whole field is a few pixels from the default eye.
-    # Only the tracked entity is given: a fixed eye position in the blueprint would hold the
-    # eye still (the viewer re-reads it), and the tracking eye starts near the robot anyway.
-    eye = rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, tracking_entity=focus)
-    return rrb.Spatial3DView(origin=WORLD, name=name, eye_controls=eye)
+    # the view's origin moves with the robot (the world logger's follow frame under it), so an
+    # eye placed relative to it keeps the robot in the middle wherever it walks
+    eye = rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, position=list(_FOCUS_EYE_M),
+                            look_target=[0.0, 0.0, _FOCUS_AT_M], eye_up=[0.0, 0.0, 1.0])
+    return rrb.Spatial3DView(origin=focus, contents=f"/{WORLD}/**", name=name, eye_controls=eye)
 
 
-def _left(focus: str | None, at: Sequence[float] | None) -> rrb.Vertical:
-    return rrb.Vertical(_world(focus, at), rrb.TextLogView(origin=LOG, name="log"),
+def _left(focus: str | None) -> rrb.Vertical:
+    return rrb.Vertical(_world(focus), rrb.TextLogView(origin=LOG, name="log"),
                         row_shares=[3, 1], name="3D world and log")
 
 
@@ -96,9 +95,9 @@ def _grid(views: list[rrb.TimeSeriesView], name: str) -> rrb.Container:
     return rrb.Grid(*views, grid_columns=_GRID_COLUMNS, name=name)
 
 
-def _tab(name: str, right: rrb.Container, focus: str | None, at: Sequence[float] | None,
+def _tab(name: str, right: rrb.Container, focus: str | None,
          share: tuple[float, float] = (1, 2)) -> rrb.Horizontal:
-    return rrb.Horizontal(_left(focus, at), right, column_shares=list(share), name=name)
+    return rrb.Horizontal(_left(focus), right, column_shares=list(share), name=name)
 
 
 def _columns(agents: list[AgentInfo], per_child: bool, name: str) -> rrb.Container:
@@ -156,7 +155,7 @@ def tabs_of(agents: list[AgentInfo]) -> list[tuple[str, str, list[AgentInfo]]]:
     return out
 
 
-def overview_tab(focus: str | None = None, at: Sequence[float] | None = None) -> rrb.Horizontal:
+def overview_tab(focus: str | None = None) -> rrb.Horizontal:
     right = rrb.Vertical(
         rrb.GraphView(origin=HIERARCHY, name="agent hierarchy (active behaviors green; "
                       "red: inhibits)"),
@@ -164,30 +163,30 @@ def overview_tab(focus: str | None = None, at: Sequence[float] | None = None) ->
                            plot_legend=_LEGEND),
         row_shares=[3, 1], name="hierarchy and cost",
     )
-    return _tab("overview", right, focus, at, share=(1, 1))
+    return _tab("overview", right, focus, share=(1, 1))
 
 
 def build_blueprint(
     agents: list[AgentInfo], *, focus: str | None = None, active_tab: int | str = 0,
-    focus_at: Sequence[float] | None = None,
 ) -> rrb.Blueprint:
     """The blueprint for a recording of ``agents``: the overview, then the tabs of ``tabs_of``.
 
-    ``focus``: an entity the 3D views follow (the world logger's robot root body), if any;
-    ``focus_at``: where it starts (world frame, m), so the eye looks at it from the first frame.
+    ``focus``: a frame under ``world`` that moves with the robot (the world logger's
+    ``focus_path``, ``world/follow/<robot>``); the 3D views use it as their origin. A
+    recording of several robots passes the one its tabs are about.
     """
     by_path = {a.path: a for a in agents}
-    tabs = [overview_tab(focus, focus_at)]
+    tabs = [overview_tab(focus)]
     for name, what, members in tabs_of(agents):
         if what == "group":
             right: rrb.Container = _joint_columns(members, by_path)
-            tabs.append(_tab(name, right, focus, focus_at, share=(1, 3)))
+            tabs.append(_tab(name, right, focus, share=(1, 3)))
             continue
         # a body part's per-child actuators are its children's own values when the children
         # are body parts too (the trunk's leg commands are the legs' tab); joint targets are not
         per_child = what != "kind" or not _children_in_layer(members, agents)
         right = _columns(members, per_child, name)
-        tabs.append(_tab(name, right, focus, focus_at))
+        tabs.append(_tab(name, right, focus))
     return rrb.Blueprint(
         rrb.Tabs(*tabs, active_tab=active_tab),
         rrb.TimePanel(state="collapsed"),

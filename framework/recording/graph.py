@@ -1,14 +1,15 @@
 """The agent hierarchy as a Rerun graph whose nodes light up with the active behaviors.
 
-Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``).
-Edges (static), on two entities so they look different: ``hierarchy`` holds the tree (parent
-agent -> child agent, agent -> each of its behaviors, directed); ``hierarchy/inhibits`` holds
-inhibitor -> inhibited behavior, each edge through a red dot at its middle (Rerun draws every
-edge in one colour, so the dot marks an inhibition; the entity's copies of the end nodes are
-transparent and unlabelled). Positions are a fixed tree layout (depth down the y axis, leaves
-spread along x, an agent's behaviors staggered on two rows below it so labels and the
-inhibition edges between siblings do not run into each other), the same in every run, not
-wobbling as a force layout would.
+Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``). Edges
+(static, directed): parent agent -> child agent, agent -> each of its behaviors, and inhibitor
+-> inhibited behavior drawn through a red, unlabelled node near the inhibited end, so an
+inhibition reads as an arrow with a red dot at its head, unlike a tree edge. (Rerun 0.41 draws
+every edge in one colour and keeps a graph's nodes per entity: an edge may only join nodes of
+its own entity, and a second graph entity is framed as a separate graph, so the inhibitions are
+marked by nodes, in the one ``hierarchy`` entity.) Positions are a fixed tree layout (depth down
+the y axis, leaves spread along x, an agent's behaviors staggered on two rows below it so labels
+and the inhibition edges between siblings do not run into each other), the same in every run,
+not wobbling as a force layout would.
 
 Only node colours change over time: a behavior node is green while its activation after
 inhibition is > 0 and grey while it is inactive (the activation values themselves are in the
@@ -37,13 +38,17 @@ _Y_STEP = 150.0  # between depths
 _BEHAVIOR_DY = 40.0  # first row of behaviors below their agent; the second is twice as far
 _JOINT_SLOT = 1.5  # slots per column of joints (their names are long)
 _INHIBIT_RGBA = (220, 40, 40, 255)
-_HIDDEN_RGBA = (0, 0, 0, 0)
-INHIBITS = f"{HIERARCHY}/inhibits"
+_INHIBIT_AT = 0.75  # where on an inhibition edge its red node sits (0 inhibitor, 1 inhibited)
 
 
 def node_id(chain: Sequence[str], behavior: str | None = None) -> str:
     base = "/".join(chain)
     return base if behavior is None else f"{base}:{behavior}"
+
+
+def inhibit_node_id(inhibitor: str, inhibited: str) -> str:
+    """The red node marking the inhibition edge ``inhibitor`` -> ``inhibited``."""
+    return f"{inhibitor} inhibits {inhibited}"
 
 
 class HierarchyGraph:
@@ -61,6 +66,8 @@ class HierarchyGraph:
         self._colors = np.tile(np.array(_AGENT_RGBA, dtype=np.uint8), (n, 1))
         for i in self._behavior_index.values():
             self._colors[i] = _IDLE_RGBA
+        marks = [i for i, label in enumerate(self.labels) if not label]
+        self._colors[marks] = _INHIBIT_RGBA
         self._active = np.zeros(n, dtype=bool)
         self.started = False
         self._rows = EventColumns(HIERARCHY)
@@ -99,9 +106,17 @@ class HierarchyGraph:
         for r in roots:
             place(r)
         self.inhibits: list[tuple[str, str]] = []
+        pos = dict(zip(self.ids, self.positions, strict=True))
         for a in self.agents:
             for inhibitor, inhibited in a.inhibits:
-                self.inhibits.append((node_id(a.chain, inhibitor), node_id(a.chain, inhibited)))
+                src, dst = node_id(a.chain, inhibitor), node_id(a.chain, inhibited)
+                self.inhibits.append((src, dst))
+                mid = inhibit_node_id(src, dst)
+                (xa, ya), (xb, yb) = pos[src], pos[dst]
+                self.ids.append(mid)
+                self.labels.append("")
+                self.positions.append((xa + _INHIBIT_AT * (xb - xa), ya + _INHIBIT_AT * (yb - ya)))
+                self.edges += [(src, mid), (mid, dst)]
 
     def _add_agent(self, a: AgentInfo, x: float, y: float | None = None) -> None:
         aid = node_id(a.chain)
@@ -128,22 +143,6 @@ class HierarchyGraph:
     def log_static(self, rec: rr.RecordingStream) -> None:
         """Edges once; node states are time-varying rows (the first one at t = 0)."""
         rec.log(HIERARCHY, rr.GraphEdges(self.edges, graph_type="directed"), static=True)
-        if not self.inhibits:
-            return
-        pos = dict(zip(self.ids, self.positions, strict=True))
-        ends = list(dict.fromkeys(n for e in self.inhibits for n in e))
-        ids, xy, colors, edges = list(ends), [pos[n] for n in ends], [_HIDDEN_RGBA] * len(ends), []
-        for a, b in self.inhibits:
-            mid = f"{a} inhibits {b}"
-            (xa, ya), (xb, yb) = pos[a], pos[b]
-            ids.append(mid)
-            xy.append(((xa + xb) / 2, (ya + yb) / 2))
-            colors.append(_INHIBIT_RGBA)
-            edges += [(a, mid), (mid, b)]
-        rec.log(INHIBITS, rr.GraphNodes(ids, positions=xy, colors=colors,
-                                        radii=[2.0] * len(ends) + [5.0] * len(self.inhibits),
-                                        show_labels=False),
-                rr.GraphEdges(edges, graph_type="directed"), static=True)
 
     def update(self, t_ns: int, slots: np.ndarray, activation: np.ndarray) -> bool:
         """Record the activations of the behaviors at node ``slots``; True if a row was added."""

@@ -53,8 +53,8 @@ _LIVE_FLUSH_S = 0.5
 class WorldLog(Protocol):
     """The 3D world logger the recorder drives (sim/rerun_world.MujocoWorldLog).
 
-    It may also have a ``focus_path`` attribute (an entity the blueprint's 3D views follow), a
-    ``focus_at`` attribute (where that entity starts, world frame, m) and
+    It may also have a ``focus_path`` attribute (a frame under ``world`` that moves with the
+    robot; the blueprint's 3D views use it as their origin) and
     a ``drop_repeats`` attribute, which the recorder sets from the detail level (leave out poses
     equal to both neighbours, as the scalar blocks do).
     """
@@ -106,8 +106,7 @@ class Recorder:
             world.drop_repeats = self.policy.drop_repeats  # type: ignore[attr-defined]
         self.live = live
         self.agents = describe(runtime)
-        self.blueprint = build_blueprint(self.agents, focus=getattr(world, "focus_path", None),
-                                         focus_at=getattr(world, "focus_at", None))
+        self.blueprint = build_blueprint(self.agents, focus=getattr(world, "focus_path", None))
         self.graph = HierarchyGraph(self.agents)
         self.text = EventColumns(LOG)
         self._ups = int(runtime.scheduler.units_per_s)

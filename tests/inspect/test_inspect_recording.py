@@ -93,7 +93,7 @@ def test_entity_paths(full):
         expected |= {f"agents/{limb}/ti_joints/{v}" for v in (*GROUP_VALUES, "relax")}
     for m in MEMBER_PATH.values():
         expected |= {f"agents/{m}/activation", f"agents/{m}/activation_raw"}
-    expected |= {"hierarchy", "hierarchy/inhibits", "log", "cost/robot", "cost/body_part",
+    expected |= {"hierarchy", "log", "cost/robot", "cost/body_part",
                  "cost/joint", "cost/recording"}
     assert expected <= set(rec)
     assert not {p for p in rec if p.startswith("agents/")} - expected
@@ -173,11 +173,12 @@ def test_text_log_and_graph(full):
     assert t_ns(0.25) in change_times  # hold switches on
     edges = {(e["first"], e["second"]) for e in rec["hierarchy"]["GraphEdges:edges"][1][0]}
     assert {("bot", "bot/limb_a"), ("bot", "bot:seek")} <= edges
-    # inhibition on its own entity, through a (red) middle node, never as a tree edge
+    # an inhibition runs through a red node of its own, never as a plain tree edge
     assert ("bot:rest", "bot:seek") not in edges
-    inh = {(e["first"], e["second"]) for e in rec["hierarchy/inhibits"]["GraphEdges:edges"][1][0]}
     mid = "bot:rest inhibits bot:seek"
-    assert {("bot:rest", mid), (mid, "bot:seek")} == inh
+    assert {("bot:rest", mid), (mid, "bot:seek")} <= edges
+    _, colors = rec["hierarchy"]["GraphNodes:colors"]
+    assert colors[0][ids[0].index(mid)] == 0xDC2828FF
 
 
 def test_cost_series(full):
@@ -255,7 +256,7 @@ def test_changed_rows_keeps_runs_ends_and_nan():
 def test_recording_is_deterministic(tmp_path, full):
     again = _record(tmp_path, "full")[3]
     for p in ("agents/bot/actuators/velocity", "agents/bot/limb_b/ti_joints/pos_rad",
-              "hierarchy", "hierarchy/inhibits"):
+              "hierarchy"):
         for comp, (ts, vals) in full[3][p].items():
             ts2, vals2 = again[p][comp]
             assert vals == vals2
