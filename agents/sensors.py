@@ -91,8 +91,12 @@ class Imu(Agent):
 
     Params = ImuParams
     sensors_spec: ClassVar[dict] = {
-        "accel_mps2": Sensor(shape=(3,), unit="m/s2", doc="specific force, trunk frame"),
-        "gyro_rps": Sensor(shape=(3,), unit="rad/s", doc="angular rate, trunk frame"),
+        "accel_mps2": Sensor(shape=(3,), unit="m/s2", fields={"x": "m/s2", "y": "m/s2",
+                                                              "z": "m/s2"},
+                             doc="specific force, trunk frame"),
+        "gyro_rps": Sensor(shape=(3,), unit="rad/s", fields={"x": "rad/s", "y": "rad/s",
+                                                             "z": "rad/s"},
+                           doc="angular rate, trunk frame"),
         "attitude_rad": ATTITUDE.spec(frame="trunk", doc="roll (left up), pitch (nose down)"),
         "attitude_rate_rad_s": ATTITUDE_RATE.spec(frame="trunk",
                                                   doc="roll and pitch rate (x, y gyros)"),
@@ -217,7 +221,7 @@ class Compass(Agent):
 
 def _camera_sensors() -> dict:
     out = {
-        "horizon_rad": Sensor(shape=(2,), unit="rad",
+        "horizon_rad": Sensor(shape=(2,), unit="rad", fields={"roll": "rad", "pitch": "rad"},
                               doc="(roll, pitch) of the trunk from the horizon (latest seen)"),
         "horizon_seen": Sensor(dtype="bool", doc="the horizon is in the latest image"),
         "valid": Sensor(dtype="bool", initial=True, doc="the camera passes its checks"),

@@ -68,9 +68,9 @@ def _plot(path: str, name: str, legend: bool = True) -> rrb.TimeSeriesView:
 
 
 def _what(values: tuple[str, ...], fallback: str) -> str:
-    """What an entity shows: its values' names if one or two (``leg_command``), else the
-    section's name."""
-    return ", ".join(values) if len(values) <= 2 else fallback
+    """What an entity shows: its value's name if it shows one (``leg_command``), else the
+    section's name (the legend names the values; a title of several is cut in a narrow plot)."""
+    return values[0] if len(values) == 1 else fallback
 
 
 def agent_plots(a: AgentInfo, *, per_child: bool = True) -> list[rrb.TimeSeriesView]:
@@ -158,7 +158,7 @@ def tabs_of(agents: list[AgentInfo]) -> list[tuple[str, str, list[AgentInfo]]]:
 def overview_tab(focus: str | None = None) -> rrb.Horizontal:
     right = rrb.Vertical(
         rrb.GraphView(origin=HIERARCHY, name="agent hierarchy (active behaviors green; "
-                      "red: inhibits)"),
+                      "red -| marks an inhibition)"),
         rrb.TimeSeriesView(origin=COST, name="tick cost per layer [wall ms]",
                            plot_legend=_LEGEND),
         row_shares=[3, 1], name="hierarchy and cost",

@@ -2,14 +2,14 @@
 
 Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``). Edges
 (static, directed): parent agent -> child agent, agent -> each of its behaviors, and inhibitor
--> inhibited behavior drawn through a red, unlabelled node near the inhibited end, so an
-inhibition reads as an arrow with a red dot at its head, unlike a tree edge. (Rerun 0.41 draws
+-> inhibited behavior drawn through a node labelled ``-|`` in red near the inhibited end, so an
+inhibition reads as a red inhibition mark at its head, unlike a tree edge. (Rerun 0.41 draws
 every edge in one colour and keeps a graph's nodes per entity: an edge may only join nodes of
 its own entity, and a second graph entity is framed as a separate graph, so the inhibitions are
 marked by nodes, in the one ``hierarchy`` entity.) Positions are a fixed tree layout (depth down
-the y axis, leaves spread along x, an agent's behaviors staggered on two rows below it so labels
-and the inhibition edges between siblings do not run into each other), the same in every run,
-not wobbling as a force layout would.
+the y axis, leaves spread along x, an agent's behaviors staggered on two or three rows below it
+so labels and the inhibition edges between siblings do not run into each other), the same in
+every run, not wobbling as a force layout would.
 
 Only node colours change over time: a behavior node is green while its activation after
 inhibition is > 0 and grey while it is inactive (the activation values themselves are in the
@@ -39,6 +39,9 @@ _BEHAVIOR_DY = 40.0  # first row of behaviors below their agent; the second is t
 _JOINT_SLOT = 1.5  # slots per column of joints (their names are long)
 _INHIBIT_RGBA = (220, 40, 40, 255)
 _INHIBIT_AT = 0.75  # where on an inhibition edge its red node sits (0 inhibitor, 1 inhibited)
+# the mark's label: the biologists' inhibition arrow in ASCII (a labelled node is drawn as its
+# label, an unlabelled one as an empty box; every node of an entity shows labels or none)
+INHIBIT_LABEL = "-|"
 
 
 def node_id(chain: Sequence[str], behavior: str | None = None) -> str:
@@ -66,7 +69,7 @@ class HierarchyGraph:
         self._colors = np.tile(np.array(_AGENT_RGBA, dtype=np.uint8), (n, 1))
         for i in self._behavior_index.values():
             self._colors[i] = _IDLE_RGBA
-        marks = [i for i, label in enumerate(self.labels) if not label]
+        marks = [i for i, label in enumerate(self.labels) if label == INHIBIT_LABEL]
         self._colors[marks] = _INHIBIT_RGBA
         self._active = np.zeros(n, dtype=bool)
         self.started = False
@@ -114,7 +117,7 @@ class HierarchyGraph:
                 mid = inhibit_node_id(src, dst)
                 (xa, ya), (xb, yb) = pos[src], pos[dst]
                 self.ids.append(mid)
-                self.labels.append("")
+                self.labels.append(INHIBIT_LABEL)
                 self.positions.append((xa + _INHIBIT_AT * (xb - xa), ya + _INHIBIT_AT * (yb - ya)))
                 self.edges += [(src, mid), (mid, dst)]
 
@@ -132,7 +135,8 @@ class HierarchyGraph:
             self._behavior_index[(aid, b)] = len(self.ids)
             self.ids.append(node_id(a.chain, b))
             self.labels.append(b)
-            self.positions.append((bx, y + _BEHAVIOR_DY * (1 + j % 2)))
+            rows = 3 if k > 4 else 2  # many behaviors (the robot's): three staggered rows
+            self.positions.append((bx, y + _BEHAVIOR_DY * (1 + j % rows)))
             self.edges.append((aid, node_id(a.chain, b)))
 
     def behavior_slots(self, a: AgentInfo) -> np.ndarray:
