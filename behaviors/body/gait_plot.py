@@ -113,14 +113,14 @@ def plot_case(name: str, title: str, a: tuple[float, float, float], c: GaitConst
                         r"$\phi_{Leg} = \phi_{Trunk} + \pi/2$)")
     if flats:
         note = "flat over the cycle (left leg): " + ", ".join(
-            f"{label.split(' [')[0].split(' (')[0]} = {v:+.3g}" for label, v in flats)
+            f"{label.split(' [')[0].split(' (')[0]} = {v + 0.0:+.3g}" for label, v in flats)
         fig.text(0.02, 0.012, note, fontsize=8.5)
     from matplotlib.lines import Line2D
 
     handles = [Line2D([], [], color=COLOURS[k], lw=2.4, alpha=0.85, label=k) for k in COMPONENTS]
     handles += [Line2D([], [], color="black", lw=1.1, label="sum, left leg"),
                 Line2D([], [], color="grey", lw=1.0, ls="--", label="sum, right leg")]
-    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.36, 0.955), ncol=7,
+    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.36, 0.925), ncol=7,
                fontsize=8, frameon=False)
     feet = foot_paths(phi, a, c)
     right = grid[:, 1].subgridspec(2, 1, hspace=0.45)
@@ -142,8 +142,9 @@ def plot_case(name: str, title: str, a: tuple[float, float, float], c: GaitConst
         ax.legend(fontsize=7, loc="best", frameon=False)
     ar, ap, ay = a
     fig.suptitle(f"{title}: $a_{{Robot}} = (a_r, a_p, a_y) = ({ar:g}, {ap:g}, {ay:g})$, "
-                 rf"$\psi$ = {c.psi:g} steps/s" f"\n(constants: {source})", fontsize=10)
-    fig.subplots_adjust(left=0.08, right=0.98, top=0.90, bottom=0.09 if flats else 0.07)
+                 rf"$\psi$ = {c.psi:g} steps/s" f"\n(constants: {source})", fontsize=10,
+                 y=0.995)
+    fig.subplots_adjust(left=0.08, right=0.98, top=0.88, bottom=0.09 if flats else 0.07)
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{name}.png"
     fig.savefig(path, dpi=100)

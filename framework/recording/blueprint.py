@@ -118,11 +118,9 @@ def _joint_columns(members: list[AgentInfo], by_path: dict[str, AgentInfo]) -> r
     columns = []
     for parent, kids in parents.items():
         label = by_path[parent].name if parent in by_path else parent
-        units = {v.name: title(v.families[0]) for v in kids[0].sensors}
-        views = [
-            _plot(kids[0].group_value_path(r), f"{label} {r} · {units[r]}", legend=i == 0)
-            for i, r in enumerate(rows)
-        ]
+        # short titles (five columns are narrow): the value's name carries its unit
+        views = [_plot(kids[0].group_value_path(r), f"{label} {r}", legend=i == 0)
+                 for i, r in enumerate(rows)]
         columns.append(rrb.Vertical(*views, name=f"{label} {members[0].group_kind}s"))
     return rrb.Horizontal(*columns, name=f"{members[0].group_kind}s")
 
@@ -180,7 +178,7 @@ def build_blueprint(
     for name, what, members in tabs_of(agents):
         if what == "group":
             right: rrb.Container = _joint_columns(members, by_path)
-            tabs.append(_tab(name, right, focus, share=(1, 3)))
+            tabs.append(_tab(name, right, focus, share=(1, 4)))
             continue
         # a body part's per-child actuators are its children's own values when the children
         # are body parts too (the trunk's leg commands are the legs' tab); joint targets are not

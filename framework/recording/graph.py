@@ -1,15 +1,17 @@
 """The agent hierarchy as a Rerun graph whose nodes light up with the active behaviors.
 
-Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``). Edges
+Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``); the
+joints of a limb that have no behaviors are one node (``6 joints``: their 19 names made the
+graph so tall that every label became unreadably small, and the joints tab names them). Edges
 (static, directed): parent agent -> child agent, agent -> each of its behaviors, and inhibitor
 -> inhibited behavior drawn through a node labelled ``-|`` in red near the inhibited end, so an
 inhibition reads as a red inhibition mark at its head, unlike a tree edge. (Rerun 0.41 draws
 every edge in one colour and keeps a graph's nodes per entity: an edge may only join nodes of
 its own entity, and a second graph entity is framed as a separate graph, so the inhibitions are
 marked by nodes, in the one ``hierarchy`` entity.) Positions are a fixed tree layout (depth down
-the y axis, leaves spread along x, an agent's behaviors staggered on two or three rows below it
-so labels and the inhibition edges between siblings do not run into each other), the same in
-every run, not wobbling as a force layout would.
+the y axis, leaves spread along x, an agent's behaviors staggered on two rows below it, or on a
+bowl when there are more than four, so that the inhibition edges between siblings are chords
+passing no other label), the same in every run, not wobbling as a force layout would.
 
 Only node colours change over time: a behavior node is green while its activation after
 inhibition is > 0 and grey while it is inactive (the activation values themselves are in the
@@ -19,6 +21,7 @@ changes (``update`` returns True then); rows are sent in one ``send_columns`` pe
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -36,7 +39,6 @@ _ACTIVE_RGBA = (60, 220, 60, 255)
 _X_STEP = 150.0  # slot per behavior of a leaf agent (a 17-letter label fits)
 _Y_STEP = 150.0  # between depths
 _BEHAVIOR_DY = 40.0  # first row of behaviors below their agent; the second is twice as far
-_JOINT_SLOT = 1.5  # slots per column of joints (their names are long)
 _INHIBIT_RGBA = (220, 40, 40, 255)
 _INHIBIT_AT = 0.75  # where on an inhibition edge its red node sits (0 inhibitor, 1 inhibited)
 # the mark's label: the biologists' inhibition arrow in ASCII (a labelled node is drawn as its
@@ -91,12 +93,16 @@ class HierarchyGraph:
             kids = children.get(a.chain, [])
             plain_leaves = all(k.chain not in children and not k.behaviors for k in kids)
             if len(kids) > 2 and plain_leaves:
-                # joints of a limb: a column under their parent, not a row (19 joints in a row
-                # would make the graph too wide to read)
+                # the joints of a limb, without behaviors: one node under their parent (19
+                # joint names made the graph so tall that every label was unreadably small;
+                # the joints tab names them)
                 x = x_next[0]
-                x_next[0] += _X_STEP * max(_JOINT_SLOT, len(a.behaviors))
-                for i, k in enumerate(kids):
-                    self._add_agent(k, x + _X_STEP * 0.3, (k.depth + i * 0.35) * _Y_STEP)
+                x_next[0] += _X_STEP * max(1.0, len(a.behaviors))
+                gid = f"{node_id(a.chain)}/*"
+                self.ids.append(gid)
+                self.labels.append(f"{len(kids)} {kids[0].kind}s")
+                self.positions.append((x, (a.depth + 1) * _Y_STEP + _BEHAVIOR_DY))
+                self.edges.append((node_id(a.chain), gid))
             elif kids:
                 xs = [place(k) for k in kids]
                 x = (min(xs) + max(xs)) / 2
@@ -131,12 +137,19 @@ class HierarchyGraph:
             self.edges.append((node_id(a.chain[:-1]), aid))
         k = len(a.behaviors)
         for j, b in enumerate(a.behaviors):
-            bx = x + (j - (k - 1) / 2) * (_X_STEP * 0.8)
+            if k > 4:
+                # many behaviors (the robot's, inhibiting each other): a bowl below the agent,
+                # so the inhibition edges are chords that pass no other node
+                th = math.pi * (j + 0.5) / k
+                bx = x - 0.45 * k * _X_STEP * math.cos(th)
+                by = y + _BEHAVIOR_DY + 1.6 * _BEHAVIOR_DY * math.sin(th)
+            else:
+                bx = x + (j - (k - 1) / 2) * (_X_STEP * 0.8)
+                by = y + _BEHAVIOR_DY * (1 + j % 2)
             self._behavior_index[(aid, b)] = len(self.ids)
             self.ids.append(node_id(a.chain, b))
             self.labels.append(b)
-            rows = 3 if k > 4 else 2  # many behaviors (the robot's): three staggered rows
-            self.positions.append((bx, y + _BEHAVIOR_DY * (1 + j % rows)))
+            self.positions.append((bx, by))
             self.edges.append((aid, node_id(a.chain, b)))
 
     def behavior_slots(self, a: AgentInfo) -> np.ndarray:
