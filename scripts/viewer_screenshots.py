@@ -34,6 +34,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -150,10 +151,10 @@ def _slug(name: str) -> str:
 
 
 def _wait_loaded(page: Page, timeout_s: float, settle_s: float,
-                 unlike: np.ndarray | None = None) -> bytes:
+                 unlike: Sequence[np.ndarray] = ()) -> bytes:
     """A screenshot judged loaded, and steady: two in a row, ``STEADY_S`` apart, alike (the
-    viewer has caught up with the stream; the time cursor moves while it ingests). With
-    ``unlike``, it must also differ from that earlier picture (the tab switch took effect).
+    viewer has caught up with the stream; the time cursor moves while it ingests). It must
+    also differ from every picture in ``unlike`` (the other tabs: the switch took effect).
     Raises if none comes in ``timeout_s``."""
     deadline = time.monotonic() + timeout_s
     time.sleep(settle_s)
@@ -169,7 +170,7 @@ def _wait_loaded(page: Page, timeout_s: float, settle_s: float,
         ok, stats = judge(png)
         grey = _grey(png)
         steady = last is not None and float(np.abs(grey - last).mean()) < MAX_STEADY_DIFF
-        new = unlike is None or float(np.abs(grey - unlike).mean()) >= MIN_TAB_DIFF
+        new = all(float(np.abs(grey - u).mean()) >= MIN_TAB_DIFF for u in unlike)
         if ok and steady and new:
             return png
         if ok and new and time.monotonic() > deadline:
@@ -179,7 +180,7 @@ def _wait_loaded(page: Page, timeout_s: float, settle_s: float,
             return png
         why = (f"coloured {stats['coloured']:.4f}, std {stats['std']:.1f}" if not ok
                else "the picture kept changing" if not steady
-               else "it looks like the previous tab")
+               else "it looks like another tab")
         if time.monotonic() > deadline:
             raise ScreenshotError(f"the viewer did not show a loaded, steady new tab within "
                                   f"{timeout_s:g} s ({why})")
@@ -209,18 +210,28 @@ def take(out: Path, composition: str, duration: float, seed: int, width: int, he
         page.call("Page.navigate", url=web_url)
         # the first load streams the whole run into the viewer: wait until it has caught up
         # (steady), else a tab switch queues behind the data
-        _wait_loaded(page, timeout_s * 5, settle_s=5.0)
+        first = _wait_loaded(page, timeout_s * 5, settle_s=5.0)
         # the run's own recording (jupp run names it <composition stem>-<seed>): another id
         # would open a second, empty recording in the viewer
         rec = rr.RecordingStream("jupp", recording_id=f"{Path(composition).stem}-{seed}")
         rec.connect_grpc(grpc_url)
         out.mkdir(parents=True, exist_ok=True)
-        previous = None
-        for i, (name, bp) in enumerate(tabs):
-            rec.send_blueprint(bp, make_active=True)
-            rec.flush()
-            png = _wait_loaded(page, timeout_s, settle_s=2.0, unlike=previous)
-            previous = _grey(png)
+        seen = {0: _grey(first)}  # the overview, as the recording opens
+        # the overview (shown first) last: by then the viewer has ingested the whole run, which
+        # on a loaded machine takes longer than the first picture does
+        for i in [*range(1, len(tabs)), 0]:
+            name, bp = tabs[i]
+            others = [g for j, g in seen.items() if j != i]
+            for attempt in (1, 2):  # a viewer still ingesting may drop a blueprint: send again
+                rec.send_blueprint(bp, make_active=True)
+                rec.flush()
+                try:
+                    png = _wait_loaded(page, timeout_s, settle_s=2.0, unlike=others)
+                    break
+                except ScreenshotError:
+                    if attempt == 2:
+                        raise
+            seen[i] = _grey(png)
             path = out / f"{i}_{_slug(name)}.png"
             path.write_bytes(png)
             written.append(path)

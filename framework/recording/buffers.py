@@ -36,6 +36,12 @@ import rerun as rr
 
 from framework.recording.paths import TIMELINE
 
+# Line colours of a plot, in series order (matplotlib's tab10: distinct, colour-blind aware).
+SERIES_RGB = (
+    (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
+    (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207),
+)
+
 
 def time_column(t_ns: np.ndarray) -> rr.TimeColumn:
     """The ``sim_time`` index of a column batch (exact integer nanoseconds)."""
@@ -155,9 +161,12 @@ class ScalarBlock:
         return self.values[i]
 
     def log_static(self, rec: rr.RecordingStream) -> None:
-        """Series names once per entity, so the viewer's legend names every line."""
+        """Series names and colours once per entity, so the viewer's legend names every line
+        and the lines of one plot are told apart (the viewer's automatic colours come from
+        the entity path and often repeat within one entity)."""
         for s in self.series:
-            rec.log(s.path, rr.SeriesLines(names=list(s.names)), static=True)
+            colors = [SERIES_RGB[i % len(SERIES_RGB)] for i in range(len(s.names))]
+            rec.log(s.path, rr.SeriesLines(names=list(s.names), colors=colors), static=True)
 
     def flush(self, rec: rr.RecordingStream) -> None:
         """Send every entity's buffered columns (one ``send_columns`` each), then empty."""
