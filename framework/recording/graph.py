@@ -37,7 +37,7 @@ _ACTIVE_RGBA = (60, 220, 60, 255)
 # Layout in graph units (the viewer fits the whole graph into the view, so only ratios matter):
 # a leaf without behaviors takes 0.9 of a slot; the joints of a limb are stacked in a column.
 _X_STEP = 150.0  # slot per behavior of a leaf agent (a 17-letter label fits)
-_Y_STEP = 150.0  # between depths
+_Y_STEP = 240.0  # between depths (room for a bowl of behaviors, see _add_agent)
 _BEHAVIOR_DY = 40.0  # first row of behaviors below their agent; the second is twice as far
 _INHIBIT_RGBA = (220, 40, 40, 255)
 _INHIBIT_AT = 0.75  # where on an inhibition edge its red node sits (0 inhibitor, 1 inhibited)
@@ -141,8 +141,8 @@ class HierarchyGraph:
                 # many behaviors (the robot's, inhibiting each other): a bowl below the agent,
                 # so the inhibition edges are chords that pass no other node
                 th = math.pi * (j + 0.5) / k
-                bx = x - 0.45 * k * _X_STEP * math.cos(th)
-                by = y + _BEHAVIOR_DY + 1.6 * _BEHAVIOR_DY * math.sin(th)
+                bx = x - 0.4 * k * _X_STEP * math.cos(th)
+                by = y + _BEHAVIOR_DY + 3.5 * _BEHAVIOR_DY * math.sin(th)
             else:
                 bx = x + (j - (k - 1) / 2) * (_X_STEP * 0.8)
                 by = y + _BEHAVIOR_DY * (1 + j % 2)
