@@ -6,11 +6,13 @@ for MuJoCo). Modules, one concept each:
 
 - ``paths``     entity path scheme and the ``sim_time`` timeline (exact ns from the scheduler)
 - ``layout``    ``AgentInfo``: what the recording knows of each agent; layers (robot, body part,
-  joint)
+  joint); the logged entities of each agent (``AgentInfo.entities``)
+- ``families``  quantity families: which series share a plot (one unit per plot)
 - ``buffers``   preallocated column blocks sent with ``rr.send_columns`` (no per-value calls)
 - ``detail``    the ``default`` and ``full`` detail levels
 - ``graph``     the hierarchy graph with active behaviors
-- ``blueprint`` the default viewer layout (one tab per layer beside the 3D view)
+- ``blueprint`` the default viewer layout (overview, robot, one tab per body-part kind, joints,
+  the other leaves; the 3D world beside every tab)
 - ``recorder``  the runtime observer that fills the blocks
 - ``sinks``     .rrd file, native viewer, localhost web viewer
 
