@@ -60,6 +60,11 @@ MIN_COLOURED = 0.002
 MIN_STD = 12.0
 # Two tabs must differ in at least this mean absolute grey level, else the switch failed.
 MIN_TAB_DIFF = 2.0
+# The tab bar: pixel rows of the viewer's tab labels (below the 34 px top panel; the viewer's
+# UI is not scaled with the window), and how many of its pixels must change when another tab
+# becomes active (its label is drawn highlighted: a few hundred pixels).
+TAB_BAR_ROWS = (40, 60)
+MIN_TAB_BAR_PIXELS = 30
 # The viewer has caught up when two screenshots STEADY_S apart differ by less than this mean
 # absolute grey level (a moving time cursor and a growing plot differ by more).
 STEADY_S = 2.0
@@ -104,6 +109,15 @@ def _grey(png: bytes) -> np.ndarray:
     from PIL import Image
 
     return np.asarray(Image.open(io.BytesIO(png)).convert("L"), dtype=np.float64)
+
+
+def _other_tab(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two screenshots show different tabs: the tab bar's highlight moved (its pixels,
+    not the data, which keeps arriving while the viewer ingests the run) and the pictures
+    differ."""
+    strip = slice(*TAB_BAR_ROWS)
+    moved = int(np.sum(np.abs(a[strip] - b[strip]) > 40)) >= MIN_TAB_BAR_PIXELS
+    return moved and float(np.abs(a - b).mean()) >= MIN_TAB_DIFF
 
 
 def _free_port() -> int:
@@ -170,7 +184,7 @@ def _wait_loaded(page: Page, timeout_s: float, settle_s: float,
         ok, stats = judge(png)
         grey = _grey(png)
         steady = last is not None and float(np.abs(grey - last).mean()) < MAX_STEADY_DIFF
-        new = all(float(np.abs(grey - u).mean()) >= MIN_TAB_DIFF for u in unlike)
+        new = all(_other_tab(grey, u) for u in unlike)
         if ok and steady and new:
             return png
         if ok and new and time.monotonic() > deadline:

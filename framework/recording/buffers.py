@@ -165,6 +165,9 @@ class ScalarBlock:
         and the lines of one plot are told apart (the viewer's automatic colours come from
         the entity path and often repeat within one entity)."""
         for s in self.series:
+            if len(s.names) == 1:  # alone in its entity: the viewer's colour, from the path
+                rec.log(s.path, rr.SeriesLines(names=list(s.names)), static=True)
+                continue
             colors = [SERIES_RGB[i % len(SERIES_RGB)] for i in range(len(s.names))]
             rec.log(s.path, rr.SeriesLines(names=list(s.names), colors=colors), static=True)
 
