@@ -36,6 +36,12 @@ import rerun as rr
 
 from framework.recording.paths import TIMELINE
 
+# Line colours of a plot, in series order (matplotlib's tab10: distinct, colour-blind aware).
+SERIES_RGB = (
+    (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
+    (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207),
+)
+
 
 def time_column(t_ns: np.ndarray) -> rr.TimeColumn:
     """The ``sim_time`` index of a column batch (exact integer nanoseconds)."""
@@ -44,11 +50,14 @@ def time_column(t_ns: np.ndarray) -> rr.TimeColumn:
 
 @dataclass(frozen=True)
 class Series:
-    """One entity of a block: its path, the series names (legend) and its column slice."""
+    """One entity of a block: its path, the series names (legend) and its columns: the slice
+    from ``start``, or the column indices ``cols`` (an entity of one quantity family gathers
+    its columns from a row laid out value by value, see ``families.py``)."""
 
     path: str
     names: tuple[str, ...]
     start: int
+    cols: tuple[int, ...] | None = None
 
     @property
     def width(self) -> int:
@@ -100,6 +109,28 @@ class ScalarBlock:
         self._width = s.stop
         return s
 
+    def reserve(self, width: int) -> int:
+        """Storage for ``width`` columns that no entity shows as laid out (``add_view`` shows
+        them regrouped); returns the first column."""
+        if self.n or self.values.shape[1]:
+            raise RuntimeError("ScalarBlock.reserve after finalize")
+        start = self._width
+        self._width += int(width)
+        return start
+
+    def add_view(self, path: str, names: Sequence[str], cols: Sequence[int]) -> Series:
+        """Declare an entity showing the columns ``cols`` (any order, gathered at flush, never
+        on the tick path)."""
+        cols = tuple(int(c) for c in cols)
+        if len(cols) != len(names) or not cols:
+            raise ValueError(f"entity {path!r}: {len(names)} names for {len(cols)} columns")
+        if cols == tuple(range(cols[0], cols[0] + len(cols))):
+            s = Series(path, tuple(str(n) for n in names), cols[0])  # contiguous: a slice
+        else:
+            s = Series(path, tuple(str(n) for n in names), cols[0], cols)
+        self.series.append(s)
+        return s
+
     def finalize(self) -> np.ndarray:
         """Allocate the storage after the last ``add``; returns the (capacity, width) matrix.
 
@@ -130,9 +161,15 @@ class ScalarBlock:
         return self.values[i]
 
     def log_static(self, rec: rr.RecordingStream) -> None:
-        """Series names once per entity, so the viewer's legend names every line."""
+        """Series names and colours once per entity, so the viewer's legend names every line
+        and the lines of one plot are told apart (the viewer's automatic colours come from
+        the entity path and often repeat within one entity)."""
         for s in self.series:
-            rec.log(s.path, rr.SeriesLines(names=list(s.names)), static=True)
+            if len(s.names) == 1:  # alone in its entity: the viewer's colour, from the path
+                rec.log(s.path, rr.SeriesLines(names=list(s.names)), static=True)
+                continue
+            colors = [SERIES_RGB[i % len(SERIES_RGB)] for i in range(len(s.names))]
+            rec.log(s.path, rr.SeriesLines(names=list(s.names), colors=colors), static=True)
 
     def flush(self, rec: rr.RecordingStream) -> None:
         """Send every entity's buffered columns (one ``send_columns`` each), then empty."""
@@ -142,7 +179,8 @@ class ScalarBlock:
         t = self.t_ns[:n]
         times = [time_column(t)]
         for s in self.series:
-            values = self.values[:n, s.start : s.stop]
+            values = (self.values[:n, s.start : s.stop] if s.cols is None
+                      else self.values[:n, s.cols])
             index = times
             if self.drop_repeats and n > 2:
                 keep = changed_rows(values)

@@ -1,10 +1,17 @@
 """The agent hierarchy as a Rerun graph whose nodes light up with the active behaviors.
 
-Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``).
-Edges (static): parent agent -> child agent, agent -> each of its behaviors, inhibitor ->
-inhibited behavior. Positions are a fixed tree layout (depth down the y axis, leaves spread
-along x, behaviors fanned out below their agent) so the picture is the same in every run and does
-not wobble as a force layout would.
+Nodes: one per agent (``robot/leg_left``) and one per behavior (``robot/leg_left:gait``); the
+joints of a limb that have no behaviors are one node (``6 joints``: their 19 names made the
+graph so tall that every label became unreadably small, and the joints tab names them). Edges
+(static, directed): parent agent -> child agent, agent -> each of its behaviors, and inhibitor
+-> inhibited behavior drawn through a node labelled ``-|`` in red near the inhibited end, so an
+inhibition reads as a red inhibition mark at its head, unlike a tree edge. (Rerun 0.41 draws
+every edge in one colour and keeps a graph's nodes per entity: an edge may only join nodes of
+its own entity, and a second graph entity is framed as a separate graph, so the inhibitions are
+marked by nodes, in the one ``hierarchy`` entity.) Positions are a fixed tree layout (depth down
+the y axis, leaves spread along x, an agent's behaviors staggered on two rows below it, or on a
+bowl when there are more than four, so that the inhibition edges between siblings are chords
+passing no other label), the same in every run, not wobbling as a force layout would.
 
 Only node colours change over time: a behavior node is green while its activation after
 inhibition is > 0 and grey while it is inactive (the activation values themselves are in the
@@ -14,6 +21,7 @@ changes (``update`` returns True then); rows are sent in one ``send_columns`` pe
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -28,14 +36,24 @@ _IDLE_RGBA = (90, 90, 90, 255)
 _ACTIVE_RGBA = (60, 220, 60, 255)
 # Layout in graph units (the viewer fits the whole graph into the view, so only ratios matter):
 # a leaf without behaviors takes 0.9 of a slot; the joints of a limb are stacked in a column.
-_X_STEP = 100.0  # slot per behavior of a leaf agent
-_Y_STEP = 120.0  # between depths
-_BEHAVIOR_DY = 45.0
+_X_STEP = 150.0  # slot per behavior of a leaf agent (a 17-letter label fits)
+_Y_STEP = 240.0  # between depths (room for a bowl of behaviors, see _add_agent)
+_BEHAVIOR_DY = 40.0  # first row of behaviors below their agent; the second is twice as far
+_INHIBIT_RGBA = (220, 40, 40, 255)
+_INHIBIT_AT = 0.75  # where on an inhibition edge its red node sits (0 inhibitor, 1 inhibited)
+# the mark's label: the biologists' inhibition arrow in ASCII (a labelled node is drawn as its
+# label, an unlabelled one as an empty box; every node of an entity shows labels or none)
+INHIBIT_LABEL = "-|"
 
 
 def node_id(chain: Sequence[str], behavior: str | None = None) -> str:
     base = "/".join(chain)
     return base if behavior is None else f"{base}:{behavior}"
+
+
+def inhibit_node_id(inhibitor: str, inhibited: str) -> str:
+    """The red node marking the inhibition edge ``inhibitor`` -> ``inhibited``."""
+    return f"{inhibitor} inhibits {inhibited}"
 
 
 class HierarchyGraph:
@@ -53,6 +71,8 @@ class HierarchyGraph:
         self._colors = np.tile(np.array(_AGENT_RGBA, dtype=np.uint8), (n, 1))
         for i in self._behavior_index.values():
             self._colors[i] = _IDLE_RGBA
+        marks = [i for i, label in enumerate(self.labels) if label == INHIBIT_LABEL]
+        self._colors[marks] = _INHIBIT_RGBA
         self._active = np.zeros(n, dtype=bool)
         self.started = False
         self._rows = EventColumns(HIERARCHY)
@@ -73,12 +93,16 @@ class HierarchyGraph:
             kids = children.get(a.chain, [])
             plain_leaves = all(k.chain not in children and not k.behaviors for k in kids)
             if len(kids) > 2 and plain_leaves:
-                # joints of a limb: a column under their parent, not a row (19 joints in a row
-                # would make the graph too wide to read)
+                # the joints of a limb, without behaviors: one node under their parent (19
+                # joint names made the graph so tall that every label was unreadably small;
+                # the joints tab names them)
                 x = x_next[0]
-                x_next[0] += _X_STEP * max(1, len(a.behaviors))
-                for i, k in enumerate(kids):
-                    self._add_agent(k, x + _X_STEP * 0.3, (k.depth + i * 0.35) * _Y_STEP)
+                x_next[0] += _X_STEP * max(1.0, len(a.behaviors))
+                gid = f"{node_id(a.chain)}/*"
+                self.ids.append(gid)
+                self.labels.append(f"{len(kids)} {kids[0].kind}s")
+                self.positions.append((x, (a.depth + 1) * _Y_STEP + _BEHAVIOR_DY))
+                self.edges.append((node_id(a.chain), gid))
             elif kids:
                 xs = [place(k) for k in kids]
                 x = (min(xs) + max(xs)) / 2
@@ -90,9 +114,18 @@ class HierarchyGraph:
 
         for r in roots:
             place(r)
+        self.inhibits: list[tuple[str, str]] = []
+        pos = dict(zip(self.ids, self.positions, strict=True))
         for a in self.agents:
             for inhibitor, inhibited in a.inhibits:
-                self.edges.append((node_id(a.chain, inhibitor), node_id(a.chain, inhibited)))
+                src, dst = node_id(a.chain, inhibitor), node_id(a.chain, inhibited)
+                self.inhibits.append((src, dst))
+                mid = inhibit_node_id(src, dst)
+                (xa, ya), (xb, yb) = pos[src], pos[dst]
+                self.ids.append(mid)
+                self.labels.append(INHIBIT_LABEL)
+                self.positions.append((xa + _INHIBIT_AT * (xb - xa), ya + _INHIBIT_AT * (yb - ya)))
+                self.edges += [(src, mid), (mid, dst)]
 
     def _add_agent(self, a: AgentInfo, x: float, y: float | None = None) -> None:
         aid = node_id(a.chain)
@@ -104,11 +137,19 @@ class HierarchyGraph:
             self.edges.append((node_id(a.chain[:-1]), aid))
         k = len(a.behaviors)
         for j, b in enumerate(a.behaviors):
-            bx = x + (j - (k - 1) / 2) * (_X_STEP * 0.8)
+            if k > 4:
+                # many behaviors (the robot's, inhibiting each other): a bowl below the agent,
+                # so the inhibition edges are chords that pass no other node
+                th = math.pi * (j + 0.5) / k
+                bx = x - 0.4 * k * _X_STEP * math.cos(th)
+                by = y + _BEHAVIOR_DY + 3.5 * _BEHAVIOR_DY * math.sin(th)
+            else:
+                bx = x + (j - (k - 1) / 2) * (_X_STEP * 0.8)
+                by = y + _BEHAVIOR_DY * (1 + j % 2)
             self._behavior_index[(aid, b)] = len(self.ids)
             self.ids.append(node_id(a.chain, b))
             self.labels.append(b)
-            self.positions.append((bx, y + _BEHAVIOR_DY))
+            self.positions.append((bx, by))
             self.edges.append((aid, node_id(a.chain, b)))
 
     def behavior_slots(self, a: AgentInfo) -> np.ndarray:
