@@ -113,13 +113,12 @@ def _count(agents: dict) -> int:
 SCHEMA_FILE = Path(__file__).with_name("composition.schema.json")
 
 
-def schema_text(entry_points: bool = True) -> str:
+def schema_text(entry_points: bool = True, draft: str = "07") -> str:
     """The schema as the exact text ``jupp schema`` prints (stable: sorted keys)."""
     from framework.jsonschema import composition_schema
 
-    return (
-        json.dumps(composition_schema(entry_points=entry_points), indent=2, sort_keys=True) + "\n"
-    )
+    schema = composition_schema(entry_points=entry_points, draft=draft)
+    return json.dumps(schema, indent=2, sort_keys=True) + "\n"
 
 
 def schema_main(argv: list[str]) -> int:
@@ -132,12 +131,21 @@ def schema_main(argv: list[str]) -> int:
         help="framework keys only, no plugin sections or params",
     )
     ap.add_argument(
+        "--draft",
+        choices=("07", "2020-12"),
+        default="07",
+        help="JSON Schema dialect: draft-07 (what editors support best) or 2020-12 "
+        "(default: %(default)s)",
+    )
+    ap.add_argument(
         "--write",
         action="store_true",
-        help=f"write it to {SCHEMA_FILE.name} (the committed copy) instead",
+        help=f"write the draft-07 schema to {SCHEMA_FILE.name} (the committed copy) instead",
     )
     args = ap.parse_args(argv)
-    text = schema_text(entry_points=not args.no_entry_points)
+    if args.write and args.draft != "07":
+        ap.error("--write publishes the draft-07 schema; drop --draft")
+    text = schema_text(entry_points=not args.no_entry_points, draft=args.draft)
     if args.write:
         SCHEMA_FILE.write_text(text)
         print(f"wrote {SCHEMA_FILE}")

@@ -46,8 +46,8 @@ agents:
 @pytest.fixture(scope="module")
 def validator():
     schema = composition_schema(entry_points=False)
-    jsonschema.Draft202012Validator.check_schema(schema)
-    return jsonschema.Draft202012Validator(schema)
+    jsonschema.Draft7Validator.check_schema(schema)
+    return jsonschema.Draft7Validator(schema)
 
 
 def test_schema_accepts_a_valid_composition(validator):
@@ -74,7 +74,7 @@ def test_schema_checks_aggregator_and_sensor_function_params(validator):
     import test_fw_aggregation  # noqa: F401  (registers t_count, t_gain)
 
     schema = composition_schema(entry_points=False)
-    v = jsonschema.Draft202012Validator(schema)
+    v = jsonschema.Draft7Validator(schema)
     ok = {"agents": {"a": {"kind": "t_node", "period_s": 0.01, "sensors": {
         "c": {"aggregate": "t_count", "source": "b.x", "params": {"scale": 2.0}},
         "g": {"function": "t_gain", "inputs": ["x"], "params": {"k": 1.0}}}}}}
@@ -84,3 +84,37 @@ def test_schema_checks_aggregator_and_sensor_function_params(validator):
     ok["agents"]["a"]["sensors"]["c"]["params"] = {}
     ok["agents"]["a"]["sensors"]["g"]["params"] = {"k": "big"}
     assert list(v.iter_errors(ok))
+
+
+PARTIAL = """
+extends: base.yaml
+agents:
+  robot:
+    rate_hz: 50
+    period_s: null
+    behaviors:
+      walk: {enabled: false}
+      kick: {params: {schedule: [[0, 2]]}}
+"""
+
+
+def test_schema_accepts_a_partial_file_that_extends_another(validator):
+    # no kind, no type: the required keys hold for the merged result (jupp check), not here
+    assert list(validator.iter_errors(yaml.safe_load(PARTIAL))) == []
+    bad = PARTIAL.replace("enabled: false", "enabeld: false")
+    assert list(validator.iter_errors(yaml.safe_load(bad)))
+
+
+def test_schema_is_draft07_with_a_real_id_and_2020_12_on_request():
+    import json
+
+    schema = composition_schema(entry_points=False)
+    assert schema["$schema"] == "http://json-schema.org/draft-07/schema#"
+    assert ".invalid" not in schema["$id"] and schema["$id"].startswith("urn:jupp:")
+    text = json.dumps(composition_schema(entry_points=True))
+    assert "prefixItems" not in text and "$defs" not in text
+    new = composition_schema(entry_points=True, draft="2020-12")
+    jsonschema.Draft202012Validator.check_schema(new)
+    v = jsonschema.Draft202012Validator(new)
+    assert list(v.iter_errors(yaml.safe_load(GOOD.replace("t_", "")))) != []  # names checked
+    assert list(v.iter_errors({"agents": {"a": {"rate_hz": 10}}})) == []

@@ -12,7 +12,7 @@ from framework.jsonschema import composition_schema
 @pytest.fixture(scope="module")
 def validator():
     schema = composition_schema(entry_points=True)
-    return jsonschema.Draft202012Validator(schema)
+    return jsonschema.Draft7Validator(schema)
 
 
 @pytest.mark.parametrize("name", ["jupp.yaml", "max.yaml"])
