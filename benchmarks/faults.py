@@ -17,7 +17,6 @@ use seed 0; rows run in two processes.
 
 from __future__ import annotations
 
-import argparse
 import json
 import tempfile
 import time
@@ -27,6 +26,8 @@ from typing import Any
 
 import numpy as np
 import yaml
+
+from framework import argtypes
 
 ROOT = Path(__file__).resolve().parent.parent
 ONSET_S = 2.0
@@ -115,7 +116,7 @@ def _row(args: tuple) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench faults", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp bench faults", __doc__)
     ap.add_argument("--json", action="store_true", help="print the rows as JSON")
     ap.add_argument("--only", default="", help="run the rows whose fault name contains this")
     args = ap.parse_args(argv)

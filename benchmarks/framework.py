@@ -14,12 +14,12 @@ minimum), once with per-layer timing on and once with every behavior a no-op.
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from typing import Any
 
 from benchmarks.framework_hierarchy import JOINTS, build
+from framework import argtypes
 
 __all__ = ["JOINTS", "build", "main", "measure", "run_once"]
 
@@ -90,7 +90,7 @@ def _instants(rt: Any) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench framework", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp bench framework", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--sim-s", type=float, default=10.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=12, help="runs per variant (best is reported)")

@@ -21,7 +21,6 @@ Each run builds a fresh session (not timed), so every mode simulates exactly the
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import tempfile
@@ -132,7 +131,7 @@ def _default_composition() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench logging", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp bench logging", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--composition", default=None,
                     help="composition to run (default demos/striker.yaml)")

@@ -41,7 +41,6 @@ are wall time, so on a shared machine compare their proportions rather than thei
 
 from __future__ import annotations
 
-import argparse
 import json
 import statistics
 import sys
@@ -231,7 +230,7 @@ def measure_composition(path: str, duration_s: float, repeat: int) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench sim", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp bench sim", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--duration", type=argtypes.seconds, default=10.0,
                     help="simulated seconds per run (> 0)")

@@ -13,15 +13,15 @@ and up, to check that the rates generalise.
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 
 from benchmarks.soccer_trials import ROOT, SCENARIOS, get_up_trial, push_trial, scoring_trial
+from framework import argtypes
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench soccer", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp bench soccer", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")
     args = ap.parse_args(argv)

@@ -30,10 +30,10 @@ with the paper is by magnitude. The report says so (``conventions`` in the JSON)
 
 from __future__ import annotations
 
-import argparse
+import builtins
 import json
 import math
-import sys
+import textwrap
 import time
 from pathlib import Path
 from typing import Any
@@ -42,6 +42,8 @@ import numpy as np
 
 from behaviors.body.gait_equations import PRINTED_VARIANTS
 from benchmarks.walk_sim import Measured, WalkRig
+from framework import argtypes
+from jupp.progress import Progress
 
 ROOT = Path(__file__).resolve().parent.parent
 JUPP = ROOT / "robots" / "jupp.yaml"
@@ -53,6 +55,8 @@ PAPER = {
     "sideways": {"speed": 0.038, "step": 0.0241, "unit": "m"},
     "turning": {"speed": math.radians(23.6), "step": math.radians(15.0), "unit": "rad"},
 }
+#: columns of the text report
+WIDTH = 100
 ROWS: tuple[tuple[str, tuple[float, float, float], str | None], ...] = (
     ("forward", (0.0, 0.25, 0.0), "forward"),
     ("backward", (0.0, -0.25, 0.0), "forward"),
@@ -119,16 +123,26 @@ def _row(name: str, m: Measured, ref: str | None) -> dict[str, Any]:
     return d
 
 
-def rows(rig: WalkRig, duration_s: float, seed: int, log) -> list[dict[str, Any]]:
+def _ticks(bar: Progress | None):
+    """A WalkRig ``control`` that moves ``bar`` on by the simulated time of one run."""
+    if bar is None:
+        return None
+    base = bar.n
+    return lambda rt, t: bar.to(base + t)
+
+
+def rows(rig: WalkRig, duration_s: float, seed: int, log,
+         bar: Progress | None = None) -> list[dict[str, Any]]:
     out = []
     for name, a, ref in ROWS:
-        m = rig.run(a, duration_s, seed=seed)
+        m = rig.run(a, duration_s, seed=seed, control=_ticks(bar))
         out.append(_row(name, m, ref))
         log(f"  row {name:<11} done")
     return out
 
 
-def envelope(robot: Path, duration_s: float, seed: int, iters: int, log) -> list[dict[str, Any]]:
+def envelope(robot: Path, duration_s: float, seed: int, iters: int, log,
+             bar: Progress | None = None) -> list[dict[str, Any]]:
     rig = WalkRig(robot, gait_overrides=LIFTED)
     out = []
     for name, d in ENVELOPE_DIRS:
@@ -137,7 +151,7 @@ def envelope(robot: Path, duration_s: float, seed: int, iters: int, log) -> list
         s_lo, best, s_fell = 0.0, None, None
         for _ in range(iters):
             s = 0.5 * (s_lo + s_hi)
-            m = rig.run(tuple(s * direction), duration_s, seed=seed)
+            m = rig.run(tuple(s * direction), duration_s, seed=seed, control=_ticks(bar))
             if m.fell:
                 s_hi = s_fell = s
             else:
@@ -171,7 +185,8 @@ def transition_schedule(seed: int, duration_s: float, rig: WalkRig) -> list[tupl
     return out
 
 
-def transitions(rig: WalkRig, duration_s: float, seed: int, log) -> dict[str, Any]:
+def transitions(rig: WalkRig, duration_s: float, seed: int, log,
+                bar: Progress | None = None) -> dict[str, Any]:
     sched = transition_schedule(seed, duration_s, rig)
     times = np.array([t for t, _ in sched])
 
@@ -183,7 +198,8 @@ def transitions(rig: WalkRig, duration_s: float, seed: int, log) -> dict[str, An
     falls, fall_times, t0 = 0, [], 0.0
     rolls, pitches = [], []
     while t0 < duration_s - 1.0:
-        m = rig.run(command_at(t0), duration_s - t0, seed=seed + falls, t_measure_s=2.0)
+        m = rig.run(command_at(t0), duration_s - t0, seed=seed + falls, t_measure_s=2.0,
+                    control=_ticks(bar))
         if not math.isnan(m.roll_rms_rad):
             rolls.append(m.roll_rms_rad)
             pitches.append(m.pitch_rms_rad)
@@ -199,9 +215,9 @@ def transitions(rig: WalkRig, duration_s: float, seed: int, log) -> dict[str, An
             "pitch_rms_deg": math.degrees(max(pitches)) if pitches else math.nan}
 
 
-def second_robot(duration_s: float, seed: int) -> dict[str, Any]:
+def second_robot(duration_s: float, seed: int, bar: Progress | None = None) -> dict[str, Any]:
     rig = WalkRig(MAX)
-    m = rig.run((0.0, 0.25, 0.0), duration_s, seed=seed)
+    m = rig.run((0.0, 0.25, 0.0), duration_s, seed=seed, control=_ticks(bar))
     d = _row("max forward", m, None)
     d["robot"] = "robots/max.yaml"
     d["psi"] = rig.constants.psi
@@ -209,13 +225,14 @@ def second_robot(duration_s: float, seed: int) -> dict[str, Any]:
     return d
 
 
-def evidence(duration_s: float, seed: int, log) -> list[dict[str, Any]]:
+def evidence(duration_s: float, seed: int, log,
+             bar: Progress | None = None) -> list[dict[str, Any]]:
     out = []
     for variant in ("ours", *EVIDENCE):
         # the gait param ``printed`` undoes one departure (behaviors.body.gait_equations)
         rig = WalkRig(JUPP, None if variant == "ours" else {"printed": [variant]})
         for name, a in EVIDENCE_CMDS:
-            m = rig.run(a, duration_s, seed=seed)
+            m = rig.run(a, duration_s, seed=seed, control=_ticks(bar))
             out.append({"variant": variant, "command": name, "fell": m.fell,
                         "t_fall_s": m.t_fall_s, **{k: v for k, v in _row(name, m, None).items()
                                                   if k.endswith("_s") and k != "t_fall_s"}})
@@ -229,29 +246,49 @@ def _fmt(x: Any, nd: int = 1) -> str:
     return str(x)
 
 
+def _fit(line: str, indent: str = "    ") -> list[str]:
+    """``line`` in lines of at most WIDTH columns, broken after the rightmost ': ' that fits,
+    else '; ', else ', ' (so a figure stays beside its unit), the rest indented."""
+    if len(line) <= WIDTH:
+        return [line]
+    for sep in (": ", "; ", ", "):
+        cut = line.rfind(sep, 0, WIDTH - len(sep) + 1)
+        if cut > len(indent):
+            head, tail = line[: cut + len(sep)].rstrip(), indent + line[cut + len(sep):]
+            return [head, *_fit(tail, indent)]
+    return textwrap.wrap(line, WIDTH, subsequent_indent=indent)
+
+
 def print_report(r: dict[str, Any]) -> None:
+    """The report as text of at most 100 columns (prose lines are wrapped)."""
+
+    def print(line: str = "") -> None:  # every line of the report goes through it
+        builtins.print("\n".join(_fit(line)))
+
     print(f"jupp bench walk: {r['robot']}, psi = {r['psi']:g} steps/s, leg length "
           f"{r['leg_length_m']:.4g} m, {r['row_duration_s']:.0f} s per row, seed {r['seed']}")
     print("speeds REP-103 (forward, left, ccw); commands a_Robot in the paper's signs "
           "(a_r > 0 right, a_y > 0 clockwise)")
     print()
-    head = (f"{'row':<11} {'a_Robot (r, p, y)':<24} {'fwd cm/s':>8} {'cm/step':>7} "
-            f"{'left cm/s':>10} {'cm/step':>7} {'ccw deg/s':>9} {'deg/step':>8} "
-            f"{'roll RMS':>8} {'pitch RMS':>9} {'falls':>5}  |measured| / paper, +-20 %")
+    # two header lines and the paper check on a line of its own: the table fits 100 columns
+    print(f"{'paper rows: |measured| / paper, within +-20 %':<81}{'RMS deg':>11}")
+    head = (f"{'row':<11} {'a_Robot (r, p, y)':<20} {'fwd cm/s':>8} {'/step':>5} "
+            f"{'left cm/s':>9} {'/step':>5} {'ccw deg/s':>9} {'/step':>6} {'roll':>5} "
+            f"{'pitch':>5} {'falls':>5}")
     print(head)
     print("-" * len(head))
     for d in r["rows"]:
         a = "(" + ", ".join(f"{x:g}" for x in d["a"]) + ")"
-        check = ""
+        print(f"{d['row']:<11} {a:<20} {_fmt(d['forward_cm_s']):>8} "
+              f"{_fmt(d['forward_cm_step']):>5} "
+              f"{_fmt(d['left_cm_s']):>9} {_fmt(d['left_cm_step']):>5} "
+              f"{_fmt(d['turn_ccw_deg_s']):>9} {_fmt(d['turn_ccw_deg_step']):>6} "
+              f"{_fmt(d['roll_rms_deg'], 2):>5} {_fmt(d['pitch_rms_deg'], 2):>5} "
+              f"{d['falls']:>5}")
         if "paper" in d:
-            check = (f"{d['paper']}: speed x{d['speed_ratio']:.2f}, step x{d['step_ratio']:.2f} "
-                     f"{'ok' if d['within_20pct'] else 'FAIL'}")
-        print(f"{d['row']:<11} {a:<24} {_fmt(d['forward_cm_s']):>8} "
-              f"{_fmt(d['forward_cm_step']):>7} "
-              f"{_fmt(d['left_cm_s']):>10} {_fmt(d['left_cm_step']):>7} "
-              f"{_fmt(d['turn_ccw_deg_s']):>9} {_fmt(d['turn_ccw_deg_step']):>8} "
-              f"{_fmt(d['roll_rms_deg'], 2):>7}° {_fmt(d['pitch_rms_deg'], 2):>8}° "
-              f"{d['falls']:>5}  {check}")
+            print(f"{'':<12}|measured| / paper ({d['paper']}): speed x{d['speed_ratio']:.2f}, "
+                  f"step x{d['step_ratio']:.2f}, within 20 %: "
+                  f"{'ok' if d['within_20pct'] else 'FAIL'}")
     print("paper (compared by magnitude): forward 14.4 cm/s, 9.14 cm/step; sideways (right) "
           "3.8 cm/s, 2.41 cm/step; turning (clockwise) 23.6 deg/s, 15 deg/step")
     if r.get("envelope"):
@@ -299,7 +336,7 @@ def print_report(r: dict[str, Any]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench walk", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp bench walk", __doc__)
     ap.add_argument("--json", action="store_true", help="print the same figures as JSON")
     ap.add_argument("--quick", action="store_true", help="short runs (smoke test)")
     ap.add_argument("--evidence", action="store_true", help="also run the printed variants")
@@ -312,8 +349,15 @@ def main(argv: list[str] | None = None) -> int:
     trans_s = 30.0 if quick else 600.0
     ev_s = 8.0 if quick else 20.0
 
+    # one bar over the simulated seconds of every phase (a run that falls ends early, so the
+    # ETA errs long); the phase lines are its notes
+    sim_s = (len(ROWS) * row_s + len(ENVELOPE_DIRS) * env_iters * env_s + trans_s
+             + (row_s if MAX.exists() else 0.0)
+             + (len(EVIDENCE_CMDS) * (1 + len(EVIDENCE)) * ev_s if args.evidence else 0.0))
+    bar = Progress(sim_s, "jupp bench walk", unit="sim s", step=1.0)
+
     def log(msg: str) -> None:
-        print(msg, file=sys.stderr, flush=True)
+        bar.message(msg.strip())
 
     t0 = time.perf_counter()
     rig = WalkRig(args.robot)
@@ -325,20 +369,21 @@ def main(argv: list[str] | None = None) -> int:
         "conventions": CONVENTIONS,
     }
     log("walk bench: rows")
-    report["rows"] = rows(rig, row_s, args.seed, log)
+    report["rows"] = rows(rig, row_s, args.seed, log, bar)
     log("walk bench: envelope")
     report["envelope_duration_s"] = env_s
     report["envelope_steps"] = env_iters
-    report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log)
+    report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log, bar)
     log("walk bench: transitions")
-    report["transitions"] = transitions(rig, trans_s, args.seed, log)
+    report["transitions"] = transitions(rig, trans_s, args.seed, log, bar)
     if MAX.exists():
         log("walk bench: second robot")
-        report["second_robot"] = second_robot(row_s, args.seed)
+        report["second_robot"] = second_robot(row_s, args.seed, bar)
     if args.evidence:
         log("walk bench: evidence")
         report["evidence_duration_s"] = ev_s
-        report["evidence"] = evidence(ev_s, args.seed, log)
+        report["evidence"] = evidence(ev_s, args.seed, log, bar)
+    bar.close()
     report["wall_s"] = time.perf_counter() - t0
     paper_rows = [d for d in report["rows"] if "paper" in d]
     report["summary"] = {

@@ -17,16 +17,16 @@ changed a section or a ``Params`` model.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
 
+from framework import argtypes
 from framework.errors import ConfigError
 
 
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="jupp check", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp check", __doc__)
     ap.add_argument("files", nargs="*", help="composition or robot YAML files")
     ap.add_argument(
         "--list",
@@ -122,9 +122,7 @@ def schema_text(entry_points: bool = True, draft: str = "07") -> str:
 
 
 def schema_main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(
-        prog="jupp schema", description="print the JSON Schema of the composition format"
-    )
+    ap = argtypes.command_parser("jupp schema", "print the JSON Schema of the composition format")
     ap.add_argument(
         "--no-entry-points",
         action="store_true",

@@ -3,12 +3,21 @@
 Each subcommand lives in the module that owns the concept and exposes ``main(argv) -> int``;
 this file only dispatches, so ``jupp --help`` stays fast (nothing heavy is imported until a
 subcommand runs) and a newcomer finds each command next to the code it drives.
+
+The dispatch is argparse's subparsers (the standard library: no dependency for a table of
+names), built from the two tables below, which are the one place a command is registered: a
+new command or benchmark is one entry there. ``-q`` / ``-v`` set the progress verbosity
+(jupp/progress.py) for the command and every process it starts.
 """
 
 from __future__ import annotations
 
+import argparse
 import importlib
 import sys
+
+from framework.argtypes import CommandHelpFormatter, plain
+from jupp.progress import QUIET, VERBOSE, set_verbosity
 
 # name -> (module, function, one-line help)
 COMMANDS: dict[str, tuple[str, str, str]] = {
@@ -29,41 +38,85 @@ BENCHES: dict[str, tuple[str, str]] = {
 }
 
 
-def _usage() -> str:
-    lines = ["usage: jupp COMMAND [ARGS]", "", "commands:"]
-    lines += [f"  {name:<10} {help_}" for name, (_, _, help_) in COMMANDS.items()]
-    lines += ["  bench      benchmarks: jupp bench NAME [--json]"]
-    lines += [f"    {name:<10} {help_}" for name, (_, help_) in BENCHES.items()]
-    return "\n".join(lines)
+def build_parser() -> argparse.ArgumentParser:
+    """``jupp``'s parser: one subparser per COMMANDS entry, ``bench`` with one per BENCHES entry.
+
+    A subcommand's own options belong to its module's parser (``main(argv)``): the subparsers
+    here declare none and have no ``-h``, so ``parse_known_args`` hands the rest of the command
+    line to the module untouched, in order (``jupp run --help`` is the run module's help)."""
+    ap = argparse.ArgumentParser(
+        prog="jupp",
+        description=plain(__doc__.strip().split("\n\n")[0]),
+        epilog="-q/-v also work after the command. Help on one command: jupp COMMAND --help",
+        formatter_class=CommandHelpFormatter,
+    )
+    ap.add_argument("-V", "--version", action="store_true", help="print the version and exit")
+    level = ap.add_mutually_exclusive_group()
+    level.add_argument("-q", "--quiet", action="store_true",
+                       help="no progress output (stderr keeps errors)")
+    level.add_argument("-v", "--verbose", action="store_true",
+                       help="a progress line per step, also on a terminal")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND", title="commands")
+    for name, (_, _, help_) in COMMANDS.items():
+        sub.add_parser(name, help=help_, add_help=False)
+    bench = sub.add_parser(
+        "bench", help="benchmarks: jupp bench NAME [--json]", formatter_class=CommandHelpFormatter,
+        description="Benchmarks; each prints a table, or its figures as JSON with --json.",
+        epilog="Options of one benchmark: jupp bench NAME --help")
+    bench.set_defaults(bench_parser=bench)
+    benches = bench.add_subparsers(dest="bench", metavar="NAME", title="benchmarks")
+    for name, (_, help_) in BENCHES.items():
+        benches.add_parser(name, help=help_, add_help=False)
+    sub.add_parser("help", help="help on a command: jupp help COMMAND", add_help=False)
+    return ap
+
+
+_LEVEL_FLAGS = {"-q": QUIET, "--quiet": QUIET, "-v": VERBOSE, "--verbose": VERBOSE}
+
+
+def _take_level(argv: list[str]) -> tuple[list[str], int | None]:
+    """-q/-v anywhere before ``--`` (no subcommand uses them for anything else)."""
+    level, rest = None, []
+    for i, a in enumerate(argv):
+        if a == "--":
+            rest += argv[i:]
+            break
+        if a in _LEVEL_FLAGS:
+            level = _LEVEL_FLAGS[a]
+        else:
+            rest.append(a)
+    return rest, level
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0] in ("-V", "--version"):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    argv, level = _take_level(argv)
+    if level is not None:
+        set_verbosity(level)
+    ap = build_parser()
+    if not argv:
+        ap.print_help()
+        return 2
+    args, rest = ap.parse_known_args(argv)
+    if args.version:
         from jupp import __version__
 
         print(f"jupp {__version__}")
         return 0
-    if argv and argv[0] == "help" and len(argv) > 1:
-        argv = [*argv[1:], "--help"]  # `jupp help run` == `jupp run --help`
-    if not argv or argv[0] in ("-h", "--help", "help"):
-        print(_usage())
-        return 0 if argv else 2
-    cmd, rest = argv[0], argv[1:]
-    if cmd == "bench":
-        if not rest or rest[0] in ("-h", "--help"):
-            print(_usage())
-            return 0 if rest else 2
-        if rest[0] not in BENCHES:
-            print(f"jupp bench: unknown benchmark {rest[0]!r}; one of: {', '.join(BENCHES)}",
-                  file=sys.stderr)
-            return 2
-        module = importlib.import_module(BENCHES[rest[0]][0])
-        return _call(module.main, rest[1:])
-    if cmd not in COMMANDS:
-        print(f"jupp: unknown command {cmd!r}\n\n{_usage()}", file=sys.stderr)
-        return 2
-    module_name, func, _ = COMMANDS[cmd]
+    if args.command is None:
+        ap.error(f"unrecognized arguments: {' '.join(rest)}; give a COMMAND")
+    if args.command == "help":  # `jupp help run` == `jupp run --help`
+        if not rest:
+            ap.print_help()
+            return 0
+        return main([*rest, "--help"])
+    if args.command == "bench":
+        if args.bench is None:  # `jupp bench`, `jupp bench --help`: the list of benchmarks
+            args.bench_parser.print_help()
+            return 0 if {"-h", "--help"} & set(rest) else 2
+        module = importlib.import_module(BENCHES[args.bench][0])
+        return _call(module.main, rest)
+    module_name, func, _ = COMMANDS[args.command]
     return _call(getattr(importlib.import_module(module_name), func), rest)
 
 

@@ -66,7 +66,7 @@ from jupp.run_summary import GoalWatch, print_summary
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="jupp run", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp run", __doc__)
     ap.add_argument("composition", help="composition or robot file (e.g. demos/striker.yaml)")
     ap.add_argument("--duration", type=argtypes.seconds, default=None,
                     help="simulated seconds (default: the composition's run.duration_s)")
@@ -208,13 +208,16 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
          recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
     from framework.recording import sinks
     from framework.registry import exit_text
+    from jupp.progress import Progress, SimTime
 
     goals = GoalWatch(session, session.runtimes[0])
     if goals.active:
         session.runtimes[0].add_observer(goals)
     status, failure = 0, None
     t0 = time.perf_counter()
-    with _mujoco_warnings([]):
+    bar = Progress(duration, "jupp run", unit="sim s", step=0.1)
+    session.runtimes[0].add_observer(SimTime(bar))
+    with _mujoco_warnings([]), bar:
         stops.session = session
         try:
             if not session.run(duration):

@@ -12,7 +12,6 @@ GLFW is tried in a child process first) it says so and exits with status 2.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -130,7 +129,7 @@ def _run_viewer(session, duration_s: float) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp sim", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp sim", __doc__)
     ap.add_argument("robot", help="robot file or composition (e.g. robots/jupp.yaml)")
     ap.add_argument("--duration", type=argtypes.seconds, default=None,
                     help="simulated seconds (default run.duration_s)")

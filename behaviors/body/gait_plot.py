@@ -14,7 +14,6 @@ error and exit status 1: silently plotting other constants than the robot's woul
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from pathlib import Path
@@ -29,6 +28,7 @@ from behaviors.body.gait_equations import (
     leg_phases,
     leg_trajectories,
 )
+from framework import argtypes
 
 CASES: tuple[tuple[str, str, tuple[float, float, float]], ...] = (
     ("fig3_forward", "Fig. 3: forward walking", (0.0, 0.25, 0.0)),
@@ -99,7 +99,7 @@ def plot_case(name: str, title: str, a: tuple[float, float, float], c: GaitConst
 
 def main(argv: list[str] | None = None) -> int:
     """``jupp plot gait [--robot FILE] [--out DIR]``; prints the paths it wrote."""
-    parser = argparse.ArgumentParser(prog="jupp plot", description=__doc__.splitlines()[0])
+    parser = argtypes.command_parser("jupp plot", __doc__)
     parser.add_argument("what", choices=["gait"], help="which figures to write")
     parser.add_argument("--robot", type=Path, default=DEFAULT_ROBOT,
                         help="robot file whose gait params to plot (default: the package's "
