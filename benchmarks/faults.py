@@ -28,6 +28,7 @@ import numpy as np
 import yaml
 
 from framework import argtypes
+from jupp.progress import track
 
 ROOT = Path(__file__).resolve().parent.parent
 ONSET_S = 2.0
@@ -125,7 +126,9 @@ def main(argv: list[str] | None = None) -> int:
     rows_in = [r for r in rows_in if args.only in r[1]]
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp, ProcessPoolExecutor(2) as pool:
-        rows = list(pool.map(_row, [(*r, tmp) for r in rows_in]))
+        jobs = pool.map(_row, [(*r, tmp) for r in rows_in])
+        rows = list(track(jobs, "jupp bench faults", total=len(rows_in), unit="rows",
+                          note=lambda r: f"{r['activity']}: {r['fault']}"))
     undetected = [f"{r['activity']}: {r['fault']}" for r in rows if not r["detected"]]
     out = {"onset_s": ONSET_S, "duration_s": DURATION_S, "rows": rows,
            "undetected": undetected, "wall_s": round(time.perf_counter() - t0, 1)}

@@ -20,6 +20,7 @@ from typing import Any
 
 from benchmarks.framework_hierarchy import JOINTS, build
 from framework import argtypes
+from jupp.progress import track
 
 __all__ = ["JOINTS", "build", "main", "measure", "run_once"]
 
@@ -56,7 +57,7 @@ def measure(sim_s: float, repeat: int) -> dict[str, dict]:
     from framework.runtime import tick_counts
 
     best = {k: [float("inf"), float("inf"), None] for k in VARIANTS}
-    for _ in range(repeat):
+    for _ in track(range(repeat), "jupp bench framework", unit="rounds"):
         for name, kw in VARIANTS.items():
             wall, cpu, rt = run_once(sim_s, **kw)
             b = best[name]

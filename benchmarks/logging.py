@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from framework import argtypes
+from jupp.progress import track
 
 MODES = ("none", "default", "full")
 
@@ -96,7 +97,7 @@ def measure(composition: str, duration_s: float, repeat: int, seed: int) -> dict
     best: dict[str, dict] = {}
     with tempfile.TemporaryDirectory(prefix="jupp_bench_logging_") as tmp:
         out = Path(tmp)
-        for _ in range(repeat):
+        for _ in track(range(repeat), "jupp bench logging", unit="rounds"):
             for mode in MODES:
                 r = run_once(composition, mode, duration_s, seed, out)
                 if mode not in best or r["wall_s"] < best[mode]["wall_s"]:
@@ -139,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="simulated seconds per run (finite, > 0)")
     ap.add_argument("--repeat", type=argtypes.count, default=3,
                     help="runs per mode; the best counts")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=int, default=0, help="seed of every run")
     args = ap.parse_args(argv)
     comp = args.composition or _default_composition()
     res = measure(comp, args.duration, args.repeat, args.seed)

@@ -52,6 +52,7 @@ import numpy as np
 
 from framework import argtypes
 from framework.errors import ConfigError
+from jupp.progress import track
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -115,7 +116,7 @@ def measure(robot: str, duration_s: float, repeat: int) -> dict:
                 ("servos_sensors", lambda: world.reset(0), with_sensors),
                 ("full_hierarchy", lambda: rt.reset(0), full))
     best = {name: [float("inf"), float("inf")] for name, _, _ in variants}
-    for _ in range(repeat):
+    for _ in track(range(repeat), "jupp bench sim: robot", unit="rounds"):
         for name, setup, fn in variants:
             setup()
             wall, cpu = _timed(fn)
@@ -203,7 +204,7 @@ def measure_composition(path: str, duration_s: float, repeat: int) -> dict:
                 ("composition", lambda: rt.reset(sim.composition.run.seed),
                  lambda: rt.run(duration_s)))
     runs: dict[str, list[tuple[float, float]]] = {name: [] for name, _, _ in variants}
-    for _ in range(repeat):
+    for _ in track(range(repeat), "jupp bench sim: composition", unit="rounds"):
         for name, setup, fn in variants:
             setup()
             runs[name].append(_timed(fn))
@@ -236,7 +237,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="simulated seconds per run (> 0)")
     ap.add_argument("--repeat", type=argtypes.count, default=3,
                     help="runs per row, best is reported (>= 1)")
-    ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"))
+    ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"),
+                    help="robot file of the bare-physics rows")
     ap.add_argument("--composition", default=str(ROOT / "demos" / "striker.yaml"),
                     help="composition of the whole-composition rows ('' to skip them)")
     ap.add_argument("--layers", action="store_true",

@@ -18,12 +18,13 @@ import time
 
 from benchmarks.soccer_trials import ROOT, SCENARIOS, get_up_trial, push_trial, scoring_trial
 from framework import argtypes
+from jupp.progress import Progress
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argtypes.command_parser("jupp bench soccer", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
-    ap.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")
+    ap.add_argument("--seeds", type=int, default=20, help="seeds per scenario: 100, 101, ...")
     args = ap.parse_args(argv)
     if args.seeds < 1:
         ap.error(f"--seeds must be at least 1, found {args.seeds}")
@@ -44,22 +45,28 @@ def main(argv: list[str] | None = None) -> int:
         return trial
 
     rows = []
-    # seeds from 100 on: the tests use 0-9, the benchmark checks that the rates generalise
-    for name, fn in (
+    scenarios = (
         ("get up, face down", getup("getup_face_down.yaml")),
         ("get up, face up", getup("getup_face_up.yaml")),
         ("pushed twice, gets up", pushed),
         ("penalty within 60 s", scoring("penalty.yaml", 60.0)),
         ("striker within 120 s", scoring("striker.yaml", 120.0)),
-    ):
+    )
+    bar = Progress(len(scenarios) * args.seeds, "jupp bench soccer", unit="trials")
+    # seeds from 100 on: the tests use 0-9, the benchmark checks that the rates generalise
+    for name, fn in scenarios:
         t0 = time.perf_counter()
-        res = [fn(100 + k) for k in range(args.seeds)]
+        res = []
+        for k in range(args.seeds):
+            res.append(fn(100 + k))
+            bar.update(1, f"{name}, seed {100 + k}")
         ok = [t for good, t in res if good]
         times = [t for t in ok if t is not None]
         rows.append({"scenario": name, "passed": len(ok), "seeds": args.seeds,
                      "rate": len(ok) / args.seeds,
                      "mean_time_s": round(sum(times) / len(times), 1) if times else None,
                      "wall_s": round(time.perf_counter() - t0, 1)})
+    bar.close()
     if args.json:
         print(json.dumps({"bench": "soccer", "rows": rows}, indent=2))
     else:

@@ -340,8 +340,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true", help="print the same figures as JSON")
     ap.add_argument("--quick", action="store_true", help="short runs (smoke test)")
     ap.add_argument("--evidence", action="store_true", help="also run the printed variants")
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--robot", type=Path, default=JUPP)
+    ap.add_argument("--seed", type=int, default=0,
+                    help="seed of every run (transitions: the schedule)")
+    ap.add_argument("--robot", type=Path, default=JUPP, help="robot file to walk")
     args = ap.parse_args(argv)
     quick = args.quick
     row_s = 12.0 if quick else 60.0

@@ -72,7 +72,8 @@ def _parser() -> argparse.ArgumentParser:
                     help="simulated seconds (default: the composition's run.duration_s)")
     ap.add_argument("--seed", type=argtypes.seed, default=None,
                     help="random seed (default: run.seed)")
-    ap.add_argument("--rrd", default=None, metavar="FILE", help="save a Rerun recording to FILE")
+    ap.add_argument("--rrd", default=None, metavar="FILE",
+                    help="save a Rerun recording to FILE (default: none)")
     ap.add_argument("--viewer", action="store_true",
                     help="stream to a native Rerun viewer (needs a display)")
     ap.add_argument("--serve", action="store_true",
