@@ -97,7 +97,7 @@ def test_version_and_help_command(capsys):
 def test_quiet_and_verbose_set_the_verbosity_anywhere(monkeypatch):
     from jupp import progress
 
-    monkeypatch.delenv(progress.VERBOSITY_ENV, raising=False)
+    monkeypatch.setenv(progress.VERBOSITY_ENV, "0")  # restored after the test
     assert cli._take_level(["check", "-q", "x.yaml"]) == (["check", "x.yaml"], progress.QUIET)
     assert cli._take_level(["-v", "run", "a", "--", "-q"]) == (["run", "a", "--", "-q"],
                                                                progress.VERBOSE)

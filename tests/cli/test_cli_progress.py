@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import io
 import json
+import os
 import subprocess
 import sys
 
-from jupp.progress import NORMAL, QUIET, VERBOSE, Progress, SimTime, track
+from jupp.progress import NORMAL, QUIET, VERBOSE, VERBOSITY_ENV, Progress, SimTime, track
 
 
 class _Tty(io.StringIO):
@@ -85,13 +86,14 @@ def test_sim_time_observer_moves_the_bar_in_steps():
 
 def test_bench_json_stdout_stays_json_and_progress_goes_to_stderr():
     # a pipe (not a terminal): plain progress lines on stderr, pure JSON on stdout
+    env = {k: v for k, v in os.environ.items() if k != VERBOSITY_ENV}
     proc = subprocess.run(
         [sys.executable, "-m", "jupp", "bench", "framework", "--sim-s", "0.2", "--repeat", "2",
-         "--json"], capture_output=True, text=True, check=True)
+         "--json"], capture_output=True, text=True, check=True, env=env)
     assert json.loads(proc.stdout)["variants"]
     assert "jupp bench framework: 1/2 rounds (50%)" in proc.stderr
     assert "jupp bench framework: 2/2 rounds (100%)" in proc.stderr
     quiet = subprocess.run(
         [sys.executable, "-m", "jupp", "-q", "bench", "framework", "--sim-s", "0.2",
-         "--repeat", "2", "--json"], capture_output=True, text=True, check=True)
+         "--repeat", "2", "--json"], capture_output=True, text=True, check=True, env=env)
     assert json.loads(quiet.stdout)["variants"] and quiet.stderr == ""
