@@ -60,6 +60,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from framework.params import Params
 from framework.values import ActuatorSpec, ValueSpec
 
 _NO_SLOTS: dict[str, int] = {}
@@ -70,7 +71,7 @@ if TYPE_CHECKING:
     from framework.runtime import Runtime
 
 
-class AgentParams(BaseModel):
+class AgentParams(Params):
     """Base of an agent kind's ``Params``: unknown keys are errors, and NaN/inf are rejected
     (``psi: .nan`` is a load error with its line, not a fault at run time); a model that needs
     an infinite value sets ``model_config = ConfigDict(extra="forbid", allow_inf_nan=True)``."""

@@ -47,13 +47,14 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict
 
+from framework.params import Params
 from framework.values import ValueSpec
 
 if TYPE_CHECKING:
     from framework.agent import Agent
 
 
-class BehaviorParams(BaseModel):
+class BehaviorParams(Params):
     """Base of a behavior's ``Params``: unknown keys are errors, values are type-checked, NaN
     and inf are rejected (a model that needs inf sets ``allow_inf_nan=True`` in its config)."""
 

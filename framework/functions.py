@@ -26,9 +26,10 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import ConfigDict
 
 from framework.errors import closest
+from framework.params import Params
 from framework.registry import register_sensor_function
 from framework.values import ValueSpec
 
@@ -132,7 +133,7 @@ class BindError(Exception):
         self.key, self.expected, self.found, self.suggestion = key, expected, found, suggestion
 
 
-class FieldParams(BaseModel):
+class FieldParams(Params):
     """``field``: the name of the component to pick (one of the input's ``fields``)."""
 
     model_config = ConfigDict(extra="forbid")

@@ -25,6 +25,7 @@ from __future__ import annotations
 from typing import Any
 
 from framework import registry
+from framework.params import params_schema
 from framework.schema import CompositionDecl
 
 #: a URN, not a URL: the schema is published as a file of the package (and by ``jupp
@@ -62,7 +63,7 @@ def composition_schema(entry_points: bool = True, draft: str = "07") -> dict[str
             defs["RunDecl"]["properties"][parts[1]] = {"$ref": f"#/$defs/{key}"}
     beh_rules = []
     for name, cls in registry.BEHAVIORS.items():
-        sub = cls.Params.model_json_schema(ref_template="#/$defs/{model}")
+        sub = params_schema(cls.Params, "#/$defs/{model}")
         defs.update(sub.pop("$defs", {}))
         beh_rules.append(
             {
@@ -75,7 +76,7 @@ def composition_schema(entry_points: bool = True, draft: str = "07") -> dict[str
         defs["BehaviorDecl"]["properties"]["type"]["enum"] = registry.BEHAVIORS.names()
     kind_rules = []
     for name, cls in registry.AGENT_KINDS.items():
-        sub = cls.Params.model_json_schema(ref_template="#/$defs/{model}")
+        sub = params_schema(cls.Params, "#/$defs/{model}")
         defs.update(sub.pop("$defs", {}))
         kind_rules.append(
             {
@@ -88,7 +89,7 @@ def composition_schema(entry_points: bool = True, draft: str = "07") -> dict[str
         defs["AgentDecl"]["properties"]["kind"]["enum"] = registry.AGENT_KINDS.names()
     sensor_rules = []
     for name, cls in registry.AGGREGATORS.items():
-        sub = cls.Params.model_json_schema(ref_template="#/$defs/{model}")
+        sub = params_schema(cls.Params, "#/$defs/{model}")
         defs.update(sub.pop("$defs", {}))
         sensor_rules.append(
             {
@@ -100,7 +101,7 @@ def composition_schema(entry_points: bool = True, draft: str = "07") -> dict[str
         model = getattr(fn, "params_model", None)
         if model is None:
             continue
-        sub = model.model_json_schema(ref_template="#/$defs/{model}")
+        sub = params_schema(model, "#/$defs/{model}")
         defs.update(sub.pop("$defs", {}))
         sensor_rules.append(
             {

@@ -32,6 +32,7 @@ from typing import Any, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from framework.params import Params
 from framework.values import ValueSpec
 
 # ndarray.sum() goes through a Python wrapper; the ufunc reduce does not. One sum tells
@@ -40,7 +41,7 @@ from framework.values import ValueSpec
 _sum = np.add.reduce
 
 
-class AggregatorParams(BaseModel):
+class AggregatorParams(Params):
     """Base of an aggregator's ``Params``: unknown keys are errors, NaN/inf rejected."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
