@@ -20,9 +20,11 @@ import math
 from typing import ClassVar
 
 import numpy as np
+from pydantic import Field
 
 from agents.limb import JOINT_TARGET, match_children
 from framework import Actuator, Agent, AgentParams, Fields, register_agent_kind
+from framework.params import unit
 
 ARM_JOINTS: tuple[str, ...] = ("shoulder_pitch", "shoulder_roll", "elbow")
 #: One arm's command (signs in the module docstring).
@@ -31,9 +33,15 @@ _ROLL, _PITCH, _EXT = ARM_COMMAND.arm_roll_rad, ARM_COMMAND.arm_pitch_rad, ARM_C
 
 
 class ArmParams(AgentParams):
-    eta_min: float = 0.5              # chosen: gamma = -1 bends the elbow by 120 deg
-    elbow_flex_sign: float = 1.0
-    elbow_max_rad: float = 2.6        # the elbow's limit bounds arm_extension below -1
+    eta_min: float = Field(
+        0.5, **unit("1"),
+        description="arm length fraction at gamma = -1 (chosen: bends the elbow by 120 deg)")
+    elbow_flex_sign: float = Field(
+        1.0, **unit("1"),
+        description="+1 or -1: the sign of the elbow joint that flexes the forearm forward")
+    elbow_max_rad: float = Field(
+        2.6,
+        description="the elbow's joint limit, which bounds arm_extension below -1")
 
 
 def arm_gamma_limit(eta_min: float, elbow_max_rad: float) -> float:

@@ -39,6 +39,7 @@ import math
 from typing import ClassVar
 
 import numpy as np
+from pydantic import Field
 
 from agents.health import RowsHealth
 from agents.limb import JOINT_TARGET
@@ -51,6 +52,7 @@ from framework import (
     ValueSpec,
     register_agent_kind,
 )
+from framework.params import unit
 from framework.ufuncs import clip_ufunc
 
 RELAX = "joint_relax"  # optional per-child bool actuator of the body-part parent
@@ -91,20 +93,39 @@ def _decl_paths(agents, path=("agents",)) -> dict[str, tuple]:
 class JointParams(AgentParams):
     """Per joint: the backend joint it drives, optional overrides of the limits."""
 
-    joint: str                       # backend joint name, e.g. left_knee
-    min_rad: float | None = None     # default: the robot file's joint range (backend)
-    max_rad: float | None = None
-    max_speed_rad_s: float | None = None  # default: the servo's no-load speed (backend)
-    max_error_rad: float = 0.25      # chosen: tracking error that is logged as a fault
-    saturation_duty: float = 0.95    # chosen: |duty| counted as saturated
-    monitor_time_s: float = 0.25     # chosen: how long a fault must last before it is logged
+    joint: str = Field(description="the backend joint this agent drives, e.g. left_knee")
+    min_rad: float | None = Field(
+        None,
+        description="lower position limit; default: the robot file's joint range")
+    max_rad: float | None = Field(
+        None,
+        description="upper position limit; default: the robot file's joint range")
+    max_speed_rad_s: float | None = Field(
+        None, **unit("rad/s"),
+        description="speed limit of the interpolated target; default: the servo's no-load speed")
+    max_error_rad: float = Field(
+        0.25,
+        description="a tracking error beyond this is logged as a fault (chosen)")
+    saturation_duty: float = Field(
+        0.95, **unit("1"),
+        description="|duty| at or above this counts as saturated (chosen)")
+    monitor_time_s: float = Field(
+        0.25,
+        description="how long a tracking or saturation fault must last before it is logged")
     # measurement checks (agents/health.py), chosen for the 180 Hz boards: a sample older than
     # max_age_s (6 ms latency + a 5.6 ms period + margin) is stale; position and duty
     # bit-identical for frozen_s (18 samples; the duty estimate is noisy) is frozen; a position
     # step above max_step_rad per sample (walking: 0.04 rad) is implausible
-    max_age_s: float = 0.03
-    frozen_s: float = 0.1
-    max_step_rad: float = 0.15
+    max_age_s: float = Field(
+        0.03,
+        description="a measurement older than this is stale (6 ms latency + a 5.6 ms period + "
+                    "margin)")
+    frozen_s: float = Field(
+        0.1,
+        description="position and duty bit-identical this long is a frozen sensor (18 samples)")
+    max_step_rad: float = Field(
+        0.15,
+        description="a position step above this per sample is implausible (walking: 0.04 rad)")
 
 
 @register_agent_kind("joint")

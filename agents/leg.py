@@ -23,15 +23,21 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
+from pydantic import Field
 
 from agents.leg_interface import ETA_MIN, LEG_COMMAND, LEG_JOINTS, gamma_limit, leg_to_joints
 from agents.limb import JOINT_TARGET, match_children
 from framework import Actuator, Agent, AgentParams, register_agent_kind
+from framework.params import unit
 
 
 class LegParams(AgentParams):
-    eta_min: float = ETA_MIN          # paper, section V-A
-    knee_min_rad: float = -2.4        # the knee joint's limit bounds leg_extension below -1
+    eta_min: float = Field(
+        ETA_MIN, **unit("1"),
+        description="leg length fraction at gamma = -1, eqs (1)-(2) (paper, section V-A)")
+    knee_min_rad: float = Field(
+        -2.4,
+        description="the knee joint's limit, which bounds leg_extension below -1")
 
 
 @register_agent_kind("leg")

@@ -46,6 +46,7 @@ from agents.attitude import ATTITUDE, ATTITUDE_RATE, tilt_from_accel
 from agents.health import SETTLE_S, SignalHealth
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 from framework.backend import DETECTION_KINDS
+from framework.params import unit
 
 # failures that leave a sensor in the attitude filter: valid, or a noise burst the filter
 # averages (dropping it would change how the robot takes a fall)
@@ -56,7 +57,8 @@ class ImuParams(AgentParams):
     # chosen: 1 s halves the walking error of 0.5 s (the accelerometer also measures the
     # trunk's sway: roll error rms 1.0 deg instead of 2.0 deg stepping in place) and keeps the
     # error of a gyro bias at 1 s times the bias (0.5 deg for 0.5 deg/s)
-    tau_s: float = Field(1.0, gt=0)
+    tau_s: float = Field(1.0, gt=0, description="time constant of the complementary filter "
+                         "(gyro against accelerometer)")
     # For recover_s after a gyro was at its range, the filter follows the accelerometer within
     # recover_tau_s: the integrated angle lags by an unknown amount (a fall turns the trunk
     # faster than Jupp's 150 / 300 deg/s gyros measure), and the trunk that stopped turning
@@ -64,10 +66,14 @@ class ImuParams(AgentParams):
     # (chosen: 0.3 s, 0.05 s: long enough that the bounces after the impact, when the
     # accelerometer reads near free fall for a few ms, average out; the robot layer's fall
     # detector holds 0.25 s anyway)
-    recover_s: float = Field(0.3, ge=0)
-    recover_tau_s: float = Field(0.05, gt=0)
+    recover_s: float = Field(0.3, ge=0, description="after a gyro was at its range: how long "
+                             "the filter follows the accelerometer fast")
+    recover_tau_s: float = Field(0.05, gt=0, description="the filter's time constant during "
+                                 "recover_s")
     # the x and y gyros' range (robot.sensors.gyro.range); unset: never saturates
-    gyro_range_rps: tuple[PositiveFloat, PositiveFloat] | None = None
+    gyro_range_rps: tuple[PositiveFloat, PositiveFloat] | None = Field(
+        None, description="range of the x and y gyros (robot.sensors.gyro.range); default: "
+        "never saturates")
     # fault detection (agents/health.py), chosen for Jupp's 180 Hz board cycle: a sample
     # older than max_age_s (6 ms latency + one 5.6 ms period + margin) is stale; bit-identical
     # samples for frozen_s (18 samples) are frozen. No step test: a push or a fall hitting the
@@ -76,13 +82,18 @@ class ImuParams(AgentParams):
     # ignores it) above accel_rough or gyro_rough is a noise burst (measured maxima, walking
     # and playing: 3.5 m/s2, 0.09 rad/s; a fall and its get-up: 17.5 m/s2, 0.67 rad/s).
     # Only these hard failures drop a sensor from the filter; a noise burst is reported
-    max_age_s: float = Field(0.03, gt=0)
-    frozen_s: float = Field(0.1, gt=0)
+    max_age_s: float = Field(0.03, gt=0, description="a sample older than this is stale")
+    frozen_s: float = Field(0.1, gt=0, description="bit-identical samples this long are a frozen "
+                            "sensor (18 samples)")
     # the accelerometer's range (robot.sensors.accelerometer.range); unset: never saturates.
     # A reading at a range is clipped, so its repeats are no sign of a frozen sensor
-    accel_range_mps2: PositiveFloat | None = None
-    accel_rough_mps2: float = Field(22.0, gt=0)
-    gyro_rough_rps: float = Field(1.0, gt=0)
+    accel_range_mps2: PositiveFloat | None = Field(
+        None, description="the accelerometer's range (robot.sensors.accelerometer.range); "
+        "default: never saturates")
+    accel_rough_mps2: float = Field(22.0, gt=0, description="roughness (median |second "
+                                    "difference|) above this is a noise burst")
+    gyro_rough_rps: float = Field(1.0, gt=0, description="gyro roughness above this is a noise "
+                                  "burst")
 
 
 @register_agent_kind("imu")
@@ -182,9 +193,11 @@ class CompassParams(AgentParams):
     # the agent's period + margin) is stale; identical for frozen_s (7 samples, 2 deg noise) is
     # frozen; a heading step above max_step (rad, chord of the unit vector; walking: 0.16) is
     # implausible
-    max_age_s: float = Field(0.3, gt=0)
-    frozen_s: float = Field(0.5, gt=0)
-    max_step: float = Field(0.5, gt=0)
+    max_age_s: float = Field(0.3, gt=0, description="a heading older than this is stale")
+    frozen_s: float = Field(0.5, gt=0, description="identical headings this long are a frozen "
+                            "sensor (7 samples)")
+    max_step: float = Field(0.5, gt=0, **unit("1"), description="a heading step above this "
+                            "(chord of the unit vector) is implausible")
 
 
 @register_agent_kind("compass")
@@ -236,10 +249,13 @@ class CameraParams(AgentParams):
     # period + the agent's period + margin; walking: 0.12 s) is stale; identical images with
     # content (horizon or objects; 2 deg angle noise) for frozen_s (7 images) are frozen; a
     # horizon or bearing step above max_step (rad) between two images is implausible
-    max_age_s: float = Field(0.2, gt=0)
-    frozen_s: float = Field(0.3, gt=0)
-    max_step: float = Field(0.6, gt=0)
-    step_hold_s: float = Field(0.5, ge=0)
+    max_age_s: float = Field(0.2, gt=0, description="an image older than this is stale")
+    frozen_s: float = Field(0.3, gt=0, description="identical images with content this long are "
+                            "a frozen camera (7 images)")
+    max_step: float = Field(0.6, gt=0, **unit("rad"), description="a horizon or bearing step "
+                            "above this between two images is implausible")
+    step_hold_s: float = Field(0.5, ge=0, description="how long an implausible step keeps the "
+                               "camera invalid")
 
 
 @register_agent_kind("camera")

@@ -26,7 +26,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from pydantic import ConfigDict
+from pydantic import ConfigDict, Field
 
 from framework.errors import closest
 from framework.params import Params
@@ -137,7 +137,7 @@ class FieldParams(Params):
     """``field``: the name of the component to pick (one of the input's ``fields``)."""
 
     model_config = ConfigDict(extra="forbid")
-    name: str
+    name: str = Field(description="the component to pick (one of the input's fields)")
 
 
 class _FieldIndex:

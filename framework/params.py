@@ -31,8 +31,8 @@ from framework.units import UnitError, dimension_of, in_unit
 
 #: name suffix -> the unit it states (longest suffix first when matching)
 UNIT_SUFFIXES: dict[str, str] = {
-    "_mps": "m/s", "_rps": "rad/s", "_hz": "Hz", "_rad": "rad", "_deg": "deg", "_ms": "ms",
-    "_m": "m", "_s": "s", "_n": "N", "_kg": "kg",
+    "_mps2": "m/s2", "_rad_s": "rad/s", "_mps": "m/s", "_rps": "rad/s", "_hz": "Hz",
+    "_rad": "rad", "_deg": "deg", "_ms": "ms", "_m": "m", "_s": "s", "_n": "N", "_kg": "kg",
 }
 #: the unit of a param that is not a physical quantity (names, flags, lists of names)
 NO_UNIT = ""

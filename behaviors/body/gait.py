@@ -40,6 +40,7 @@ from behaviors.body.gait_engine import GaitEngine, RampLimits
 from behaviors.body.gait_equations import PRINTED_VARIANTS, GaitConstants
 from behaviors.body.limbs import ArmNames, LegNames, WritesLimbs, side_rows
 from framework import Behavior, BehaviorParams, Fields, Read, register_behavior
+from framework.params import unit
 
 _PI = math.pi
 #: Ranges of the gait params (pydantic ``Field`` constraints, so ``jupp check`` reports a value
@@ -71,10 +72,67 @@ _BOUNDS: dict[str, dict[str, float]] = {
     "phi0": {"ge": -_PI, "le": _PI},
 }
 _SIGNED = {"ge": -2.0, "le": 2.0}
+#: unit and meaning of every gait constant (paper names; gamma, the leg extension, is a
+#: fraction of the leg length, so the shortening and loading amplitudes carry unit 1)
+_DOCS: dict[str, tuple[str, str]] = {
+    "psi": ("steps/s", "step frequency psi; the trunk clock runs at pi psi rad/s (section VI)"),
+    "leg_length_m": ("m", "l of eq (3), hip to ankle; default: the robot file's "
+                     "robot.leg_length"),
+    "a_shift_0": ("rad", "eq (5): lateral hip shift amplitude a_Shift when standing"),
+    "a_shift_speed": ("rad/rad", "eq (5): growth of a_Shift with the swing amplitude "
+                      "|(a_r, a_p)|"),
+    "a_shift_lateral": ("rad/rad", "eq (5): growth of a_Shift with the sideways amplitude "
+                        "|a_r|"),
+    "foot_shift": ("rad/rad", "eq (7): foot roll against the shift, theta_FootShift = "
+                   "foot_shift * theta_Shift"),
+    "v_short": ("1", "eq (8): phase rate of shortening (the swing leg shortens in 1/v_short "
+                "of a step)"),
+    "o_short": ("rad", "eq (8): phase offset of shortening"),
+    "a_short_0": ("1", "shortening amplitude a_Short when standing (fraction of the leg "
+                  "length, gamma)"),
+    "a_short_speed": ("1/rad", "growth of a_Short with the swing amplitude |(a_r, a_p)|"),
+    "c_foot_short": ("rad", "foot pitch per unit of shortening, theta_FootShort (printed 1.25, "
+                     "docs/paper-notes.md)"),
+    "v_load": ("1", "eqs (9)-(11): phase rate of loading (the stance leg's short dip)"),
+    "a_load_0": ("1", "eqs (9)-(11): loading amplitude when standing (fraction of the leg "
+                 "length)"),
+    "a_load_speed": ("1/rad", "eqs (9)-(11): growth of the loading amplitude with |(a_r, a_p)|"),
+    "v_swing": ("1", "eq (12): phase rate of swinging"),
+    "o_swing": ("rad", "eq (12): phase offset of swinging"),
+    "foot_swing_r": ("rad/rad", "eq (17): foot roll per unit of the leg's roll swing"),
+    "foot_swing_p": ("rad/rad", "eq (18): foot pitch per unit of the leg's pitch swing"),
+    "foot_bal_r": ("rad/rad", "eq (19): foot roll balance per unit of a_r"),
+    "foot_bal_r_phase": ("rad", "eq (19): phase of the foot roll balance"),
+    "foot_bal_p_0": ("rad", "eq (20): constant foot pitch balance"),
+    "foot_bal_p_speed": ("rad/rad", "eq (20): foot pitch balance per unit of a_p"),
+    "foot_bal_p_osc": ("rad/rad", "eq (21): oscillating foot pitch balance per unit of a_p "
+                       "(at twice the step frequency)"),
+    "foot_bal_p_phase": ("rad", "eq (21): phase of the oscillating foot pitch balance"),
+    "leg_bal_r_0": ("rad", "eq (22): constant leg roll balance (legs apart)"),
+    "leg_bal_r_lateral": ("rad/rad", "eq (22): leg roll balance per unit of sideways "
+                          "amplitude"),
+    "leg_bal_r_turn": ("rad/rad", "eq (22): leg roll balance per unit of |a_y| (turning)"),
+    "a_r_max": ("rad", "envelope: largest sideways swing amplitude |a_r| (eq (3) stays "
+                "feasible)"),
+    "a_p_max": ("rad", "envelope: largest forward swing amplitude a_p"),
+    "a_p_min": ("rad", "envelope: most negative (backward) swing amplitude a_p"),
+    "a_y_max": ("rad", "envelope: largest turning amplitude |a_y|"),
+    "arm_swing": ("rad/rad", "arm pitch per unit of the contralateral leg's pitch swing "
+                  "(section V-C)"),
+    "arm_roll_0": ("rad", "arm roll outward while walking (clears the swaying hips)"),
+    "arm_extension_0": ("1", "arm extension gamma while walking (< 0: elbows bent)"),
+    "trunk_pitch_0": ("rad", "trunk joint pitch while walking"),
+    "ramp_r": ("rad/s", "largest rate of change of a_r (the command is ramped)"),
+    "ramp_p": ("rad/s", "largest rate of change of a_p"),
+    "ramp_y": ("rad/s", "largest rate of change of a_y"),
+    "fade_s": ("s", "blend from the current pose into the gait when it starts"),
+    "phi0": ("rad", "trunk phase phi_Trunk at t = 0"),
+}
 
 
 def _field(name: str, default: float | None) -> object:
-    return Field(default=default, **_BOUNDS.get(name, _SIGNED))
+    symbol, doc = _DOCS[name]
+    return Field(default=default, description=doc, **_BOUNDS.get(name, _SIGNED), **unit(symbol))
 
 
 def _params_model() -> type[BehaviorParams]:

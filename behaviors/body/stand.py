@@ -25,6 +25,7 @@ import numpy as np
 from pydantic import Field
 
 from framework import Behavior, BehaviorParams, Read, register_behavior
+from framework.params import unit
 
 
 class StandParams(BehaviorParams):
@@ -32,9 +33,14 @@ class StandParams(BehaviorParams):
                              description="leg roll, pitch, yaw, foot roll, pitch (rad), gamma")
     arm: list[float] = Field(default_factory=lambda: [0.15, 0.0, -0.3], min_length=3,
                              max_length=3, description="arm roll, pitch (rad), extension")
-    trunk_pitch: float = 0.0
+    trunk_pitch: float = Field(
+        0.0, **unit("rad"),
+        description="trunk joint pitch of the standing pose")
     fade_s: float = Field(default=0.5, ge=0.0, description="s, blend into the pose")
-    always: bool = False
+    always: bool = Field(
+        False,
+        description="true: active whatever the robot layer asks (a test pose); false: while "
+                    "gait_enable is false")
 
 
 @register_behavior("stand")

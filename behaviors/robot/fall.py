@@ -43,6 +43,7 @@ from agents.attitude import ATTITUDE
 from behaviors.robot.perception import FALLEN_SPEC
 from behaviors.robot.percepts import UPRIGHT
 from framework import Behavior, BehaviorParams, Read, ValueSpec, register_behavior
+from framework.params import unit
 
 
 class FallGuardParams(BehaviorParams):
@@ -112,12 +113,15 @@ class FallGuard(Behavior):
 class AttitudeMonitorParams(BehaviorParams):
     # chosen: the camera's image is 80 ms old when it arrives; 3 robot ticks (72 ms) back
     # the attitude describes about the same instant
-    image_lag_ticks: int = Field(3, ge=0, le=20)
+    image_lag_ticks: int = Field(3, ge=0, le=20, **unit("ticks"),
+                                 description="robot ticks back to the attitude that matches "
+                                 "the camera image's instant")
     # chosen: a disagreement beyond this (rad, roll or pitch) for longer than hold_s is a fault:
     # walking and playing stay below 0.1 rad, while a gyro bias of 0.5 rad/s tilts the filtered
     # attitude by its time constant times the bias (0.5 rad), an accelerometer bias of b by b / g
-    max_diff_rad: float = Field(0.3, gt=0)
-    hold_s: float = Field(1.0, gt=0)
+    max_diff_rad: float = Field(0.3, gt=0, description="camera and imu attitude disagreeing "
+                                "by more than this (roll or pitch) for hold_s is a fault")
+    hold_s: float = Field(1.0, gt=0, description="how long the disagreement must last")
 
 
 @register_behavior("attitude_monitor")

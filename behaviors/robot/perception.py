@@ -44,11 +44,13 @@ import math
 from typing import Any
 
 import numpy as np
+from pydantic import Field
 
 from behaviors.robot.percepts import BallFilter, FallDetector, Odometry, SelfLocalizer
 from behaviors.robot.soccer_geometry import goal_alignment, world_to_ego
 from framework import Aggregator, Fields, ValueSpec, register_aggregator, register_sensor_function
 from framework.functions import BindError
+from framework.params import unit
 from framework.sensors import AggregatorParams
 
 BALL = Fields(seen="1", angle_rad="rad", distance_m="m", age_s="s", x_m="m", y_m="m")
@@ -107,10 +109,19 @@ class BallFilterAggregator(_Clocked):
     output = BALL_SPEC
 
     class Params(_P):
-        gain: float = 0.5
-        seen_timeout_s: float = 1.0
-        forget_s: float = 4.0
-        gate_m: float = 0.6
+        gain: float = Field(0.5, **unit("1"), description="weight of a new sighting (camera "
+                            "noise ~5 %, 25 fps)")
+        seen_timeout_s: float = Field(
+            1.0,
+            description="ball_filter: seen holds this long after the last sighting")
+        forget_s: float = Field(
+            4.0,
+            description="ball_filter: after this long the estimate is replaced by the next "
+                        "sighting")
+        gate_m: float = Field(
+            0.6,
+            description="ball_filter: sightings farther than gate + 0.3 d from the estimate are "
+                        "outliers")
 
     def reset(self) -> None:
         super().reset()
@@ -148,11 +159,17 @@ class SelfLocalizationAggregator(_Clocked):
 
     class Params(_P):
         # yellow goal centre at (+goal_x, 0), blue at (-goal_x, 0); None: world.field.length / 2
-        goal_x_m: float | None = None
-        compass_offset_rad: float = 0.0  # compass reading when facing the field's +x
-        gain: float = 0.3
-        initial_x_m: float = 0.0  # where the robot is put on the field (kick-off position)
-        initial_y_m: float = 0.0
+        goal_x_m: float | None = Field(None, description="goal centres at (+-goal_x, 0); "
+                                       "default: world.field.length / 2")
+        compass_offset_rad: float = Field(
+            0.0,
+            description="compass reading when facing the field's +x")
+        gain: float = Field(0.3, **unit("1"), description="weight of one goal fix (goal "
+                            "distance noise ~10 % at 3 m)")
+        initial_x_m: float = Field(
+            0.0,
+            description="where the robot starts on the field, x (kick-off position)")
+        initial_y_m: float = Field(0.0, description="where the robot starts on the field, y")
 
     @classmethod
     def bind(cls, params: Any, spec: ValueSpec, composition: Any) -> Any:
@@ -229,9 +246,16 @@ class FallStateAggregator(_Clocked):
     output = FALLEN_SPEC
 
     class Params(_P):
-        enter_rad: float = 1.0
-        exit_rad: float = 0.35
-        hold_s: float = 0.25
+        enter_rad: float = Field(
+            1.0,
+            description="fallen when the tilt exceeds this for hold_s (57 deg: the gait cannot "
+                        "recover)")
+        exit_rad: float = Field(
+            0.35,
+            description="upright again below this tilt (20 deg; hysteresis)")
+        hold_s: float = Field(
+            0.25,
+            description="the tilt must persist this long (a kick swings the trunk briefly)")
 
     def reset(self) -> None:
         super().reset()
@@ -271,8 +295,9 @@ class FallStateAggregator(_Clocked):
 
 
 class GoalParams(_P):
-    goal_x_m: float | None = None  # the target goal's centre, field frame; None: length / 2
-    goal_y_m: float = 0.0
+    goal_x_m: float | None = Field(None, description="the target goal's centre, x in the field "
+                                   "frame; default: world.field.length / 2")
+    goal_y_m: float = Field(0.0, description="the target goal's centre, y in the field frame")
 
 
 def _bind_goal(specs: list[ValueSpec], params: GoalParams, composition: Any) -> GoalParams:

@@ -73,10 +73,18 @@ NEAR_READS: dict[str, ValueSpec] = {"ball_seen": SEEN, "ball_distance_m": DISTAN
 
 
 class WalkParams(BehaviorParams):
-    forward_mps: float = 0.14  # paper: 14.4 cm/s forward at a_p = 0.25
-    backward_mps: float = 0.06
-    sideways_mps: float = 0.04  # paper: 3.8 cm/s sideways at a_r = 0.0625
-    turn_rps: float = 0.40  # paper: 23.6 deg/s = 0.41 rad/s at a_y = 0.25
+    forward_mps: float = Field(
+        0.14,
+        description="largest forward walking speed a skill commands (paper: 14.4 cm/s at a_p = "
+                    "0.25)")
+    backward_mps: float = Field(0.06, description="largest backward walking speed a skill commands")
+    sideways_mps: float = Field(
+        0.04,
+        description="largest sideways walking speed a skill commands (paper: 3.8 cm/s at a_r = "
+                    "0.0625)")
+    turn_rps: float = Field(
+        0.40,
+        description="largest turning rate a skill commands (paper: 23.6 deg/s at a_y = 0.25)")
 
 
 class _Skill(Behavior):
@@ -113,8 +121,12 @@ class _Skill(Behavior):
 
 # ----------------------------------------------------------------------------- safety
 class GetUpParams(BehaviorParams):
-    request_s: float = 0.1  # s the request pulse lasts (> one trunk period)
-    settle_s: float = 0.8  # s after the motion before the fall state counts again
+    request_s: float = Field(
+        0.1,
+        description="how long the get-up request pulse lasts (longer than one trunk period)")
+    settle_s: float = Field(
+        0.8,
+        description="after the motion, how long before the fall state counts again")
 
 
 @register_behavior("get_up")
@@ -169,9 +181,15 @@ class GetUp(Behavior):
 
 
 class FieldParams(WalkParams):
-    half_length_m: float | None = None  # None: the composition's world.field.length / 2
-    half_width_m: float | None = None  # None: world.field.width / 2
-    margin_m: float = 0.6  # urgency rises from 0 at this depth inside a line to 1 on it
+    half_length_m: float | None = Field(
+        None,
+        description="half the field length; default: the composition's world.field.length / 2")
+    half_width_m: float | None = Field(
+        None,
+        description="half the field width; default: world.field.width / 2")
+    margin_m: float = Field(
+        0.6,
+        description="urgency rises from 0 at this depth inside a line to 1 on the line")
 
 
 def field_half_size(p: FieldParams, composition: object | None) -> tuple[float, float]:
@@ -243,8 +261,12 @@ class StayInField(_Skill):
 
 # ----------------------------------------------------------------------------- ball skills
 class SearchParams(WalkParams):
-    turn_s: float = 12.0  # s of turning in place (a bit more than one full turn at 0.4 rad/s)
-    walk_s: float = 5.0  # s of walking toward the field centre before turning again
+    turn_s: float = Field(
+        12.0,
+        description="turning in place this long (a bit more than one full turn at 0.4 rad/s)")
+    walk_s: float = Field(
+        5.0,
+        description="then walking toward the field centre this long before turning again")
 
 
 @register_behavior("search_ball")
@@ -284,8 +306,8 @@ class SearchBall(_Skill):
 
 
 class NearParams(WalkParams):
-    near_m: float = 0.5  # the ball counts as near inside this distance
-    blend_m: float = 0.2  # approach fades into positioning over this distance
+    near_m: float = Field(0.5, description="the ball counts as near inside this distance")
+    blend_m: float = Field(0.2, description="approaching fades into positioning over this distance")
 
 
 @register_behavior("approach_ball")
@@ -322,9 +344,13 @@ def _near(b: Behavior) -> float:
 
 
 class DribbleParams(NearParams):
-    align_tol_rad: float = 0.35  # dribble while the goal lies this close to the ball line
-    min_goal_m: float = 0.0  # dribble only farther than this from the goal (kick nearer)
-    speed_mps: float = 0.10
+    align_tol_rad: float = Field(
+        0.35,
+        description="dribble while the goal lies this close to the line through the ball")
+    min_goal_m: float = Field(
+        0.0,
+        description="dribble only farther than this from the goal (kick when nearer)")
+    speed_mps: float = Field(0.10, description="forward walking speed while dribbling")
 
 
 @register_behavior("dribble")
@@ -360,7 +386,9 @@ class Dribble(_Skill):
 class ScriptParams(BehaviorParams):
     #: [t_s, forward m/s, left m/s, turn ccw rad/s]: from t_s on, write that ``walk`` command
     #: (the actuator's own order and signs)
-    script: list[tuple[float, float, float, float]] = Field(min_length=1)
+    script: list[tuple[float, float, float, float]] = Field(
+        min_length=1, description="rows [t s, forward m/s, left m/s, ccw rad/s]: from t on, "
+        "write that walk command (REP-103, the actuator's order)")
 
 
 @register_behavior("walk_script")

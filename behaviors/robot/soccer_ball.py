@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+from pydantic import Field
+
 from behaviors.body.motions import library
 from behaviors.robot.perception import BALL_SPEC, GOAL_SPEC
 from behaviors.robot.soccer import (
@@ -36,17 +38,30 @@ from behaviors.robot.soccer_geometry import (
     pose_command,
 )
 from framework import ValueSpec, register_behavior
+from framework.params import unit
 
 
 class KickPoseParams(NearParams):
-    behind_m: float = 0.10  # ball centre ahead of the camera at the kick (motion design)
-    foot_offset_m: float = 0.07  # ball centre beside the robot's centre line (hip spacing / 2)
-    side_hysteresis_m: float = 0.02  # the kicking foot changes only past this much offset
+    behind_m: float = Field(
+        0.10,
+        description="ball centre ahead of the camera at the kick (motion design)")
+    foot_offset_m: float = Field(
+        0.07,
+        description="ball centre beside the robot's centre line at the kick (hip spacing / 2)")
+    side_hysteresis_m: float = Field(
+        0.02,
+        description="the kicking foot changes only past this much sideways offset")
     # where the ball goes, ccw from the heading at the kick (sim, penalty demo, 11 kicks: left
     # 0-7 deg outward, right 1-11 deg outward)
-    kick_dir_left_rad: float = 0.09
-    kick_dir_right_rad: float = -0.09
-    near_turn_rps: float = 0.3  # turning limit close to the ball (sideways + turning is hard)
+    kick_dir_left_rad: float = Field(
+        0.09,
+        description="where a left-foot kick sends the ball, ccw from the heading (measured)")
+    kick_dir_right_rad: float = Field(
+        -0.09,
+        description="where a right-foot kick sends the ball, ccw from the heading (measured)")
+    near_turn_rps: float = Field(
+        0.3,
+        description="turning limit close to the ball (sideways and turning together are hard)")
 
 
 class _NearBall(_Skill):
@@ -125,10 +140,14 @@ class _NearBall(_Skill):
 
 
 class CircleParams(KickPoseParams):
-    radius_m: float = 0.3  # circle radius around the ball
-    align_on_rad: float = 0.8  # full activation beyond this angle about the ball
-    align_off_rad: float = 0.4  # no activation below it (positioning takes over)
-    direction: float = 0.0  # 0: the way toward the kick pose; +1 left, -1 right
+    radius_m: float = Field(0.3, description="radius of the circle walked around the ball")
+    align_on_rad: float = Field(0.8, description="full activation beyond this angle about the ball")
+    align_off_rad: float = Field(
+        0.4,
+        description="no activation below this angle (positioning takes over)")
+    direction: float = Field(
+        0.0, **unit("1"),
+        description="0: circle the way toward the kick pose; +1 always left, -1 always right")
 
 
 @register_behavior("circle_ball")
@@ -204,16 +223,35 @@ class PositionForKick(_NearBall):
 
 
 class KickParams(KickPoseParams):
-    x_range_m: tuple[float, float] = (0.06, 0.14)  # ball ahead of the camera, m
-    y_tolerance_m: float = 0.02
-    align_tol_rad: float = 0.2  # kick only if the kick line points this close at the aim
-    max_goal_m: float = 10.0  # kick only this close to the goal (dribble farther away)
-    step_in_place_s: float = 1.0  # s stepping in place first: the feet come side by side
-    prepare_s: float = 1.6  # s standing still before the kick (the stop's sway decays)
-    average_s: float = 1.0  # s over which the ball is averaged before the check (~ a sway)
-    smooth_s: float = 0.6  # s, time constant of the ball position that triggers the kick
-    request_s: float = 0.1
-    settle_s: float = 0.8  # s standing still after the kick before walking on
+    x_range_m: tuple[float, float] = Field(
+        (0.06, 0.14),
+        description="kick only while the ball is this far ahead of the camera (min, max)")
+    y_tolerance_m: float = Field(
+        0.02,
+        description="kick only while the ball is this close sideways to the kick pose")
+    align_tol_rad: float = Field(
+        0.2,
+        description="kick only if the kick line points this close at the aim point")
+    max_goal_m: float = Field(
+        10.0,
+        description="kick only this close to the goal (dribble farther away)")
+    step_in_place_s: float = Field(
+        1.0,
+        description="stepping in place first, so that the feet come side by side")
+    prepare_s: float = Field(
+        1.6,
+        description="standing still before the kick (the stop's sway decays)")
+    average_s: float = Field(
+        1.0,
+        description="the ball position is averaged this long before the final check (about one "
+                    "sway)")
+    smooth_s: float = Field(
+        0.6,
+        description="time constant of the smoothed ball position that triggers the kick")
+    request_s: float = Field(
+        0.1,
+        description="how long the kick request pulse lasts (longer than one trunk period)")
+    settle_s: float = Field(0.8, description="standing still after the kick before walking on")
 
 
 @register_behavior("kick")

@@ -40,6 +40,7 @@ from pydantic import BeforeValidator, Field
 
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 from framework.errors import describe, invalid
+from framework.params import unit
 
 
 def _push_row(v: Any) -> Any:
@@ -61,10 +62,17 @@ Push = Annotated[tuple[float, float, float, float, float, str | None],
 
 
 class ScenarioParams(AgentParams):
-    ball_box: tuple[tuple[float, float], tuple[float, float]] | None = None
-    pushes: list[Push] = Field(default_factory=list)
-    push_random_yaw: float = 0.0
-    seed_offset: int = 0
+    ball_box: tuple[tuple[float, float], tuple[float, float]] | None = Field(
+        None, **unit("m"), description="[[x_min, y_min], [x_max, y_max]] (field frame): the ball "
+        "at a seeded uniform point of the box at t = 0; default: world.ball.pos")
+    pushes: list[Push] = Field(default_factory=list, description="rows [t s, f_x N, f_y N, f_z N, "
+                               "duration s, robot]: world-frame forces on a robot's pelvis")
+    push_random_yaw: float = Field(
+        0.0, **unit("rad"),
+        description="rotate each push by a seeded random angle in [-v, v]")
+    seed_offset: int = Field(
+        0, **unit("1"),
+        description="added to the run's seed for this agent's random draws")
 
 
 @register_agent_kind("scenario")

@@ -44,6 +44,7 @@ from behaviors.body.limbs import ArmNames, LegNames, WritesLimbs, side_rows
 from behaviors.body.motions import library
 from behaviors.body.motions.keyframes import Motion, MotionPlayer
 from framework import Behavior, BehaviorParams, Read, register_behavior
+from framework.params import unit
 
 SIDES = ("left", "right")
 LEG_NAMES = tuple(tuple(f"{s}_{r}" for r in LEG_JOINTS) for s in SIDES)
@@ -84,11 +85,13 @@ class MotionParams(BehaviorParams):
     arms: ArmNames = Field(default_factory=ArmNames, description="the trunk's children that "
                            "are the left and right arm (rows of arm_command)")
     leg_eta_min: float = Field(default=ETA_MIN, gt=0.0, lt=1.0,
-                               description="the legs' eta_min (eqs (1)-(2))")
+                               description="the legs' eta_min (eqs (1)-(2))", **unit("1"))
     knee_min_rad: float = Field(default=-2.6, ge=-math.pi, lt=0.0,
                                 description="the legs' knee_min_rad (bounds the leg extension)")
-    arm_eta_min: float = Field(default=0.5, gt=0.0, lt=1.0, description="the arms' eta_min")
-    elbow_flex_sign: float = Field(default=1.0, description="the arms' elbow_flex_sign")
+    arm_eta_min: float = Field(default=0.5, gt=0.0, lt=1.0, description="the arms' eta_min",
+                               **unit("1"))
+    elbow_flex_sign: float = Field(default=1.0, description="the arms' elbow_flex_sign (+1 or -1)",
+                                   **unit("1"))
 
 
 @register_behavior("motion")
