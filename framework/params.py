@@ -92,8 +92,8 @@ class Params(BaseModel):
 
 def _type_name(annotation: Any) -> str:
     origin = typing.get_origin(annotation)
-    if origin is typing.Literal:
-        return "one of " + ", ".join(str(a) for a in typing.get_args(annotation))
+    if origin is typing.Literal:  # its values are the range
+        return type(typing.get_args(annotation)[0]).__name__
     if origin is typing.Annotated:
         return _type_name(typing.get_args(annotation)[0])
     if origin is typing.Union or str(origin) == "<class 'types.UnionType'>":

@@ -23,6 +23,12 @@ from jupp.progress import QUIET, VERBOSE, set_verbosity
 COMMANDS: dict[str, tuple[str, str, str]] = {
     "check": ("framework.check", "main", "validate composition or robot YAML files, no run"),
     "schema": ("framework.check", "schema_main", "print the composition format's JSON Schema"),
+    "list": ("framework.describe", "list_main",
+             "every registered behavior, sensor and agent kind, by layer"),
+    "describe": ("framework.describe", "describe_main",
+                 "params (unit, range, default), reads, writes and layer of one name"),
+    "merged": ("framework.merged", "main",
+               "a composition after extends:, each value with the file:line it came from"),
     "run": ("jupp.run", "main", "run a composition (demo) in simulation, optionally recording"),
     "sim": ("sim.cli", "main", "step a robot file in MuJoCo headless (or --viewer) and summarise"),
     "plot": ("behaviors.body.gait_plot", "main", "write figures: `jupp plot gait`"),
@@ -124,6 +130,11 @@ def _call(func, argv: list[str]) -> int:
     """Run a subcommand; Ctrl-C ends it with the conventional status 130, not a traceback."""
     try:
         return int(func(argv) or 0)
+    except BrokenPipeError:  # `jupp describe gait | head`: the reader has all it wanted
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         print("jupp: interrupted", file=sys.stderr)
         return 130

@@ -113,14 +113,14 @@ class BallFilterAggregator(_Clocked):
                             "noise ~5 %, 25 fps)")
         seen_timeout_s: float = Field(
             1.0,
-            description="ball_filter: seen holds this long after the last sighting")
+            description="seen holds this long after the last sighting")
         forget_s: float = Field(
             4.0,
-            description="ball_filter: after this long the estimate is replaced by the next "
+            description="after this long the estimate is replaced by the next "
                         "sighting")
         gate_m: float = Field(
             0.6,
-            description="ball_filter: sightings farther than gate + 0.3 d from the estimate are "
+            description="sightings farther than gate + 0.3 d from the estimate are "
                         "outliers")
 
     def reset(self) -> None:
