@@ -13,7 +13,8 @@
    anything else is an error with the closest known key;
 4. pydantic validation of the framework part and of every registered section;
 5. semantic validation (:mod:`framework.validate`): registered names with suggestions, typed
-   parameters, sensor sources, inhibition DAG, actuator writes.
+   parameters, sensor sources, inhibition DAG, actuator writes; when step 4 refused entries,
+   on the tree without them (:mod:`framework.hints`), so one run reports every error.
 
 All issues of steps 3-5 are collected and raised together as one :class:`ConfigError`.
 """
@@ -220,7 +221,14 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
     try:
         decl = CompositionDecl.model_validate(fw_part)
     except ValidationError as exc:
-        issues += pydantic_issues(exc, (), smap, CompositionDecl)
+        from framework.hints import hint, not_an_echo, prune_invalid
+        from framework.validate import validate_agents
+
+        issues += [hint(i, data) for i in pydantic_issues(exc, (), smap, CompositionDecl)]
+        # the rest of the tree is checked in the same run (framework/hints.py)
+        partial, pruned = prune_invalid(CompositionDecl, fw_part, exc)
+        if partial is not None:
+            issues += filter(not_an_echo(pruned), validate_agents(partial, smap))
 
     sections: dict[str, BaseModel] = {}
     for name, model in registry.SECTIONS.items():

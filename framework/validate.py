@@ -32,6 +32,7 @@ from pydantic import ValidationError
 
 from framework import registry
 from framework.errors import Issue, KeyPath, SourceMap, closest, describe
+from framework.hints import layer_note
 from framework.schema import BUILTIN_AGGREGATES, NAME_PATTERN, NAME_RULE, AgentDecl
 
 
@@ -359,6 +360,7 @@ def validate_agents(comp: Any, smap: SourceMap) -> list[Issue]:
                             if actuators
                             else "no actuators",
                             closest(missing[0], actuators),
+                            note=layer_note(b.type),
                         )
                     )
             for i, target in enumerate(b.inhibits):
