@@ -16,7 +16,8 @@ import argparse
 import importlib
 import sys
 
-from framework.argtypes import CommandHelpFormatter, plain
+# not framework.argtypes' formatter: importing the framework package costs half a second,
+# and `jupp --help` imports nothing heavy
 from jupp.progress import QUIET, VERBOSE, set_verbosity
 
 # name -> (module, function, one-line help)
@@ -52,9 +53,8 @@ def build_parser() -> argparse.ArgumentParser:
     line to the module untouched, in order (``jupp run --help`` is the run module's help)."""
     ap = argparse.ArgumentParser(
         prog="jupp",
-        description=plain(__doc__.strip().split("\n\n")[0]),
+        description="The jupp command line: run, check and inspect compositions, benchmarks.",
         epilog="-q/-v also work after the command. Help on one command: jupp COMMAND --help",
-        formatter_class=CommandHelpFormatter,
     )
     ap.add_argument("-V", "--version", action="store_true", help="print the version and exit")
     level = ap.add_mutually_exclusive_group()
@@ -66,7 +66,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, (_, _, help_) in COMMANDS.items():
         sub.add_parser(name, help=help_, add_help=False)
     bench = sub.add_parser(
-        "bench", help="benchmarks: jupp bench NAME [--json]", formatter_class=CommandHelpFormatter,
+        "bench", help="benchmarks: jupp bench NAME [--json]",
         description="Benchmarks; each prints a table, or its figures as JSON with --json.",
         epilog="Options of one benchmark: jupp bench NAME --help")
     bench.set_defaults(bench_parser=bench)
