@@ -97,3 +97,17 @@ def test_bench_json_stdout_stays_json_and_progress_goes_to_stderr():
         [sys.executable, "-m", "jupp", "-q", "bench", "framework", "--sim-s", "0.2",
          "--repeat", "2", "--json"], capture_output=True, text=True, check=True, env=env)
     assert json.loads(quiet.stdout)["variants"] and quiet.stderr == ""
+
+
+def test_jupp_run_reports_simulated_time_on_stderr(capsys, monkeypatch):
+    from pathlib import Path
+
+    from jupp import cli
+
+    monkeypatch.setenv(VERBOSITY_ENV, "0")
+    robot = Path(__file__).resolve().parents[2] / "robots" / "jupp.yaml"
+    assert cli.main(["run", str(robot), "--duration", "0.5"]) == 0
+    captured = capsys.readouterr()
+    lines = [ln for ln in captured.err.splitlines() if ln.startswith("jupp run: ")]
+    assert lines and lines[-1].startswith("jupp run: 0.5/0.5 sim s (100%)")
+    assert "sim s" not in captured.out  # the summary is on stdout, the progress is not
