@@ -127,6 +127,12 @@ class Progress:
         print(f"{self.desc}:{note} {count}{pct}, {_clock(elapsed)} elapsed{eta}",
               file=self.stream, flush=True)
 
+    def finish(self) -> None:
+        """The task completed: the count goes to the total (a run's last instant is before
+        its end time, so the simulated-time bar would stop short of it)."""
+        if self.total and self.n < self.total:
+            self.update(self.total - self.n)
+
     def message(self, text: str) -> None:
         """A line for the person waiting (verbose only), without breaking the bar."""
         if self.level < VERBOSE:

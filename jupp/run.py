@@ -216,7 +216,8 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
         session.runtimes[0].add_observer(goals)
     status, failure = 0, None
     t0 = time.perf_counter()
-    bar = Progress(duration, "jupp run", unit="sim s", step=0.1)
+    # not "jupp run:", the prefix of this command's error lines
+    bar = Progress(duration, "simulating", unit="sim s", step=0.1)
     session.runtimes[0].add_observer(SimTime(bar))
     with _mujoco_warnings([]), bar:
         stops.session = session
@@ -225,6 +226,8 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
                 print(f"jupp run: interrupted ({stops.name}) at "
                       f"t={session.sim.world.time_s:.3f} s", file=sys.stderr)
                 status = stops.status
+            else:
+                bar.finish()
         except KeyboardInterrupt as exc:
             if stops.signum is None:  # no signal came: plugin code raised it
                 failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "

@@ -85,7 +85,8 @@ def test_sim_time_observer_moves_the_bar_in_steps():
 
 
 def test_bench_json_stdout_stays_json_and_progress_goes_to_stderr():
-    # a pipe (not a terminal): plain progress lines on stderr, pure JSON on stdout
+    # a pipe (not a terminal): plain progress lines on stderr, pure JSON on stdout; the
+    # default verbosity (the suite runs quiet, tests/conftest.py)
     env = {k: v for k, v in os.environ.items() if k != VERBOSITY_ENV}
     proc = subprocess.run(
         [sys.executable, "-m", "jupp", "bench", "framework", "--sim-s", "0.2", "--repeat", "2",
@@ -108,6 +109,7 @@ def test_jupp_run_reports_simulated_time_on_stderr(capsys, monkeypatch):
     robot = Path(__file__).resolve().parents[2] / "robots" / "jupp.yaml"
     assert cli.main(["run", str(robot), "--duration", "0.5"]) == 0
     captured = capsys.readouterr()
-    lines = [ln for ln in captured.err.splitlines() if ln.startswith("jupp run: ")]
-    assert lines and lines[-1].startswith("jupp run: 0.5/0.5 sim s (100%)")
+    lines = [ln for ln in captured.err.splitlines() if ln.startswith("simulating: ")]
+    assert len(lines) >= 4 and lines[-1].startswith("simulating: 0.5/0.5 sim s (100%)")
+    assert not any(ln.startswith("jupp run: ") for ln in captured.err.splitlines())
     assert "sim s" not in captured.out  # the summary is on stdout, the progress is not
