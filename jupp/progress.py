@@ -52,6 +52,17 @@ def _clock(seconds: float) -> str:
     return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
 
 
+def _terminal(stream: IO[str]) -> bool:
+    """A terminal with a width (a pseudo-terminal of 0 columns, as some CI runners allocate,
+    would get an empty bar: it gets the plain lines)."""
+    if not getattr(stream, "isatty", lambda: False)():
+        return False
+    try:
+        return os.get_terminal_size(stream.fileno()).columns > 0
+    except (OSError, ValueError, AttributeError):
+        return True  # a terminal-like stream without a descriptor (tests): tqdm decides
+
+
 class Progress:
     """One long task of ``total`` steps (``None``: unknown) named ``desc``.
 
@@ -73,8 +84,7 @@ class Progress:
         self._start = time.monotonic()
         self._next_plain = 1
         self._bar: Any = None
-        isatty = getattr(self.stream, "isatty", lambda: False)()
-        if self.level == NORMAL and isatty:
+        if self.level == NORMAL and _terminal(self.stream):
             from tqdm import tqdm
 
             self._bar = tqdm(total=total, desc=desc, unit=unit, file=self.stream,
