@@ -9,8 +9,8 @@ run`` on configuration grounds; it prints every issue as
 file is valid, 1 otherwise.
 
 ``schema`` prints the JSON Schema of the composition format (framework keys plus every
-registered section and, per behavior type and agent kind, its ``params``), for editors; the
-committed copy ``framework/composition.schema.json`` is kept equal to it by a test
+registered section and, per behavior type and agent kind, its ``params``), for editors: draft-07
+by default, of files as written (framework/jsonschema.py); the committed copy ``framework/composition.schema.json`` is kept equal to it by a test
 (tests/framework/test_fw_schema.py); ``jupp schema --write`` refreshes it after a package
 changed a section or a ``Params`` model.
 """
