@@ -127,7 +127,7 @@ def _ticks(bar: Progress | None):
     """A WalkRig ``control`` that moves ``bar`` on by the simulated time of one run."""
     if bar is None:
         return None
-    base = bar.n
+    base = bar.position
     return lambda rt, t: bar.to(base + t)
 
 
@@ -384,6 +384,7 @@ def main(argv: list[str] | None = None) -> int:
         log("walk bench: evidence")
         report["evidence_duration_s"] = ev_s
         report["evidence"] = evidence(ev_s, args.seed, log, bar)
+    bar.finish()  # runs that fell ended early: the bench is done all the same
     bar.close()
     report["wall_s"] = time.perf_counter() - t0
     paper_rows = [d for d in report["rows"] if "paper" in d]

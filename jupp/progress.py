@@ -77,7 +77,8 @@ class Progress:
         self.step = step
         self.desc = desc
         self.unit = unit
-        self.n = 0.0
+        self.n = 0.0  # the count shown
+        self.position = 0.0  # the count reached (to() moves n to it only every `step`)
         self.note = ""
         self.stream = sys.stderr if stream is None else stream
         self.level = verbosity() if level is None else level
@@ -99,6 +100,7 @@ class Progress:
     def update(self, n: float = 1, note: str = "") -> None:
         """``n`` more steps done; ``note`` describes where the task is now."""
         self.n += n
+        self.position = max(self.position, self.n)
         self.note = note or self.note
         if self.level == QUIET:
             return
@@ -113,6 +115,7 @@ class Progress:
     def to(self, done: float, note: str = "") -> None:
         """Set the count to ``done`` (simulated seconds so far, say), once it has moved by
         ``step`` (so a per-tick caller costs one comparison per tick)."""
+        self.position = done
         if done - self.n >= self.step:
             self.update(done - self.n, note)
 
