@@ -17,7 +17,6 @@ use seed 0; rows run in parallel through the rollout runner (framework/rollouts.
 
 from __future__ import annotations
 
-import argparse
 import json
 import tempfile
 import time
@@ -27,6 +26,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from framework import argtypes
 from framework.rollouts import Job, run_jobs
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -112,13 +112,14 @@ def _outcome(st, xy0: np.ndarray) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench faults", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp bench faults", __doc__)
     ap.add_argument("--json", action="store_true", help="print the rows as JSON")
     ap.add_argument("--only", default="", help="run the rows whose fault name contains this")
     ap.add_argument("--workers", type=int, default=None,
                     help="worker processes (default: one per core)")
     ap.add_argument("--ray", default=None, metavar="ADDRESS",
-                    help="run the rows on a Ray cluster ('local': a local Ray runtime)")
+                    help="run the rows on a Ray cluster ('local': a local Ray runtime; "
+                    "default: local worker processes)")
     args = ap.parse_args(argv)
     rows_in = [("walking", n, sp) for n, sp in [*FAULTS, IMU_PUSH]]
     rows_in += [("playing", n, sp) for n, sp in FAULTS]

@@ -14,12 +14,13 @@ minimum), once with per-layer timing on and once with every behavior a no-op.
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from typing import Any
 
 from benchmarks.framework_hierarchy import JOINTS, build
+from framework import argtypes
+from jupp.progress import track
 
 __all__ = ["JOINTS", "build", "main", "measure", "run_once"]
 
@@ -56,7 +57,7 @@ def measure(sim_s: float, repeat: int) -> dict[str, dict]:
     from framework.runtime import tick_counts
 
     best = {k: [float("inf"), float("inf"), None] for k in VARIANTS}
-    for _ in range(repeat):
+    for _ in track(range(repeat), "jupp bench framework", unit="rounds"):
         for name, kw in VARIANTS.items():
             wall, cpu, rt = run_once(sim_s, **kw)
             b = best[name]
@@ -90,7 +91,7 @@ def _instants(rt: Any) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench framework", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp bench framework", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--sim-s", type=float, default=10.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=12, help="runs per variant (best is reported)")

@@ -21,7 +21,6 @@ Each run builds a fresh session (not timed), so every mode simulates exactly the
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import tempfile
@@ -30,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from framework import argtypes
+from jupp.progress import track
 
 MODES = ("none", "default", "full")
 
@@ -97,7 +97,7 @@ def measure(composition: str, duration_s: float, repeat: int, seed: int) -> dict
     best: dict[str, dict] = {}
     with tempfile.TemporaryDirectory(prefix="jupp_bench_logging_") as tmp:
         out = Path(tmp)
-        for _ in range(repeat):
+        for _ in track(range(repeat), "jupp bench logging", unit="rounds"):
             for mode in MODES:
                 r = run_once(composition, mode, duration_s, seed, out)
                 if mode not in best or r["wall_s"] < best[mode]["wall_s"]:
@@ -132,7 +132,7 @@ def _default_composition() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench logging", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp bench logging", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--composition", default=None,
                     help="composition to run (default demos/striker.yaml)")
@@ -140,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="simulated seconds per run (finite, > 0)")
     ap.add_argument("--repeat", type=argtypes.count, default=3,
                     help="runs per mode; the best counts")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=int, default=0, help="seed of every run")
     args = ap.parse_args(argv)
     comp = args.composition or _default_composition()
     res = measure(comp, args.duration, args.repeat, args.seed)

@@ -41,7 +41,6 @@ are wall time, so on a shared machine compare their proportions rather than thei
 
 from __future__ import annotations
 
-import argparse
 import json
 import statistics
 import sys
@@ -53,6 +52,7 @@ import numpy as np
 
 from framework import argtypes
 from framework.errors import ConfigError
+from jupp.progress import track
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -116,7 +116,7 @@ def measure(robot: str, duration_s: float, repeat: int) -> dict:
                 ("servos_sensors", lambda: world.reset(0), with_sensors),
                 ("full_hierarchy", lambda: rt.reset(0), full))
     best = {name: [float("inf"), float("inf")] for name, _, _ in variants}
-    for _ in range(repeat):
+    for _ in track(range(repeat), "jupp bench sim: robot", unit="rounds"):
         for name, setup, fn in variants:
             setup()
             wall, cpu = _timed(fn)
@@ -204,7 +204,7 @@ def measure_composition(path: str, duration_s: float, repeat: int) -> dict:
                 ("composition", lambda: rt.reset(sim.composition.run.seed),
                  lambda: rt.run(duration_s)))
     runs: dict[str, list[tuple[float, float]]] = {name: [] for name, _, _ in variants}
-    for _ in range(repeat):
+    for _ in track(range(repeat), "jupp bench sim: composition", unit="rounds"):
         for name, setup, fn in variants:
             setup()
             runs[name].append(_timed(fn))
@@ -231,13 +231,14 @@ def measure_composition(path: str, duration_s: float, repeat: int) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench sim", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp bench sim", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--duration", type=argtypes.seconds, default=10.0,
                     help="simulated seconds per run (> 0)")
     ap.add_argument("--repeat", type=argtypes.count, default=3,
                     help="runs per row, best is reported (>= 1)")
-    ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"))
+    ap.add_argument("--robot", default=str(ROOT / "robots" / "jupp.yaml"),
+                    help="robot file of the bare-physics rows")
     ap.add_argument("--composition", default=str(ROOT / "demos" / "striker.yaml"),
                     help="composition of the whole-composition rows ('' to skip them)")
     ap.add_argument("--layers", action="store_true",

@@ -9,24 +9,25 @@ run`` on configuration grounds; it prints every issue as
 file is valid, 1 otherwise.
 
 ``schema`` prints the JSON Schema of the composition format (framework keys plus every
-registered section and, per behavior type and agent kind, its ``params``), for editors; the
-committed copy ``framework/composition.schema.json`` is kept equal to it by a test
+registered section and, per behavior type and agent kind, its ``params``), for editors: draft-07
+by default, of files as written (framework/jsonschema.py); the committed copy
+``framework/composition.schema.json`` is kept equal to it by a test
 (tests/framework/test_fw_schema.py); ``jupp schema --write`` refreshes it after a package
 changed a section or a ``Params`` model.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
 
+from framework import argtypes
 from framework.errors import ConfigError
 
 
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="jupp check", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp check", __doc__)
     ap.add_argument("files", nargs="*", help="composition or robot YAML files")
     ap.add_argument(
         "--list",
@@ -113,31 +114,37 @@ def _count(agents: dict) -> int:
 SCHEMA_FILE = Path(__file__).with_name("composition.schema.json")
 
 
-def schema_text(entry_points: bool = True) -> str:
+def schema_text(entry_points: bool = True, draft: str = "07") -> str:
     """The schema as the exact text ``jupp schema`` prints (stable: sorted keys)."""
     from framework.jsonschema import composition_schema
 
-    return (
-        json.dumps(composition_schema(entry_points=entry_points), indent=2, sort_keys=True) + "\n"
-    )
+    schema = composition_schema(entry_points=entry_points, draft=draft)
+    return json.dumps(schema, indent=2, sort_keys=True) + "\n"
 
 
 def schema_main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(
-        prog="jupp schema", description="print the JSON Schema of the composition format"
-    )
+    ap = argtypes.command_parser("jupp schema", "print the JSON Schema of the composition format")
     ap.add_argument(
         "--no-entry-points",
         action="store_true",
         help="framework keys only, no plugin sections or params",
     )
     ap.add_argument(
+        "--draft",
+        choices=("07", "2020-12"),
+        default="07",
+        help="JSON Schema dialect: draft-07 (what editors support best) or 2020-12 "
+        "(default: %(default)s)",
+    )
+    ap.add_argument(
         "--write",
         action="store_true",
-        help=f"write it to {SCHEMA_FILE.name} (the committed copy) instead",
+        help=f"write the draft-07 schema to {SCHEMA_FILE.name} (the committed copy) instead",
     )
     args = ap.parse_args(argv)
-    text = schema_text(entry_points=not args.no_entry_points)
+    if args.write and args.draft != "07":
+        ap.error("--write publishes the draft-07 schema; drop --draft")
+    text = schema_text(entry_points=not args.no_entry_points, draft=args.draft)
     if args.write:
         SCHEMA_FILE.write_text(text)
         print(f"wrote {SCHEMA_FILE}")

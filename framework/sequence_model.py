@@ -69,13 +69,23 @@ class Condition(_Strict):
         return self
 
 
+def _one_or_list(schema: dict[str, Any]) -> None:
+    """The JSON Schema of ``until`` as written: one condition (``_as_list`` wraps it) or a
+    list; pydantic shows only the list."""
+    alts = schema.get("anyOf", [])
+    items = next((a["items"] for a in alts if a.get("type") == "array"), None)
+    if items is not None:
+        alts.insert(0, dict(items))
+
+
 class Step(_Strict):
     """One step: how it ends (``for_s`` or ``until``, ``timeout_s``) and whom it releases."""
 
     name: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", description="shown in the log")
     for_s: float | None = Field(default=None, gt=0, le=1e6, description="s of active time")
     until: list[Condition] | None = Field(
-        default=None, description="sensor predicates or completions (one, or a list: all)")
+        default=None, description="sensor predicates or completions (one, or a list: all)",
+        json_schema_extra=_one_or_list)
     timeout_s: float | None = Field(default=None, gt=0, le=1e6,
                                     description="s of active time an `until` step may last")
     on_timeout: Literal["fail", "next"] = Field(default="fail",

@@ -66,13 +66,14 @@ from jupp.run_summary import GoalWatch, print_summary
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="jupp run", description=__doc__.split("\n\n")[0])
+    ap = argtypes.command_parser("jupp run", __doc__)
     ap.add_argument("composition", help="composition or robot file (e.g. demos/striker.yaml)")
     ap.add_argument("--duration", type=argtypes.seconds, default=None,
                     help="simulated seconds (default: the composition's run.duration_s)")
     ap.add_argument("--seed", type=argtypes.seed, default=None,
                     help="random seed (default: run.seed)")
-    ap.add_argument("--rrd", default=None, metavar="FILE", help="save a Rerun recording to FILE")
+    ap.add_argument("--rrd", default=None, metavar="FILE",
+                    help="save a Rerun recording to FILE (default: none)")
     ap.add_argument("--viewer", action="store_true",
                     help="stream to a native Rerun viewer (needs a display)")
     ap.add_argument("--serve", action="store_true",
@@ -208,19 +209,25 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
          recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
     from framework.recording import sinks
     from framework.registry import exit_text
+    from jupp.progress import Progress, SimTime
 
     goals = GoalWatch(session, session.runtimes[0])
     if goals.active:
         session.runtimes[0].add_observer(goals)
     status, failure = 0, None
     t0 = time.perf_counter()
-    with _mujoco_warnings([]):
+    # not "jupp run:", the prefix of this command's error lines
+    bar = Progress(duration, "simulating", unit="sim s", step=0.1)
+    session.runtimes[0].add_observer(SimTime(bar))
+    with _mujoco_warnings([]), bar:
         stops.session = session
         try:
             if not session.run(duration):
                 print(f"jupp run: interrupted ({stops.name}) at "
                       f"t={session.sim.world.time_s:.3f} s", file=sys.stderr)
                 status = stops.status
+            else:
+                bar.finish()
         except KeyboardInterrupt as exc:
             if stops.signum is None:  # no signal came: plugin code raised it
                 failure = (f"run failed at t={session.sim.world.time_s:.3f} s: "

@@ -1,4 +1,4 @@
-"""``jupp plot gait``: figures corresponding to Fig. 3-5 of Behnke (ICRA 2006).
+"""``jupp plot gait|walk|all``: figures corresponding to Fig. 3-8 of Behnke (ICRA 2006).
 
 Each figure shows, over one cycle of the trunk phase phi_Trunk (two steps), the leg-interface
 channels of the left leg (leg angle roll, pitch, yaw, foot angle roll, pitch, leg extension
@@ -20,7 +20,6 @@ error and exit status 1: silently plotting other constants than the robot's woul
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from pathlib import Path
@@ -35,6 +34,7 @@ from behaviors.body.gait_components import (
     one_cycle,
 )
 from behaviors.body.gait_equations import LEFT, RIGHT, GaitConstants
+from framework import argtypes
 
 CASES: tuple[tuple[str, str, tuple[float, float, float]], ...] = (
     ("fig3_forward", "Fig. 3: forward walking", (0.0, 0.25, 0.0)),
@@ -157,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
     from behaviors.body.gait_frames import choose_gl
 
     choose_gl()  # before anything imports mujoco: offscreen rendering for `walk`
-    parser = argparse.ArgumentParser(prog="jupp plot", description=__doc__.splitlines()[0])
+    parser = argtypes.command_parser("jupp plot", __doc__)
     parser.add_argument("what", choices=["gait", "walk", "all"],
                         help="gait: the Fig. 3-5 equivalents (components over the gait phase, "
                              "foot paths); walk: the Fig. 6-8 equivalents (rendered image "
