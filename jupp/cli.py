@@ -26,6 +26,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "logging": ("benchmarks.logging", "simulation speed with no, default and full Rerun logging"),
     "soccer": ("benchmarks.soccer", "soccer-skill pass rates over many seeds"),
     "faults": ("benchmarks.faults", "injected sensor and servo faults: detected, and the outcome"),
+    "push": ("benchmarks.push", "largest push survived per direction, open loop and with "
+             "attitude feedback"),
 }
 
 

@@ -331,6 +331,43 @@ agents:
               # departures from the printed equations to undo, by name (docs/paper-notes.md;
               # `jupp bench walk --evidence`): none, the robot walks with the corrected forms
               printed: []
+              # attitude feedback (behaviors/body/attitude_feedback.py; `jupp bench push` runs
+              # it on and off side by side). chosen: off, because with these gains it is not yet
+              # better in every direction (walking forward, trunk pushes of 0.1 s, seed 11: a
+              # push from behind survives 1.0 instead of 0.63 N s, one from the front 0.25
+              # instead of 0.38); the gains are the best measured so far, zero where a term
+              # made the walk fall without any push
+              feedback:
+                enabled: false
+                ref_bins: 32          # 1: 2.5 ticks per bin at psi 1.573, the sway is smooth
+                ref_weight: 0.1       # 1 per visit: the reference settles in ~4 cycles (5 s)
+                deadband_rad: 0.03    # rad: the learned cycle's scatter is 0.02 rad (p95)
+                deadband_rad_s: 0.4   # rad/s: the rate's scatter (gyro noise 0.005 is far below)
+                hip_p: 0.0            # rad/rad: 1.0 fell to pushes of 0.13 N s from behind
+                hip_p_d: 0.0          # rad/(rad/s): as hip_p
+                ankle_p: 0.0          # rad/rad: 0.5 (with the step terms) fell to 0.13 N s
+                ankle_p_d: 0.0        # rad/(rad/s): as ankle_p
+                hip_r: 0.0            # rad/rad: 0.3 changed nothing sideways
+                hip_r_d: 0.0          # rad/(rad/s): as hip_r
+                ankle_r: 0.0          # rad/rad: untested alone
+                ankle_r_d: 0.0        # rad/(rad/s): untested alone
+                max_posture_rad: 0.3  # rad: well inside the hip and ankle ranges
+                step_p: 1.0           # rad of a_p per rad of pitch error: a forward fall of
+                                      # 0.1 rad lengthens the step by 0.1 (a lunge step)
+                step_p_d: 0.1         # rad of a_p per rad/s: a push's 1-2 rad/s starts the lunge
+                                      # before the tilt builds up
+                step_r: 0.0           # rad of a_r per rad: 0.5 made the walk fall unpushed
+                step_r_d: 0.0         # rad of a_r per rad/s: as step_r
+                max_step_p: 0.2       # rad: a_p 0.25 + 0.2 stays below the 0.525 Jupp sustains
+                max_step_r: 0.05      # rad: a_r 0.0625 + 0.05 stays below 0.131 sustained
+                widen: 0.0            # rad/rad: 1.0 fell to pushes from the right
+                slow_tilt_rad: 0.15   # rad: twice the walk's own largest tilt error
+                slow_rate_rad_s: 1.0  # rad/s of mean |rate error|: a push, not the sway
+                osc_tau_s: 0.5        # s: about one step (0.64 s)
+                slow_gain: 0.0        # 1 per unit: 1.0 doubled the forward pushes survived but
+                                      # fell to backward ones
+                slow_min: 0.3         # 1: down to 30 % of the command, near stepping in place
+                slow_recover_per_s: 0.5  # 1/s: back to the full command in 2 s
               # which children are the left and right limbs (the equations compute them in
               # that order; the limbs carry no side): rows of leg_command / arm_command
               legs: {left: left_leg, right: right_leg}

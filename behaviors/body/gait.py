@@ -34,8 +34,10 @@ import numpy as np
 from pydantic import Field, create_model
 
 from agents.arm import ARM_COMMAND
+from agents.attitude import ATTITUDE, ATTITUDE_RATE
 from agents.leg_interface import LEG_COMMAND
 from agents.robot import WALK
+from behaviors.body.attitude_feedback import AttitudeFeedback, AttitudeFeedbackParams
 from behaviors.body.gait_engine import GaitEngine, RampLimits
 from behaviors.body.gait_equations import PRINTED_VARIANTS, GaitConstants
 from behaviors.body.limbs import ArmNames, LegNames, WritesLimbs, side_rows
@@ -93,6 +95,10 @@ def _params_model() -> type[BehaviorParams]:
     spec["arms"] = (ArmNames, Field(default_factory=ArmNames,
                                     description="the trunk's children that are the left and "
                                     "right arm (rows of arm_command)"))
+    spec["feedback"] = (AttitudeFeedbackParams, Field(
+        default_factory=AttitudeFeedbackParams,
+        description="attitude feedback: slowing down, tilting against a disturbance, lunge "
+        "steps (behaviors/body/attitude_feedback.py); off by default"))
     model = create_model("GaitParams", __base__=BehaviorParams, **spec)  # type: ignore[call-overload]
     model.__doc__ = ("Gait constants (behaviors/body/gait_equations.GaitConstants, paper names) "
                      "and ramp limits (behaviors/body/gait_engine.RampLimits).")
@@ -140,12 +146,28 @@ class Gait(WritesLimbs, Behavior):
         "walk": WALK.read(doc="walking command (REP-103)"),
         "gait_enable": Read(dtype="bool", doc="True: step; False: the gait is off"),
     }
+    # the trunk's attitude (agents/attitude.py), for the feedback; a gait without feedback
+    # needs no imu, so the reads are optional and setup insists on them only with feedback on
+    sensor_reads: ClassVar[dict] = {
+        "attitude_rad": ATTITUDE.read(optional=True, frame="trunk", doc="fused trunk attitude"),
+        "attitude_rate_rad_s": ATTITUDE_RATE.read(optional=True, frame="trunk",
+                                                  doc="the x, y gyros"),
+    }
     limb_params: ClassVar[dict[str, str]] = {"legs": "leg_command", "arms": "arm_command"}
 
     def setup(self) -> None:
         """Once before t = 0: build the engine from the params, find the limbs' rows."""
         c, ramp = split_params(self.params, self.agent.runtime.composition)
         self.engine = GaitEngine(c, ramp)
+        fp = self.params.feedback
+        self.feedback = AttitudeFeedback(fp) if fp.enabled else None
+        if self.feedback is not None:
+            missing = [n for n in self.sensor_reads if n not in self.sensors]
+            if missing:
+                raise ValueError(f"feedback.enabled needs the trunk sensors {missing} (the "
+                                 "imu's attitude, aggregated by the trunk)")
+            self._att = self.sensors["attitude_rad"]
+            self._rate = self.sensors["attitude_rate_rad_s"]
         self._leg_rows = side_rows(self, "legs")
         self._arm_rows = side_rows(self, "arms")
         # whole-actuator buffers: rows of children the params do not name stay at 0; None when
@@ -163,16 +185,24 @@ class Gait(WritesLimbs, Behavior):
         a = self.actuators
         self.engine.start(a["leg_command"][self._leg_rows], a["arm_command"][self._arm_rows],
                           a["trunk_pitch"])
+        if self.feedback is not None:
+            self.feedback.reset()
         self.log("info", "gait starts (fade-in from the current pose)")
 
     def execute(self) -> None:
         """Every trunk tick while active: clock, ramp, eqs (5)-(28) -> limb rows."""
-        e = self.engine
+        e, fb = self.engine, self.feedback
+        if fb is not None:
+            att, rate = self._att, self._rate
+            # the phase of this tick's clock (the engine advances it in step)
+            phi = e.phase_at(self.t)
+            fb.update(float(att[0]), float(att[1]), float(rate[0]), float(rate[1]), phi,
+                      self.dt)
         try:
-            e.step(self.t, self.dt, self.config["walk"])
+            e.step(self.t, self.dt, self.config["walk"], fb)
         except ValueError as exc:  # a NaN command: keep stepping in place, say so
             self.log("error", f"{exc}; walking command ignored this tick")
-            e.step(self.t, self.dt, _ZERO3)
+            e.step(self.t, self.dt, _ZERO3, fb)
         legs, arms = self._legs, self._arms
         if legs is None:
             legs = e.legs

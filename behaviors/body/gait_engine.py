@@ -29,6 +29,12 @@ Design decisions:
   The equations keep those signs and names; :func:`rep103_to_paper` and :func:`paper_to_rep103`
   are the only places where the two meet. Both are pure negations and a swap, so no value
   changes but its sign.
+* **Attitude feedback enters at three places** (behaviors/body/attitude_feedback.py): its speed
+  factor scales the target a_Robot before the ramp (slowing down goes at the ramp's rate), its
+  step offsets are added to the ramped amplitudes after the ramp (a lunge step must not wait
+  for it; limited to the offsets' own bounds, not the envelope), and its posture terms are added
+  to the leg rows after the fade-in. Without feedback (``None`` or disabled) the engine is the
+  open-loop gait bit for bit.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from behaviors.body.attitude_feedback import AttitudeFeedback
 from behaviors.body.gait_equations import (
     GaitConstants,
     body_targets,
@@ -112,16 +119,26 @@ class GaitEngine:
         self.fade = 0.0
         self._fade_t = 0.0
 
-    def step(self, t_s: float, dt_s: float, walk: np.ndarray) -> None:
+    def phase_at(self, t_s: float) -> float:
+        """The central clock, phi_Trunk = piCut(phi_0 + pi psi t) (docs/paper-notes.md item 1)."""
+        return (self.ramp.phi0 + math.pi * self.c.psi * t_s + math.pi) % (2.0 * math.pi) - math.pi
+
+    def step(self, t_s: float, dt_s: float, walk: np.ndarray,
+             feedback: AttitudeFeedback | None = None) -> None:
         """Advance by one body-part tick at time ``t_s`` toward the command ``walk``.
 
-        ``walk`` = (forward m/s, left m/s, ccw rad/s), REP-103.
+        ``walk`` = (forward m/s, left m/s, ccw rad/s), REP-103. ``feedback``, updated for this
+        tick by the caller, adds its responses (module docstring).
         Non-finite commands raise ``ValueError`` (from :func:`limit_amplitudes_of`).
         """
         c = self.c
         # plain floats through the tick (the arrays are the outputs): the same IEEE operations
         # as on numpy scalars, without their per-operation cost
         target = swing_amplitudes_of(*rep103_to_paper(walk, self.v_robot).tolist(), c)
+        fb = feedback if feedback is not None and feedback.p.enabled else None
+        if fb is not None and fb.speed < 1.0:
+            k = fb.speed
+            target = (target[0] * k, target[1] * k, target[2] * k)
         self.a_target[:] = target
         a, rate = self.a, self._rate_list
         cur = a.tolist()
@@ -130,6 +147,9 @@ class GaitEngine:
             cur[i] += min(max(target[i] - cur[i], -lim), lim)
         a_r, a_p, a_y = amp = limit_amplitudes_of(*cur, c)
         a[:] = amp
+        if fb is not None and (fb.step_r != 0.0 or fb.step_p != 0.0):
+            a_r, a_p = a_r + fb.step_r, a_p + fb.step_p
+            amp = (a_r, a_p, a_y)
 
         # weight 0 at the first tick after start(), 1 after fade_s: a raised cosine
         x = self._fade_t / self.ramp.fade_s if self.ramp.fade_s > 0 else 1.0
@@ -137,8 +157,7 @@ class GaitEngine:
         self.fade = f
         self._fade_t = min(self._fade_t + dt_s, self.ramp.fade_s)
 
-        # the central clock, phi_Trunk = piCut(phi_0 + pi psi t) (docs/paper-notes.md item 1)
-        phi = (self.ramp.phi0 + math.pi * c.psi * t_s + math.pi) % (2.0 * math.pi) - math.pi
+        phi = self.phase_at(t_s)
         self.phi_trunk = phi
         legs = self.legs
         body_targets(phi, amp, c, legs, self.arms)
@@ -149,6 +168,8 @@ class GaitEngine:
             self.arms *= f
             self.arms += (1.0 - f) * self._start_arms
             trunk = f * trunk + (1.0 - f) * self._start_trunk
+        if fb is not None:
+            fb.apply_posture(legs)
         self.trunk_pitch = trunk
         scale = c.psi * c.leg_length_m * f
         vel = self._v_paper
