@@ -50,6 +50,7 @@ GAITS: dict[str, tuple[float, float, float] | None] = {
     "sideways": (0.0625, 0.0, 0.0),
 }
 SEEDS = (11, 12)
+TARGET_RATIO = 2.0    # the issue's target: feedback survives twice the open-loop impulse
 QUICK_SEEDS = (11,)
 
 
@@ -141,15 +142,20 @@ def measure(seeds: tuple[int, ...], steps: int, robot: Path = JUPP, workers: int
             results.append(_job(job))
             log(f"  push {i + 1}/{len(jobs)}: {job[0]} {job[1]} deg "
                 f"{'feedback' if job[2] else 'open loop'}: {results[-1]['survived_ns']:g} N s")
-    rows = []
-    for i, (g, d) in enumerate(keys):
-        op, fb = results[2 * i], results[2 * i + 1]
-        ratio = fb["survived_ns"] / op["survived_ns"] if op["survived_ns"] > 0 else math.inf
-        rows.append({"gait": g, "direction_deg": d, "open_loop_ns": op["survived_ns"],
-                     "open_loop_fell_ns": op["fell_ns"], "feedback_ns": fb["survived_ns"],
-                     "feedback_fell_ns": fb["fell_ns"], "ratio": ratio,
-                     "target_met": bool(ratio >= 2.0)})
-    return rows
+    return [compare(g, d, results[2 * i], results[2 * i + 1]) for i, (g, d) in enumerate(keys)]
+
+
+def compare(gait: str, direction_deg: float, op: dict[str, Any], fb: dict[str, Any]
+            ) -> dict[str, Any]:
+    """One row of the table from the open-loop and the feedback bisection."""
+    if op["survived_ns"] > 0:
+        ratio = fb["survived_ns"] / op["survived_ns"]
+    else:  # open loop fell to the smallest probe: any survival with feedback is a gain
+        ratio = None if fb["survived_ns"] > 0 else 1.0  # None: unbounded (JSON has no inf)
+    return {"gait": gait, "direction_deg": direction_deg, "open_loop_ns": op["survived_ns"],
+            "open_loop_fell_ns": op["fell_ns"], "feedback_ns": fb["survived_ns"],
+            "feedback_fell_ns": fb["fell_ns"], "ratio": ratio,
+            "target_met": ratio is None or ratio >= TARGET_RATIO}
 
 
 def print_report(r: dict[str, Any]) -> None:
@@ -162,13 +168,16 @@ def print_report(r: dict[str, Any]) -> None:
     print(head)
     print("-" * len(head))
     for d in r["rows"]:
-        ratio = "inf" if math.isinf(d["ratio"]) else f"{d['ratio']:.2f}"
+        ratio = "inf" if d["ratio"] is None else f"{d['ratio']:.2f}"
+        short = "" if d["target_met"] else f"  < {TARGET_RATIO:g}x"
         print(f"{d['gait']:<9} {d['direction_deg']:>7} {d['open_loop_ns']:>13.3f} "
-              f"{d['feedback_ns']:>12.3f} {ratio:>6}{'' if d['target_met'] else '  < 2x'}")
+              f"{d['feedback_ns']:>12.3f} {ratio:>6}{short}")
     s = r["summary"]
     print()
-    print(f"feedback >= 2x open loop in {s['target_met']} of {s['rows']} (gait, direction); "
-          f"mean ratio {s['mean_ratio']:.2f}")
+    print(f"feedback >= {TARGET_RATIO:g}x open loop in {s['target_met']} of {s['rows']} "
+          "(gait, direction); "
+          f"mean ratio {s['mean_ratio'] if s['mean_ratio'] is None else round(s['mean_ratio'], 2)}"
+          " (over the finite ones)")
     print(f"cpu time {r['cpu_s']:.0f} s")
 
 
@@ -178,19 +187,24 @@ def main(argv: list[str] | None = None) -> int:
                     "(default: a table)")
     ap.add_argument("--quick", action="store_true", help="one seed, 3 bisection steps "
                     "(smoke test; default: 2 seeds, 5 steps)")
+    ap.add_argument("--seeds", type=lambda v: tuple(int(x) for x in v.split(",")), default=None,
+                    help="comma-separated seeds (default: 11,12; --quick: 11)")
+    ap.add_argument("--steps", type=int, default=None,
+                    help="bisection steps over 0-4 N s (default 5; --quick: 3)")
     ap.add_argument("--workers", type=int, default=1, help="processes (default 1; results "
                     "are the same for any number)")
     ap.add_argument("--robot", type=Path, default=JUPP, help="robot file (default "
                     "robots/jupp.yaml)")
     args = ap.parse_args(argv)
     seeds, steps = (QUICK_SEEDS, 3) if args.quick else (SEEDS, 5)
+    seeds, steps = args.seeds or seeds, args.steps or steps
 
     def log(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
 
     t0 = time.process_time()
     rows = measure(seeds, steps, args.robot.resolve(), args.workers, log)
-    finite = [d["ratio"] for d in rows if math.isfinite(d["ratio"])]
+    finite = [d["ratio"] for d in rows if d["ratio"] is not None]
     robot = args.robot.resolve()
     report = {
         "robot": str(robot.relative_to(ROOT) if robot.is_relative_to(ROOT) else robot),
@@ -199,12 +213,12 @@ def main(argv: list[str] | None = None) -> int:
         "gaits": {g: (None if a is None else list(a)) for g, a in GAITS.items()},
         "rows": rows,
         "summary": {"rows": len(rows), "target_met": sum(d["target_met"] for d in rows),
-                    "mean_ratio": float(np.mean(finite)) if finite else math.nan},
+                    "mean_ratio": float(np.mean(finite)) if finite else None},
         # the parent's CPU time; with --workers the children's is not in it
         "cpu_s": time.process_time() - t0,
     }
     if args.json:
-        print(json.dumps(report, indent=2, default=float))
+        print(json.dumps(report, indent=2, default=float, allow_nan=False))
     else:
         print_report(report)
     return 0

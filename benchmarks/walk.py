@@ -11,14 +11,17 @@ steps/s). Sections, in order:
 2. **Envelope**: per direction alone and combined, the largest amplitude (bisection on a scale of
    the direction, 20 s runs, the robot file's envelope lifted for the search) that walks without
    a fall, and the speed measured there.
-3. **Transitions**: a seeded random sequence of commands inside the robot file's envelope,
-   changed every 1-3 s, for 10 simulated minutes; falls are counted (after a fall the robot is
-   set up anew and the sequence continues).
+3. **Transitions**: a seeded random sequence of abrupt commands, changed every 0.3-3 s:
+   inside the robot file's envelope, beyond it (up to 1.6 times: the gait must clamp them),
+   reversals of the current command and stops, for 30 simulated minutes; falls are counted
+   (after a fall the robot is set up anew and the sequence continues).
 4. **Second robot**: robots/max.yaml walking forward at a_p = 0.25 for 60 s.
 5. ``--evidence``: each departure from the printed equations undone alone, 20 s per command,
    falls and speeds beside ours (docs/paper-notes.md).
 
 ``--quick`` shortens every run (smoke test of the benchmark itself, not the figures).
+``--feedback on|off`` switches the gait's attitude feedback (behaviors/body/attitude_feedback.py)
+for every run; default: as the robot file says.
 
 Signs: every measured speed is REP-103 like the rest of the robot (forward cm/s, left cm/s, ccw
 deg/s). The commands are the paper's a_Robot = (a_r, a_p, a_y) with the paper's signs (a_r > 0
@@ -128,8 +131,9 @@ def rows(rig: WalkRig, duration_s: float, seed: int, log) -> list[dict[str, Any]
     return out
 
 
-def envelope(robot: Path, duration_s: float, seed: int, iters: int, log) -> list[dict[str, Any]]:
-    rig = WalkRig(robot, gait_overrides=LIFTED)
+def envelope(robot: Path, duration_s: float, seed: int, iters: int, log,
+             overrides: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    rig = WalkRig(robot, gait_overrides={**LIFTED, **(overrides or {})})
     out = []
     for name, d in ENVELOPE_DIRS:
         direction = np.array(d, float)
@@ -155,19 +159,40 @@ def envelope(robot: Path, duration_s: float, seed: int, iters: int, log) -> list
     return out
 
 
+#: what the transition test draws next, with its probability: a command inside the envelope,
+#: one beyond it (the gait must clamp it), the reversal of the current one, a stop
+TRANSITION_KINDS = (("inside", 0.55), ("beyond", 0.2), ("reverse", 0.15), ("stop", 0.1))
+HOLD_S = (0.3, 3.0)   # s: how long a command is held, uniform
+BEYOND = (1.0, 1.6)   # the envelope's diamond scaled by this much, uniform
+
+
 def transition_schedule(seed: int, duration_s: float, rig: WalkRig) -> list[tuple[float, tuple]]:
-    """Seeded commands inside the robot file's envelope, each held for 1-3 s."""
+    """Seeded abrupt commands (``TRANSITION_KINDS``), each held for ``HOLD_S``: what a skill
+    may ask of the gait, including what it must refuse (the envelope) or ramp through (a
+    reversal)."""
     rng = np.random.default_rng(seed)
     c = rig.constants
-    out, t = [], 0.0
+    kinds = [k for k, _ in TRANSITION_KINDS]
+    probs = [w for _, w in TRANSITION_KINDS]
+    out: list[tuple[float, tuple]] = []
+    t, prev = 0.0, (0.0, 0.0, 0.0)
     while t < duration_s:
-        # a point of the diamond |a_r|/r + |a_p|/p + |a_y|/y <= 1 (p by sign of a_p)
-        w = rng.dirichlet(np.ones(4))[:3] * rng.uniform(0.0, 1.0) ** 0.5
-        sign = rng.choice([-1.0, 1.0], 3)
-        a_p = sign[1] * w[1] * (c.a_p_max if sign[1] > 0 else -c.a_p_min)
-        a = (float(sign[0] * w[0] * c.a_r_max), float(a_p), float(sign[2] * w[2] * c.a_y_max))
+        kind = kinds[int(rng.choice(len(kinds), p=probs))]
+        if kind == "reverse":
+            a = (-prev[0], -prev[1], -prev[2])
+        elif kind == "stop":
+            a = (0.0, 0.0, 0.0)
+        else:
+            # a point of the diamond |a_r|/r + |a_p|/p + |a_y|/y <= 1 (p by sign of a_p); for
+            # "beyond" on its surface, scaled past it
+            w = rng.dirichlet(np.ones(4 if kind == "inside" else 3))[:3]
+            w = w * (rng.uniform(0.0, 1.0) ** 0.5 if kind == "inside" else rng.uniform(*BEYOND))
+            sign = rng.choice([-1.0, 1.0], 3)
+            a_p = sign[1] * w[1] * (c.a_p_max if sign[1] > 0 else -c.a_p_min)
+            a = (float(sign[0] * w[0] * c.a_r_max), float(a_p), float(sign[2] * w[2] * c.a_y_max))
         out.append((t, a))
-        t += float(rng.uniform(1.0, 3.0))
+        prev = a
+        t += float(rng.uniform(*HOLD_S))
     return out
 
 
@@ -231,7 +256,8 @@ def _fmt(x: Any, nd: int = 1) -> str:
 
 def print_report(r: dict[str, Any]) -> None:
     print(f"jupp bench walk: {r['robot']}, psi = {r['psi']:g} steps/s, leg length "
-          f"{r['leg_length_m']:.4g} m, {r['row_duration_s']:.0f} s per row, seed {r['seed']}")
+          f"{r['leg_length_m']:.4g} m, {r['row_duration_s']:.0f} s per row, seed {r['seed']}, "
+          f"attitude feedback: {r.get('feedback', 'robot')}")
     print("speeds REP-103 (forward, left, ccw); commands a_Robot in the paper's signs "
           "(a_r > 0 right, a_y > 0 clockwise)")
     print()
@@ -272,7 +298,8 @@ def print_report(r: dict[str, Any]) -> None:
         print()
         at = (" at " + ", ".join(f"{t:g} s" for t in tr["fall_times_s"])
               if tr["fall_times_s"] else "")
-        print(f"transitions: {tr['commands']} random commands inside the envelope over "
+        print(f"transitions: {tr['commands']} abrupt random commands (inside and beyond the "
+              "envelope, reversals, stops) over "
               f"{tr['duration_s']:.0f} s (seed {tr['seed']}): {tr['falls']} falls{at}; "
               f"roll RMS {_fmt(tr['roll_rms_deg'], 2)} deg, "
               f"pitch RMS {_fmt(tr['pitch_rms_deg'], 2)} deg")
@@ -305,23 +332,29 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--evidence", action="store_true", help="also run the printed variants")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--robot", type=Path, default=JUPP)
+    ap.add_argument("--feedback", choices=("robot", "on", "off"), default="robot",
+                    help="the gait's attitude feedback in every run (default: as the robot "
+                    "file says)")
     args = ap.parse_args(argv)
+    over = None if args.feedback == "robot" else {
+        "feedback": {"enabled": args.feedback == "on"}}
     quick = args.quick
     row_s = 12.0 if quick else 60.0
     env_s, env_iters = (8.0, 2) if quick else (20.0, 5)
-    trans_s = 30.0 if quick else 600.0
+    trans_s = 30.0 if quick else 1800.0
     ev_s = 8.0 if quick else 20.0
 
     def log(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
 
     t0 = time.perf_counter()
-    rig = WalkRig(args.robot)
+    rig = WalkRig(args.robot, gait_overrides=over)
     report: dict[str, Any] = {
         "robot": str(args.robot.relative_to(ROOT) if args.robot.is_relative_to(ROOT)
                      else args.robot),
         "psi": rig.constants.psi, "leg_length_m": rig.constants.leg_length_m,
         "row_duration_s": row_s, "seed": args.seed, "quick": quick,
+        "feedback": args.feedback,
         "conventions": CONVENTIONS,
     }
     log("walk bench: rows")
@@ -329,7 +362,7 @@ def main(argv: list[str] | None = None) -> int:
     log("walk bench: envelope")
     report["envelope_duration_s"] = env_s
     report["envelope_steps"] = env_iters
-    report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log)
+    report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log, over)
     log("walk bench: transitions")
     report["transitions"] = transitions(rig, trans_s, args.seed, log)
     if MAX.exists():

@@ -332,40 +332,49 @@ agents:
               # `jupp bench walk --evidence`): none, the robot walks with the corrected forms
               printed: []
               # attitude feedback (behaviors/body/attitude_feedback.py; `jupp bench push` runs
-              # it on and off side by side). chosen: off, because with these gains it is not yet
-              # better in every direction (walking forward, trunk pushes of 0.1 s, seed 11: a
-              # push from behind survives 1.0 instead of 0.63 N s, one from the front 0.25
-              # instead of 0.38); the gains are the best measured so far, zero where a term
-              # made the walk fall without any push
+              # it on and off side by side, `jupp bench walk --feedback on` walks with it).
+              # chosen: off, because no gain set measured so far is better than open loop in
+              # every direction (walking forward, 0.1 s trunk pushes, seed 11, largest impulse
+              # survived toward front / left / back / right, N s: open loop 0.63 / 0.88 / 0.38 /
+              # 1.38; these gains 0.38 / 0.75 / 0.38 / 1.38). Zero gains are terms that made it
+              # worse alone, as each line says
               feedback:
                 enabled: false
                 ref_bins: 32          # 1: 2.5 ticks per bin at psi 1.573, the sway is smooth
                 ref_weight: 0.1       # 1 per visit: the reference settles in ~4 cycles (5 s)
                 deadband_rad: 0.03    # rad: the learned cycle's scatter is 0.02 rad (p95)
                 deadband_rad_s: 0.4   # rad/s: the rate's scatter (gyro noise 0.005 is far below)
-                hip_p: 0.0            # rad/rad: 1.0 fell to pushes of 0.13 N s from behind
+                hip_p: 0.0            # rad/rad: 1.0 (with hip_p_d 0.1) survived 0.38 N s from
+                                      # behind instead of 0.63
                 hip_p_d: 0.0          # rad/(rad/s): as hip_p
-                ankle_p: 0.0          # rad/rad: 0.5 (with the step terms) fell to 0.13 N s
+                ankle_p: 0.0          # rad/rad: 1.0 (ankle_p_d 0.1) 0.25 N s from the front
+                                      # instead of 0.38
                 ankle_p_d: 0.0        # rad/(rad/s): as ankle_p
                 hip_r: 0.0            # rad/rad: 0.3 changed nothing sideways
                 hip_r_d: 0.0          # rad/(rad/s): as hip_r
-                ankle_r: 0.0          # rad/rad: untested alone
-                ankle_r_d: 0.0        # rad/(rad/s): untested alone
+                ankle_r: 0.0          # rad/rad: not measured alone
+                ankle_r_d: 0.0        # rad/(rad/s): not measured alone
                 max_posture_rad: 0.3  # rad: well inside the hip and ankle ranges
-                step_p: 1.0           # rad of a_p per rad of pitch error: a forward fall of
-                                      # 0.1 rad lengthens the step by 0.1 (a lunge step)
-                step_p_d: 0.1         # rad of a_p per rad/s: a push's 1-2 rad/s starts the lunge
-                                      # before the tilt builds up
-                step_r: 0.0           # rad of a_r per rad: 0.5 made the walk fall unpushed
-                step_r_d: 0.0         # rad of a_r per rad/s: as step_r
-                max_step_p: 0.2       # rad: a_p 0.25 + 0.2 stays below the 0.525 Jupp sustains
-                max_step_r: 0.05      # rad: a_r 0.0625 + 0.05 stays below 0.131 sustained
+                step_p: 1.0           # rad of swing-leg pitch per rad of pitch error: a forward
+                                      # fall of 0.1 rad puts the swinging foot 0.1 rad further
+                                      # forward (a lunge step); 2-3 fell to 0.13 N s pushes
+                step_p_d: 0.1         # rad per rad/s: a push's 1-2 rad/s starts the lunge
+                                      # before the tilt builds up; 0.5 fell to 0.13 N s
+                step_r: 0.0           # rad of swing-leg roll per rad: 1.0 (step_r_d 0.1) fell
+                                      # to pushes from the side of 0.25 N s instead of 0.88
+                step_r_d: 0.0         # rad per rad/s: as step_r
+                max_step_p: 0.3       # rad: 8 cm of a 28 cm leg, inside the hip pitch range
+                max_step_r: 0.05      # rad: keeps the feet from crossing (5 cm gap)
+                swing_gamma: 0.25     # 1: the swing leg's shortening at a_p 0.25 reaches 0.7,
+                                      # the stance leg's loading stays below 0.05
+                lunge_tau_s: 0.05     # s: four ticks, the servos' own lag
+                lunge_decay_s: 0.5    # s: a landed leg keeps its offset for about one step
                 widen: 0.0            # rad/rad: 1.0 fell to pushes from the right
                 slow_tilt_rad: 0.15   # rad: twice the walk's own largest tilt error
                 slow_rate_rad_s: 1.0  # rad/s of mean |rate error|: a push, not the sway
                 osc_tau_s: 0.5        # s: about one step (0.64 s)
-                slow_gain: 0.0        # 1 per unit: 1.0 doubled the forward pushes survived but
-                                      # fell to backward ones
+                slow_gain: 0.0        # 1 per unit: 2.0 survived 0.5 N s from the front
+                                      # (open 0.38) but 0.38 from behind (open 0.63)
                 slow_min: 0.3         # 1: down to 30 % of the command, near stepping in place
                 slow_recover_per_s: 0.5  # 1/s: back to the full command in 2 s
               # which children are the left and right limbs (the equations compute them in

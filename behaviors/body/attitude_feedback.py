@@ -27,12 +27,17 @@ Design decisions:
   negative leg and foot pitch on both legs, a tilt to the right (roll > 0) positive roll on the
   left leg and negative on the right. A PD law on (e, rate), each in rad of interface angle per
   rad (per rad/s) of tilt, limited to ``max_posture_rad``.
-* **Adjusting the step** (lunge / capture step): while walking, the swing amplitudes get an
-  offset toward the fall, a_p += step_p (pitch e) + step_p_d (pitch rate) (forward fall -> a
-  longer forward step) and a_r += step_r e + step_r_d rate (a fall to the right, roll > 0 -> a
-  step to the right; the paper's a_r > 0 steps right), limited to ``max_step_*``. The offset is
-  added after the command ramp: a capture step must not wait for the ramp. The feet are also put
-  wider apart (``widen``, rad of leg roll per rad of |roll e|) while the trunk rolls.
+* **Adjusting the step** (lunge / capture step) on the swing leg only: the offset
+  step_p (pitch e) + step_p_d (pitch rate) of leg pitch (a forward fall puts the swinging foot
+  further forward) and step_r e + step_r_d rate of sideways placement (a fall to the right,
+  roll > 0, puts it further right: outward for the right leg, inward for the left), limited to
+  ``max_step_*``. A leg counts as swinging by its shortening (gamma of eq (11), full at
+  ``swing_gamma``). Changing the paper's a_p instead would also move the stance leg, whose
+  pitch is a_p times its stance phase: in late stance a longer step pushes the trunk further
+  forward, which is why an a_p offset helped in some phases and felled the robot in others
+  (measured). The offset a leg has when it lands is held while it carries the robot and fades
+  out over ``lunge_decay_s``, so the foot does not slide back on the floor. The feet are also
+  put wider apart (``widen``, rad of leg roll per rad of |roll e|) while the trunk rolls.
 * **Slowing down**: an instability index, the larger of |e| / ``slow_tilt_rad`` and the
   oscillation (a low-pass of |rate|, ``osc_tau_s``) over ``slow_rate_rad_s``, above 1 lowers a
   speed factor in [``slow_min``, 1] that scales the walking command's target amplitudes; the
@@ -89,10 +94,16 @@ class AttitudeFeedbackParams(BehaviorParams):
                           description="rad of a_r per rad of roll error (fall to the right -> "
                           "step right)")
     step_r_d: float = Field(default=0.0, ge=0.0, le=5.0, description="rad of a_r per rad/s")
-    max_step_p: float = Field(default=0.2, ge=0.0, le=1.0, description="rad, limit of the a_p "
-                              "offset")
-    max_step_r: float = Field(default=0.1, ge=0.0, le=1.0, description="rad, limit of the a_r "
-                              "offset")
+    max_step_p: float = Field(default=0.2, ge=0.0, le=1.0, description="rad, limit of the "
+                              "swing leg's pitch offset")
+    max_step_r: float = Field(default=0.1, ge=0.0, le=1.0, description="rad, limit of the "
+                              "swing leg's roll offset")
+    swing_gamma: float = Field(default=0.25, gt=0.0, le=1.0, description="1, the leg "
+                               "shortening at which a leg counts as fully swinging")
+    lunge_tau_s: float = Field(default=0.05, gt=0.0, le=1.0, description="s, how fast the "
+                               "swing leg follows the step offset")
+    lunge_decay_s: float = Field(default=0.5, gt=0.0, le=5.0, description="s, fade of a landed "
+                                 "leg's offset")
     widen: float = Field(default=0.0, ge=0.0, le=5.0,
                          description="rad of outward leg roll (both legs) per rad of |roll "
                          "error|")
@@ -142,6 +153,7 @@ class AttitudeFeedback:
         self.widen = 0.0
         self.step_r = self.step_p = 0.0
         self.speed = 1.0
+        self._lunge = np.zeros((2, 2))  # per leg (left, right): pitch, sideways offset (rad)
 
     def update(self, roll: float, pitch: float, roll_rate: float, pitch_rate: float,
                phase: float, dt: float) -> None:
@@ -189,17 +201,27 @@ class AttitudeFeedback:
         self.speed = target if target < self.speed else min(
             target, self.speed + p.slow_recover_per_s * dt)
 
-    def apply_posture(self, legs: object, rows: tuple[int, int] = (0, 1)) -> None:
-        """Add the posture responses to leg-interface rows (left, right): ``legs[i]`` is a
-        :data:`agents.leg_interface.LEG_COMMAND` row (roll, pitch, yaw, foot roll, foot pitch,
-        gamma), mirrored signs (roll > 0 outward on both legs)."""
+    def apply_posture(self, legs: np.ndarray, dt: float) -> None:
+        """Add the responses to the leg-interface rows ``legs[0]`` (left) and ``legs[1]``
+        (right), :data:`agents.leg_interface.LEG_COMMAND` order (roll, pitch, yaw, foot roll,
+        foot pitch, gamma), mirrored signs (roll > 0 outward on both legs)."""
+        p = self.p
         hp, ap, hr, ar, w = (self.posture_pitch, self.ankle_pitch, self.posture_roll,
                              self.ankle_roll, self.widen)
-        if hp == ap == hr == ar == w == 0.0:
-            return
-        for i, side in zip(rows, (1.0, -1.0), strict=True):  # left: +REP roll, right: -
-            row = legs[i]  # type: ignore[index]
-            row[0] += side * hr + w
-            row[1] -= hp
+        lunge = self._lunge
+        k = dt / (p.lunge_tau_s + dt)
+        decay = dt / p.lunge_decay_s
+        for i, side in ((0, 1.0), (1, -1.0)):  # left: +REP roll, right: -REP roll
+            row = legs[i]
+            swing = min(max(-float(row[5]) / p.swing_gamma, 0.0), 1.0)
+            off = lunge[i]
+            lp, lr = off.tolist()
+            # a fall to the right (step_r > 0) moves the right foot out, the left foot in
+            tr = -side * self.step_r
+            lp += swing * k * (self.step_p - lp) - (1.0 - swing) * decay * lp
+            lr += swing * k * (tr - lr) - (1.0 - swing) * decay * lr
+            off[0], off[1] = lp, lr
+            row[0] += side * hr + w + lr
+            row[1] += lp - hp
             row[3] += side * (hr + ar)
             row[4] -= hp + ap

@@ -11,7 +11,9 @@ How the paper's central clock fits an architecture where siblings never read eac
   ``trunk_pitch``, ``phi_trunk`` and ``gait_velocity``. ``walk`` and ``gait_velocity`` are
   REP-103 (forward m/s, left m/s, ccw rad/s); the engine converts to and from the paper's signs
   at its boundary. All gait constants are this behavior's params, under the paper's names
-  (robots/jupp.yaml).
+  (robots/jupp.yaml). With ``feedback.enabled`` it also reads the trunk's attitude and rate
+  (declared, optional ``sensor_reads``) into :class:`behaviors.body.attitude_feedback.
+  AttitudeFeedback`, whose responses the engine applies in the same tick.
 * ``leg_gait`` / ``arm_gait`` (limb layers) copy their row of the trunk's ``leg_command`` /
   ``arm_command`` into the limb's own actuator of the same name and fields. Their declared read
   is what gives the limb its row. They are what a limb-level motion (a kick in the leg layer)

@@ -29,12 +29,11 @@ Design decisions:
   The equations keep those signs and names; :func:`rep103_to_paper` and :func:`paper_to_rep103`
   are the only places where the two meet. Both are pure negations and a swap, so no value
   changes but its sign.
-* **Attitude feedback enters at three places** (behaviors/body/attitude_feedback.py): its speed
-  factor scales the target a_Robot before the ramp (slowing down goes at the ramp's rate), its
-  step offsets are added to the ramped amplitudes after the ramp (a lunge step must not wait
-  for it; limited to the offsets' own bounds, not the envelope), and its posture terms are added
-  to the leg rows after the fade-in. Without feedback (``None`` or disabled) the engine is the
-  open-loop gait bit for bit.
+* **Attitude feedback enters at two places** (behaviors/body/attitude_feedback.py): its speed
+  factor scales the target a_Robot before the ramp (slowing down goes at the ramp's rate), and
+  its posture and lunge terms are added to the leg rows after the fade-in (a lunge step must
+  not wait for the ramp, and moves only the swing leg). Without feedback (``None`` or
+  disabled) the engine is the open-loop gait bit for bit.
 """
 
 from __future__ import annotations
@@ -147,9 +146,6 @@ class GaitEngine:
             cur[i] += min(max(target[i] - cur[i], -lim), lim)
         a_r, a_p, a_y = amp = limit_amplitudes_of(*cur, c)
         a[:] = amp
-        if fb is not None and (fb.step_r != 0.0 or fb.step_p != 0.0):
-            a_r, a_p = a_r + fb.step_r, a_p + fb.step_p
-            amp = (a_r, a_p, a_y)
 
         # weight 0 at the first tick after start(), 1 after fade_s: a raised cosine
         x = self._fade_t / self.ramp.fade_s if self.ramp.fade_s > 0 else 1.0
@@ -169,7 +165,7 @@ class GaitEngine:
             self.arms += (1.0 - f) * self._start_arms
             trunk = f * trunk + (1.0 - f) * self._start_trunk
         if fb is not None:
-            fb.apply_posture(legs)
+            fb.apply_posture(legs, dt_s)
         self.trunk_pitch = trunk
         scale = c.psi * c.leg_length_m * f
         vel = self._v_paper
