@@ -3,6 +3,7 @@ with the paper's rows compared by magnitude."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 
@@ -71,3 +72,31 @@ def test_paper_rows_in_rep103_signs_compare_by_magnitude(ref, left, ccw, key, va
     assert d["within_20pct"]
     flipped = Measured(a, 60.0, False, None, 0.0, -left, -ccw, 0.01, 0.03, 1.573)
     assert _row(ref, flipped, ref)["speed_ratio"] == pytest.approx(expected)
+
+
+def test_transition_commands_are_abrupt_and_go_beyond_the_envelope():
+    from benchmarks.walk import BEYOND, HOLD_S, JUPP, transition_schedule
+    from benchmarks.walk_sim import WalkRig
+
+    rig = WalkRig(JUPP)
+    c = rig.constants
+    sched = transition_schedule(3, 600.0, rig)
+    times = [t for t, _ in sched]
+    holds = [b - a for a, b in itertools.pairwise(times)]
+    assert HOLD_S[0] <= min(holds) < 0.5 and 2.5 < max(holds) <= HOLD_S[1]
+    cmds = [a for _, a in sched]
+    assert sum(a == (0.0, 0.0, 0.0) for a in cmds) > 10  # stops
+    reversals = sum(b == tuple(-x for x in a) and any(a)
+                    for a, b in itertools.pairwise(cmds))
+    assert reversals > 10
+
+    def diamond(a):
+        p = c.a_p_max if a[1] >= 0 else -c.a_p_min
+        return abs(a[0]) / c.a_r_max + abs(a[1]) / p + abs(a[2]) / c.a_y_max
+
+    norms = [diamond(a) for a in cmds]
+    # beyond the envelope (the gait clamps them), by up to BEYOND; a reversal of a backward
+    # command is measured against the smaller forward bound
+    bound = BEYOND[1] * max(c.a_p_max, -c.a_p_min) / min(c.a_p_max, -c.a_p_min)
+    assert sum(n > 1.05 for n in norms) > 20 and max(norms) <= bound + 1e-9
+    assert transition_schedule(3, 600.0, rig) == sched  # seeded
