@@ -32,7 +32,8 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
                "a composition after extends:, each value with the file:line it came from"),
     "run": ("jupp.run", "main", "run a composition (demo) in simulation, optionally recording"),
     "sim": ("sim.cli", "main", "step a robot file in MuJoCo headless (or --viewer) and summarise"),
-    "plot": ("behaviors.body.gait_plot", "main", "write figures: `jupp plot gait|walk|all` (the paper's Fig. 3-8)"),
+    "plot": ("behaviors.body.gait_plot", "main",
+             "write figures: `jupp plot gait|walk|all` (the paper's Fig. 3-8)"),
 }
 
 BENCHES: dict[str, tuple[str, str]] = {
@@ -42,6 +43,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "logging": ("benchmarks.logging", "simulation speed with no, default and full Rerun logging"),
     "soccer": ("benchmarks.soccer", "soccer-skill pass rates over many seeds"),
     "faults": ("benchmarks.faults", "injected sensor and servo faults: detected, and the outcome"),
+    "push": ("benchmarks.push", "largest push survived per direction, open loop and with "
+             "attitude feedback"),
 }
 
 

@@ -29,6 +29,11 @@ Design decisions:
   The equations keep those signs and names; :func:`rep103_to_paper` and :func:`paper_to_rep103`
   are the only places where the two meet. Both are pure negations and a swap, so no value
   changes but its sign.
+* **Attitude feedback enters at two places** (behaviors/body/attitude_feedback.py): its speed
+  factor scales the target a_Robot before the ramp (slowing down goes at the ramp's rate), and
+  its posture and lunge terms are added to the leg rows after the fade-in (a lunge step must
+  not wait for the ramp, and moves only the swing leg). Without feedback (``None`` or
+  disabled) the engine is the open-loop gait bit for bit.
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from behaviors.body.attitude_feedback import AttitudeFeedback
 from behaviors.body.gait_equations import (
     GaitConstants,
     body_targets,
@@ -112,16 +118,26 @@ class GaitEngine:
         self.fade = 0.0
         self._fade_t = 0.0
 
-    def step(self, t_s: float, dt_s: float, walk: np.ndarray) -> None:
+    def phase_at(self, t_s: float) -> float:
+        """The central clock, phi_Trunk = piCut(phi_0 + pi psi t) (docs/paper-notes.md item 1)."""
+        return (self.ramp.phi0 + math.pi * self.c.psi * t_s + math.pi) % (2.0 * math.pi) - math.pi
+
+    def step(self, t_s: float, dt_s: float, walk: np.ndarray,
+             feedback: AttitudeFeedback | None = None) -> None:
         """Advance by one body-part tick at time ``t_s`` toward the command ``walk``.
 
-        ``walk`` = (forward m/s, left m/s, ccw rad/s), REP-103.
+        ``walk`` = (forward m/s, left m/s, ccw rad/s), REP-103. ``feedback``, updated for this
+        tick by the caller, adds its responses (module docstring).
         Non-finite commands raise ``ValueError`` (from :func:`limit_amplitudes_of`).
         """
         c = self.c
         # plain floats through the tick (the arrays are the outputs): the same IEEE operations
         # as on numpy scalars, without their per-operation cost
         target = swing_amplitudes_of(*rep103_to_paper(walk, self.v_robot).tolist(), c)
+        fb = feedback if feedback is not None and feedback.p.enabled else None
+        if fb is not None and fb.speed < 1.0:
+            k = fb.speed
+            target = (target[0] * k, target[1] * k, target[2] * k)
         self.a_target[:] = target
         a, rate = self.a, self._rate_list
         cur = a.tolist()
@@ -137,8 +153,7 @@ class GaitEngine:
         self.fade = f
         self._fade_t = min(self._fade_t + dt_s, self.ramp.fade_s)
 
-        # the central clock, phi_Trunk = piCut(phi_0 + pi psi t) (docs/paper-notes.md item 1)
-        phi = (self.ramp.phi0 + math.pi * c.psi * t_s + math.pi) % (2.0 * math.pi) - math.pi
+        phi = self.phase_at(t_s)
         self.phi_trunk = phi
         legs = self.legs
         body_targets(phi, amp, c, legs, self.arms)
@@ -149,6 +164,8 @@ class GaitEngine:
             self.arms *= f
             self.arms += (1.0 - f) * self._start_arms
             trunk = f * trunk + (1.0 - f) * self._start_trunk
+        if fb is not None:
+            fb.apply_posture(legs, dt_s)
         self.trunk_pitch = trunk
         scale = c.psi * c.leg_length_m * f
         vel = self._v_paper
