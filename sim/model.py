@@ -306,7 +306,11 @@ def build_world(
         else mujoco.mjtCone.mjCONE_PYRAMIDAL
     )
     goal_centers = add_world(spec, world)
-    layouts = [_add_robot(spec, section, inst) for section, inst in robots]
+    # a robot of a team wears the team's colour (world.teams): who plays for whom shows in 3D
+    team_rgba = {m.name: t.color for t in world.teams.values() for m in t.robots}
+    layouts = [_add_robot(spec, section.model_copy(update={"color": team_rgba[inst.name]})
+                          if inst.name in team_rgba else section, inst)
+               for section, inst in robots]
     model = spec.compile()
     # Geoms of one robot that overlap at the initial pose are mechanically joined (a hip block
     # inside the pelvis): exclude those body pairs, recompile once.

@@ -4,7 +4,8 @@ Field dimensions default to the RoboCup Humanoid League KidSize field of the rul
 Jupp's successors played under with coloured goals (see robots/jupp.yaml, ``world.field.source``
 for the exact edition and figures); a composition may override any of them. Several robots share
 one world: ``world.robots`` lists instances, each with a name, a robot file (default: the robot of
-this composition), a pose on the field and a posture to start in.
+this composition), a pose on the field and a posture to start in; ``world.teams`` groups them
+into teams (:mod:`sim.world_teams`).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from framework.errors import invalid
 from framework.schema import NAME_PATTERN, NAME_RULE
 from sim.units import quantity_type, refuse_bool_numbers, vector_type
+from sim.world_teams import TeamSpec, team_problems
 
 Length = quantity_type("length")
 Mass = quantity_type("mass")
@@ -120,6 +122,7 @@ class WorldSection(Strict):
     goals: GoalSpec = Field(default_factory=GoalSpec)
     ball: BallSpec | None = None
     robots: list[RobotInstance] = Field(default_factory=list)
+    teams: dict[str, TeamSpec] = Field(default_factory=dict)  # sim/world_teams.py
     magnetic_north: Angle = 0.0
 
     @model_validator(mode="after")
@@ -142,6 +145,18 @@ class WorldSection(Strict):
                 InitErrorDetails(type=PydanticCustomError("world_bounds", expected), loc=loc,
                                  input=" ".join(f"{v:g}" for v in value) + " m")
                 for loc, expected, value in bad
+            ])
+        return self
+
+    @model_validator(mode="after")
+    def _teams_consistent(self) -> WorldSection:
+        """Teams name robots of this world, each robot once, each goal attacked by one team."""
+        bad = team_problems(self.teams, [r.name for r in self.robots])
+        if bad:
+            raise ValidationError.from_exception_data("world", [
+                InitErrorDetails(type=PydanticCustomError("world_teams", expected), loc=loc,
+                                 input=found)
+                for loc, expected, found in bad
             ])
         return self
 
