@@ -3,6 +3,7 @@
 ``load_composition(path)`` runs, in order:
 
 1. :func:`framework.yamlio.load_yaml`: safe parse with line marks, ``!include``, ``extends``;
+   then :func:`framework.adoption.adopt_roots` moves adopted root agents below their adopter;
 2. plugins: the ``jupp.plugins`` entry points, then the file's ``plugins:`` modules, so every
    name the file uses is registered before it is checked. A ``plugins:`` module is looked up
    on ``sys.path`` (PYTHONPATH, installed packages) and then in the directory of the YAML
@@ -28,6 +29,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from framework import registry
+from framework.adoption import adopt_roots
 from framework.errors import (
     INVALID,
     ConfigError,
@@ -166,7 +168,7 @@ def load_composition(path: str | Path, *, entry_points: bool = True) -> Composit
     if not data:  # nothing to check or run: refused, so `jupp check` and `jupp run` agree
         raise ConfigError([smap.issue((), "a composition with at least one top-level key",
                                       "an empty file")])
-    issues: list[Issue] = []
+    issues: list[Issue] = adopt_roots(data, smap)
     if entry_points:
         try:
             registry.load_entry_point_plugins()

@@ -154,6 +154,9 @@ class AgentDecl(_Strict):
     actuators: dict[str, ActuatorDecl] = Field(default_factory=dict)
     behaviors: dict[str, BehaviorDecl] = Field(default_factory=dict)
     children: dict[str, AgentDecl] = Field(default_factory=dict)
+    adopts: list[str] = Field(
+        default_factory=list, description="root agents of this file that become children of "
+        "this root agent (a layer above a whole robot; framework/adoption.py)")
     enabled: bool = Field(default=True, description="false drops the agent and its subtree")
 
     @model_validator(mode="after")

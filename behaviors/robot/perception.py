@@ -41,7 +41,7 @@ ccw rad/s) like every interface (agents/trunk.py), so the filters take it as it 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -273,13 +273,19 @@ class FallStateAggregator(_Clocked):
 class GoalParams(_P):
     goal_x_m: float | None = None  # the target goal's centre, field frame; None: length / 2
     goal_y_m: float = 0.0
+    # the goal the robot scores in: blue puts the default goal_x_m at -length / 2 (the same
+    # robot file plays for either side of a match, world.teams)
+    attacks: Literal["yellow", "blue"] = "yellow"
 
 
 def _bind_goal(specs: list[ValueSpec], params: GoalParams, composition: Any) -> GoalParams:
     if specs[0].fields != POSE_SPEC.fields:
         raise BindError((), f"an input with the pose's fields {list(POSE.names)}",
                         str(list(specs[0].fields or ())))
-    return params.model_copy(update={"goal_x_m": field_goal_x(params.goal_x_m, composition)})
+    x = params.goal_x_m
+    if x is None:
+        x = field_goal_x(None, composition) * (1.0 if params.attacks == "yellow" else -1.0)
+    return params.model_copy(update={"goal_x_m": x})
 
 
 @register_sensor_function("goal_ego", params=GoalParams, bind=_bind_goal, output=GOAL_SPEC)

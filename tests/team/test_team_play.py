@@ -1,0 +1,60 @@
+"""The team layer in simulation: two robots of one team share roles over a lossy network.
+
+Seeded runs of tests/team/red_pair.yaml (50 % of the messages lost, 300 ms latency): the ball
+lies nearer the goalkeeper, so it becomes the striker and the former striker takes the goal.
+Whatever the network does, the goal is never left empty for longer than the rule allows
+(``stale_s`` plus the time messages need), and each robot learns of the other only through the
+network (it hears the teammate's messages and nothing else).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from behaviors.team.layer import GOALKEEPER, STRIKER
+from sim.session import Session
+
+HERE = Path(__file__).resolve().parent
+
+
+def _roles(seed: int, seconds: float = 40.0):
+    s = Session(HERE / "red_pair.yaml", seed=seed, on_error="raise")
+    teams = [rt.agents["team"] for rt in s.runtimes]
+    samples = []  # (t, roles, keeper x of the robot that keeps goal)
+    for _ in range(int(seconds / 0.192)):
+        s.run(0.192)
+        roles = tuple(int(a.actuators["role"]) for a in teams)
+        xs = tuple(float(b.frame.truth["base_pos"][0]) for b in s.controlled)
+        samples.append((s.world.time_s, roles, xs))
+    return s, samples
+
+
+@pytest.mark.parametrize("seed", [2, 9])
+def test_roles_change_hands_and_the_goal_is_never_left_for_long(seed):
+    s, samples = _roles(seed)
+    # sepp, nearer the ball, took over as striker, and jupp went to the goal
+    assert any(roles == (GOALKEEPER, STRIKER) for _, roles, _ in samples), samples[::10]
+    assert set(samples[-1][1]) == {GOALKEEPER, STRIKER}, samples[-1]
+    empty, longest = 0.0, 0.0
+    for _t, roles, _xs in samples:
+        empty = empty + 0.192 if GOALKEEPER not in roles else 0.0
+        longest = max(longest, empty)
+    assert longest <= 2.0 + 0.6, longest  # stale_s plus two message periods and the latency
+    # jupp, goalkeeper now, walked back from x = 1 m toward its goal
+    assert min(xs[0] for *_, xs in samples) < -0.5
+    nets = [b.team_network for b in s.controlled]
+    assert all(0.35 < n.lost / n.sent < 0.65 for n in nets), [(n.lost, n.sent) for n in nets]
+
+
+def test_a_run_is_the_same_after_reset():
+    s, first = _roles(5, seconds=8.0)
+    s.reset(5)
+    teams = [rt.agents["team"] for rt in s.runtimes]
+    again = []
+    for _ in range(len(first)):
+        s.run(0.192)
+        again.append(tuple(float(b.frame.truth["base_pos"][0]) for b in s.controlled))
+    assert [x for *_, x in first] == again
+    assert [int(a.actuators["role"]) for a in teams] == list(first[-1][1])
