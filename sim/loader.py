@@ -18,7 +18,7 @@ from sim.backend import MujocoBackend, MujocoWorld
 from sim.check import instances
 from sim.model import BuiltWorld, ModelError, build_world
 from sim.schema import RobotSection
-from sim.team_network import attach_team_networks
+from sim.team_network import GameChannel, attach_team_networks
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
 
 
@@ -30,6 +30,7 @@ class Sim:
     built: BuiltWorld
     world: MujocoWorld
     backends: list[MujocoBackend]
+    game: GameChannel | None = None  # the game controller's broadcast to the team robots
 
     def backend(self, name: str | int = 0) -> MujocoBackend:
         if isinstance(name, int):
@@ -89,10 +90,10 @@ def load_sim(path: str | Path, seed: int | None = None, truth_contacts: bool = T
         world.set_faults(faults.root)
     backends = [MujocoBackend(world, i, truth_contacts=truth_contacts)
                 for i in range(len(built.robots))]
-    attach_team_networks(comp.section("world") or WorldSection(), backends)
+    game = attach_team_networks(comp.section("world") or WorldSection(), backends)
     for b in backends:
         b.read()
-    return Sim(composition=comp, built=built, world=world, backends=backends)
+    return Sim(composition=comp, built=built, world=world, backends=backends, game=game)
 
 
 def full_build(comp: Composition) -> None:

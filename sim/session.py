@@ -104,7 +104,8 @@ class Session:
                 self.controlled.append(backend)
             if comp.world_agents:  # after the robots: their resets reset the physics
                 self.world_runtime = Runtime(
-                    comp, WorldBackend(self.sim.world, self.sim.backends), seed=self.seed,
+                    comp, WorldBackend(self.sim.world, self.sim.backends, self.sim.game),
+                    seed=self.seed,
                     on_error=on_error, roots="world_agents")
         #: set (by a signal handler, say) to end ``run`` at the next instant, state intact
         self.stop_requested = False

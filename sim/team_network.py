@@ -148,10 +148,40 @@ class TeamNetwork:
         raise KeyError(f"{name!r} is not in team {self.team!r}")
 
 
-def attach_team_networks(world: Any, backends: list[Any]) -> list[TeamNetwork]:
+class GameChannel:
+    """The game controller's broadcast: the newest game state, as every robot receives it.
+
+    The world-level game controller (behaviors/world/game_controller.py) publishes a vector
+    (its layout: ``GAME`` there) at each of its ticks; a robot's team layer reads the newest
+    one published before its own instant (strictly before, like the team network, so the
+    order of runtimes at one instant does not matter). Without a game controller nothing is
+    ever published and the robots play (``published`` stays None)."""
+
+    def __init__(self) -> None:
+        self._now: tuple[float, np.ndarray] | None = None
+        self._prev: tuple[float, np.ndarray] | None = None
+
+    def reset(self) -> None:
+        self._now = self._prev = None
+
+    def publish(self, t_s: float, state: np.ndarray) -> None:
+        if self._now is not None and self._now[0] < t_s:
+            self._prev = self._now
+        self._now = (t_s, state.copy())
+
+    def published(self, t_s: float) -> np.ndarray | None:
+        """The newest state published before ``t_s`` (None: none yet)."""
+        for got in (self._now, self._prev):
+            if got is not None and got[0] < t_s:
+                return got[1]
+        return None
+
+
+def attach_team_networks(world: Any, backends: list[Any]) -> GameChannel:
     """One network per team of ``world.teams`` (a validated WorldSection); each team robot's
-    backend gets its endpoint as ``team_network`` and the capability of that name."""
-    nets = []
+    backend gets its endpoint as ``team_network`` and the game controller's channel as
+    ``game_channel`` (capabilities of those names). Returns the channel (for the world agents)."""
+    channel = GameChannel()
     by_name = {b.layout.instance: b for b in backends}
     for i, (tname, team) in enumerate(world.teams.items()):
         nw = team.network
@@ -161,6 +191,6 @@ def attach_team_networks(world: Any, backends: list[Any]) -> list[TeamNetwork]:
         for e in net.endpoints:
             b = by_name[e.name]
             b.team_network = e
-            b.capabilities = b.capabilities | {"team_network"}
-        nets.append(net)
-    return nets
+            b.game_channel = channel
+            b.capabilities = b.capabilities | {"team_network", "game_state"}
+    return channel

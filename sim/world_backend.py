@@ -9,7 +9,10 @@ agents cannot command a robot's servos, and a robot's hierarchy no longer carrie
 Capabilities (what world-level kinds list in ``requires_capabilities``):
 
 - ``world``: ``self.world``, the shared :class:`sim.backend.MujocoWorld` (``set_ball``);
-- ``push``: :meth:`push` names the robot it pushes (default: the first robot of the world).
+- ``push``: :meth:`push` names the robot it pushes (default: the first robot of the world);
+- ``game_controller``: ``self.game``, the broadcast to the team robots
+  (:class:`sim.team_network.GameChannel`), :meth:`ball_xyz` and :meth:`robot_xy`, what a referee
+  sees (ground truth: referees watch the field, they do not ask the robots).
 
 Reset order. The physics world is reset by the robots' backends (each ``MujocoBackend.reset``
 resets all of it) or by the session; :meth:`reset` does *not* reset it again, because the
@@ -27,16 +30,19 @@ import numpy as np
 
 from framework.backend import Backend, SensorFrame
 from sim.backend import MujocoBackend, MujocoWorld
+from sim.team_network import GameChannel
 
 
 class WorldBackend(Backend):
     """The world, as the world-level agents see it (see module docstring)."""
 
-    capabilities: ClassVar[frozenset[str]] = frozenset({"world", "push"})
+    capabilities: ClassVar[frozenset[str]] = frozenset({"world", "push", "game_controller"})
 
-    def __init__(self, world: MujocoWorld, robots: list[MujocoBackend]):
+    def __init__(self, world: MujocoWorld, robots: list[MujocoBackend],
+                 game: GameChannel | None = None):
         self.world = world
         self.robots = robots
+        self.game = game if game is not None else GameChannel()
         self.joint_names = ()
         self.frame = SensorFrame(0)
 
@@ -73,6 +79,16 @@ class WorldBackend(Backend):
     def set_relaxed(self, mask: np.ndarray) -> None:
         if np.any(mask):
             raise ValueError("the world backend has no joints")
+
+    # -- capability "game_controller" --------------------------------------------------------
+    def ball_xyz(self) -> np.ndarray:
+        """The ball's position (m, world frame; a view, copy what you keep)."""
+        a = self.world.built.ball_qpos_adr
+        return self.world.data.qpos[a:a + 3]
+
+    def robot_xy(self, i: int) -> np.ndarray:
+        """Robot ``i``'s (``robot_names`` order) pelvis position on the field (m)."""
+        return self.robots[i].frame.truth["base_pos"][:2]
 
     # -- capability "push" -------------------------------------------------------------------
     def push(self, force_n: np.ndarray, duration_s: float, robot: str | None = None,

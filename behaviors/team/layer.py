@@ -12,13 +12,17 @@ ticks slower than it. Like every layer it has abstract sensors, behaviors and ac
   ``time_to_ball`` (how long this robot needs to reach the ball, the quantity roles are
   assigned by).
 - **Behaviors** (behaviors/team/roles.py) decide the robot's role and where it should stand.
+  The game controller's broadcast (behaviors/world/game_controller.py) is the sensor ``game``
+  (``GAME``; the state ``playing`` while no controller runs).
 - **Actuators** configure the robot layer: ``role`` (:data:`STRIKER`, :data:`DEFENDER`,
-  :data:`GOALKEEPER`) and ``target`` (:data:`TARGET`: a field-frame pose). The robot layer's
-  skills read them as their config (behaviors/team/positioning.py).
+  :data:`GOALKEEPER`), ``target`` (:data:`TARGET`: a field-frame pose) and ``mode``
+  (:data:`STAND`, :data:`POSITION`: walk to the target, :data:`PLAY`: play the role). The robot
+  layer's skills read them as their config (behaviors/team/positioning.py).
 
 After its behaviors ran, the kind sends this robot's message when the network's rate allows:
-its role (its intention), fallen state, pose, ball estimate and time to the ball. Nothing else
-leaves the robot: no robot reads another robot's state.
+its role (its intention), fallen state, pose, ball estimate and time to the ball; the sensor
+``sent`` keeps it (what the teammates know of this robot, which the role rule compares with
+what it knows of them). Nothing else leaves the robot: no robot reads another robot's state.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from behaviors.robot.perception import BALL, BALL_SPEC, FALLEN_SPEC, POSE, POSE_SPEC
 from behaviors.robot.soccer_geometry import ego_to_world, wrap_angle
+from behaviors.world.game_controller import GAME, PLAYING
 from framework import (
     Actuator,
     Agent,
@@ -59,7 +64,14 @@ MATE = Fields(age_s="s", **dict(zip(MSG.names, MSG.units, strict=True)))
 TEAM_BALL = Fields(x_m="m", y_m="m", age_s="s", from_mate="1")
 TARGET = Fields(x_m="m", y_m="m", heading_rad="rad")
 
+#: what the robot layer does (``mode`` actuator, from the game state)
+STAND, POSITION, PLAY = 0, 1, 2
+
 ROLE_SPEC = ValueSpec(dtype="int", doc="0 striker, 1 defender, 2 goalkeeper")
+MODE_SPEC = ValueSpec(dtype="int", doc="0 stand, 1 walk to target, 2 play the role")
+GAME_SPEC = GAME.spec(doc="the game controller's newest broadcast")
+SENT_SPEC = MSG.spec(frame="field", doc="the message this robot sent last (what its teammates "
+                     "know of it)")
 TARGET_SPEC = TARGET.spec(frame="field", doc="where the robot layer should stand (field frame)")
 MATES_SPEC = MATE.spec(shape=(MAX_MATES, len(MATE)), frame="field",
                        doc="each teammate's newest message and its age; absent: age 1000 s")
@@ -81,14 +93,18 @@ class Team(Agent):
     """One robot's team layer: reads its teammates' messages, sends its own (module docstring)."""
 
     Params = TeamParams
-    requires_capabilities: ClassVar[tuple] = ("team_network",)  # backend.team_network
+    # backend.team_network, backend.game_channel
+    requires_capabilities: ClassVar[tuple] = ("team_network", "game_state")
     sensors_spec: ClassVar[dict] = {
         "mates": MATES_SPEC,
+        "game": GAME_SPEC,
+        "sent": SENT_SPEC,
         "mates_heard": Sensor(dtype="int", doc="teammates with a message younger than 1000 s"),
     }
     actuators_spec: ClassVar[dict] = {
         "role": Actuator(dtype="int", initial=STRIKER, doc="0 striker, 1 defender, 2 goalkeeper"),
         "target": TARGET.actuator(frame="field", doc="target pose of the robot (field frame)"),
+        "mode": Actuator(dtype="int", initial=PLAY, doc="0 stand, 1 walk to target, 2 play"),
     }
     sensor_reads: ClassVar[dict] = {"team_ball": TEAM_BALL_SPEC, "pose": POSE_SPEC,
                                     "fallen": FALLEN_SPEC, "time_to_ball_s": TIME_SPEC}
@@ -97,6 +113,11 @@ class Team(Agent):
         """Once before t = 0: the network endpoint, reset for this run's seed."""
         self.net = self.backend.team_network  # type: ignore[attr-defined]  # capability
         self.net.reset(int(self.runtime.seed))
+        self.gc = self.backend.game_channel  # type: ignore[attr-defined]  # capability
+        self.sensors["game"][:] = 0.0
+        self.sensors["game"][GAME.state] = PLAYING  # no game controller: play
+        self.sensors["sent"][:] = 0.0
+        self.sensors["sent"][MSG.time_to_ball_s] = NEVER_S
         self._msg = np.zeros(len(MSG))
         self.sensors["mates"][:] = 0.0
         self.sensors["mates"][:, _M["age_s"]] = NEVER_S
@@ -113,6 +134,9 @@ class Team(Agent):
         rows[heard:] = 0.0
         rows[heard:, _M["age_s"]] = NEVER_S
         self.sensors["mates_heard"] = heard
+        game = self.gc.published(self.t)
+        if game is not None:
+            self.sensors["game"][:] = game
 
     def actuate(self) -> None:
         """Every tick, last: send this robot's message when the network's rate allows."""
@@ -129,6 +153,7 @@ class Team(Agent):
         m[MSG.ball_age_s] = ball[_T["age_s"]] if own else NEVER_S
         m[MSG.time_to_ball_s] = s["time_to_ball_s"]
         self.net.send(self.t, m)
+        s["sent"][:] = m
 
 
 # ----------------------------------------------------------------------- sensor functions

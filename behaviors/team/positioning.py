@@ -9,7 +9,8 @@ is three times faster forward than sideways); within ``turn_in_m`` it turns to t
 heading and steps sideways, so a goalkeeper shuffles along its line facing the play; within
 ``arrive_m`` and ``heading_tol_rad`` it stands still.
 
-Activation: 1 while ``role`` (config) is defender or goalkeeper, else 0.
+Activation: 1 while ``role`` (config) is defender or goalkeeper or ``mode`` is not play (the
+game controller's ready: walk to the kick-off target; initial, set, finished: stand), else 0.
 Writes: ``walk``, ``gait_enable``.
 """
 
@@ -23,7 +24,7 @@ from pydantic import Field
 from behaviors.robot.perception import POSE, POSE_SPEC
 from behaviors.robot.soccer import WalkParams, _Skill
 from behaviors.robot.soccer_geometry import pose_command, world_to_ego, wrap_angle
-from behaviors.team.layer import ROLE_SPEC, STRIKER, TARGET, TARGET_SPEC
+from behaviors.team.layer import MODE_SPEC, PLAY, ROLE_SPEC, STAND, STRIKER, TARGET, TARGET_SPEC
 from framework import ValueSpec, register_behavior
 
 
@@ -38,7 +39,8 @@ class PlayPosition(_Skill):
     """Walk to the team layer's target pose unless striker (see the module docstring)."""
 
     Params = PlayPositionParams
-    config_reads: ClassVar[dict[str, ValueSpec]] = {"role": ROLE_SPEC, "target": TARGET_SPEC}
+    config_reads: ClassVar[dict[str, ValueSpec]] = {"role": ROLE_SPEC, "target": TARGET_SPEC,
+                                                     "mode": MODE_SPEC}
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {"pose": POSE_SPEC}
 
     def setup(self) -> None:
@@ -46,7 +48,8 @@ class PlayPosition(_Skill):
         self._standing = False
 
     def activation(self) -> float:
-        return 0.0 if int(self.config["role"]) == STRIKER else 1.0
+        c = self.config
+        return 0.0 if int(c["mode"]) == PLAY and int(c["role"]) == STRIKER else 1.0
 
     def execute(self) -> None:
         """Every robot tick while active: a proportional walk to the target pose."""
@@ -55,7 +58,7 @@ class PlayPosition(_Skill):
         ex, ey = world_to_ego(me, (float(tg[TARGET.x_m]), float(tg[TARGET.y_m])))
         d = math.hypot(ex, ey)
         dh = wrap_angle(float(tg[TARGET.heading_rad]) - me[2])
-        if d < p.arrive_m and abs(dh) < p.heading_tol_rad:
+        if int(self.config["mode"]) == STAND or (d < p.arrive_m and abs(dh) < p.heading_tol_rad):
             self._v[:] = 0.0
             self.write("walk", self._v)
             self.write("gait_enable", False)

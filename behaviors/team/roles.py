@@ -3,22 +3,31 @@
 Every robot decides its own role from what it knows (its own time to the ball and its
 teammates' last messages); no robot commands another. The rule, applied by each robot alike:
 
-1. A teammate counts when its message is younger than ``stale_s`` and it is not fallen.
+1. A teammate counts when its message is younger than ``stale_s`` (a fallen one too: its time
+   to the ball includes getting up, and as a guard it is where it lies).
 2. Striker: the robot (this one or a counting teammate) with the least time to the ball, where
    the current striker's time counts ``hysteresis_s`` less (a robot keeps attacking unless the
-   other is clearly closer; ties go to the name that sorts first). Each robot uses the
-   teammates' times as sent, so with late messages two robots may both think they are the
-   striker for a moment, until the next message arrives.
+   other is clearly closer). Each robot compares the times *as sent*: its own from its last
+   message (sensor ``sent``), the teammates' from theirs, so two robots that have each other's
+   last message decide alike. With a late or lost message two robots may both think they are
+   the striker (or both guard) for a moment, until the next message arrives.
 3. The others guard the goal: the one nearest to its own goal is the goalkeeper, the rest are
    defenders.
-4. With no counting teammate (messages lost, teammates fallen), a robot plays the role it
+4. With no counting teammate (its messages lost), a robot plays the role it
    started in (``world.teams``): the starting goalkeeper goes back to its goal however long the
-   silence lasts, so both robots never leave the goal for longer than ``stale_s``.
+   silence lasts, so both robots never leave the goal for longer than ``stale_s`` plus ``switch_s``.
+5. A robot takes a new role once rules 1-4 have given it for ``switch_s`` without a break.
 
-Targets (field frame, ``target`` actuator): the goalkeeper stands ``keeper_depth_m`` in front of
-its goal line on the line from the goal centre toward the ball, clamped to the goal's width (it
-never leaves its area); a defender stands ``defend_fraction`` of the way from its goal to the
-ball, in its own half; the striker's target is the ball. Each faces the ball.
+The game state (sensor ``game``) sets the robot layer's ``mode``: during ``ready`` every robot
+walks to the kick-off position of its role (the kicking team's striker just behind the centre
+spot, the other's outside the centre circle, the goalkeeper in its goal), in ``initial``,
+``set`` and ``finished`` it stands, in ``playing`` it plays its role.
+
+Targets while playing (field frame, ``target`` actuator): the goalkeeper stands
+``keeper_depth_m`` in front of its goal line on the line from the goal centre toward the ball,
+clamped to the goal's width (it never leaves its area); a defender stands ``defend_fraction`` of
+the way from its goal to the ball, in its own half; the striker's target is the ball. Each
+faces the ball.
 """
 
 from __future__ import annotations
@@ -29,12 +38,18 @@ from typing import ClassVar
 
 from pydantic import Field
 
-from behaviors.robot.perception import FALLEN_SPEC, POSE, POSE_SPEC
+from behaviors.robot.perception import POSE, POSE_SPEC
 from behaviors.team.layer import (
     DEFENDER,
+    GAME_SPEC,
+    MSG,
+    SENT_SPEC,
     GOALKEEPER,
     MATE,
     MATES_SPEC,
+    PLAY,
+    POSITION,
+    STAND,
     STRIKER,
     TARGET,
     TEAM_BALL,
@@ -42,6 +57,7 @@ from behaviors.team.layer import (
     TIME_SPEC,
     role_name,
 )
+from behaviors.world.game_controller import GAME, PLAYING, READY
 from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
 
 ROLE_OF = {"striker": STRIKER, "defender": DEFENDER, "goalkeeper": GOALKEEPER}
@@ -78,22 +94,31 @@ def decide_role(me: Player, mates: list[Player], start_role: int, hysteresis_s: 
 class AssignRolesParams(BehaviorParams):
     stale_s: float = Field(default=2.0, gt=0)  # chosen: 10 messages at 5 Hz lost in a row
     hysteresis_s: float = Field(default=3.0, ge=0)  # chosen: a robot walks ~0.4 m in 3 s
+    # chosen: a new role is taken once the rule has said so for this long (noisy estimates of
+    # the ball and of the teammate's time would otherwise swap roles back and forth)
+    switch_s: float = Field(default=1.0, ge=0)
     keeper_depth_m: float = Field(default=0.3, ge=0)  # chosen: inside a 0.6 m goal area
     keeper_margin_m: float = Field(default=0.15, ge=0)  # chosen: stays this far inside the posts
     defend_fraction: float = Field(default=0.4, gt=0, lt=1)  # chosen
+    # kick-off positions in the own half, (m back from the centre line, m left), facing the
+    # opponent goal; chosen: the kicking striker just behind the ball, the other team's outside
+    # the centre circle (rules: 0.6 m radius), a defender between striker and goal
+    kickoff_striker: tuple[float, float] = (0.25, 0.0)
+    kickoff_receiver: tuple[float, float] = (0.9, 0.0)
+    kickoff_defender: tuple[float, float] = (1.6, 0.5)
 
 
 @register_behavior("assign_roles")
 class AssignRoles(Behavior):
     """Role and target of this robot from the team's knowledge (see the module docstring).
 
-    Activation: always 1. Writes: ``role``, ``target``."""
+    Activation: always 1. Writes: ``role``, ``target``, ``mode``."""
 
     Params = AssignRolesParams
-    writes: ClassVar[tuple[str, ...]] = ("role", "target")
+    writes: ClassVar[tuple[str, ...]] = ("role", "target", "mode")
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {
-        "mates": MATES_SPEC, "team_ball": TEAM_BALL_SPEC, "pose": POSE_SPEC,
-        "fallen": FALLEN_SPEC, "time_to_ball_s": TIME_SPEC}
+        "mates": MATES_SPEC, "game": GAME_SPEC, "sent": SENT_SPEC, "team_ball": TEAM_BALL_SPEC, "pose": POSE_SPEC,
+        "time_to_ball_s": TIME_SPEC}
 
     def setup(self) -> None:
         """Once before t = 0: the match facts from the network endpoint, the starting role."""
@@ -103,6 +128,7 @@ class AssignRoles(Behavior):
         self.me = net.name
         self.start_role = ROLE_OF[net.start_role]
         self.role = self.start_role
+        self._wanted, self._wanted_since = self.role, 0.0
         self._target = self.actuators["target"].copy()
         self.write("role", self.role)
 
@@ -114,17 +140,31 @@ class AssignRoles(Behavior):
         s, p = self.sensors, self.params
         pose, ball = s["pose"], s["team_ball"]
         gx = -self.sign * self.half_l  # own goal line
-        me = Player(self.me, float(s["time_to_ball_s"]), self.role,
-                    math.hypot(float(pose[POSE.x_m]) - gx, float(pose[POSE.y_m])))
+        sent = s["sent"]
+        # this robot as its teammates know it (its last message), not as it is now: when the
+        # messages are through, every robot compares the same numbers and decides alike
+        me = Player(self.me, float(sent[MSG.time_to_ball_s]), self.role,
+                    math.hypot(float(sent[MSG.x_m]) - gx, float(sent[MSG.y_m])))
         mates = [Player(f"mate{i}", float(r[MATE.time_to_ball_s]), int(r[MATE.role]),
                         math.hypot(float(r[MATE.x_m]) - gx, float(r[MATE.y_m])))
                  for i, r in enumerate(s["mates"])
-                 if r[MATE.age_s] < p.stale_s and r[MATE.fallen] < 0.5]
-        role = decide_role(me, mates, self.start_role, p.hysteresis_s)
+                 if r[MATE.age_s] < p.stale_s]
+        wanted = decide_role(me, mates, self.start_role, p.hysteresis_s)
+        if wanted != self._wanted:
+            self._wanted, self._wanted_since = wanted, self.t
+        role = wanted if self.t - self._wanted_since >= p.switch_s else self.role
         if role != self.role:
             self.log("info", f"role {role_name(self.role)} -> {role_name(role)}")
             self.role = role
         bx, by = float(ball[TEAM_BALL.x_m]), float(ball[TEAM_BALL.y_m])
+        state = int(s["game"][GAME.state])
+        if state == READY:
+            self._kickoff(role, float(s["game"][GAME.kickoff_sign]) == self.sign, gx)
+            return
+        if state != PLAYING:
+            self.write("role", role)
+            self.write("mode", STAND)
+            return
         if role == GOALKEEPER:
             x = gx + self.sign * p.keeper_depth_m
             w = max(self.goal_half_w - p.keeper_margin_m, 0.0)
@@ -143,3 +183,19 @@ class AssignRoles(Behavior):
         t[TARGET.heading_rad] = math.atan2(by - y, bx - x)
         self.write("role", role)
         self.write("target", t)
+        self.write("mode", PLAY)
+
+    def _kickoff(self, role: int, kicking: bool, gx: float) -> None:
+        """The legal kick-off position of the role, facing the opponent goal."""
+        p, t = self.params, self._target
+        if role == GOALKEEPER:
+            back, y = self.half_l - p.keeper_depth_m, 0.0
+        elif role == DEFENDER:
+            back, y = p.kickoff_defender
+        else:
+            back, y = p.kickoff_striker if kicking else p.kickoff_receiver
+        t[TARGET.x_m], t[TARGET.y_m] = -self.sign * back, y
+        t[TARGET.heading_rad] = 0.0 if self.sign > 0 else math.pi
+        self.write("role", role)
+        self.write("target", t)
+        self.write("mode", POSITION)

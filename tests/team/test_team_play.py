@@ -36,12 +36,15 @@ def test_roles_change_hands_and_the_goal_is_never_left_for_long(seed):
     s, samples = _roles(seed)
     # sepp, nearer the ball, took over as striker, and jupp went to the goal
     assert any(roles == (GOALKEEPER, STRIKER) for _, roles, _ in samples), samples[::10]
-    assert set(samples[-1][1]) == {GOALKEEPER, STRIKER}, samples[-1]
-    empty, longest = 0.0, 0.0
+    # the two agree (one striker, one goalkeeper) but for moments: never both in the goal or
+    # both attacking for longer than a role switch and two messages take
+    odd, longest_odd, empty, longest_empty = 0.0, 0.0, 0.0, 0.0
     for _t, roles, _xs in samples:
+        odd = odd + 0.192 if set(roles) != {GOALKEEPER, STRIKER} else 0.0
         empty = empty + 0.192 if GOALKEEPER not in roles else 0.0
-        longest = max(longest, empty)
-    assert longest <= 2.0 + 0.6, longest  # stale_s plus two message periods and the latency
+        longest_odd, longest_empty = max(longest_odd, odd), max(longest_empty, empty)
+    assert longest_odd <= 1.0 + 1.0, longest_odd  # switch_s and the messages' latency, twice
+    assert longest_empty <= 2.0 + 1.0 + 0.6, longest_empty  # stale_s, switch_s, messages
     # jupp, goalkeeper now, walked back from x = 1 m toward its goal
     assert min(xs[0] for *_, xs in samples) < -0.5
     nets = [b.team_network for b in s.controlled]
