@@ -26,6 +26,7 @@ BENCHES: dict[str, tuple[str, str]] = {
     "logging": ("benchmarks.logging", "simulation speed with no, default and full Rerun logging"),
     "soccer": ("benchmarks.soccer", "soccer-skill pass rates over many seeds"),
     "faults": ("benchmarks.faults", "injected sensor and servo faults: detected, and the outcome"),
+    "match": ("benchmarks.match", "2 vs 2 matches: the team layer against a baseline team"),
 }
 
 

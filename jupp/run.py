@@ -208,10 +208,12 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
          recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
     from framework.recording import sinks
     from framework.registry import exit_text
+    from sim.world_match import MatchWatch
 
     goals = GoalWatch(session, session.runtimes[0])
     if goals.active:
         session.runtimes[0].add_observer(goals)
+    match = MatchWatch(session)  # observes the world runtime; reports only with a game controller
     status, failure = 0, None
     t0 = time.perf_counter()
     with _mujoco_warnings([]):
@@ -260,7 +262,8 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
     if failure is not None:
         print(f"jupp run: {failure}", file=sys.stderr)
         print("summary up to the failure:")
-    print_summary(session, wall, session.sim.world.time_s, recorder, goals, end_known=not lost)
+    print_summary(session, wall, session.sim.world.time_s, recorder, goals, end_known=not lost,
+                  match=match if match.active else None)
     if opened is not None:
         for msg in opened.messages:
             if msg.startswith("recording saved") and not opened.incomplete:

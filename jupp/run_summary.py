@@ -15,6 +15,9 @@ runtime's event log (the same events the recording's text log holds) and a goal 
   the ball crosses the line far slower). A goal is the ball entering a goal (whole ball behind
   the line, between the posts); it is logged as an ``info`` event, so it appears in the
   recording's text log at its time too.
+- **A match** (a ``game_controller`` world agent): the score, every goal with its time and
+  scorer and per robot its falls, get-ups, distance walked and time in each role
+  (sim/world_match.py); with several robots every per-robot line starts with the robot's name.
 - **World agents** (``world_agents:``, e.g. the referee) have their own runtime and event log:
   one line names them and what they logged (pushes), with their warnings and errors.
 - **Warnings and errors** are shown as the last few *distinct* messages with counts: messages
@@ -117,7 +120,7 @@ def _times(ts: list[float]) -> str:
 
 def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any = None,
                   goals: GoalWatch | None = None, out: Any = None,
-                  end_known: bool = True) -> None:
+                  end_known: bool = True, match: Any = None) -> None:
     """Print the run summary (see the module docstring) to ``out`` (default stdout).
 
     ``end_known=False`` after a physics divergence: MuJoCo reset the state, so end positions
@@ -146,18 +149,23 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
                   file=out)
         else:
             print("  goals: none", file=out)
-    for rt in session.runtimes:
+    if match is not None:  # a game controller ran the match (sim/world_match.py)
+        for line in match.lines():
+            print(f"  {line}", file=out)
+    several = len(session.runtimes) > 1
+    for rt, backend in zip(session.runtimes, session.controlled, strict=True):
+        who = f"{backend.layout.instance}: " if several else ""
         falls, ups = falls_and_getups(rt)
         if falls or ups or any(b.type in ("get_up", "fall_guard") for v in rt.views.values()
                                for b in v.behaviors):
-            print(f"  falls detected: {len(falls)}" + (f" ({_times(falls)})" if falls else "")
+            print(f"  {who}falls detected: {len(falls)}" + (f" ({_times(falls)})" if falls else "")
                   + f"; got up: {len(ups)}" + (f" ({_times(ups)})" if ups else ""), file=out)
         active = [f"{v.agent}:{b.name}" for v in rt.views.values() for b in v.behaviors
                   if b.activation > 0]
-        print(f"  active behaviors at the end: {', '.join(active) or 'none'}", file=out)
+        print(f"  {who}active behaviors at the end: {', '.join(active) or 'none'}", file=out)
         n_warn = len(rt.events.of(level="warning"))
         n_err = len(rt.events.of(level="error"))
-        print(f"  {n_warn} warnings, {n_err} errors", end="", file=out)
+        print(f"  {who}{n_warn} warnings, {n_err} errors", end="", file=out)
         kinds = problem_kinds(rt)
         if kinds:
             print(" (last distinct ones, with counts):", file=out)

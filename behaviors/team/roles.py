@@ -38,17 +38,16 @@ from typing import ClassVar
 
 from pydantic import Field
 
-from behaviors.robot.perception import POSE, POSE_SPEC
 from behaviors.team.layer import (
     DEFENDER,
     GAME_SPEC,
-    MSG,
-    SENT_SPEC,
     GOALKEEPER,
     MATE,
     MATES_SPEC,
+    MSG,
     PLAY,
     POSITION,
+    SENT_SPEC,
     STAND,
     STRIKER,
     TARGET,
@@ -117,7 +116,7 @@ class AssignRoles(Behavior):
     Params = AssignRolesParams
     writes: ClassVar[tuple[str, ...]] = ("role", "target", "mode")
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {
-        "mates": MATES_SPEC, "game": GAME_SPEC, "sent": SENT_SPEC, "team_ball": TEAM_BALL_SPEC, "pose": POSE_SPEC,
+        "mates": MATES_SPEC, "game": GAME_SPEC, "sent": SENT_SPEC, "team_ball": TEAM_BALL_SPEC,
         "time_to_ball_s": TIME_SPEC}
 
     def setup(self) -> None:
@@ -138,7 +137,7 @@ class AssignRoles(Behavior):
     def execute(self) -> None:
         """Every team tick: decide the role, then the target pose."""
         s, p = self.sensors, self.params
-        pose, ball = s["pose"], s["team_ball"]
+        ball = s["team_ball"]
         gx = -self.sign * self.half_l  # own goal line
         sent = s["sent"]
         # this robot as its teammates know it (its last message), not as it is now: when the
