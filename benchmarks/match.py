@@ -1,4 +1,4 @@
-"""``jupp bench match [--json] [--matches N] [--workers N] [--half-s S]``: the team layer in matches.
+"""``jupp bench match [--json] [--matches N] [--workers N]``: the team layer in 2 vs 2 matches.
 
 Plays N seeded matches of benchmarks/scenarios/match_vs_baseline.yaml: the team layer (red:
 Jupp and Sepp with behaviors/team/ above their robot agents, attacking the yellow goal) against a
@@ -16,6 +16,9 @@ Figures:
   recording, with the default recording (as ``jupp run --rrd`` records), and bare ``mj_step`` of
   the same four-robot world, in one run: simulated s per CPU s (the machine is shared, so CPU
   time, not wall time);
+- **soak** (``--soak S``): S simulated seconds of match play in one session: errors logged
+  and the process's RSS every 300 simulated seconds (flat memory: no growth after the first
+  sample);
 - **scaling** (``--scaling``): matches per hour of wall time with 2 workers against 1 (the same
   matches), and whether the results are identical.
 """
@@ -24,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import tempfile
 import time
@@ -114,6 +118,7 @@ def speed(sim_s: float, seed: int = 0) -> dict:
         s = Session(SCENARIO, seed=seed)
         recorder, rec = _recorded(s, "default", Path(tmp) / "match.rrd")
         out["recorded_x"] = round(sim_s / timed(lambda: s.run(sim_s)), 2)
+        recorder.detach()
         rec.flush(blocking=True)
     w = Session(SCENARIO, seed=seed, agents=False).sim.world
     w.reset(seed)
@@ -121,6 +126,36 @@ def speed(sim_s: float, seed: int = 0) -> dict:
     out["bare_mj_step_x"] = round(sim_s / timed(lambda: mujoco.mj_step(w.model, w.data, nstep=n)),
                                   2)
     return out
+
+
+def _rss_mib() -> float:
+    """This process's resident set size (MiB), from /proc (Linux)."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def soak(sim_s: float, every_s: float = 300.0, seed: int = 0) -> dict:
+    """``sim_s`` of match play in one session (halves of ``sim_s / 2``): exceptions (the run
+    raises on none: ``on_error`` stays the composition's ``log``, errors are counted) and the
+    RSS every ``every_s`` simulated seconds."""
+    from sim.session import Session
+    from sim.world_match import MatchWatch
+
+    session = Session(SCENARIO, seed=seed, composition=_composition(sim_s / 2))
+    watch = MatchWatch(session)
+    rss = [(0.0, round(_rss_mib(), 1))]
+    c0 = time.process_time()
+    t = 0.0
+    while t < sim_s - 1e-9:
+        step = min(every_s, sim_s - t)
+        session.run(step)
+        t += step
+        rss.append((round(t, 1), round(_rss_mib(), 1)))
+    rep = watch.report()
+    errors = sum(len(rt.events.of(level="error")) for rt in session.all_runtimes)
+    return dict(sim_s=sim_s, cpu_s=round(time.process_time() - c0, 1), rss_mib=rss,
+                rss_growth_mib=round(rss[-1][1] - rss[1][1], 1) if len(rss) > 2 else 0.0,
+                errors=errors, score=rep["score"], goals=len(rep["goals"]))
 
 
 def scaling(matches: int, half_s: float) -> dict:
@@ -150,12 +185,16 @@ def main(argv: list[str] | None = None) -> int:
                     help="simulated seconds of the speed runs (default 60)")
     ap.add_argument("--scaling", type=int, default=0, metavar="N",
                     help="also play N matches with 1 and with 2 workers (default 0: skip)")
+    ap.add_argument("--soak", type=argtypes.seconds_or_zero, default=0.0, metavar="S",
+                    help="also play S simulated seconds in one session, with RSS (default 0)")
     args = ap.parse_args(argv)
     out = tournament(args.matches, args.workers, args.half_s)
     if args.speed:
         out["speed"] = speed(args.speed_s)
     if args.scaling:
         out["scaling"] = scaling(args.scaling, args.half_s)
+    if args.soak:
+        out["soak"] = soak(args.soak)
     if args.json:
         print(json.dumps(out, indent=1))
         return 0
@@ -174,6 +213,11 @@ def main(argv: list[str] | None = None) -> int:
         sp = out["speed"]
         print(f"speed ({sp['sim_s']:g} s): headless {sp['headless_x']}x, default recording "
               f"{sp['recorded_x']}x, bare mj_step {sp['bare_mj_step_x']}x real time per CPU s")
+    if "soak" in out:
+        so = out["soak"]
+        print(f"soak {so['sim_s']:g} s: {so['errors']} errors, RSS {so['rss_mib'][1][1]} -> "
+              f"{so['rss_mib'][-1][1]} MiB ({so['rss_growth_mib']:+} MiB after the first "
+              f"sample), {so['goals']} goals, cpu {so['cpu_s']:.0f} s")
     if "scaling" in out:
         sc = out["scaling"]
         print(f"scaling ({sc['matches']} matches): {sc['matches_per_hour_1']} matches/h with 1 "

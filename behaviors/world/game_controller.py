@@ -8,6 +8,8 @@ applies, with their sources, are in docs/rules.md; in short:
 
 - states ``initial`` -> ``ready`` (robots walk to their kick-off positions, ``ready_s``) ->
   ``set`` (robots stand, ``set_s``) -> ``playing`` -> ... -> ``finished``;
+- until kick-off (``ready``, ``set``) the ball stays on the centre spot: moved more than
+  ``hold_m``, it is put back;
 - a goal (the ball wholly behind the goal line, between the posts, under the crossbar) counts
   for the team that attacks that goal; the conceding team kicks off: ``ready`` again, the ball
   on the centre spot;
@@ -22,9 +24,10 @@ applies, with their sources, are in docs/rules.md; in short:
   robot nearest its own goal counts as the goalkeeper's.
 
 Params: ``half_s``, ``ready_s``, ``set_s``, ``initial_s``, ``inside_m``, ``out_back_m``,
-``touch_m`` (see :class:`GameControllerParams`). Sensors: ``state``, ``score`` (goals of the
-team attacking yellow, blue), ``half``, ``remaining_s``; every goal, ball out and state change is
-logged (``goal yellow by jupp (red) 1:0``), and :attr:`GameController.goals` keeps the goals.
+``touch_m``, ``hold_m`` (see :class:`GameControllerParams`). Sensors: ``state``, ``score``
+(goals in the yellow goal, in the blue goal), ``half``, ``remaining_s``; every goal, ball out and
+state change is logged (``goal yellow by jupp (red) for red, 1:0``), and
+:attr:`GameController.goals` keeps the goals.
 """
 
 from __future__ import annotations
@@ -70,6 +73,7 @@ class GameControllerParams(AgentParams):
     inside_m: float = Field(default=0.2, ge=0)  # chosen: a ball's width or so inside the line
     out_back_m: float = Field(default=1.0, ge=0)  # rules 2009 (as recalled): 1 m penalty
     touch_m: float = Field(default=0.25, gt=0)  # chosen: a kick reaches this far from the pelvis
+    hold_m: float = Field(default=0.05, gt=0)  # chosen: a ball pushed this far in ready is put back
 
 
 @register_agent_kind("game_controller")
@@ -123,6 +127,8 @@ class GameController(Agent):
             self._enter(PLAYING, t)
         elif self.state == PLAYING:
             self._watch_ball(t)
+        if self.state in (READY, SET):
+            self._hold_ball()
         if self.state in (READY, SET, PLAYING) and t - self._half_start >= p.half_s:
             if self.half == 1:
                 self.half = 2
@@ -155,6 +161,13 @@ class GameController(Agent):
             self._ball_out(x, y, t)
         elif abs(y) > self.W + r:
             self._ball_out(x, y, t)
+
+    def _hold_ball(self) -> None:
+        """Until kick-off the ball stays on the centre spot (a robot that plays it in ready or
+        set, as one without a team layer does, has it put back)."""
+        x, y, _ = self.backend.ball_xyz()  # type: ignore[attr-defined]
+        if x * x + y * y > self.params.hold_m ** 2:
+            self.backend.world.set_ball(np.zeros(2))  # type: ignore[attr-defined]
 
     def _goal(self, colour: str, t: float) -> None:
         self._score[colour] += 1
