@@ -67,3 +67,24 @@ def test_the_robots_receive_the_broadcast():
     assert got is not None and int(got[GAME.state]) == PLAYING
     assert got[GAME.kickoff_sign] == 1.0  # red (attacking yellow) kicks off the first half
     assert gc_ch.published(0.0) is None  # nothing before the first tick
+
+
+def test_the_run_summary_names_every_robot_and_the_score():
+    import io
+
+    from jupp.run_summary import print_summary
+    from sim.world_match import MatchWatch
+
+    s = Session(HERE / "gc_pair.yaml", seed=1, on_error="raise")
+    watch = MatchWatch(s)
+    s.run(1.2)
+    s.sim.world.set_ball(np.array([-3.2, 0.0]))  # into the blue goal: for blue, nobody near
+    s.run(0.1)
+    out = io.StringIO()
+    print_summary(s, 1.0, s.sim.world.time_s, match=watch, out=out)
+    text = out.getvalue()
+    assert "match: red 0, blue 1" in text, text
+    assert "goal 1.2 s (half 1): blue goal, for blue" in text, text
+    for name in ("jupp (red): falls 0, got up 0, walked", "sepp (blue): falls 0"):
+        assert name in text, text
+    assert "  jupp: active behaviors" in text and "  sepp: active behaviors" in text, text
