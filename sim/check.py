@@ -15,7 +15,9 @@ What needs several sections at once is checked here, on the loaded composition:
 - the ``joint:`` of every joint agent against the joints of the robot it drives, with the
   closest name as a suggestion, and no joint driven by two joint agents;
 - one root under ``agents:`` (a robot has one hierarchy; world agents and other robots have
-  their own places).
+  their own places);
+- the robots of a team score in the goal their team attacks (``world.teams``,
+  :func:`sim.world_teams.attack_side_problems`).
 
 (``run.seed`` >= 0, which numpy's generators need, is the framework's ``run`` schema; a
 negative ``--seed`` is refused by :func:`sim.loader.load_sim`.)
@@ -40,6 +42,7 @@ from framework.errors import ConfigError, Issue, KeyPath, closest, describe
 from framework.yamlio import file_problem
 from sim.schema import RobotSection, joint_order
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
+from sim.world_teams import attack_side_problems
 
 #: the longest cycle of servo and sensor periods (physics steps) the MuJoCo world tabulates
 #: (sim.backend.MujocoWorld refuses a longer one)
@@ -130,6 +133,10 @@ def check_composition(comp: Composition) -> list[Issue]:
     _check_agents(comp, robots, physics, issues)
     _check_push_targets(comp, robots, issues)
     _check_faults(comp, robots, issues)
+    world = comp.section("world")
+    if world is not None and world.teams:
+        issues += [comp.source.issue(("world", *loc), expected, found)
+                   for loc, expected, found in attack_side_problems(world.teams, robots)]
     return issues
 
 

@@ -27,12 +27,13 @@ and a loss of 100 % is no network at all (write no teammates instead).
 
 What needs the robot list is checked here too, with file and line: a team names only robots of
 ``world.robots``, a robot plays for one team and appears once in it, two teams never attack the
-same goal (one of them would have no goal to attack).
+same goal (one of them would have no goal to attack); and (sim/check.py, which knows the robot
+files) a team robot's goal percept scores in the goal its team attacks.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -118,3 +119,31 @@ def team_of_robot(teams: dict[str, TeamSpec], robot: str) -> tuple[str, TeamSpec
         if any(m.name == robot for m in team.robots):
             return tname, team
     return None
+
+
+def attack_side_problems(teams: dict[str, TeamSpec], instances: list[Any]
+                         ) -> list[tuple[tuple, str, str]]:
+    """A team robot whose robot file scores in the other goal: its ``goal_ego`` sensors (the
+    soccer layer's ``goal`` percept, behaviors/robot/perception.py, param ``attacks``) must
+    name the goal its team attacks. ``instances``: sim.check's robot instances (with the
+    composition each robot's agents come from)."""
+    team_of = {m.name: (tname, t) for tname, t in teams.items() for m in t.robots}
+    bad = []
+    for inst in instances:
+        got = team_of.get(inst.inst.name)
+        if got is None:
+            continue
+        tname, team = got
+        stack = list(inst.source.agents.values())
+        while stack:
+            decl = stack.pop()
+            stack.extend(decl.children.values())
+            for sname, s in decl.sensors.items():
+                if s.function == "goal_ego":
+                    side = (s.params or {}).get("attacks", "yellow")
+                    if side != team.attacks:
+                        bad.append((("teams", tname, "attacks"),
+                                    f"the goal robot {inst.inst.name!r} scores in (its sensor "
+                                    f"{sname!r} has attacks: {side}, {inst.source.path})",
+                                    team.attacks))
+    return bad

@@ -81,6 +81,18 @@ CASES = [
 ]
 
 
+def test_a_robot_that_scores_in_the_other_goal_is_refused(tmp_path, capsys):
+    blue = ROOT / "demos" / "match" / "blue_jupp.yaml"
+    p = tmp_path / "match.yaml"
+    p.write_text(f"extends: {JUPP}\nworld:\n  robots:\n    - {{name: jupp, file: {blue}}}\n"
+                 "  teams:\n    red: {color: [1, 0, 0, 1], attacks: yellow, "
+                 "robots: [{name: jupp}]}\n")
+    assert jupp_check.main([str(p)]) == 1
+    out = capsys.readouterr().out
+    assert "world.teams.red.attacks: expected the goal robot 'jupp' scores in" in out, out
+    assert "attacks: blue" in out and "1 error(s)" in out, out
+
+
 @pytest.mark.parametrize("case,teams,key,texts", CASES, ids=[c[0] for c in CASES])
 def test_a_bad_team_file_is_one_clean_issue(tmp_path, capsys, case, teams, key, texts):
     path = _file(tmp_path, teams)
