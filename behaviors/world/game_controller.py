@@ -96,7 +96,9 @@ class GameController(Agent):
         ws = b.world.built.world  # type: ignore[attr-defined]  # capability "world"
         self.L, self.W = ws.field.length / 2, ws.field.width / 2
         self.goal_w, self.goal_h = ws.goals.width / 2, ws.goals.height
-        self.r = ws.ball.radius if ws.ball is not None else 0.0
+        if ws.ball is None:  # setup() raising is a ConfigError at this agent's line
+            raise ValueError("a game controller needs a ball: world.ball")
+        self.r = ws.ball.radius
         self.names = list(b.robot_names)  # type: ignore[attr-defined]
         self.team_of: dict[str, str] = {}
         self.keeper_start: dict[str, str] = {}
