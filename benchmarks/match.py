@@ -114,12 +114,20 @@ def speed(sim_s: float, seed: int = 0) -> dict:
     out: dict[str, Any] = {"sim_s": sim_s}
     s = Session(SCENARIO, seed=seed)
     out["headless_x"] = round(sim_s / timed(lambda: s.run(sim_s)), 2)
+    from framework.recording import close_recording
+
     with tempfile.TemporaryDirectory() as tmp:
         s = Session(SCENARIO, seed=seed)
-        recorder, rec = _recorded(s, "default", Path(tmp) / "match.rrd")
-        out["recorded_x"] = round(sim_s / timed(lambda: s.run(sim_s)), 2)
-        recorder.detach()
-        rec.flush(blocking=True)
+        for rt in s.runtimes:  # as `jupp run --rrd`: per-layer tick cost in the recording
+            rt.timing = True
+
+        def recorded() -> None:
+            recorder, rec = _recorded(s, "default", Path(tmp) / "match.rrd")
+            s.run(sim_s)
+            recorder.detach()
+            close_recording(rec)
+
+        out["recorded_x"] = round(sim_s / timed(recorded), 2)
     w = Session(SCENARIO, seed=seed, agents=False).sim.world
     w.reset(seed)
     n = round(sim_s * w.rate)
