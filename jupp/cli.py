@@ -45,6 +45,7 @@ BENCHES: dict[str, tuple[str, str]] = {
     "faults": ("benchmarks.faults", "injected sensor and servo faults: detected, and the outcome"),
     "push": ("benchmarks.push", "largest push survived per direction, open loop and with "
              "attitude feedback"),
+    "match": ("benchmarks.match", "2 vs 2 matches: the team layer against a baseline team"),
 }
 
 
