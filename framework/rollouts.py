@@ -31,6 +31,7 @@ import importlib
 import multiprocessing as mp
 import os
 import sys
+import threading
 import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -107,8 +108,17 @@ def _context() -> mp.context.BaseContext:
     return mp.get_context("forkserver" if "forkserver" in methods else "spawn")
 
 
-def _worker(conn: Connection) -> None:
+def _watch(alive: Connection) -> None:
+    """End this worker when the dispatcher is gone (its end of ``alive`` closed), also in the
+    middle of a job: an interrupted run leaves no orphans computing for nobody."""
+    with contextlib.suppress(EOFError, OSError):
+        alive.recv()
+    os._exit(1)
+
+
+def _worker(conn: Connection, alive: Connection) -> None:
     """A worker's loop: (index, fn, kwargs) in, (index, ok, result or traceback) out."""
+    threading.Thread(target=_watch, args=(alive,), daemon=True).start()
     while True:
         try:
             msg = conn.recv()
@@ -126,9 +136,11 @@ def _worker(conn: Connection) -> None:
 class _Worker:
     def __init__(self, ctx: mp.context.BaseContext):
         self.conn, child = ctx.Pipe()
-        self.proc = ctx.Process(target=_worker, args=(child,), daemon=True)
+        alive_r, self._alive = ctx.Pipe(duplex=False)
+        self.proc = ctx.Process(target=_worker, args=(child, alive_r), daemon=True)
         self.proc.start()
         child.close()
+        alive_r.close()
         self.job: int | None = None
 
     def stop(self) -> None:
@@ -139,6 +151,7 @@ class _Worker:
             self.proc.kill()
             self.proc.join()
         self.conn.close()
+        self._alive.close()
 
 
 def _run_local(jobs: list[Job], n: int, retries: int, tick: Callable[..., None]) -> list:

@@ -16,7 +16,9 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "schema": ("framework.check", "schema_main", "print the composition format's JSON Schema"),
     "run": ("jupp.run", "main", "run a composition (demo) in simulation, optionally recording"),
     "sim": ("sim.cli", "main", "step a robot file in MuJoCo headless (or --viewer) and summarise"),
-    "plot": ("behaviors.body.gait_plot", "main", "write figures: `jupp plot gait`"),
+    "plot": ("behaviors.body.gait_plot", "main",
+             "write figures: `jupp plot gait`, `jupp plot tune STUDY`"),
+    "tune": ("benchmarks.tune", "main", "tune a robot file's gait with CMA-ES in simulation"),
 }
 
 BENCHES: dict[str, tuple[str, str]] = {
@@ -26,6 +28,7 @@ BENCHES: dict[str, tuple[str, str]] = {
     "logging": ("benchmarks.logging", "simulation speed with no, default and full Rerun logging"),
     "soccer": ("benchmarks.soccer", "soccer-skill pass rates over many seeds"),
     "faults": ("benchmarks.faults", "injected sensor and servo faults: detected, and the outcome"),
+    "rollouts": ("benchmarks.rollouts", "rollout runner: evaluations per hour, 1 and 2 workers"),
 }
 
 

@@ -98,9 +98,15 @@ def plot_case(name: str, title: str, a: tuple[float, float, float], c: GaitConst
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``jupp plot gait [--robot FILE] [--out DIR]``; prints the paths it wrote."""
+    """``jupp plot gait [--robot FILE] [--out DIR]``; prints the paths it wrote.
+    ``jupp plot tune STUDY`` is a gait study's figures (benchmarks/tune_plot.py)."""
+    if argv and argv[0] == "tune":
+        from benchmarks.tune_plot import main as tune_main
+
+        return tune_main(argv[1:])
     parser = argparse.ArgumentParser(prog="jupp plot", description=__doc__.splitlines()[0])
-    parser.add_argument("what", choices=["gait"], help="which figures to write")
+    parser.add_argument("what", choices=["gait", "tune"],
+                        help="which figures to write (tune: see `jupp plot tune --help`)")
     parser.add_argument("--robot", type=Path, default=DEFAULT_ROBOT,
                         help="robot file whose gait params to plot (default: the package's "
                              "robots/jupp.yaml)")

@@ -1,0 +1,142 @@
+"""The result of a gait study as a robot file users keep: a YAML overlay of the robot file.
+
+``jupp tune gait ROBOT --write OUT.yaml`` writes ``extends: ROBOT`` plus the best trial's gait
+params, each with a comment that records the value it replaces, the objective (the best trial's
+against the robot file's own values) and the study (journal file, study name, trial). The
+loader reads comments as comments, so the overlay is an ordinary robot file.
+
+The gait's limits are raised to what the tuned gait **sustains**, measured here, not assumed:
+starting from the envelope the study evaluated the winner at (benchmarks/tune_objective.py
+``envelope_for``), every limit alone (forward, backward, right, left, clockwise, ccw) walks
+``verify_s`` seconds on ``VERIFY_SEEDS`` (seeds the study never tuned on); a limit whose run fell
+is lowered by ``SHRINK`` and measured again, up to ``ROUNDS`` times. The runs go through the
+rollout runner like the study's.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+from framework.rollouts import Job, run_jobs
+
+VERIFY_SEEDS = (2000, 2001)
+SHRINK = 0.93
+ROUNDS = 4
+# limit -> the directions that test it: (name, sign of the limit, axis of a_Robot)
+DIRECTIONS = {
+    "a_p_max": (("forward", 1.0, 1),),
+    "a_p_min": (("backward", 1.0, 1),),
+    "a_r_max": (("right", 1.0, 0), ("left", -1.0, 0)),
+    "a_y_max": (("turn cw", 1.0, 2), ("turn ccw", -1.0, 2)),
+}
+
+
+def sustain(robot: str, params: dict[str, float], a: list[float], seed: int,
+            duration_s: float) -> dict[str, Any]:
+    """Walk ``a`` (the paper's a_Robot) for ``duration_s``: falls and speeds (a rollout job)."""
+    from benchmarks.walk_sim import WalkRig
+
+    m = WalkRig(robot, gait_overrides=params).run(tuple(a), duration_s, seed=seed)
+    return {"fell": m.fell, "t_fall_s": m.t_fall_s, "forward_mps": m.forward_mps,
+            "left_mps": m.left_mps, "ccw_rps": m.ccw_rps}
+
+
+def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, float],
+                     verify_s: float, workers: int | None = None,
+                     ray_address: str | None = None) -> dict[str, dict[str, Any]]:
+    """Each limit lowered until every direction it bounds walks ``verify_s`` without a fall;
+    per limit its value and the slowest |speed| measured there (SI)."""
+    out: dict[str, dict[str, Any]] = {}
+    todo = dict(limits)
+    for rnd in range(ROUNDS):
+        if not todo:
+            break
+        jobs, index = [], []
+        for lim, value in todo.items():
+            for name, sign, axis in DIRECTIONS[lim]:
+                a = [0.0, 0.0, 0.0]
+                a[axis] = sign * value
+                for seed in VERIFY_SEEDS:
+                    jobs.append(Job(f"{lim} {name} seed {seed}", "benchmarks.tune_write:sustain",
+                                    {"robot": str(robot), "params": {**params, **limits},
+                                     "a": a, "seed": seed, "duration_s": verify_s}))
+                    index.append((lim, axis))
+        results = run_jobs(jobs, workers=workers, ray_address=ray_address,
+                           progress="tune: verify limits")
+        nxt = {}
+        for lim, value in todo.items():
+            rows = [(r, axis) for r, (li, axis) in zip(results, index, strict=True) if li == lim]
+            if any(r["fell"] for r, _ in rows):
+                nxt[lim] = round(value * SHRINK, 4)
+                limits = {**limits, lim: nxt[lim]}
+                continue
+            speed = min(abs((r["left_mps"], r["forward_mps"], r["ccw_rps"])[axis])
+                        for r, axis in rows)
+            out[lim] = {"value": value, "speed": speed, "lowered": rnd}
+        todo = nxt
+    for lim, value in todo.items():  # still falling after ROUNDS: keep the robot file's own
+        out[lim] = {"value": None, "speed": math.nan, "lowered_to": value}
+    return out
+
+
+def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: float = 60.0,
+                  workers: int | None = None, ray_address: str | None = None) -> Path:
+    """Write the study's best trial as an overlay of ``robot`` to ``out``; returns ``out``."""
+    from benchmarks.tune_objective import envelope_for
+    from benchmarks.walk_sim import WalkRig, _gait_path
+    from framework.yamlio import load_yaml
+
+    best, base = study.best_trial, study.trials[0]
+    params = {k: round(v, 4) for k, v in best.params.items()}
+    c = WalkRig(robot, gait_overrides=params).constants
+    own = WalkRig(robot).constants
+    limits = sustained_limits(robot, params, envelope_for(c.psi, c.leg_length_m), verify_s,
+                              workers=workers, ray_address=ray_address)
+    data, _ = load_yaml(robot)
+    path = _gait_path(data.get("agents") or {})
+    if path is None:
+        raise ValueError(f"{robot}: no behavior of type 'gait' in agents:")
+    out = out.resolve()
+    study_shown = _rel(study_path.resolve(), out.parent)
+    record = (f"objective {best.value:.4f} (the robot file's own values: {base.value:.4f}), "
+              f"study {study.study_name} in {study_shown}, trial {best.number}")
+    lines = [
+        f"# {robot.stem} with its gait tuned in simulation: `jupp tune gait "
+        f"{_rel(robot, Path.cwd())} --write {_rel(out, Path.cwd())}` (benchmarks/tune.py).",
+        "# CMA-ES over the free gait params; objective (benchmarks/tune_objective.py, lower is",
+        "# better): falls, speed short of the targets, trunk sway and servo duty, mean over",
+        f"# {len(best.user_attrs.get('seeds', []))} seeds. Best: {record}.",
+        f"# Limits: raised to what the tuned gait walks for {verify_s:g} s without a fall on seeds "
+        f"{', '.join(map(str, VERIFY_SEEDS))}.",
+        f"extends: {_rel(robot, out.parent)}",
+        "agents:",
+    ]
+    depth = 1
+    for key in path:
+        lines.append("  " * depth + f"{key}:")
+        depth += 1
+    lines.append("  " * depth + "params:")
+    depth += 1
+    pad = "  " * depth
+    for k, v in params.items():
+        lines.append(f"{pad}{k}: {v:g}  # tuned, was {getattr(own, k):g}; {record}")
+    for lim, r in limits.items():
+        if r["value"] is None:
+            lines.append(f"{pad}# {lim}: kept at {getattr(own, lim):g}: the tuned gait fell "
+                         f"even at {r['lowered_to']:g}")
+            continue
+        unit = "deg/s" if lim == "a_y_max" else "cm/s"
+        speed = math.degrees(r["speed"]) if lim == "a_y_max" else 100 * r["speed"]
+        lines.append(f"{pad}{lim}: {r['value']:g}  # raised from {getattr(own, lim):g}: "
+                     f"walks {speed:.1f} {unit} for {verify_s:g} s without a fall; {record}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(lines) + "\n")
+    return out
+
+
+def _rel(p: Path, start: Path) -> str:
+    return json.dumps(os.path.relpath(p, start)) if " " in str(p) else os.path.relpath(p, start)

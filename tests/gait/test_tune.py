@@ -1,0 +1,77 @@
+"""``jupp tune gait``: a small study through the local pool and local Ray, resumed after an
+interruption, and its result file loads as a robot file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from benchmarks import tune
+from benchmarks.tune_write import write_overlay
+
+ROOT = Path(__file__).resolve().parents[2]
+JUPP = ROOT / "robots" / "jupp.yaml"
+SHORT = {"run_s": 1.5, "transition_s": 1.5}  # short rollouts: the mechanics, not the figures
+N, SEEDS, POP = 5, 2, 2  # the baseline and two generations of two, each on two seeds
+
+
+class Interrupt(Exception):
+    pass
+
+
+def _record(study) -> list[tuple]:
+    return [(t.number, tuple(sorted(t.params.items())), t.value) for t in study.trials]
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    path = tmp_path_factory.mktemp("tune") / "whole.journal"
+    study = tune.open_study(path, JUPP)
+    tune.run_study(study, JUPP, N, SEEDS, popsize=POP, workers=2, log=lambda m: None, **SHORT)
+    return path, study
+
+
+def test_a_study_runs_on_the_local_pool(uninterrupted):
+    _, study = uninterrupted
+    assert len(study.trials) == N
+    assert study.trials[0].params == pytest.approx(study.user_attrs["start"])
+    assert all(len(t.user_attrs["seeds"]) == SEEDS for t in study.trials)
+    # the candidates move: CMA-ES proposes other values than the start
+    assert {t.params["psi"] for t in study.trials[1:]} != {study.trials[0].params["psi"]}
+
+
+@pytest.mark.ray
+def test_an_interrupted_study_resumes_on_ray_to_the_same_result(uninterrupted, tmp_path):
+    ray = pytest.importorskip("ray")
+    path = tmp_path / "resumed.journal"
+    study = tune.open_study(path, JUPP)
+
+    def interrupt(msg: str) -> None:
+        raise Interrupt(msg)  # like Ctrl-C right after the first generation was stored
+
+    with pytest.raises(Interrupt):
+        tune.run_study(study, JUPP, N, SEEDS, popsize=POP, workers=1, log=interrupt, **SHORT)
+    assert len(study.trials) == 1 + POP
+    try:
+        study = tune.open_study(path, JUPP)  # a new process would do the same
+        tune.run_study(study, JUPP, N, SEEDS, popsize=POP, workers=2, ray_address="local",
+                       log=lambda m: None, **SHORT)
+    finally:
+        ray.shutdown()
+    assert _record(study) == _record(uninterrupted[1])
+
+
+def test_the_result_loads_as_a_robot_file(uninterrupted, tmp_path):
+    from benchmarks.walk_sim import WalkRig
+    from framework.composition import load_composition
+
+    path, study = uninterrupted
+    out = write_overlay(study, path, JUPP, tmp_path / "jupp_tuned.yaml", verify_s=1.0,
+                        workers=2)
+    text = out.read_text()
+    assert "extends: " in text and "tuned, was" in text and study.study_name in text
+    load_composition(out)
+    best = study.best_trial
+    c = WalkRig(out).constants
+    assert c.psi == pytest.approx(round(best.params["psi"], 4))
