@@ -8,14 +8,16 @@ steps/s). Sections, in order:
    start-up: forward and left speed in the robot frame, step length (speed / psi), ccw turning
    rate and turn per step, trunk roll and pitch RMS, falls. The paper's three commands and their
    opposites are checked against the paper's figures (+-20 %) by magnitude.
-2. **Envelope**: per direction alone and combined, the largest amplitude (bisection on a scale of
+2. **Limits**: the robot file's own limits (a_p_max, a_p_min, a_r_max, a_y_max), each alone and
+   both ways, as long as a row: what the gait sustains at the edge of its envelope.
+3. **Envelope**: per direction alone and combined, the largest amplitude (bisection on a scale of
    the direction, 20 s runs, the robot file's envelope lifted for the search) that walks without
    a fall, and the speed measured there.
-3. **Transitions**: a seeded random sequence of commands inside the robot file's envelope,
+4. **Transitions**: a seeded random sequence of commands inside the robot file's envelope,
    changed every 1-3 s, for 10 simulated minutes; falls are counted (after a fall the robot is
    set up anew and the sequence continues).
-4. **Second robot**: robots/max.yaml walking forward at a_p = 0.25 for 60 s.
-5. ``--evidence``: each departure from the printed equations undone alone, 20 s per command,
+5. **Second robot**: robots/max.yaml walking forward at a_p = 0.25 for 60 s.
+6. ``--evidence``: each departure from the printed equations undone alone, 20 s per command,
    falls and speeds beside ours (docs/paper-notes.md).
 
 ``--quick`` shortens every run (smoke test of the benchmark itself, not the figures).
@@ -125,6 +127,19 @@ def rows(rig: WalkRig, duration_s: float, seed: int, log) -> list[dict[str, Any]
         m = rig.run(a, duration_s, seed=seed)
         out.append(_row(name, m, ref))
         log(f"  row {name:<11} done")
+    return out
+
+
+def limits(rig: WalkRig, duration_s: float, seed: int, log) -> list[dict[str, Any]]:
+    """The robot file's own limits (a_p_max, a_p_min, a_r_max, a_y_max), each alone and both
+    ways, for ``duration_s``: the speeds the gait sustains at the edge of its envelope."""
+    c = rig.constants
+    out = []
+    for name, a in (("forward", (0.0, c.a_p_max, 0.0)), ("backward", (0.0, c.a_p_min, 0.0)),
+                    ("right", (c.a_r_max, 0.0, 0.0)), ("left", (-c.a_r_max, 0.0, 0.0)),
+                    ("turn cw", (0.0, 0.0, c.a_y_max)), ("turn ccw", (0.0, 0.0, -c.a_y_max))):
+        out.append(_row(name, rig.run(a, duration_s, seed=seed), None))
+        log(f"  limit {name:<9} done")
     return out
 
 
@@ -254,6 +269,14 @@ def print_report(r: dict[str, Any]) -> None:
               f"{d['falls']:>5}  {check}")
     print("paper (compared by magnitude): forward 14.4 cm/s, 9.14 cm/step; sideways (right) "
           "3.8 cm/s, 2.41 cm/step; turning (clockwise) 23.6 deg/s, 15 deg/step")
+    if r.get("limits"):
+        print()
+        print(f"at the robot file's own limits, each alone for {r['row_duration_s']:.0f} s:")
+        for d in r["limits"]:
+            a = "(" + ", ".join(f"{x:.3f}" for x in d["a"]) + ")"
+            print(f"  {d['row']:<9} a = {a:<24} fwd {_fmt(d['forward_cm_s']):>6} cm/s, left "
+                  f"{_fmt(d['left_cm_s']):>6} cm/s, ccw {_fmt(d['turn_ccw_deg_s']):>6} deg/s, "
+                  f"falls {d['falls']}")
     if r.get("envelope"):
         print()
         print("sustained envelope (largest amplitude without a fall in "
@@ -326,6 +349,8 @@ def main(argv: list[str] | None = None) -> int:
     }
     log("walk bench: rows")
     report["rows"] = rows(rig, row_s, args.seed, log)
+    log("walk bench: limits")
+    report["limits"] = limits(rig, row_s, args.seed, log)
     log("walk bench: envelope")
     report["envelope_duration_s"] = env_s
     report["envelope_steps"] = env_iters
@@ -345,6 +370,7 @@ def main(argv: list[str] | None = None) -> int:
         "paper_rows_within_20pct": sum(d["within_20pct"] for d in paper_rows),
         "paper_rows": len(paper_rows),
         "row_falls": sum(d["falls"] for d in report["rows"]),
+        "limit_falls": sum(d["falls"] for d in report["limits"]),
         "transition_falls": report["transitions"]["falls"],
     }
     if args.json:

@@ -72,8 +72,8 @@ def run_jobs(jobs: Sequence[Job], *, workers: int | None = None, ray_address: st
     """Run ``jobs``; their results in job order (see the module docstring).
 
     ``workers=None`` uses min(len(jobs), os.cpu_count()); ``workers=1`` without Ray runs in this
-    process (no worker to die, so no retries). ``progress`` is a label for a progress display on
-    stderr, shown only when stderr is a terminal.
+    process (no worker to die, so no retries). ``progress`` labels a progress display of the
+    finished jobs on stderr.
     """
     jobs = list(jobs)
     keys = [j.key for j in jobs]
@@ -93,7 +93,7 @@ def run_jobs(jobs: Sequence[Job], *, workers: int | None = None, ray_address: st
                     out.append(call(j.fn, j.kwargs))
                 except Exception as e:
                     raise JobError(j.key, f"{type(e).__name__}: {e}") from e
-                tick()
+                tick(j.key)
             return out
         return _run_local(jobs, n, retries, tick)
     finally:
@@ -183,7 +183,7 @@ def _run_local(jobs: list[Job], n: int, retries: int, tick: Callable[..., None])
                         if not ok:
                             raise JobError(jobs[i].key, value)
                         results[i], done[i], w.job = value, True, None
-                        tick()
+                        tick(jobs[i].key)
                         continue
                 if dead:
                     i = w.job
@@ -241,7 +241,7 @@ def _run_ray(jobs: list[Job], n: int, address: str, retries: int,
                 raise JobError(jobs[i].key, str(e)) from None
             except ray.exceptions.RayError as e:  # the worker died more often than retries
                 raise JobError(jobs[i].key, f"{type(e).__name__}: {e}") from None
-            tick()
+            tick(jobs[i].key)
     return results
 
 
@@ -249,17 +249,21 @@ def _run_ray(jobs: list[Job], n: int, address: str, retries: int,
 
 
 def _progress(label: str | None, total: int) -> Callable[..., None]:
-    """A callable that counts finished jobs on stderr (only a terminal: logs and ``--json``
-    pipes stay clean); ``tick(close=True)`` ends the line."""
-    if label is None or not sys.stderr.isatty():
-        return lambda close=False: None
-    count = [0]
+    """A callable that counts finished jobs (``tick(key)``; ``tick(close=True)`` ends it) on
+    jupp's progress display (jupp/progress.py: stderr, a bar on a terminal, plain lines in a
+    log); quiet without a label or without that module (the runner is usable on its own)."""
+    try:
+        from jupp.progress import Progress
+    except ImportError:
+        Progress = None
+    if label is None or Progress is None:
+        return lambda key="", close=False: None
+    bar = Progress(total, label, unit="job")
 
-    def tick(close: bool = False) -> None:
+    def tick(key: str = "", close: bool = False) -> None:
         if close:
-            print(file=sys.stderr)
-            return
-        count[0] += 1
-        print(f"\r{label}: {count[0]}/{total}", end="", file=sys.stderr, flush=True)
+            bar.close()
+        else:
+            bar.update(1, key)
 
     return tick
