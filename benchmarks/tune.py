@@ -65,8 +65,9 @@ def start_values(robot: Path) -> dict[str, float]:
     return {k: min(max(float(getattr(c, k)), lo), hi) for k, (lo, hi) in SPACE.items()}
 
 
-def open_study(path: Path, robot: Path):
-    """The study in the journal file ``path`` (created, or loaded to resume)."""
+def open_study(path: Path, robot: Path, target_scale: float = 1.0):
+    """The study in the journal file ``path`` (created, or loaded to resume: then its own
+    ``target_scale`` holds)."""
     import optuna
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
@@ -80,6 +81,7 @@ def open_study(path: Path, robot: Path):
         study.set_user_attr("robot", _shown(robot))
         study.set_user_attr("space", {k: list(v) for k, v in SPACE.items()})
         study.set_user_attr("start", start_values(robot))
+        study.set_user_attr("target_scale", target_scale)
     return study
 
 
@@ -104,6 +106,7 @@ def run_study(study, robot: Path, evaluations: int, seeds: int, *, popsize: int 
     from optuna.distributions import FloatDistribution
 
     extra = {k: v for k, v in (("run_s", run_s), ("transition_s", transition_s)) if v is not None}
+    extra["target_scale"] = study.user_attrs.get("target_scale", 1.0)
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     dists = {k: FloatDistribution(lo, hi) for k, (lo, hi) in SPACE.items()}
     x0 = [float(x) for x in study.user_attrs["start"].values()]
@@ -159,8 +162,14 @@ def _shown(p: Path) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    if argv and argv[0] == "check":  # `jupp tune check ROBOT`: benchmarks/tune_check.py
+        from benchmarks.tune_check import main as check_main
+
+        return check_main(argv[1:])
     ap = argparse.ArgumentParser(prog="jupp tune", description=__doc__.splitlines()[0])
-    ap.add_argument("what", choices=["gait"], help="what to tune")
+    ap.add_argument("what", choices=["gait", "check"],
+                    help="gait: tune ROBOT's gait; check: what ROBOT sustains "
+                         "(`jupp tune check --help`)")
     ap.add_argument("robot", type=Path, help="robot file whose gait to tune")
     ap.add_argument("--study", type=Path, default=None,
                     help="the study's journal file (default out/tune/ROBOT.journal); "
@@ -178,6 +187,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="seconds per direction run (default the objective's 15)")
     ap.add_argument("--transition-s", type=float, default=None,
                     help="seconds of random commands (default the objective's 30)")
+    ap.add_argument("--target-scale", type=float, default=1.0,
+                    help="scale of the objective's target speeds, for a new study (default 1: "
+                         "Jupp's targets)")
     ap.add_argument("--write", type=Path, default=None, metavar="OUT.yaml",
                     help="write the best trial as an overlay robot file")
     ap.add_argument("--verify-s", type=float, default=60.0,
@@ -188,7 +200,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"jupp tune: no robot file {args.robot}", file=sys.stderr)
         return 2
     study_path = args.study or ROOT / "out" / "tune" / f"{robot.stem}.journal"
-    study = open_study(study_path, robot)
+    study = open_study(study_path, robot, args.target_scale)
     run_study(study, robot, args.evaluations, args.seeds, popsize=args.popsize, seed=args.seed,
               workers=args.workers, ray_address=args.ray, run_s=args.run_s,
               transition_s=args.transition_s)

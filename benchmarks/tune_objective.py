@@ -43,9 +43,11 @@ T_MEASURE_S = 4.0
 WEIGHTS = {"fall": 2.0, "speed": 2.0, "sway": 0.5, "duty": 0.3}
 
 
-def envelope_for(psi: float, leg_length_m: float) -> dict[str, float]:
-    """The gait limits (rad of a_Robot) that aim at ``TARGET`` at step frequency ``psi``."""
-    scale = STEP_GAIN * psi * leg_length_m
+def envelope_for(psi: float, leg_length_m: float, target_scale: float = 1.0
+                 ) -> dict[str, float]:
+    """The gait limits (rad of a_Robot) that aim at ``TARGET`` x ``target_scale`` at step
+    frequency ``psi``."""
+    scale = STEP_GAIN * psi * leg_length_m / target_scale
 
     def asin(v: float) -> float:
         return math.asin(min(0.95, v / scale))
@@ -53,17 +55,19 @@ def envelope_for(psi: float, leg_length_m: float) -> dict[str, float]:
     return {"a_p_max": round(asin(TARGET["forward"]), 4),
             "a_p_min": round(-asin(TARGET["backward"]), 4),
             "a_r_max": round(asin(TARGET["sideways"]), 4),
-            "a_y_max": round(TARGET["turning"] / (TURN_GAIN * psi), 4)}
+            "a_y_max": round(target_scale * TARGET["turning"] / (TURN_GAIN * psi), 4)}
 
 
 def evaluate(robot: str, params: dict[str, float], seed: int, run_s: float = RUN_S,
-             transition_s: float = TRANSITION_S) -> dict[str, Any]:
-    """One candidate on one seed: the cost and what it is made of (JSON-able)."""
+             transition_s: float = TRANSITION_S, target_scale: float = 1.0) -> dict[str, Any]:
+    """One candidate on one seed: the cost and what it is made of (JSON-able).
+    ``target_scale`` scales every target speed (a robot much less able than Jupp aims lower)."""
     from benchmarks.walk import transition_schedule
     from benchmarks.walk_sim import WalkRig
 
     probe = WalkRig(robot, gait_overrides=params)
-    limits = envelope_for(probe.constants.psi, probe.constants.leg_length_m)
+    limits = envelope_for(probe.constants.psi, probe.constants.leg_length_m, target_scale)
+    target = {k: v * target_scale for k, v in TARGET.items()}
     rig = WalkRig(robot, gait_overrides={**params, **limits})
     c = rig.constants
     side = 1.0 if seed % 2 == 0 else -1.0
@@ -85,7 +89,7 @@ def evaluate(robot: str, params: dict[str, float], seed: int, run_s: float = RUN
         speed = abs((m.forward_mps, m.left_mps, m.ccw_rps)[axis])
         speed = 0.0 if math.isnan(speed) else speed
         fall = _fall_cost(m, run_s)
-        short = max(0.0, 1.0 - speed / TARGET[name])
+        short = max(0.0, 1.0 - speed / target[name])
         cost += w["fall"] * fall + w["speed"] * short
         if not math.isnan(m.roll_rms_rad):
             sway.append(m.roll_rms_rad + m.pitch_rms_rad)

@@ -5,12 +5,14 @@ params, each with a comment that records the value it replaces, the objective (t
 against the robot file's own values) and the study (journal file, study name, trial). The
 loader reads comments as comments, so the overlay is an ordinary robot file.
 
-The gait's limits are raised to what the tuned gait **sustains**, measured here, not assumed:
+The gait's limits are moved to what the tuned gait **sustains**, measured here, not assumed:
 starting from the envelope the study evaluated the winner at (benchmarks/tune_objective.py
 ``envelope_for``), every limit alone (forward, backward, right, left, clockwise, ccw) walks
-``verify_s`` seconds on ``VERIFY_SEEDS`` (seeds the study never tuned on); a limit whose run fell
-is lowered by ``SHRINK`` and measured again, up to ``ROUNDS`` times. The runs go through the
-rollout runner like the study's.
+``verify_s`` seconds on ``VERIFY_SEEDS`` (seeds the study never tuned on). A limit whose run
+fell is lowered by ``SHRINK`` (and never raised again); one that walks without a fall but slower
+than the objective's target speed is raised in proportion (at most by ``GROW``), for up to
+``ROUNDS`` rounds; the last value that walked is written. The runs go through the rollout runner
+like the study's.
 """
 
 from __future__ import annotations
@@ -23,9 +25,10 @@ from typing import Any
 
 from framework.rollouts import Job, run_jobs
 
-VERIFY_SEEDS = (2000, 2001)
+VERIFY_SEEDS = (2000,)
 SHRINK = 0.93
-ROUNDS = 4
+GROW = 1.12
+ROUNDS = 3
 # limit -> the directions that test it: (name, sign of the limit, axis of a_Robot)
 DIRECTIONS = {
     "a_p_max": (("forward", 1.0, 1),),
@@ -46,13 +49,17 @@ def sustain(robot: str, params: dict[str, float], a: list[float], seed: int,
 
 
 def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, float],
-                     verify_s: float, workers: int | None = None,
+                     targets: dict[str, float], verify_s: float, workers: int | None = None,
                      ray_address: str | None = None) -> dict[str, dict[str, Any]]:
-    """Each limit lowered until every direction it bounds walks ``verify_s`` without a fall;
-    per limit its value and the slowest |speed| measured there (SI)."""
-    out: dict[str, dict[str, Any]] = {}
+    """Each limit moved to where every direction it bounds walks ``verify_s`` without a fall
+    at its target speed (``targets``: |m/s| or |rad/s| per limit): a limit whose run fell is
+    lowered by ``SHRINK`` and not raised again; one that walks slower than its target is raised
+    in proportion (at most ``GROW``). Per limit: its value and the slowest |speed| measured
+    there (SI), or ``None`` when even the lowest value tried fell."""
+    good: dict[str, dict[str, Any]] = {}
+    capped: set[str] = set()
     todo = dict(limits)
-    for rnd in range(ROUNDS):
+    for _ in range(ROUNDS):
         if not todo:
             break
         jobs, index = [], []
@@ -71,22 +78,24 @@ def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, fl
         for lim, value in todo.items():
             rows = [(r, axis) for r, (li, axis) in zip(results, index, strict=True) if li == lim]
             if any(r["fell"] for r, _ in rows):
-                nxt[lim] = round(value * SHRINK, 4)
-                limits = {**limits, lim: nxt[lim]}
+                capped.add(lim)
+                if lim not in good:  # nothing walked yet: lower it
+                    nxt[lim] = round(value * SHRINK, 4)
                 continue
             speed = min(abs((r["left_mps"], r["forward_mps"], r["ccw_rps"])[axis])
                         for r, axis in rows)
-            out[lim] = {"value": value, "speed": speed, "lowered": rnd}
+            good[lim] = {"value": value, "speed": speed}
+            if lim not in capped and speed < targets[lim]:
+                nxt[lim] = round(value * min(GROW, targets[lim] / speed), 4)
+        limits = {**limits, **nxt, **{k: v["value"] for k, v in good.items() if k not in nxt}}
         todo = nxt
-    for lim, value in todo.items():  # still falling after ROUNDS: keep the robot file's own
-        out[lim] = {"value": None, "speed": math.nan, "lowered_to": value}
-    return out
+    return {lim: good.get(lim, {"value": None, "speed": math.nan}) for lim in DIRECTIONS}
 
 
 def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: float = 60.0,
                   workers: int | None = None, ray_address: str | None = None) -> Path:
     """Write the study's best trial as an overlay of ``robot`` to ``out``; returns ``out``."""
-    from benchmarks.tune_objective import envelope_for
+    from benchmarks.tune_objective import TARGET, envelope_for
     from benchmarks.walk_sim import WalkRig, _gait_path
     from framework.yamlio import load_yaml
 
@@ -94,7 +103,11 @@ def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: flo
     params = {k: round(v, 4) for k, v in best.params.items()}
     c = WalkRig(robot, gait_overrides=params).constants
     own = WalkRig(robot).constants
-    limits = sustained_limits(robot, params, envelope_for(c.psi, c.leg_length_m), verify_s,
+    scale = study.user_attrs.get("target_scale", 1.0)
+    targets = {"a_p_max": TARGET["forward"], "a_p_min": TARGET["backward"],
+               "a_r_max": TARGET["sideways"], "a_y_max": TARGET["turning"]}
+    limits = sustained_limits(robot, params, envelope_for(c.psi, c.leg_length_m, scale),
+                              {k: v * scale for k, v in targets.items()}, verify_s,
                               workers=workers, ray_address=ray_address)
     data, _ = load_yaml(robot)
     path = _gait_path(data.get("agents") or {})
@@ -104,14 +117,16 @@ def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: flo
     study_shown = _rel(study_path.resolve(), out.parent)
     record = (f"objective {best.value:.4f} (the robot file's own values: {base.value:.4f}), "
               f"study {study.study_name} in {study_shown}, trial {best.number}")
+    short = f"study {study.study_name} trial {best.number}: objective {best.value:.4f}"
     lines = [
         f"# {robot.stem} with its gait tuned in simulation: `jupp tune gait "
         f"{_rel(robot, Path.cwd())} --write {_rel(out, Path.cwd())}` (benchmarks/tune.py).",
         "# CMA-ES over the free gait params; objective (benchmarks/tune_objective.py, lower is",
         "# better): falls, speed short of the targets, trunk sway and servo duty, mean over",
         f"# {len(best.user_attrs.get('seeds', []))} seeds. Best: {record}.",
-        f"# Limits: raised to what the tuned gait walks for {verify_s:g} s without a fall on seeds "
-        f"{', '.join(map(str, VERIFY_SEEDS))}.",
+        f"# Limits: moved to what the tuned gait walks for {verify_s:g} s without a fall (seed "
+        f"{', '.join(map(str, VERIFY_SEEDS))}, each limit alone, both ways; benchmarks/"
+        "tune_write.py).",
         f"extends: {_rel(robot, out.parent)}",
         "agents:",
     ]
@@ -123,16 +138,16 @@ def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: flo
     depth += 1
     pad = "  " * depth
     for k, v in params.items():
-        lines.append(f"{pad}{k}: {v:g}  # tuned, was {getattr(own, k):g}; {record}")
+        lines.append(f"{pad}{k}: {v:g}  # tuned, was {getattr(own, k):g}; {short}")
     for lim, r in limits.items():
         if r["value"] is None:
             lines.append(f"{pad}# {lim}: kept at {getattr(own, lim):g}: the tuned gait fell "
-                         f"even at {r['lowered_to']:g}")
+                         "at every value tried")
             continue
         unit = "deg/s" if lim == "a_y_max" else "cm/s"
         speed = math.degrees(r["speed"]) if lim == "a_y_max" else 100 * r["speed"]
-        lines.append(f"{pad}{lim}: {r['value']:g}  # raised from {getattr(own, lim):g}: "
-                     f"walks {speed:.1f} {unit} for {verify_s:g} s without a fall; {record}")
+        lines.append(f"{pad}{lim}: {r['value']:g}  # was {getattr(own, lim):g}; walks "
+                     f"{speed:.1f} {unit} for {verify_s:g} s without a fall; {short}")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")
     return out

@@ -28,6 +28,7 @@ BENCHES: dict[str, tuple[str, str]] = {
     "logging": ("benchmarks.logging", "simulation speed with no, default and full Rerun logging"),
     "soccer": ("benchmarks.soccer", "soccer-skill pass rates over many seeds"),
     "faults": ("benchmarks.faults", "injected sensor and servo faults: detected, and the outcome"),
+    "gaits": ("benchmarks.gaits", "the striker with the default and the tuned gait, same seeds"),
     "rollouts": ("benchmarks.rollouts", "rollout runner: evaluations per hour, 1 and 2 workers"),
 }
 
