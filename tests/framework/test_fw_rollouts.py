@@ -61,3 +61,10 @@ def test_ray_local_gives_the_same_results():
             run_jobs([Job("bad-one", FN + "fail", {"seed": 3})], ray_address="local")
     finally:
         ray.shutdown()
+
+
+def test_bench_rollouts_measures_both_worker_counts():
+    from benchmarks.rollouts import measure
+
+    row = measure(2, 0.3, ray=False)
+    assert row["same_results"] and row["per_hour_1"] > 0 and row["per_hour_2"] > 0

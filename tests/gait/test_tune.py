@@ -75,3 +75,19 @@ def test_the_result_loads_as_a_robot_file(uninterrupted, tmp_path):
     best = study.best_trial
     c = WalkRig(out).constants
     assert c.psi == pytest.approx(round(best.params["psi"], 4))
+
+
+def test_check_reports_limits_and_transitions(uninterrupted, tmp_path, capsys):
+    import json
+
+    from benchmarks.tune_check import main as check_main
+
+    path, study = uninterrupted
+    out = write_overlay(study, path, JUPP, tmp_path / "jupp_tuned.yaml", verify_s=1.0,
+                        workers=1)
+    assert check_main([str(out), "--seeds", "5", "--limit-s", "1", "--transition-s", "2",
+                       "--workers", "2", "--json"]) in (0, 1)
+    r = json.loads(capsys.readouterr().out)
+    assert [d["row"] for d in r["limits"]] == ["forward", "backward", "right", "left",
+                                                "turn cw", "turn ccw"]
+    assert r["transitions"][0]["seed"] == 5 and r["transition_total_s"] == 2.0
