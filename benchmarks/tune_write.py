@@ -55,8 +55,9 @@ def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, fl
     at its target speed (``targets``: |m/s| or |rad/s| per limit): a limit whose run fell is
     lowered by ``SHRINK`` and not raised again; one that walks slower than its target is raised
     in proportion (at most ``GROW``). Per limit: its value and the slowest |speed| measured
-    there (SI), or ``None`` when even the lowest value tried fell."""
+    there (SI), or ``None`` when even the lowest value tried (``tried``) fell."""
     good: dict[str, dict[str, Any]] = {}
+    fell: dict[str, float] = {}  # the last value that fell, per limit
     capped: set[str] = set()
     todo = dict(limits)
     for _ in range(ROUNDS):
@@ -79,6 +80,7 @@ def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, fl
             rows = [(r, axis) for r, (li, axis) in zip(results, index, strict=True) if li == lim]
             if any(r["fell"] for r, _ in rows):
                 capped.add(lim)
+                fell[lim] = value
                 if lim not in good:  # nothing walked yet: lower it
                     nxt[lim] = round(value * SHRINK, 4)
                 continue
@@ -89,7 +91,8 @@ def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, fl
                 nxt[lim] = round(value * min(GROW, targets[lim] / speed), 4)
         limits = {**limits, **nxt, **{k: v["value"] for k, v in good.items() if k not in nxt}}
         todo = nxt
-    return {lim: good.get(lim, {"value": None, "speed": math.nan}) for lim in DIRECTIONS}
+    return {lim: good.get(lim, {"value": None, "speed": math.nan, "tried": fell.get(lim)})
+            for lim in DIRECTIONS}
 
 
 def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: float = 60.0,
@@ -141,8 +144,9 @@ def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: flo
         lines.append(f"{pad}{k}: {v:g}  # tuned, was {getattr(own, k):g}; {short}")
     for lim, r in limits.items():
         if r["value"] is None:
-            lines.append(f"{pad}# {lim}: kept at {getattr(own, lim):g}: the tuned gait fell "
-                         "at every value tried")
+            lines.append(f"{pad}# {lim}: not verified: the tuned gait fell at every value "
+                         f"tried, down to {r['tried']:g}; the robot file's {getattr(own, lim):g} "
+                         "is inherited")
             continue
         unit = "deg/s" if lim == "a_y_max" else "cm/s"
         speed = math.degrees(r["speed"]) if lim == "a_y_max" else 100 * r["speed"]

@@ -27,3 +27,9 @@ agents:
               a_p_min: -0.3287  # was -0.34; walks 20.3 cm/s for 60 s without a fall; study gait-jupp trial 3: objective 0.3605
               a_r_max: 0.1352  # was 0.09; walks 8.2 cm/s for 60 s without a fall; study gait-jupp trial 3: objective 0.3605
               a_y_max: 0.6772  # was 0.6; walks 49.8 deg/s for 60 s without a fall; study gait-jupp trial 3: objective 0.3605
+              # chosen (not tuned): slower command ramps than robots/jupp.yaml's 0.25 and 0.4 rad/s.
+              # `jupp tune check` found two falls in seed 0's transitions with them, 3 s after a
+              # forward + right command was changed abruptly to forward + turn near the envelope's
+              # edge; with 0.15 and 0.25 rad/s the same commands walk
+              ramp_p: 0.15
+              ramp_y: 0.25
