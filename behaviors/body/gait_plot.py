@@ -153,15 +153,21 @@ def plot_case(name: str, title: str, a: tuple[float, float, float], c: GaitConst
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``jupp plot {gait,walk,all} [--robot FILE] [--out DIR]``; prints the paths it wrote."""
+    """``jupp plot {gait,walk,all} [--robot FILE] [--out DIR]``; prints the paths it wrote.
+    ``jupp plot tune STUDY`` is a gait study's figures (benchmarks/tune_plot.py)."""
+    if argv and argv[0] == "tune":
+        from benchmarks.tune_plot import main as tune_main
+
+        return tune_main(argv[1:])
     from behaviors.body.gait_frames import choose_gl
 
     choose_gl()  # before anything imports mujoco: offscreen rendering for `walk`
     parser = argtypes.command_parser("jupp plot", __doc__)
-    parser.add_argument("what", choices=["gait", "walk", "all"],
+    parser.add_argument("what", choices=["gait", "walk", "all", "tune"],
                         help="gait: the Fig. 3-5 equivalents (components over the gait phase, "
                              "foot paths); walk: the Fig. 6-8 equivalents (rendered image "
-                             "sequences and GIFs of the simulated robot); all: both")
+                             "sequences and GIFs of the simulated robot); all: both; tune: a "
+                             "gait study's figures (see `jupp plot tune --help`)")
     parser.add_argument("--robot", type=Path, default=DEFAULT_ROBOT,
                         help="robot file whose gait params to plot (default: the package's "
                              "robots/jupp.yaml)")
