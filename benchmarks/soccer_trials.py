@@ -23,24 +23,42 @@ STANDING_PELVIS_M = 0.27  # m, 85 % of the standing pelvis height of robots/jupp
 
 def scoring_trial(path: Path, seed: int, duration_s: float) -> tuple[bool, float, str]:
     """Run until the ball is in the yellow goal; (scored, time s, why it ended)."""
+    r = watched_scoring_trial(path, seed, duration_s)
+    return r["scored"], r["t_s"], r["why"]
+
+
+def watched_scoring_trial(path: Path, seed: int, duration_s: float) -> dict:
+    """:func:`scoring_trial` with a :class:`benchmarks.soccer_falls.FallWatch`: ``scored``,
+    ``t_s``, ``why`` it ended, ``falls`` (the fall records), ``minutes`` simulated and
+    ``edges`` (activation edges per behavior)."""
+    from benchmarks.soccer_falls import SAMPLE_S, FallWatch
     from sim.session import Session
 
     s = Session(path, seed=seed, on_error="log")
+    watch = FallWatch(s)
     b = s.controlled[0]
-    t = 0.0
+    t, why, scored = 0.0, "time", False
+    # the verdict every 0.5 s, the watch's samples in between (the physics steps the same)
+    per = max(1, round(0.5 / SAMPLE_S))
     while t < duration_s:
-        s.run(0.5)
+        for _ in range(per):
+            s.run(0.5 / per)
+            watch.sample()
         t += 0.5
         bx, by = b.frame.truth["ball_pos"][:2]
         rx, ry = b.frame.truth["base_pos"][:2]
         if abs(rx) > 3.0 or abs(ry) > 2.0:
-            return False, t, "robot left the field"
+            why = "robot left the field"
+            break
         # the whole ball behind the goal line between the posts (0.75 m either side) scores
         if bx > 3.0 + BALL_R and abs(by) < 0.75:
-            return True, t, "goal"
+            why, scored = "goal", True
+            break
         if (abs(bx) > 3.0 and abs(by) >= 0.75) or bx < -3.0 - BALL_R or abs(by) > 2.0 + BALL_R:
-            return False, t, "ball out"
-    return False, t, "time"
+            why = "ball out"
+            break
+    return {"scored": scored, "t_s": t, "why": why, "falls": watch.falls(),
+            "minutes": t / 60.0, "edges": dict(watch.edges)}
 
 
 def _standing(truth: dict) -> bool:
@@ -52,6 +70,13 @@ def _standing(truth: dict) -> bool:
 
 def get_up_trial(path: Path, seed: int, duration_s: float = 9.0) -> tuple[bool, list[str]]:
     """One seeded get-up; returns (standing at the end, the motions that were started)."""
+    r = get_up_run(path, seed, duration_s)
+    return r["standing"], r["started"]
+
+
+def get_up_run(path: Path, seed: int, duration_s: float = 9.0) -> dict:
+    """:func:`get_up_trial` as a dict: ``standing``, ``started`` (motions), ``falls`` (falls
+    after the start: activations of ``get_up`` beyond the first, which is the lying start)."""
     import mujoco
     import numpy as np
 
@@ -64,13 +89,18 @@ def get_up_trial(path: Path, seed: int, duration_s: float = 9.0) -> tuple[bool, 
         d.qpos[b.layout.qpos_adr[i]] += rng.uniform(-0.08, 0.08)
     mujoco.mj_forward(s.sim.world.model, d)
     started: list[str] = []
-    s.runtimes[0].events.subscribe(
-        lambda ev: started.append(ev.text.split()[1])
-        if ev.text.startswith("motion ") and "starts" in ev.text
-        else None
-    )
+    episodes = [0]
+
+    def seen(ev) -> None:
+        if ev.text.startswith("motion ") and "starts" in ev.text:
+            started.append(ev.text.split()[1])
+        elif ev.source.endswith("/get_up") and ev.text.startswith("activated"):
+            episodes[0] += 1
+
+    s.runtimes[0].events.subscribe(seen)
     s.run(duration_s)
-    return _standing(b.frame.truth), started
+    return {"standing": _standing(b.frame.truth), "started": started,
+            "falls": max(0, episodes[0] - 1), "minutes": duration_s / 60.0}
 
 
 def push_trial(seed: int) -> tuple[bool, list[str], float]:

@@ -51,9 +51,11 @@ from behaviors.robot.perception import (
 from behaviors.robot.soccer_geometry import (
     WalkLimits,
     approach_command,
+    behind_ball_waypoint,
     clip,
     clip_walk,
     field_return_command,
+    waypoint_command,
     wrap_angle,
 )
 from framework import Behavior, BehaviorParams, ValueSpec, register_behavior, register_check
@@ -77,10 +79,24 @@ class WalkParams(BehaviorParams):
     backward_mps: float = 0.06
     sideways_mps: float = 0.04  # paper: 3.8 cm/s sideways at a_r = 0.0625
     turn_rps: float = 0.40  # paper: 23.6 deg/s = 0.41 rad/s at a_y = 0.25
+    #: s for the activation to go from 0 to 1 (or back): hand-overs blend over this time
+    #: instead of switching the walking command in one tick; 0 switches at once
+    blend_s: float = Field(0.0, ge=0.0)
+    #: the most the written command changes per second (forward m/s^2, left m/s^2, ccw
+    #: rad/s^2), from the value the layer arbitrated at the last tick; 0: unlimited
+    ramp: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 class _Skill(Behavior):
-    """Common helpers: the walking limits and writing a walking command."""
+    """Common helpers: the walking limits, writing a walking command and the activation's
+    slew limit.
+
+    A skill states the activation it wants in ``desired()``; ``activation()`` moves toward it by
+    at most ``dt / blend_s`` per tick, and ``_walk`` limits the command's rate (``ramp``). Every hand-over between walking skills (whose commands
+    the ``walk`` actuator blends by activation) then takes ``blend_s``, so the blended command
+    moves continuously from one skill's command to the next, and a percept that jitters across
+    a threshold moves the activation by a few per cent instead of flipping it.
+    """
 
     Params: ClassVar = WalkParams
     writes: ClassVar[tuple[str, ...]] = ("walk", "gait_enable")
@@ -90,10 +106,34 @@ class _Skill(Behavior):
         p = self.params
         self.lim = WalkLimits(p.forward_mps, p.backward_mps, p.sideways_mps, p.turn_rps)
         self._v = np.zeros(3)
+        self._a = 0.0
+        self._slew = self.dt / p.blend_s if p.blend_s > 0.0 else 1.0
+        self._ramp = [r * self.dt if r > 0.0 else math.inf for r in p.ramp]
+
+    def desired(self) -> float:
+        """Every robot tick: the activation the skill wants now (before the slew limit)."""
+        return 1.0
+
+    def activation(self) -> float:
+        """Every robot tick: ``desired()``, slew-limited (a NaN is passed on for the layer to
+        report, without entering the state)."""
+        want = self.desired()
+        if want != want:
+            return want
+        a, k = self._a, self._slew
+        a += clip(clip(want, 0.0, 1.0) - a, -k, k)
+        self._a = a
+        return a
 
     def _walk(self, v: tuple[float, float, float]) -> None:
-        self._v[:] = v
-        self.write("walk", self._v)
+        """Write ``v``, moved from the last arbitrated command by at most ``ramp`` per second:
+        every skill limits its change from the same blended command, so the blend changes
+        within the limits too, across hand-overs as well as within one skill."""
+        prev, out, r = self.actuators["walk"], self._v, self._ramp
+        for i in (0, 1, 2):
+            p = float(prev[i])
+            out[i] = clip(v[i], p - r[i], p + r[i])
+        self.write("walk", out)
         # a skill that walks wants the gait (a kick leaves gait_enable False behind it)
         self.write("gait_enable", True)
 
@@ -228,7 +268,7 @@ class StayInField(_Skill):
         super().setup()
         self._half = field_half_size(self.params, self.agent.runtime.composition)
 
-    def activation(self) -> float:
+    def desired(self) -> float:
         """Every robot tick: how close to a line the robot believes it is."""
         pose = self.sensors["pose"]
         *self._cmd, u = field_return_command(
@@ -258,7 +298,7 @@ class SearchBall(_Skill):
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {
         "ball_seen": SEEN, "ball": BALL_SPEC, "pose": POSE_SPEC}
 
-    def activation(self) -> float:
+    def desired(self) -> float:
         """Every robot tick: ball not seen."""
         return 0.0 if self.sensors["ball_seen"] else 1.0
 
@@ -288,29 +328,67 @@ class NearParams(WalkParams):
     blend_m: float = 0.2  # approach fades into positioning over this distance
 
 
+class ApproachParams(NearParams):
+    #: m behind the ball (on the goal->ball line) the approach aims at; 0: at the ball itself
+    back_m: float = 0.0
+    side_m: float = 0.3  # m beside that point for a robot not yet behind the ball
+    side_hysteresis_m: float = 0.1  # m past the kick line before the side to pass changes
+    view_rad: float = 0.8  # the heading keeps the ball within this angle (camera 56 deg)
+    #: with back_m > 0 the approach stays active near the ball while the robot is more than
+    #: around_off_rad around it from straight behind (full at around_on_rad), down to
+    #: around_min_m from the ball (circling takes over closer)
+    around_on_rad: float = 1.0
+    around_off_rad: float = 0.6
+    around_min_m: float = 0.3
+
+
 @register_behavior("approach_ball")
 class ApproachBall(_Skill):
-    """Walk to the ball, turning to face it.
+    """Walk to the ball, turning to face it, or (``back_m`` > 0) to the point behind it on the
+    goal->ball line, passing beside the ball if the robot is in front of it.
 
     Activation: ball seen, rising from 0 at ``near_m`` to 1 at ``near_m + blend_m`` (below it
-    the positioning skills take over smoothly). Writes: ``walk``.
+    the positioning skills take over smoothly); with ``back_m`` > 0 also near the ball while
+    the robot is not yet behind it (``around_*``): walking forward around the ball is three
+    times faster than circling it sideways. Writes: ``walk``.
     """
 
-    Params = NearParams
-    sensor_reads: ClassVar[dict[str, ValueSpec]] = {**NEAR_READS, "ball_angle_rad": ANGLE}
+    Params = ApproachParams
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {
+        **NEAR_READS, "ball_angle_rad": ANGLE, "ball": BALL_SPEC, "goal": GOAL_SPEC}
 
-    def activation(self) -> float:
-        """Every robot tick: ball seen and not yet near."""
+    def setup(self) -> None:
+        """Once before t = 0: no side to pass the ball on chosen yet."""
+        super().setup()
+        self._side = 0.0
+        self._wp = (0.0, 0.0)
+
+    def desired(self) -> float:
+        """Every robot tick: ball seen and not yet near (or not yet behind it)."""
         if not self.sensors["ball_seen"]:
             return 0.0
+        p = self.params
         d = float(self.sensors["ball_distance_m"])
-        return clip((d - self.params.near_m) / self.params.blend_m, 0.0, 1.0)
+        far = clip((d - p.near_m) / p.blend_m, 0.0, 1.0)
+        if p.back_m <= 0.0:
+            return far
+        ball = self._ball_xy()
+        wx, wy, self._side, around = behind_ball_waypoint(
+            ball, self._goal_xy(), p.back_m, p.side_m, self._side, p.side_hysteresis_m)
+        self._wp = (wx, wy)
+        off = clip((around - p.around_off_rad) / (p.around_on_rad - p.around_off_rad), 0.0, 1.0)
+        close = clip((d - p.around_min_m) / p.blend_m, 0.0, 1.0)
+        return max(far, off * close)
 
     def execute(self) -> None:
         """Every robot tick while active: approach command."""
-        self._walk(approach_command(float(self.sensors["ball_angle_rad"]),
-                                    float(self.sensors["ball_distance_m"]), self.lim,
-                                    stop_m=0.0, slow_m=self.params.near_m))
+        p = self.params
+        if p.back_m <= 0.0:
+            self._walk(approach_command(float(self.sensors["ball_angle_rad"]),
+                                        float(self.sensors["ball_distance_m"]), self.lim,
+                                        stop_m=0.0, slow_m=p.near_m))
+            return
+        self._walk(waypoint_command(self._wp, self._ball_xy(), p.view_rad, self.lim))
 
 
 def _near(b: Behavior) -> float:
@@ -340,7 +418,7 @@ class Dribble(_Skill):
         **NEAR_READS, "ball_angle_rad": ANGLE, "ball": BALL_SPEC, "goal": GOAL_SPEC,
         "alignment_rad": ANGLE}
 
-    def activation(self) -> float:
+    def desired(self) -> float:
         """Every robot tick: ball near, goal behind it."""
         s, p = self.sensors, self.params
         if float(s["goal"][_GOAL_DISTANCE]) < p.min_goal_m:

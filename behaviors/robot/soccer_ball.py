@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+from agents.attitude import ATTITUDE_RATE
 from behaviors.body.motions import library
 from behaviors.robot.perception import BALL_SPEC, GOAL_SPEC
 from behaviors.robot.soccer import (
@@ -127,7 +128,8 @@ class _NearBall(_Skill):
 class CircleParams(KickPoseParams):
     radius_m: float = 0.3  # circle radius around the ball
     align_on_rad: float = 0.8  # full activation beyond this angle about the ball
-    align_off_rad: float = 0.4  # no activation below it (positioning takes over)
+    align_off_rad: float = 0.4  # circling stops below it (positioning takes over)
+    flip_rad: float = 0.0  # rad past the line before the way round reverses
     direction: float = 0.0  # 0: the way toward the kick pose; +1 left, -1 right
 
 
@@ -135,9 +137,9 @@ class CircleParams(KickPoseParams):
 class CircleBall(_NearBall):
     """Walk around the ball while keeping it in view (straight ahead).
 
-    Activation: ball near, times how far around the ball the robot is from its kick pose (an
-    angle about the ball between ``align_off_rad`` and ``align_on_rad``); with ``direction`` set
-    it circles forever (circle_ball demo). Writes: ``walk``.
+    Activation: ball near, while the robot is far around the ball from its kick pose (on
+    beyond ``align_on_rad``, off below ``align_off_rad``); with ``direction`` set it circles
+    forever (circle_ball demo). Writes: ``walk``.
     """
 
     Params = CircleParams
@@ -149,19 +151,28 @@ class CircleBall(_NearBall):
         super().setup()
         self._err = 0.0
         self._dir = 1.0
+        self._circling = False
 
-    def activation(self) -> float:
-        """Every robot tick: ball near and the robot on the wrong side of it."""
+    def desired(self) -> float:
+        """Every robot tick: ball near and the robot on the wrong side of it: circling starts
+        beyond ``align_on_rad`` about the ball and goes on until the robot is within
+        ``align_off_rad`` (a Schmitt trigger: the angle jitters by a tenth of a radian with the
+        ball's percept and the trunk's sway)."""
         p = self.params
         if p.direction != 0.0:
             return _near(self)
         if not self.sensors["ball_seen"]:
+            self._circling = False
             return 0.0
         ball = self._ball_xy()
         self._update_side(ball[1])
         self._err = self._around_error(ball)
-        return _near(self) * clip((abs(self._err) - p.align_off_rad)
-                                  / (p.align_on_rad - p.align_off_rad), 0.0, 1.0)
+        err = abs(self._err)
+        if err >= p.align_on_rad:
+            self._circling = True
+        elif err <= p.align_off_rad:
+            self._circling = False
+        return _near(self) if self._circling else 0.0
 
     def on_activate(self) -> None:
         """Circling starts: the way round that is shorter now."""
@@ -170,15 +181,24 @@ class CircleBall(_NearBall):
     def execute(self) -> None:
         """Every robot tick while active: sideways around the ball, turning toward it. The way
         round is kept while the robot is more than 90 deg off (directly in front of the ball
-        the shorter way flips from tick to tick); closer it follows the error's sign."""
+        the shorter way flips from tick to tick); closer it follows the error's sign once the
+        robot has overshot by ``flip_rad`` (a reversal costs a stop and a restart)."""
         p = self.params
         # facing the ball, walking right moves a robot left of the line back toward it
-        if p.direction == 0.0 and abs(self._err) < 0.5 * math.pi:
-            self._dir = -math.copysign(1.0, self._err)
+        if p.direction == 0.0 and abs(self._err) < 0.5 * math.pi \
+                and self._err * self._dir > p.flip_rad:
+            self._dir = -self._dir
         d = p.direction or self._dir
         self._walk(circle_command(float(self.sensors["ball_angle_rad"]),
                                   float(self.sensors["ball_distance_m"]), d, p.radius_m,
                                   self.lim_near))
+
+
+class PositionParams(KickPoseParams):
+    #: forward speed (m/s) with the ball at the kick pose's distance, rising linearly to
+    #: forward_mps at ``slow_m`` from the ball: the foot reaches the ball slowly
+    contact_mps: float = 0.14
+    slow_m: float = 0.3
 
 
 @register_behavior("position_for_kick")
@@ -186,12 +206,15 @@ class PositionForKick(_NearBall):
     """Walk to the kick pose: behind the ball on the goal line, the ball before one foot.
 
     Activation: ball near (the composition lets ``circle_ball`` inhibit it while the robot is
-    far around the ball). Writes: ``walk``.
+    far around the ball). Writes: ``walk``, forward at most ``contact_mps`` close to the ball
+    (faster farther away, up to ``forward_mps`` at ``slow_m``), so that a foot that reaches
+    the ball pushes it gently instead of stepping onto it.
     """
 
+    Params = PositionParams
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {**_NearBall.sensor_reads, **NEAR_READS}
 
-    def activation(self) -> float:
+    def desired(self) -> float:
         """Every robot tick: ball near."""
         if self.sensors["ball_seen"]:
             self._update_side(self._ball_xy()[1])
@@ -199,8 +222,16 @@ class PositionForKick(_NearBall):
 
     def execute(self) -> None:
         """Every robot tick while active: omnidirectional walk to the kick pose."""
+        p = self.params
         ball = self._ball_xy()
-        self._walk(pose_command(self._target(ball, self._aim_xy(self.side, ball)), self.lim_near))
+        v = pose_command(self._target(ball, self._aim_xy(self.side, ball)), self.lim_near)
+        d = float(self.sensors["ball_distance_m"])
+        f = clip((d - p.behind_m) / max(p.slow_m - p.behind_m, 1e-6), 0.0, 1.0)
+        cap = p.contact_mps + f * (p.forward_mps - p.contact_mps)
+        if v[0] > cap:  # keep the direction: scale the whole translation
+            k = cap / v[0]
+            v = (cap, v[1] * k, v[2])
+        self._walk(v)
 
 
 class KickParams(KickPoseParams):
@@ -214,6 +245,9 @@ class KickParams(KickPoseParams):
     smooth_s: float = 0.6  # s, time constant of the ball position that triggers the kick
     request_s: float = 0.1
     settle_s: float = 0.8  # s standing still after the kick before walking on
+    sway_s: float = 0.3  # s, time constant of the trunk's sway (attitude rate magnitude)
+    max_sway_rad_s: float = 100.0  # rad/s: the kick starts only below this sway (default: off)
+    sway_wait_s: float = 0.0  # s the kick waits beyond prepare_s for the sway to decay
 
 
 @register_behavior("kick")
@@ -225,17 +259,30 @@ class Kick(_NearBall):
     deviation) within ``align_tol_rad`` and the goal is nearer than ``max_goal_m``;
     non-interruptible until the kick has played and the robot settled. Writes: ``walk`` = 0,
     ``gait_enable`` = False (the trunk's ``stand`` holds still before and after the motion),
-    ``motion`` (kick pulse).
+    ``motion`` (kick pulse). The kick is requested only when the averaged ball still lies at
+    the foot and the trunk's sway (``attitude_rate_rad_s``, low-passed over ``sway_s``) is below
+    ``max_sway_rad_s``: a kick on one leg started while the trunk rocks tips the robot over.
     """
 
     Params = KickParams
     interruptible: ClassVar[bool] = False
     writes: ClassVar[tuple[str, ...]] = ("walk", "motion", "gait_enable")
-    sensor_reads: ClassVar[dict[str, ValueSpec]] = {**_NearBall.sensor_reads, "ball_seen": SEEN}
+    sensor_reads: ClassVar[dict[str, ValueSpec]] = {
+        **_NearBall.sensor_reads, "ball_seen": SEEN,
+        "attitude_rate_rad_s": ATTITUDE_RATE.read(frame="trunk")}
 
     def activation(self) -> float:
         """Every robot tick: ball at a foot and the kick line on the goal."""
         s, p = self.sensors, self.params
+        # the trunk's sway: the attitude rate's magnitude, low-passed over sway_s (the gait's
+        # own rhythm while walking; it decays within a second of standing still)
+        # the gyros' noise (~0.2 rad/s) averages out of the vector first, over sway_s / 2
+        rate, lp = s["attitude_rate_rad_s"], self._rate_lp
+        k = min(1.0, 2.0 * self.dt / p.sway_s)
+        lp[0] += k * (float(rate[0]) - lp[0])
+        lp[1] += k * (float(rate[1]) - lp[1])
+        k = min(1.0, self.dt / p.sway_s)
+        self._sway += k * (math.hypot(lp[0], lp[1]) - self._sway)
         if not s["ball_seen"] or float(s["goal"][_GOAL_DISTANCE]) > p.max_goal_m:
             return 0.0
         ball = self._ball_xy()
@@ -255,49 +302,59 @@ class Kick(_NearBall):
         """Once before t = 0: the smoothed ball position."""
         super().setup()
         self._ema = [0.0, 0.0]
+        self._sway = 0.0
+        self._rate_lp = [0.0, 0.0]
 
     def on_activate(self) -> None:
         """Kick decided: remember the foot."""
         self._t0 = self.t
         self._id = library.KICK_LEFT if self.side == "left" else library.KICK_RIGHT
         self._aborted = self._checked = False
+        self._t_kick = math.inf  # s after the start: set when the kick is requested
         self._acc = [0.0, 0.0, 0.0]
         self.log("info", f"kick with the {self.side} foot: preparing")
 
     def execute(self) -> None:
         """Every robot tick while active: step in place until the feet are side by side, stand,
-        check the ball is still at the foot (stopping shuffles the feet), request the kick, wait
-        for it; still standing while the robot settles."""
+        check the ball is still at the foot (stopping shuffles the feet) and the trunk has
+        stopped swaying (waiting up to ``sway_wait_s`` for it), request the kick, wait for it;
+        still standing while the robot settles."""
         p = self.params
         dt = self.t - self._t0
         self._walk((0.0, 0.0, 0.0))
-        at_kick = p.step_in_place_s + p.prepare_s
-        if at_kick - p.average_s <= dt < at_kick:
+        check_at = p.step_in_place_s + p.prepare_s
+        if not self._checked and dt >= check_at - p.average_s:
             # standing still: average the ball's position (the single estimate jitters by a
             # few cm at the feet, as much as the foot is wide)
             bx, by = self._ball_xy()
             self._acc[0] += bx
             self._acc[1] += by
             self._acc[2] += 1.0
-        if not self._checked and dt >= at_kick:
+        swaying = self._sway > p.max_sway_rad_s
+        if not self._checked and dt >= check_at and not (swaying and
+                                                         dt < check_at + p.sway_wait_s):
             self._checked = True
+            self._t_kick = dt
             lo, hi = p.x_range_m
             side = "left" if self._id == library.KICK_LEFT else "right"
             n = max(self._acc[2], 1.0)
             mean = (self._acc[0] / n, self._acc[1] / n) if self._acc[2] else self._ball_xy()
-            if not in_kick_box(mean, side, p.foot_offset_m, (lo - 0.01, hi + 0.01),
-                               p.y_tolerance_m):
+            if swaying:
+                self._aborted = True
+                self.log("info", f"kick aborted: the trunk still sways "
+                                 f"({self._sway:.2f} rad/s)")
+            elif not in_kick_box(mean, side, p.foot_offset_m, (lo - 0.01, hi + 0.01),
+                                 p.y_tolerance_m):
                 self._aborted = True
                 self.log("info", f"kick aborted: the ball is no longer at the foot "
                                  f"({mean[0]:.3f}, {mean[1]:.3f}) m")
         self.write("gait_enable", dt < p.step_in_place_s or self._aborted)
-        kicking = self._checked and not self._aborted and dt < at_kick + p.request_s
+        kicking = self._checked and not self._aborted and dt < self._t_kick + p.request_s
         self.write("motion", self._id if kicking else 0)
 
     def done(self) -> bool:
         """Prepared, kicked and settled (or aborted)."""
-        p = self.params
         if self._aborted:
             return True
         m = library.MOTIONS[self._id]
-        return self.t - self._t0 >= p.step_in_place_s + p.prepare_s + m.duration_s + p.settle_s
+        return self.t - self._t0 >= self._t_kick + m.duration_s + self.params.settle_s

@@ -196,3 +196,58 @@ def in_kick_box(
     bx, by = ball_xy
     foot_y = foot_offset_m if side == "left" else -foot_offset_m
     return x_range_m[0] <= bx <= x_range_m[1] and abs(by - foot_y) <= y_tolerance_m
+
+
+def behind_ball_waypoint(
+    ball_xy: tuple[float, float],
+    goal_xy: tuple[float, float],
+    back_m: float,
+    side_m: float,
+    side: float,
+    side_hysteresis_m: float,
+) -> tuple[float, float, float, float]:
+    """Where to walk to come up behind the ball: (x_m, y_m, side, around_rad), egocentric.
+
+    The target is the point ``back_m`` behind the ball on the goal->ball line. A robot that is
+    not yet behind the ball (level with it or between it and the goal) aims at a point beside
+    that one, ``side_m`` out on its own side (``side``: +1 left of the kick line seen along the
+    kick, -1 right; kept until the robot is more than ``side_hysteresis_m`` on the other side,
+    so a robot straight in front of the ball does not swap sides every tick), so that its path
+    passes the ball instead of running into it; the offset fades out as the robot gets
+    ``back_m`` behind the ball. ``around_rad`` is the angle about the ball from straight
+    behind it (on the goal->ball line) to the robot: 0 behind, pi straight in front.
+    """
+    bx, by = ball_xy
+    ux, uy = goal_xy[0] - bx, goal_xy[1] - by
+    n = math.hypot(ux, uy)
+    ux, uy = (1.0, 0.0) if n < 1e-6 else (ux / n, uy / n)
+    nx, ny = -uy, ux
+    q_u = -(bx * ux + by * uy)  # the robot (the origin) seen from the ball, along the kick
+    q_n = -(bx * nx + by * ny)
+    if side == 0.0 or q_n * side < -side_hysteresis_m:
+        side = 1.0 if q_n >= 0.0 else -1.0
+    ahead = clip((q_u + back_m) / back_m, 0.0, 1.0)
+    wx = bx - back_m * ux + side * side_m * ahead * nx
+    wy = by - back_m * uy + side * side_m * ahead * ny
+    return wx, wy, side, math.atan2(abs(q_n), -q_u)
+
+
+def waypoint_command(
+    waypoint_xy: tuple[float, float],
+    ball_xy: tuple[float, float],
+    view_rad: float,
+    lim: WalkLimits,
+    k_lin: float = 1.2,
+    k_turn: float = 1.5,
+) -> tuple[float, float, float]:
+    """Walk to an egocentric point, facing it as far as the ball stays within ``view_rad`` of
+    the heading (the camera keeps seeing it); the translation points at the waypoint, at
+    ``k_lin`` times its distance, limited to the envelope (forward is the fastest direction,
+    so the turn brings the waypoint ahead)."""
+    wx, wy = waypoint_xy
+    d = math.hypot(wx, wy)
+    ball = math.atan2(ball_xy[1], ball_xy[0])
+    head = clip(math.atan2(wy, wx), ball - view_rad, ball + view_rad)
+    speed = min(lim.forward_mps, k_lin * d)
+    vx, vy = (speed * wx / d, speed * wy / d) if d > 1e-6 else (0.0, 0.0)
+    return clip_walk((vx, vy, k_turn * head), lim)

@@ -103,3 +103,33 @@ def test_in_kick_box():
     assert not g.in_kick_box((0.12, -0.05), "left", 0.05, (0.05, 0.2), 0.03)
     assert g.in_kick_box((0.12, -0.05), "right", 0.05, (0.05, 0.2), 0.03)
     assert not g.in_kick_box((0.3, 0.05), "left", 0.05, (0.05, 0.2), 0.03)
+
+
+def test_behind_ball_waypoint_from_behind_is_the_point_behind_the_ball():
+    # ball 1 m ahead, goal straight on: the robot is behind it, the waypoint 0.35 m before it
+    wx, wy, side, around = g.behind_ball_waypoint((1.0, 0.0), (3.0, 0.0), 0.35, 0.3, 0.0, 0.1)
+    assert (wx, wy) == pytest.approx((0.65, 0.0))
+    assert around == pytest.approx(0.0)
+
+
+def test_behind_ball_waypoint_from_in_front_passes_beside_the_ball():
+    # ball 1 m ahead, the goal behind the robot: the robot stands in front of the ball and
+    # must walk around it; the waypoint lies beside the ball on the robot's side
+    wx, wy, side, around = g.behind_ball_waypoint((1.0, 0.05), (-3.0, 0.0), 0.35, 0.3, 0.0, 0.1)
+    assert around > 2.5  # almost straight in front
+    assert wx == pytest.approx(1.35, abs=0.02)  # beyond the ball, seen from the robot
+    assert abs(wy - 0.05) == pytest.approx(0.3, abs=0.02)  # 0.3 m beside it
+    # the side is kept while the robot drifts a little across the kick line
+    _, wy2, side2, _ = g.behind_ball_waypoint((1.0, -0.03 * side), (-3.0, 0.0), 0.35, 0.3, side,
+                                              0.1)
+    assert side2 == side and np.sign(wy2) == np.sign(wy)
+
+
+def test_waypoint_command_keeps_the_ball_in_view():
+    # waypoint straight to the left, ball straight ahead: turn left at most view_rad
+    vx, vy, vt = g.waypoint_command((0.0, 1.0), (1.0, 0.0), 0.5, LIM)
+    assert vt == pytest.approx(1.5 * 0.5) or vt == pytest.approx(LIM.turn_rps)
+    assert vy > 0
+    # waypoint ahead: full speed forward, no turn
+    vx, vy, vt = g.waypoint_command((2.0, 0.0), (1.0, 0.0), 0.5, LIM)
+    assert (vx, vy, vt) == pytest.approx((LIM.forward_mps, 0.0, 0.0))
