@@ -92,8 +92,9 @@ class _Skill(Behavior):
     slew limit.
 
     A skill states the activation it wants in ``desired()``; ``activation()`` moves toward it by
-    at most ``dt / blend_s`` per tick, and ``_walk`` limits the command's rate (``ramp``). Every hand-over between walking skills (whose commands
-    the ``walk`` actuator blends by activation) then takes ``blend_s``, so the blended command
+    at most ``dt / blend_s`` per tick, and ``_walk`` limits the command's rate (``ramp``).
+    Every hand-over between walking skills (whose commands the ``walk`` actuator blends by
+    activation) then takes ``blend_s``, so the blended command
     moves continuously from one skill's command to the next, and a percept that jitters across
     a threshold moves the activation by a few per cent instead of flipping it.
     """

@@ -107,7 +107,7 @@ def test_in_kick_box():
 
 def test_behind_ball_waypoint_from_behind_is_the_point_behind_the_ball():
     # ball 1 m ahead, goal straight on: the robot is behind it, the waypoint 0.35 m before it
-    wx, wy, side, around = g.behind_ball_waypoint((1.0, 0.0), (3.0, 0.0), 0.35, 0.3, 0.0, 0.1)
+    wx, wy, _, around = g.behind_ball_waypoint((1.0, 0.0), (3.0, 0.0), 0.35, 0.3, 0.0, 0.1)
     assert (wx, wy) == pytest.approx((0.65, 0.0))
     assert around == pytest.approx(0.0)
 
