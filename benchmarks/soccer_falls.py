@@ -76,10 +76,13 @@ class FallWatch:
         self.records: list[dict] = []
         self.edges: dict[str, int] = {}
         self._pending: list[float] = []
+        self._kick_note: tuple[float, str] = (-math.inf, "")
         self._prev: tuple[float, np.ndarray, np.ndarray] | None = None
         self.rt.events.subscribe(self._event)
 
     def _event(self, ev: Any) -> None:
+        if ev.source.endswith("/kick") and ev.text.startswith("kick"):
+            self._kick_note = (ev.t_s, ev.text)
         if ev.text.startswith("activated"):
             name = ev.source.rsplit("/", 1)[-1]
             self.edges[name] = self.edges.get(name, 0) + 1
@@ -161,6 +164,9 @@ class FallWatch:
             "ball_contact": contact,
             "ball_m": round(min(s[6] for s in win), 2),
             "kick": flags["kick"],
+            # the kick skill's last note (where the ball lay, or why it gave up) if recent
+            "kick_note": (self._kick_note[1]
+                          if onset - self._kick_note[0] < 2 * WINDOW_S + 3.0 else ""),
             "get_up": flags["get-up"],
             "attitude_deg": [round(math.degrees(float(x)), 1) for x in att],
             "rate_dps": [round(math.degrees(float(x)), 0) for x in rate],

@@ -348,6 +348,9 @@ class Kick(_NearBall):
                 self._aborted = True
                 self.log("info", f"kick aborted: the ball is no longer at the foot "
                                  f"({mean[0]:.3f}, {mean[1]:.3f}) m")
+            else:
+                self.log("info", f"kick: the ball at ({mean[0]:.3f}, {mean[1]:.3f}) m, sway "
+                                 f"{self._sway:.2f} rad/s")
         self.write("gait_enable", dt < p.step_in_place_s or self._aborted)
         kicking = self._checked and not self._aborted and dt < self._t_kick + p.request_s
         self.write("motion", self._id if kicking else 0)
