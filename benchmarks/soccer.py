@@ -104,7 +104,8 @@ def print_text(rows: list[dict]) -> None:
              for ln in fall_lines(r["scenario"], [{"seed": f["seed"], "falls": [f]}
                                                   for f in r["table"]])]
     if lines:
-        print("\nfalls (B ball contact, K kick, G get-up; walk = forward, left m/s, ccw rad/s)")
+        print("\nfalls (walk: forward, left m/s, ccw rad/s; B ball contact, K kick, G get-up;\n"
+              "att: largest |roll|/|pitch| deg, rate: deg/s, in the second before the onset)")
         print(FALL_HEADER)
         print("\n".join(lines))
 

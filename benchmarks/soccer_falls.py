@@ -199,13 +199,14 @@ def fall_lines(scenario: str, rows: list[dict]) -> list[str]:
             dw = ",".join(f"{x:.2f}" for x in f["walk_change"])
             marks = "".join(m for m, on in (("B", f["ball_contact"]), ("K", f["kick"]),
                                             ("G", f["get_up"])) if on) or "-"
-            out.append(f"{scenario.split()[0][:10]:<10} {r['seed']:>4} {f['t_s']:>6.1f} "
-                       f"{f['cause']:<9} {skills[:24]:<24} {w:<17} {dw:<14} {marks:<3} "
-                       f"{f['attitude_deg'][0]:>2.0f}/{f['attitude_deg'][1]:<2.0f} "
-                       f"{f['rate_dps'][0]:>3.0f}/{f['rate_dps'][1]:<3.0f}")
+            att = "/".join(f"{x:.0f}" for x in f["attitude_deg"])
+            rate = "/".join(f"{x:.0f}" for x in f["rate_dps"])
+            out.append(f"{scenario.split()[0][:8]:<8} {r['seed']:>4} {f['t_s']:>5.1f} "
+                       f"{f['cause']:<9} {skills[:18]:<18} {w:<17} {dw:<14} {marks:<3} "
+                       f"{att:>5} {rate:>7}")
     return out
 
 
 #: the header of :func:`fall_lines`
-FALL_HEADER = (f"{'scenario':<10} {'seed':>4} {'t s':>6} {'cause':<9} {'skills (dominant)':<24} "
-               f"{'walk 1 s before':<17} {'walk change':<14} {'BKG':<3} att deg rate dps")
+FALL_HEADER = (f"{'scenario':<8} {'seed':>4} {'t s':>5} {'cause':<9} {'skills (dominant)':<18} "
+               f"{'walk 1 s before':<17} {'walk change':<14} {'BKG':<3} {'att':>5} {'rate':>7}")
