@@ -56,8 +56,8 @@ def run_trial(kind: str, arg: str, limit_s: float, seed: int) -> dict:
         return {"seed": seed, "ok": standing and falls == ["getup_front", "getup_back"],
                 "t_s": None, "falls": len(falls), "minutes": limit_s / 60.0, "edges": {}}
     r = watched_scoring_trial(ROOT / "demos" / arg, seed, limit_s)
-    return {"seed": seed, "ok": r["scored"], "t_s": r["t_s"], "falls": r["falls"],
-            "minutes": r["minutes"], "edges": r["edges"]}
+    return {"seed": seed, "ok": r["scored"], "t_s": r["t_s"], "why": r["why"],
+            "falls": r["falls"], "minutes": r["minutes"], "edges": r["edges"]}
 
 
 def _row(name: str, trials: list[dict], wall_s: float) -> dict:
@@ -79,9 +79,12 @@ def _row(name: str, trials: list[dict], wall_s: float) -> dict:
         falls = {"falls": k, "trials_with_falls": sum(t["falls"] > 0 for t in trials),
                  "falls_per_trial": round(k / n, 2),
                  "falls_per_min": round(k / minutes, 3) if minutes else 0.0}
+    per_trial = [{"seed": t["seed"], "ok": t["ok"], "t_s": t["t_s"], "why": t.get("why"),
+                  "falls": len(t["falls"]) if isinstance(t["falls"], list) else t["falls"]}
+                 for t in trials]
     return {"scenario": name, "passed": len(ok), "seeds": n, "rate": len(ok) / n,
             "mean_time_s": round(sum(times) / len(times), 1) if times else None,
-            "wall_s": round(wall_s, 1), **falls}
+            "wall_s": round(wall_s, 1), **falls, "trials": per_trial}
 
 
 def print_text(rows: list[dict]) -> None:

@@ -335,9 +335,9 @@ class ApproachParams(NearParams):
     side_m: float = 0.3  # m beside that point for a robot not yet behind the ball
     side_hysteresis_m: float = 0.1  # m past the kick line before the side to pass changes
     view_rad: float = 0.8  # the heading keeps the ball within this angle (camera 56 deg)
-    #: with back_m > 0 the approach stays active near the ball while the robot is more than
-    #: around_off_rad around it from straight behind (full at around_on_rad), down to
-    #: around_min_m from the ball (circling takes over closer)
+    #: with back_m > 0 the approach stays active near the ball, down to around_min_m from it
+    #: (circling takes over closer), once the robot is more than around_on_rad around it
+    #: from straight behind, until it is within around_off_rad
     around_on_rad: float = 1.0
     around_off_rad: float = 0.6
     around_min_m: float = 0.3
@@ -363,6 +363,7 @@ class ApproachBall(_Skill):
         super().setup()
         self._side = 0.0
         self._wp = (0.0, 0.0)
+        self._around = False
 
     def desired(self) -> float:
         """Every robot tick: ball seen and not yet near (or not yet behind it)."""
@@ -377,9 +378,13 @@ class ApproachBall(_Skill):
         wx, wy, self._side, around = behind_ball_waypoint(
             ball, self._goal_xy(), p.back_m, p.side_m, self._side, p.side_hysteresis_m)
         self._wp = (wx, wy)
-        off = clip((around - p.around_off_rad) / (p.around_on_rad - p.around_off_rad), 0.0, 1.0)
+        # a Schmitt trigger on the angle around the ball, like circle_ball's
+        if around >= p.around_on_rad:
+            self._around = True
+        elif around <= p.around_off_rad:
+            self._around = False
         close = clip((d - p.around_min_m) / p.blend_m, 0.0, 1.0)
-        return max(far, off * close)
+        return max(far, close) if self._around else far
 
     def execute(self) -> None:
         """Every robot tick while active: approach command."""
