@@ -237,6 +237,9 @@ class PositionForKick(_NearBall):
 class KickParams(KickPoseParams):
     x_range_m: tuple[float, float] = (0.06, 0.14)  # ball ahead of the camera, m
     y_tolerance_m: float = 0.02
+    #: m the ball may lie beside the foot at the check before the kick (after the stop);
+    #: None: y_tolerance_m
+    check_y_tolerance_m: float | None = None
     align_tol_rad: float = 0.2  # kick only if the kick line points this close at the aim
     max_goal_m: float = 10.0  # kick only this close to the goal (dribble farther away)
     step_in_place_s: float = 1.0  # s stepping in place first: the feet come side by side
@@ -344,7 +347,8 @@ class Kick(_NearBall):
                 self.log("info", f"kick aborted: the trunk still sways "
                                  f"({self._sway:.2f} rad/s)")
             elif not in_kick_box(mean, side, p.foot_offset_m, (lo - 0.01, hi + 0.01),
-                                 p.y_tolerance_m):
+                                 p.y_tolerance_m if p.check_y_tolerance_m is None
+                                 else p.check_y_tolerance_m):
                 self._aborted = True
                 self.log("info", f"kick aborted: the ball is no longer at the foot "
                                  f"({mean[0]:.3f}, {mean[1]:.3f}) m")

@@ -50,11 +50,16 @@ agents:
       # a step) is 0.2-0.5 rad/s walking and falls to 0.12-0.17 within a second of standing
       # (the gyros' noise floor). prepare_s 1.0 s (instead of a fixed 1.6 s for the sway to
       # decay): the gate measures it; sway_wait_s 1.5 s: how long the kick waits beyond
-      # prepare_s for a still trunk before it gives up and walks again
+      # prepare_s for a still trunk before it gives up and walks again.
+      # check_y_tolerance_m 0.03 m: the stop shuffles the feet by 2-5 cm sideways relative to
+      # the ball; the kick triggers within y_tolerance_m (0.02 m) while walking and, after the
+      # stop, still kicks a ball up to 3 cm beside the foot's centre (the foot is 10 cm wide)
+      # instead of walking away and positioning again (5 s)
       kick:
         type: kick
         priority: 5
-        params: {max_sway_rad_s: 0.18, sway_wait_s: 1.5, sway_s: 0.3, prepare_s: 1.0}
+        params: {max_sway_rad_s: 0.18, sway_wait_s: 1.5, sway_s: 0.3, prepare_s: 1.0,
+                 check_y_tolerance_m: 0.03}
         inhibits: [stay_in_field, search_ball, approach_ball, circle_ball, position_for_kick,
                    dribble]
       # blend_s (s, every walking skill): an activation moves from 0 to 1 in at least this
