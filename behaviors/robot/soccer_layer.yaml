@@ -81,9 +81,10 @@ agents:
         type: search_ball
         params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], turn_rps: 0.8, turn_s: 9.0}
       # back_m 0.35 m: aim behind the ball on the goal->ball line (a bit beyond near_m's
-      # positioning range of the kick pose, 0.1 m behind the ball), side_m 0.3 m out for a
-      # robot in front of it: walking forward around the ball beats circling it sideways
-      # (forward 0.14 m/s, sideways 0.04 m/s). It inhibits the near-ball skills while it
+      # positioning range of the kick pose, 0.1 m behind the ball), side_m 0.4 m out for a
+      # robot in front of it, walking around it down to around_min_m 0.25 m from it: walking
+      # forward around the ball beats circling it sideways (forward 0.14 m/s, sideways
+      # 0.04 m/s); 0.4 m keeps the robot's path beyond the 0.25 m where circling takes over. It inhibits the near-ball skills while it
       # walks around (activation-weighted blending would average opposite directions).
       # turn_rps 0.6 rad/s: turning while walking forward (the gait's diamond a_y_max 0.6 rad
       # leaves forward speed for it); view_rad 0.8 rad keeps the ball 8 deg inside the
@@ -91,21 +92,24 @@ agents:
       approach_ball:
         type: approach_ball
         inhibits: [circle_ball, position_for_kick]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], back_m: 0.35, side_m: 0.3, view_rad: 0.8,
-                 turn_rps: 0.6, forward_mps: 0.18}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], back_m: 0.35, side_m: 0.4, view_rad: 0.8,
+                 turn_rps: 0.6, forward_mps: 0.18, around_min_m: 0.25}
       # flip_rad 0.2 rad: the way round reverses only after an overshoot this large (the
       # angle about the ball jitters by ~0.1 rad with the ball's percept)
       circle_ball:
         type: circle_ball
         inhibits: [position_for_kick, dribble]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], flip_rad: 0.2}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], flip_rad: 0.2, forward_mps: 0.12}
       dribble: {type: dribble, enabled: false, inhibits: [position_for_kick],
                 params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4]}}
       # contact_mps 0.05 m/s with the ball at the kick pose, up to forward_mps at slow_m
-      # 0.3 m: the foot that touches the ball pushes it a little instead of stepping on it
+      # 0.3 m: the foot that touches the ball pushes it a little instead of stepping on it.
+      # forward_mps 0.12 m/s here and in circle_ball: a_p 0.28 rad, the robot file's a_p_max
+      # (the soccer layer raises it for approach_ball's long walks, not for the fine steps)
       position_for_kick:
         type: position_for_kick
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], contact_mps: 0.05, slow_m: 0.3}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], contact_mps: 0.05, slow_m: 0.3,
+                 forward_mps: 0.12}
     children:
       trunk:
         behaviors:
