@@ -3,10 +3,13 @@
 success on ground truth, never on the robot's own percepts.
 
 * :func:`scoring_trial`: the whole ball behind the yellow goal line between the posts within the
-  time limit, the robot never leaving the field (penalty, striker demos).
+  time limit, the robot never leaving the field (penalty, striker demos);
+  :func:`watched_scoring_trial` is the same run with a fall watch (benchmarks/soccer_falls.py):
+  every fall, classified, and the skills' activation edges.
 * :func:`get_up_trial`: the robot starts lying (benchmarks/scenarios/getup_face_*.yaml), every
   joint of the lying pose perturbed by up to +-0.08 rad (seeded); after 9 s it must stand (tilt
-  < 20 deg, pelvis above 85 % of its standing height).
+  < 20 deg, pelvis above 85 % of its standing height); :func:`get_up_run` also counts the falls
+  after the lying start.
 * :func:`push_trial`: demos/get_up.yaml, walking, pushed over twice (seeded directions).
 """
 

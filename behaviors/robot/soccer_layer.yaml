@@ -93,7 +93,7 @@ agents:
         type: approach_ball
         inhibits: [circle_ball, position_for_kick]
         params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], back_m: 0.35, side_m: 0.4, view_rad: 0.8,
-                 turn_rps: 0.6, forward_mps: 0.18, around_min_m: 0.25}
+                 turn_rps: 0.6, around_min_m: 0.25}
       # flip_rad 0.2 rad: the way round reverses only after an overshoot this large (the
       # angle about the ball jitters by ~0.1 rad with the ball's percept)
       circle_ball:
@@ -104,8 +104,8 @@ agents:
                 params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4]}}
       # contact_mps 0.05 m/s with the ball at the kick pose, up to forward_mps at slow_m
       # 0.3 m: the foot that touches the ball pushes it a little instead of stepping on it.
-      # forward_mps 0.12 m/s here and in circle_ball: a_p 0.28 rad, the robot file's a_p_max
-      # (the soccer layer raises it for approach_ball's long walks, not for the fine steps)
+      # forward_mps 0.12 m/s here and in circle_ball: a_p 0.28 rad, the gait's a_p_max (the
+      # gait clamps there anyway; the proportional pose command then keeps its direction)
       position_for_kick:
         type: position_for_kick
         params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], contact_mps: 0.05, slow_m: 0.3,
@@ -113,12 +113,6 @@ agents:
     children:
       trunk:
         behaviors:
-          # a_p_max 0.42 rad (robots/jupp.yaml: 0.28): the soccer skills walk far, and forward
-          # is where the gait has room (bench walk sustains a_p 0.525 alone for 20 s, 30.6 cm/s);
-          # 0.42 is 80 % of that, 0.18 m/s at psi 1.573 (approach_ball's forward_mps). The
-          # diamond |a_r|/a_r_max + |a_p|/a_p_max + |a_y|/a_y_max <= 1 keeps every combination
-          # inside the sustained ones (forward + turn 0.281 each: 0.67 + 0.47 > 1)
-          gait: {params: {a_p_max: 0.42}}
           # the limb kinematics of robots/jupp.yaml's legs and arms (eta_min, knee_min_rad,
           # elbow_flex_sign): the motion converts joint angles to the limbs' interfaces with them
           motion:
