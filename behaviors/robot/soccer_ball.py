@@ -250,6 +250,8 @@ class KickParams(KickPoseParams):
     settle_s: float = 0.8  # s standing still after the kick before walking on
     sway_s: float = 0.3  # s, time constant of the trunk's sway (attitude rate magnitude)
     max_sway_rad_s: float = 100.0  # rad/s: the kick starts only below this sway (default: off)
+    #: rad/s: the kick is decided (and the robot stops) only below this sway (default: off)
+    max_start_sway_rad_s: float = 100.0
     sway_wait_s: float = 0.0  # s the kick waits beyond prepare_s for the sway to decay
 
 
@@ -299,7 +301,9 @@ class Kick(_NearBall):
         if abs(self._heading_error(ball)) > p.align_tol_rad:
             return 0.0
         ok = in_kick_box(tuple(self._ema), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
-        return 1.0 if ok else 0.0
+        # a robot that rocks while it walks would still rock when it stops on one step: it
+        # goes on positioning until the sway is that of calm walking
+        return 1.0 if ok and (self.running or self._sway <= p.max_start_sway_rad_s) else 0.0
 
     def setup(self) -> None:
         """Once before t = 0: the smoothed ball position."""

@@ -50,7 +50,9 @@ agents:
       # a step) is 0.2-0.5 rad/s walking and falls to 0.12-0.17 within a second of standing
       # (the gyros' noise floor). prepare_s 1.0 s (instead of a fixed 1.6 s for the sway to
       # decay): the gate measures it; sway_wait_s 1.5 s: how long the kick waits beyond
-      # prepare_s for a still trunk before it gives up and walks again.
+      # prepare_s for a still trunk before it gives up and walks again. max_start_sway_rad_s
+      # 0.45 rad/s: the kick is decided only while the robot walks calmly (0.2-0.5 rad/s), not
+      # while it rocks (1-2 rad/s peaks before the falls), which the stop would not calm.
       # check_y_tolerance_m 0.03 m: the stop shuffles the feet by 2-5 cm sideways relative to
       # the ball; the kick triggers within y_tolerance_m (0.02 m) while walking and, after the
       # stop, still kicks a ball up to 3 cm beside the foot's centre (the foot is 10 cm wide)
@@ -59,7 +61,7 @@ agents:
         type: kick
         priority: 5
         params: {max_sway_rad_s: 0.18, sway_wait_s: 1.5, sway_s: 0.3, prepare_s: 1.0,
-                 check_y_tolerance_m: 0.03}
+                 check_y_tolerance_m: 0.03, max_start_sway_rad_s: 0.45}
         inhibits: [stay_in_field, search_ball, approach_ball, circle_ball, position_for_kick,
                    dribble]
       # blend_s (s, every walking skill): an activation moves from 0 to 1 in at least this
@@ -68,47 +70,46 @@ agents:
       # own ramp (robots/jupp.yaml ramp_*) then follows without lag.
       # ramp (m/s^2, m/s^2, rad/s^2, every walking skill): the command changes at most this
       # fast, within the blend as well as inside one skill (a waypoint that moves, a circling
-      # direction that reverses): 0.1 m/s^2 forward, 0.04 sideways and 0.4 rad/s^2 turning
-      # are about 90 %, 90 % and 65 % of the gait's ramp_p, ramp_r, ramp_y at psi 1.573, so
-      # the gait follows without lag, and a full turn reversal (+-0.6 rad/s) takes 3 s
+      # direction that reverses): 0.1 m/s^2 forward, 0.04 sideways and 0.25 rad/s^2 turning
+      # are about 90 %, 90 % and 40 % of the gait's ramp_p, ramp_r, ramp_y at psi 1.573, so
+      # the gait follows without lag; turning changes were the falls' common factor (0.3-0.6
+      # rad/s within a second, jupp bench soccer), a reversal of +-0.4 rad/s now takes 3 s
       stay_in_field:
         type: stay_in_field
         inhibits: [search_ball, approach_ball, circle_ball, position_for_kick, dribble]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4]}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25]}
       # turn_rps 0.8 rad/s: turning in place is the easy direction (bench walk sustains
       # 65 deg/s = 1.13 rad/s over 20 s); one turn in 7.9 s, so turn_s 9 s is a bit more
       search_ball:
         type: search_ball
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], turn_rps: 0.8, turn_s: 9.0}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], turn_rps: 0.8, turn_s: 9.0}
       # back_m 0.35 m: aim behind the ball on the goal->ball line (a bit beyond near_m's
       # positioning range of the kick pose, 0.1 m behind the ball), side_m 0.4 m out for a
       # robot in front of it, walking around it down to around_min_m 0.25 m from it: walking
       # forward around the ball beats circling it sideways (forward 0.14 m/s, sideways
       # 0.04 m/s); 0.4 m keeps the robot's path beyond the 0.25 m where circling takes over. It inhibits the near-ball skills while it
       # walks around (activation-weighted blending would average opposite directions).
-      # turn_rps 0.6 rad/s: turning while walking forward (the gait's diamond a_y_max 0.6 rad
-      # leaves forward speed for it); view_rad 0.8 rad keeps the ball 8 deg inside the
-      # camera's 56 deg half field of view
+      # view_rad 0.8 rad keeps the ball 8 deg inside the camera's 56 deg half field of view
       approach_ball:
         type: approach_ball
         inhibits: [circle_ball, position_for_kick]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], back_m: 0.35, side_m: 0.4, view_rad: 0.8,
-                 turn_rps: 0.6, around_min_m: 0.25}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], back_m: 0.35, side_m: 0.4, view_rad: 0.8,
+                 around_min_m: 0.25}
       # flip_rad 0.2 rad: the way round reverses only after an overshoot this large (the
       # angle about the ball jitters by ~0.1 rad with the ball's percept)
       circle_ball:
         type: circle_ball
         inhibits: [position_for_kick, dribble]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], flip_rad: 0.2, forward_mps: 0.12}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], flip_rad: 0.2, forward_mps: 0.12}
       dribble: {type: dribble, enabled: false, inhibits: [position_for_kick],
-                params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4]}}
+                params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25]}}
       # contact_mps 0.05 m/s with the ball at the kick pose, up to forward_mps at slow_m
       # 0.3 m: the foot that touches the ball pushes it a little instead of stepping on it.
       # forward_mps 0.12 m/s here and in circle_ball: a_p 0.28 rad, the gait's a_p_max (the
       # gait clamps there anyway; the proportional pose command then keeps its direction)
       position_for_kick:
         type: position_for_kick
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.4], contact_mps: 0.05, slow_m: 0.3,
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], contact_mps: 0.05, slow_m: 0.3,
                  forward_mps: 0.12}
     children:
       trunk:
