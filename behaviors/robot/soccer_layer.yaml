@@ -100,21 +100,17 @@ agents:
       circle_ball:
         type: circle_ball
         inhibits: [position_for_kick, dribble]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], flip_rad: 0.2, forward_mps: 0.12,
-                 sideways_mps: 0.03}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], flip_rad: 0.2, forward_mps: 0.12}
       dribble: {type: dribble, enabled: false, inhibits: [position_for_kick],
                 params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25]}}
       # contact_mps 0.05 m/s with the ball at the kick pose, up to forward_mps at slow_m
       # 0.3 m: the foot that touches the ball pushes it a little instead of stepping on it.
       # forward_mps 0.12 m/s here and in circle_ball: a_p 0.28 rad, the gait's a_p_max (the
-      # gait clamps there anyway; the proportional pose command then keeps its direction).
-      # sideways_mps 0.03 m/s here and in circle_ball (a_r 0.068 rad, 75 % of a_r_max): side
-      # steps at the envelope's edge with turning rocked the trunk by 19 deg before a fall
-      # (penalty seed 8, circling at -0.04 m/s and -0.24 rad/s)
+      # gait clamps there anyway; the proportional pose command then keeps its direction)
       position_for_kick:
         type: position_for_kick
         params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], contact_mps: 0.05, slow_m: 0.3,
-                 forward_mps: 0.12, sideways_mps: 0.03}
+                 forward_mps: 0.12}
     children:
       trunk:
         behaviors:
