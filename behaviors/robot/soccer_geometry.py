@@ -241,13 +241,14 @@ def waypoint_command(
     k_turn: float = 1.5,
 ) -> tuple[float, float, float]:
     """Walk to an egocentric point, facing it as far as the ball stays within ``view_rad`` of
-    the heading (the camera keeps seeing it); the translation points at the waypoint, at
-    ``k_lin`` times its distance, limited to the envelope (forward is the fastest direction,
-    so the turn brings the waypoint ahead)."""
+    the heading (the camera keeps seeing it); forward at ``k_lin`` times its distance, less
+    while the waypoint lies to the side, limited to the envelope (forward is the fastest
+    direction, so the turn brings the waypoint ahead)."""
     wx, wy = waypoint_xy
     d = math.hypot(wx, wy)
     ball = math.atan2(ball_xy[1], ball_xy[0])
     head = clip(math.atan2(wy, wx), ball - view_rad, ball + view_rad)
-    speed = min(lim.forward_mps, k_lin * d)
-    vx, vy = (speed * wx / d, speed * wy / d) if d > 1e-6 else (0.0, 0.0)
-    return clip_walk((vx, vy, k_turn * head), lim)
+    # forward only, slowed by the angle still to turn: the translation never adds a side
+    # step to forward walking and turning (the gait's hardest combination)
+    speed = min(lim.forward_mps, k_lin * d) * max(0.0, math.cos(math.atan2(wy, wx))) ** 2
+    return clip_walk((speed, 0.0, k_turn * head), lim)

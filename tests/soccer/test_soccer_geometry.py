@@ -129,7 +129,7 @@ def test_waypoint_command_keeps_the_ball_in_view():
     # waypoint straight to the left, ball straight ahead: turn left at most view_rad
     vx, vy, vt = g.waypoint_command((0.0, 1.0), (1.0, 0.0), 0.5, LIM)
     assert vt == pytest.approx(1.5 * 0.5) or vt == pytest.approx(LIM.turn_rps)
-    assert vy > 0
+    assert vx == pytest.approx(0.0) and vy == 0.0  # turn first, never side-step
     # waypoint ahead: full speed forward, no turn
     vx, vy, vt = g.waypoint_command((2.0, 0.0), (1.0, 0.0), 0.5, LIM)
     assert (vx, vy, vt) == pytest.approx((LIM.forward_mps, 0.0, 0.0))
