@@ -54,14 +54,17 @@ TARGET_RATIO = 2.0    # the issue's target: feedback survives twice the open-loo
 QUICK_SEEDS = (11,)
 
 
-def _composition(robot: Path, feedback: bool, gains: dict[str, Any] | None = None) -> Path:
-    """A temporary composition: the robot file with the feedback switched (and, for tuning,
-    other feedback params)."""
+def _composition(robot: Path, feedback: bool, gains: dict[str, Any] | None = None,
+                 stand_gains: dict[str, Any] | None = None) -> Path:
+    """A temporary composition: the robot file with the feedback of the gait and of the stand
+    switched (and, for tuning, other feedback params of either)."""
     doc = {
         "extends": str(robot),
         "world": {"ball": None},
         "agents": {"jupp": {"children": {"trunk": {"behaviors": {
-            "gait": {"params": {"feedback": {**(gains or {}), "enabled": feedback}}}}}}}},
+            "gait": {"params": {"feedback": {**(gains or {}), "enabled": feedback}}},
+            "stand": {"params": {"feedback": {**(stand_gains or {}), "enabled": feedback}}},
+        }}}}},
     }
     with tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="jupp_push_",
                                      delete=False) as fh:
@@ -70,9 +73,21 @@ def _composition(robot: Path, feedback: bool, gains: dict[str, Any] | None = Non
 
 
 def trial(gait: str, direction_deg: float, impulse_ns: float, feedback: bool, seed: int,
-          robot: str = str(JUPP), gains: dict[str, Any] | None = None) -> bool:
-    """One push: True if the robot is still up ``WATCH_S`` after it (``gains``: feedback
-    params that replace the robot file's, for tuning)."""
+          robot: str = str(JUPP), gains: dict[str, Any] | None = None,
+          stand_gains: dict[str, Any] | None = None) -> bool:
+    """One push: True if the robot is still up ``WATCH_S`` after it (``gains``,
+    ``stand_gains``: feedback params of the gait, of the stand, that replace the robot
+    file's, for tuning)."""
+    return time_up(gait, direction_deg, impulse_ns, feedback, seed, robot, gains,
+                   stand_gains) is None
+
+
+def time_up(gait: str, direction_deg: float, impulse_ns: float, feedback: bool, seed: int,
+            robot: str = str(JUPP), gains: dict[str, Any] | None = None,
+            stand_gains: dict[str, Any] | None = None) -> float | None:
+    """One push (as :func:`trial`): the seconds from the push to the fall, None if the robot
+    is still up ``WATCH_S`` after it (the tuner's graded objective: a later fall is closer to
+    a survived push)."""
     from behaviors.body.gait_engine import paper_to_rep103
     from behaviors.body.gait_equations import velocity_of
     from sim.session import Session
@@ -82,7 +97,7 @@ def trial(gait: str, direction_deg: float, impulse_ns: float, feedback: bool, se
     t_push = SETTLE_S + float(rng.uniform(0.0, 0.64))  # a seeded phase within one step
     f = impulse_ns / PUSH_S
     th = math.radians(direction_deg)
-    path = _composition(Path(robot), feedback, gains)
+    path = _composition(Path(robot), feedback, gains, stand_gains)
     try:
         s = Session(path, seed=seed, on_error="raise")
     finally:
@@ -100,7 +115,8 @@ def trial(gait: str, direction_deg: float, impulse_ns: float, feedback: bool, se
     # the backend's capability "push" (the scenario world agent's, at the trunk segment)
     s.sim.backends[0].push(np.array([f * math.cos(th), f * math.sin(th), 0.0]), PUSH_S, "trunk")
     s.run(WATCH_S)
-    return s.stats[0].fallen_at_s is None
+    fallen = s.stats[0].fallen_at_s
+    return None if fallen is None else fallen - t_push
 
 
 def largest_impulse(gait: str, direction_deg: float, feedback: bool, seeds: tuple[int, ...],

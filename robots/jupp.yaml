@@ -383,7 +383,27 @@ agents:
               arms: {left: left_arm, right: right_arm}
           # holds the pose while the robot layer's gait_enable is False: the default (the robot
           # stands until a skill walks) and while fallen
-          stand: {type: stand, inhibits: [gait]}
+          stand:
+            type: stand
+            inhibits: [gait]
+            params:
+              # the ankle and hip strategy while standing (behaviors/body/stand.py), measured
+              # with `jupp bench push` (standing rows) on seeds 11, 12
+              feedback:
+                enabled: false
+                ref_bins: 1           # 1: standing has no cycle, the reference is one attitude
+                ref_weight: 0.01      # 1 per tick (12 ms): the standing attitude in ~1.2 s
+                deadband_rad: 0.005   # rad: standing still scatters by < 0.002 rad
+                deadband_rad_s: 0.05  # rad/s: ten times the gyro noise
+                ankle_p: 1.0          # rad of foot pitch per rad of pitch error: presses the
+                                      # toe (heel) the robot tips over; alone it survived 1.0 N s
+                                      # from behind (open loop 0.5) but fell to 0.25 from the
+                                      # front; 2.0 (or ankle_p_d 0.2) oscillates at ~7 Hz
+                ankle_p_d: 0.1        # rad per rad/s
+                hip_p: 1.0            # rad of trunk counter-rotation per rad of pitch error:
+                                      # with it, pushes from the front are survived too (0.375
+                                      # to 0.75 N s on seed 12, where ankle alone fell)
+                hip_p_d: 0.1          # rad per rad/s
         children:
           # gyro_range_rps: robot.sensors.gyro.range x, y (150, 300 deg/s), for the filter's
           # saturation handling (agents/sensors.py)

@@ -14,6 +14,14 @@ pitch. The interfaces are mirror-symmetric, so one pose serves every leg (every 
 behavior writes it into every row of the trunk's per-child ``leg_command`` (``arm_command``)
 and needs no names. It does not write ``gait_velocity``: the trunk's actuator reads 0 on any tick
 the gait does not write it (agents/trunk.py).
+
+Attitude feedback while standing (``feedback.enabled``): the ankle and hip strategy of
+behaviors/body/attitude_feedback.py, with the same gains' meaning, added to the pose. It reuses
+:class:`AttitudeFeedback` with one reference bin: standing has no cycle, so the reference is the
+standing attitude itself, learned slowly while quiet (``ref_weight`` per tick, not per cycle),
+first set when the blend into the pose is over (the blend's own motion is no disturbance) and
+reset on activation. Standing has no swing leg, so the lunge terms stay 0. The gains and what
+they were measured to do are in robots/jupp.yaml.
 """
 
 from __future__ import annotations
@@ -24,6 +32,9 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
+from agents.attitude import ATTITUDE, ATTITUDE_RATE
+from behaviors.body.attitude_feedback import AttitudeFeedback, AttitudeFeedbackParams
+from behaviors.body.limbs import LegNames, WritesLimbs, side_rows
 from framework import Behavior, BehaviorParams, Read, register_behavior
 from framework.params import unit
 
@@ -41,16 +52,30 @@ class StandParams(BehaviorParams):
         False,
         description="true: active whatever the robot layer asks (a test pose); false: while "
                     "gait_enable is false")
+    feedback: AttitudeFeedbackParams = Field(
+        default_factory=AttitudeFeedbackParams,
+        description="attitude feedback while standing: ankle and hip strategy against the "
+        "standing attitude (behaviors/body/attitude_feedback.py, ref_bins 1); off by default")
+    legs: LegNames = Field(default_factory=LegNames,
+                           description="the trunk's children that are the left and right leg "
+                           "(the feedback's roll terms have a side)")
 
 
 @register_behavior("stand")
-class Stand(Behavior):
+class Stand(WritesLimbs, Behavior):
     """Hold the standing pose (trunk layer); inhibits the gait while active."""
 
     Params = StandParams
     writes: ClassVar[tuple[str, ...]] = ("leg_command", "arm_command", "trunk_pitch")
+    limb_params: ClassVar[dict[str, str]] = {"legs": "leg_command"}
     config_reads: ClassVar[dict] = {
         "gait_enable": Read(dtype="bool", doc="False: stand"),
+    }
+    # the trunk's attitude for the feedback; optional (a stand without feedback needs no imu)
+    sensor_reads: ClassVar[dict] = {
+        "attitude_rad": ATTITUDE.read(optional=True, frame="trunk", doc="fused trunk attitude"),
+        "attitude_rate_rad_s": ATTITUDE_RATE.read(optional=True, frame="trunk",
+                                                  doc="the x, y gyros"),
     }
 
     def setup(self) -> None:
@@ -66,6 +91,17 @@ class Stand(Behavior):
         self._out_legs = np.zeros_like(self._legs)
         self._out_arms = np.zeros_like(self._arms)
         self._t = 0.0
+        fp = p.feedback
+        self.feedback = AttitudeFeedback(fp) if fp.enabled else None
+        if self.feedback is not None:
+            missing = [n for n in self.sensor_reads if n not in self.sensors]
+            if missing:
+                raise ValueError(f"feedback.enabled needs the trunk sensors {missing} (the "
+                                 "imu's attitude, aggregated by the trunk)")
+            self._att = self.sensors["attitude_rad"]
+            self._rate = self.sensors["attitude_rate_rad_s"]
+            self._rows = side_rows(self, "legs")
+            self._pair = np.zeros((2, self._legs.shape[1]))
 
     def activation(self) -> float:
         """Every tick: 1 while the robot layer does not ask to step (or ``always``)."""
@@ -80,6 +116,8 @@ class Stand(Behavior):
         self._from_arms[...] = a["arm_command"]
         self._from_trunk = float(a["trunk_pitch"])
         self._t = 0.0
+        if self.feedback is not None:
+            self.feedback.reset()
 
     def execute(self) -> None:
         """Every tick while active: blend into the standing pose, then hold it."""
@@ -90,6 +128,17 @@ class Stand(Behavior):
         self._out_legs += (1.0 - f) * self._from_legs
         np.multiply(self._arms, f, out=self._out_arms)
         self._out_arms += (1.0 - f) * self._from_arms
+        fb = self.feedback
+        # not while blending: the pose's own motion is no disturbance, and the reference is
+        # the attitude the pose settles at (its first visit sets it)
+        if fb is not None and f == 1.0:
+            att, rate = self._att, self._rate
+            fb.update(float(att[0]), float(att[1]), float(rate[0]), float(rate[1]), 0.0,
+                      self.dt)
+            pair, rows = self._pair, self._rows
+            np.take(self._out_legs, rows, axis=0, out=pair)
+            fb.apply_posture(pair, self.dt)
+            self._out_legs[rows] = pair
         self.write("leg_command", self._out_legs)
         self.write("arm_command", self._out_arms)
         self.write("trunk_pitch", f * self.params.trunk_pitch + (1.0 - f) * self._from_trunk)
