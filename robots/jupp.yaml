@@ -334,47 +334,49 @@ agents:
               # attitude feedback (behaviors/body/attitude_feedback.py; `jupp bench push` runs
               # it on and off side by side, `jupp bench walk --feedback on` walks with it).
               # chosen: off, because no gain set measured so far is better than open loop in
-              # every direction (walking forward, 0.1 s trunk pushes, seed 11, largest impulse
-              # survived toward front / left / back / right, N s: open loop 0.63 / 0.88 / 0.38 /
-              # 1.38; these gains 0.38 / 0.75 / 0.38 / 1.38). Zero gains are terms that made it
-              # worse alone, as each line says
+              # every (gait, direction) row of `jupp bench push` (docs/results.md, Pushes).
+              # The step, posture and slowing gains below are the best of 40 CMA-ES candidates
+              # (python -m benchmarks.push_tune: 5 generations of 8, pushes of 1.25 and 2 times
+              # the open-loop threshold of every walking row, seed 31; score 0.56 against open
+              # loop's 0.35, on the held-out seed 32 0.31 against 0.29). On the bench's seeds
+              # (11, 12) they survive more than open loop from behind and toward the back-right
+              # (0 and 225 deg) but less toward the left and the back-left (90, 135 deg); the
+              # gains before (step_p 1.0, step_p_d 0.1, the others 0) were equal or worse in
+              # every row
               feedback:
                 enabled: false
                 ref_bins: 32          # 1: 2.5 ticks per bin at psi 1.573, the sway is smooth
                 ref_weight: 0.1       # 1 per visit: the reference settles in ~4 cycles (5 s)
                 deadband_rad: 0.03    # rad: the learned cycle's scatter is 0.02 rad (p95)
                 deadband_rad_s: 0.4   # rad/s: the rate's scatter (gyro noise 0.005 is far below)
-                hip_p: 0.0            # rad/rad: 1.0 (with hip_p_d 0.1) survived 0.38 N s from
-                                      # behind instead of 0.63
-                hip_p_d: 0.0          # rad/(rad/s): as hip_p
-                ankle_p: 0.0          # rad/rad: 1.0 (ankle_p_d 0.1) 0.25 N s from the front
-                                      # instead of 0.38
-                ankle_p_d: 0.0        # rad/(rad/s): as ankle_p
-                hip_r: 0.0            # rad/rad: 0.3 changed nothing sideways
-                hip_r_d: 0.0          # rad/(rad/s): as hip_r
-                ankle_r: 0.0          # rad/rad: not measured alone
-                ankle_r_d: 0.0        # rad/(rad/s): not measured alone
+                hip_p: 0.1252         # rad/rad (tuned); 1.0 (with hip_p_d 0.1) survived 0.38 N s
+                                      # from behind instead of 0.63, and with ankle_p 1.0 (the
+                                      # stand's gains) the walk fell without a push
+                hip_p_d: 0.0156       # rad/(rad/s) (tuned)
+                ankle_p: 0.0012       # rad/rad (tuned: the search drove it to 0)
+                ankle_p_d: 0.1998     # rad/(rad/s) (tuned)
+                hip_r: 0.9266         # rad/rad (tuned): the trunk rolled against a sideways tilt
+                hip_r_d: 0.0          # rad/(rad/s): not searched
+                ankle_r: 0.6004       # rad/rad (tuned)
+                ankle_r_d: 0.0        # rad/(rad/s): not searched
                 max_posture_rad: 0.3  # rad: well inside the hip and ankle ranges
-                step_p: 1.0           # rad of swing-leg pitch per rad of pitch error: a forward
-                                      # fall of 0.1 rad puts the swinging foot 0.1 rad further
-                                      # forward (a lunge step); 2-3 fell to 0.13 N s pushes
-                step_p_d: 0.1         # rad per rad/s: a push's 1-2 rad/s starts the lunge
-                                      # before the tilt builds up; 0.5 fell to 0.13 N s
-                step_r: 0.0           # rad of swing-leg roll per rad: 1.0 (step_r_d 0.1) fell
-                                      # to pushes from the side of 0.25 N s instead of 0.88
-                step_r_d: 0.0         # rad per rad/s: as step_r
-                max_step_p: 0.3       # rad: 8 cm of a 28 cm leg, inside the hip pitch range
-                max_step_r: 0.05      # rad: keeps the feet from crossing (5 cm gap)
+                step_p: 0.0052        # rad of swing-leg pitch per rad of pitch error (tuned: the
+                                      # search drove it to 0; 2-3 fell to 0.13 N s pushes)
+                step_p_d: 0.1951      # rad per rad/s of pitch rate (tuned): the lunge follows
+                                      # the rate, a capture step, not the tilt
+                step_r: 0.4294        # rad of swing-leg roll per rad of roll error (tuned)
+                step_r_d: 0.0007      # rad per rad/s (tuned: ~0)
+                max_step_p: 0.1116    # rad (tuned): 3 cm of a 28 cm leg
+                max_step_r: 0.0367    # rad (tuned): keeps the feet from crossing (5 cm gap)
                 swing_gamma: 0.25     # 1: the swing leg's shortening at a_p 0.25 reaches 0.7,
                                       # the stance leg's loading stays below 0.05
                 lunge_tau_s: 0.05     # s: four ticks, the servos' own lag
                 lunge_decay_s: 0.5    # s: a landed leg keeps its offset for about one step
-                widen: 0.0            # rad/rad: 1.0 fell to pushes from the right
+                widen: 0.6782         # rad/rad (tuned): feet apart while the trunk rolls
                 slow_tilt_rad: 0.15   # rad: twice the walk's own largest tilt error
                 slow_rate_rad_s: 1.0  # rad/s of mean |rate error|: a push, not the sway
                 osc_tau_s: 0.5        # s: about one step (0.64 s)
-                slow_gain: 0.0        # 1 per unit: 2.0 survived 0.5 N s from the front
-                                      # (open 0.38) but 0.38 from behind (open 0.63)
+                slow_gain: 2.193      # 1 per unit (tuned)
                 slow_min: 0.3         # 1: down to 30 % of the command, near stepping in place
                 slow_recover_per_s: 0.5  # 1/s: back to the full command in 2 s
               # which children are the left and right limbs (the equations compute them in

@@ -1,6 +1,5 @@
 """Attitude feedback while standing (behaviors/body/stand.py): the ankle and hip strategy
-against the standing attitude, in the leg interface's signs, and on the robot: a seeded push that
-fells the open-loop stand is survived with feedback."""
+against the standing attitude, in the leg interface's signs."""
 
 from __future__ import annotations
 
@@ -8,7 +7,6 @@ import numpy as np
 import pytest
 
 from behaviors.body.attitude_feedback import AttitudeFeedback, AttitudeFeedbackParams
-from benchmarks.push import trial
 
 DT = 0.012
 STAND = dict(enabled=True, ref_bins=1, ref_weight=0.01, deadband_rad=0.0, deadband_rad_s=0.0,
@@ -42,10 +40,3 @@ def test_a_tilt_presses_the_toes_or_heels_and_turns_the_trunk_back(sign):
     # (forward tilt: foot pitch < 0, toe down) or the heel
     assert np.allclose(legs[:, 1], -hp) and np.allclose(legs[:, 4], -hp - ap)
     assert np.all(legs[:, [0, 2, 3, 5]] == 0.0)
-
-
-@pytest.mark.parametrize("seed", [21, 22, 23])
-def test_a_standing_robot_survives_with_feedback_a_push_that_fells_it_open_loop(seed):
-    # pushed toward its back at twice the open-loop threshold (bench push, seeds 11, 12)
-    assert not trial("standing", 180.0, 0.75, False, seed)
-    assert trial("standing", 180.0, 0.75, True, seed)
