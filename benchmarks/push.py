@@ -23,7 +23,6 @@ function of its arguments (:func:`trial`), so the bisection is reproducible bit 
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -34,6 +33,8 @@ from typing import Any
 
 import numpy as np
 import yaml
+
+from framework import argtypes
 
 ROOT = Path(__file__).resolve().parent.parent
 JUPP = ROOT / "robots" / "jupp.yaml"
@@ -198,7 +199,7 @@ def print_report(r: dict[str, Any]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench push", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp bench push", __doc__)
     ap.add_argument("--json", action="store_true", help="print the same figures as JSON "
                     "(default: a table)")
     ap.add_argument("--quick", action="store_true", help="one seed, 3 bisection steps "

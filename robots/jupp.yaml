@@ -339,10 +339,14 @@ agents:
               # (python -m benchmarks.push_tune: 5 generations of 8, pushes of 1.25 and 2 times
               # the open-loop threshold of every walking row, seed 31; score 0.56 against open
               # loop's 0.35, on the held-out seed 32 0.31 against 0.29). On the bench's seeds
-              # (11, 12) they survive more than open loop from behind and toward the back-right
-              # (0 and 225 deg) but less toward the left and the back-left (90, 135 deg); the
-              # gains before (step_p 1.0, step_p_d 0.1, the others 0) were equal or worse in
-              # every row
+              # (11, 12), walking forward, they survive more than open loop pushed from behind
+              # (0.875 against 0.5 N s), toward 225 and 315 deg, but less toward 90, 135, 180
+              # and 270 deg (0.125 against 0.5 N s at 135); walking sideways more in 6 of 8
+              # directions, less at 0 deg. And they hurt the walk (`jupp bench walk --feedback
+              # on`): 4 of the 13 rows fall once in 60 s (backward, fwd+right, fwd+left,
+              # back+right), sideways right runs at x1.24 of the paper, and the 1800 s of
+              # abrupt transitions fall 4 times (0 open loop). The gains before (step_p 1.0,
+              # step_p_d 0.1, the others 0) were equal or worse in every push row
               feedback:
                 enabled: false
                 ref_bins: 32          # 1: 2.5 ticks per bin at psi 1.573, the sway is smooth
@@ -390,7 +394,10 @@ agents:
             inhibits: [gait]
             params:
               # the ankle and hip strategy while standing (behaviors/body/stand.py), measured
-              # with `jupp bench push` (standing rows) on seeds 11, 12
+              # with `jupp bench push` (standing rows, seeds 11, 12): 1.6-2 times the open-loop
+              # impulse toward the front and the back, the same sideways (1.5 N s; roll terms
+              # changed nothing there, a sideways push needs a step). Off with the gait's
+              # feedback: the bench switches both
               feedback:
                 enabled: false
                 ref_bins: 1           # 1: standing has no cycle, the reference is one attitude
