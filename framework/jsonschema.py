@@ -12,7 +12,10 @@ robot file states only what it changes (``dribble: {enabled: true}`` without a `
 key is required anywhere; the required keys, the one-of rules (``rate_hz`` or ``period_s``)
 and the names of the tree hold for the merged composition, which ``jupp check`` validates.
 Everything a value can be wrong about by itself (unknown keys, types, ranges, units, registered
-names, per-type params) is still checked, so an editor flags a typo on the line it is on.
+names, per-type params) is still checked, so an editor flags a typo on the line it is on. An
+entry of a named map (an agent, a behavior, a team, ...) may be ``!delete``, which removes the
+entry a base file defines; an editor configured with ``customTags: ["!delete scalar"]`` sees it
+as null, so the schema allows null there (:func:`_deletable`); the loader refuses a plain null.
 
 The default dialect is JSON Schema draft-07, the one editors support best (VS Code's YAML
 extension warns on 2020-12's ``prefixItems``); ``draft="2020-12"`` gives the same schema in the
@@ -111,7 +114,7 @@ def composition_schema(entry_points: bool = True, draft: str = "07") -> dict[str
         )
     if sensor_rules:
         defs["SensorDecl"]["allOf"] = sensor_rules
-    schema = _as_written(schema)
+    schema = _deletable(_as_written(schema))
     if draft == "07":
         schema = _to_draft07(schema)
     schema["$schema"] = DRAFTS[draft]
@@ -132,6 +135,23 @@ def _as_written(node: Any, in_if: bool = False, is_map: bool = False) -> Any:
         return node
     return {k: _as_written(v, in_if or k == "if", not is_map and k in _MAPS)
             for k, v in node.items() if in_if or is_map or k != "required"}
+
+
+_DELETE = {"type": "null", "description": "!delete: remove the entry a base file defines"}
+
+
+def _deletable(node: Any, is_map: bool = False) -> Any:
+    """Every named map's entries (``additionalProperties`` that name a definition) also take
+    ``!delete``, null as an editor sees it."""
+    if isinstance(node, list):
+        return [_deletable(v) for v in node]
+    if not isinstance(node, dict):
+        return node
+    out = {k: _deletable(v, not is_map and k in _MAPS) for k, v in node.items()}
+    extra = out.get("additionalProperties")
+    if not is_map and isinstance(extra, dict) and "$ref" in extra:
+        out["additionalProperties"] = {"anyOf": [extra, _DELETE]}
+    return out
 
 
 def _to_draft07(node: Any, is_map: bool = False) -> Any:

@@ -31,7 +31,7 @@ import math
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from behaviors.robot.perception import BALL, BALL_SPEC, FALLEN_SPEC, POSE, POSE_SPEC
 from behaviors.robot.soccer_geometry import ego_to_world, wrap_angle
@@ -46,6 +46,7 @@ from framework import (
     register_agent_kind,
     register_sensor_function,
 )
+from framework.params import Params, unit
 
 #: one message: the sender's intention (the role it plays), its fallen state, its own pose and
 #: its ball estimate in the field frame (age in s at sending; 1000 = never seen), and its
@@ -177,14 +178,22 @@ def team_ball(ball: np.ndarray, pose: np.ndarray, mates: np.ndarray) -> np.ndarr
     return _TB
 
 
-class TimeToBallParams(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    # chosen: the striker skills' forward speed (behaviors/robot/soccer.py WalkParams)
-    walk_mps: float = Field(default=0.14, gt=0)
-    turn_rps: float = Field(default=0.40, gt=0)  # chosen: the skills' turning speed
-    getup_s: float = Field(default=8.0, ge=0)  # chosen: a get-up motion and settling, measured ~6 s
-    # chosen: a ball unseen for longer is searched first; each second of age costs this
-    age_cost: float = Field(default=0.5, ge=0)
+class TimeToBallParams(Params):
+    walk_mps: float = Field(
+        default=0.14, gt=0, le=2.0,
+        description="walking speed toward the ball (chosen: the striker skills' forward speed, "
+                    "behaviors/robot/soccer.py)")
+    turn_rps: float = Field(
+        default=0.40, gt=0, le=10.0,
+        description="turning rate toward the ball (chosen: the skills' turning rate)")
+    getup_s: float = Field(
+        default=8.0, ge=0, le=60.0,
+        description="time added while the robot lies (chosen: a get-up motion and settling, "
+                    "measured ~6 s)")
+    age_cost: float = Field(
+        default=0.5, ge=0, le=10.0, **unit("1"),
+        description="seconds added per second of the ball estimate's age (chosen: an old "
+                    "ball is searched for first)")
 
 
 @register_sensor_function("time_to_ball", params=TimeToBallParams, output=TIME_SPEC)

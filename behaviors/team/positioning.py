@@ -29,9 +29,17 @@ from framework import ValueSpec, register_behavior
 
 
 class PlayPositionParams(WalkParams):
-    arrive_m: float = Field(default=0.08, gt=0)  # chosen: a quarter of a step ahead
-    heading_tol_rad: float = Field(default=0.15, gt=0)  # chosen: ~9 deg
-    turn_in_m: float = Field(default=0.4, gt=0)  # chosen: about three steps
+    arrive_m: float = Field(
+        default=0.08, gt=0, le=1.0,
+        description="within this distance of the target the robot stands (chosen: a quarter "
+                    "of a step ahead)")
+    heading_tol_rad: float = Field(
+        default=0.15, gt=0, le=3.15,
+        description="within this heading error at the target the robot stands (chosen: ~9 deg)")
+    turn_in_m: float = Field(
+        default=0.4, gt=0, le=5.0,
+        description="within this distance the robot faces the target heading and steps "
+                    "sideways, farther it walks facing its way (chosen: about three steps)")
 
 
 @register_behavior("play_position")

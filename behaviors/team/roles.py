@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Annotated, ClassVar
 
 from pydantic import Field
 
@@ -58,7 +58,11 @@ from behaviors.team.layer import (
 )
 from behaviors.world.game_controller import GAME, PLAYING, READY
 from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
+from framework.params import unit
 
+# (m back from the centre line, m left): in the own half, within a 6 m x 4 m field's half
+_KickoffSpot = tuple[Annotated[float, Field(ge=0, le=10.0)], Annotated[float, Field(ge=-10.0,
+                                                                                   le=10.0)]]
 ROLE_OF = {"striker": STRIKER, "defender": DEFENDER, "goalkeeper": GOALKEEPER}
 
 
@@ -91,20 +95,42 @@ def decide_role(me: Player, mates: list[Player], start_role: int, hysteresis_s: 
 
 
 class AssignRolesParams(BehaviorParams):
-    stale_s: float = Field(default=2.0, gt=0)  # chosen: 10 messages at 5 Hz lost in a row
-    hysteresis_s: float = Field(default=3.0, ge=0)  # chosen: a robot walks ~0.4 m in 3 s
-    # chosen: a new role is taken once the rule has said so for this long (noisy estimates of
-    # the ball and of the teammate's time would otherwise swap roles back and forth)
-    switch_s: float = Field(default=1.0, ge=0)
-    keeper_depth_m: float = Field(default=0.3, ge=0)  # chosen: inside a 0.6 m goal area
-    keeper_margin_m: float = Field(default=0.15, ge=0)  # chosen: stays this far inside the posts
-    defend_fraction: float = Field(default=0.4, gt=0, lt=1)  # chosen
-    # kick-off positions in the own half, (m back from the centre line, m left), facing the
-    # opponent goal; chosen: the kicking striker just behind the ball, the other team's outside
-    # the centre circle (rules: 0.6 m radius), a defender between striker and goal
-    kickoff_striker: tuple[float, float] = (0.25, 0.0)
-    kickoff_receiver: tuple[float, float] = (0.9, 0.0)
-    kickoff_defender: tuple[float, float] = (1.6, 0.5)
+    stale_s: float = Field(
+        default=2.0, gt=0, le=60.0,
+        description="a teammate's message older than this no longer counts (chosen: 10 "
+                    "messages at 5 Hz lost in a row)")
+    hysteresis_s: float = Field(
+        default=3.0, ge=0, le=60.0,
+        description="the current striker's time to the ball counts this much less (chosen: a "
+                    "robot walks ~0.4 m in 3 s)")
+    switch_s: float = Field(
+        default=1.0, ge=0, le=60.0,
+        description="a new role is taken once the rule has given it this long without a break "
+                    "(chosen: noisy estimates would otherwise swap roles back and forth)")
+    keeper_depth_m: float = Field(
+        default=0.3, ge=0, le=2.0,
+        description="the goalkeeper stands this far in front of its goal line (chosen: inside "
+                    "a 0.6 m goal area)")
+    keeper_margin_m: float = Field(
+        default=0.15, ge=0, le=1.0,
+        description="the goalkeeper stays this far inside the goal posts (chosen)")
+    defend_fraction: float = Field(
+        default=0.4, gt=0, lt=1, **unit("1"),
+        description="a defender stands this fraction of the way from its goal to the ball "
+                    "(chosen)")
+    # kick-off positions in the own half, facing the opponent goal
+    kickoff_striker: _KickoffSpot = Field(
+        default=(0.25, 0.0), **unit("m"),
+        description="kick-off position of the kicking team's striker: (back from the centre "
+                    "line, left) (chosen: just behind the ball)")
+    kickoff_receiver: _KickoffSpot = Field(
+        default=(0.9, 0.0), **unit("m"),
+        description="kick-off position of the receiving team's striker: (back from the "
+                    "centre line, left) (chosen: outside the 0.6 m centre circle of the rules)")
+    kickoff_defender: _KickoffSpot = Field(
+        default=(1.6, 0.5), **unit("m"),
+        description="kick-off position of a defender: (back from the centre line, left) "
+                    "(chosen: between the striker and the goal)")
 
 
 @register_behavior("assign_roles")

@@ -66,14 +66,36 @@ class Goal:
 
 
 class GameControllerParams(AgentParams):
-    half_s: float = Field(default=600.0, gt=0)  # rules 2009: two halves of 10 minutes
-    ready_s: float = Field(default=30.0, gt=0)  # chosen: rules give 45 s; robots here are slower
-    set_s: float = Field(default=2.0, ge=0)  # chosen: long enough for every robot to stop
-    initial_s: float = Field(default=1.0, ge=0)  # chosen
-    inside_m: float = Field(default=0.2, ge=0)  # chosen: a ball's width or so inside the line
-    out_back_m: float = Field(default=1.0, ge=0)  # rules 2009 (as recalled): 1 m penalty
-    touch_m: float = Field(default=0.25, gt=0)  # chosen: a kick reaches this far from the pelvis
-    hold_m: float = Field(default=0.05, gt=0)  # chosen: a ball pushed this far in ready is put back
+    half_s: float = Field(
+        default=600.0, gt=0, le=86_400.0,
+        description="length of each of the two halves (rules 2009: two halves of 10 minutes)")
+    ready_s: float = Field(
+        default=30.0, gt=0, le=600.0,
+        description="time in ready for the robots to walk to their kick-off positions (chosen: "
+                    "the rules give 45 s; robots here are slower)")
+    set_s: float = Field(
+        default=2.0, ge=0, le=60.0,
+        description="time in set before play starts (chosen: long enough for every robot to "
+                    "stop)")
+    initial_s: float = Field(
+        default=1.0, ge=0, le=60.0,
+        description="time in initial before the first ready (chosen)")
+    inside_m: float = Field(
+        default=0.2, ge=0, le=2.0,
+        description="a ball out is placed this far inside the line it crossed (chosen: a "
+                    "ball's width or so)")
+    out_back_m: float = Field(
+        default=1.0, ge=0, le=10.0,
+        description="a ball out is moved this far toward the goal of the team that last "
+                    "touched it (rules 2009, as recalled: 1 m penalty)")
+    touch_m: float = Field(
+        default=0.25, gt=0, le=2.0,
+        description="a robot whose pelvis is this near the ball touches it (chosen: a kick "
+                    "reaches this far)")
+    hold_m: float = Field(
+        default=0.05, gt=0, le=1.0,
+        description="before kick-off a ball pushed this far from the centre spot is put back "
+                    "(chosen)")
 
 
 @register_agent_kind("game_controller")

@@ -35,3 +35,12 @@ def test_schema_rejects_values_without_the_right_unit(validator, path, value):
         node = node[p]
     node[path[-1]] = value
     assert list(validator.iter_errors(data))
+
+
+def test_a_named_maps_entry_may_be_deleted_but_not_be_of_another_type(validator):
+    # `red: !delete` (an editor sees null) removes a base file's team; a number is still wrong
+    deleted = {"extends": "base.yaml", "world": {"teams": {"red": None}},
+               "agents": {"jupp": {"children": {"arm": None}}}}
+    assert not list(validator.iter_errors(deleted))
+    assert list(validator.iter_errors({"world": {"teams": {"red": 3}}}))
+    assert list(validator.iter_errors({"agents": {"jupp": "striker"}}))
