@@ -285,28 +285,74 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
 
 
 def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any, Any]:
+    """One recorder per controlled robot on one stream: a single robot's paths as they always
+    were, several robots' each under their own name (``agents/<robot>/...``, see
+    framework/recording/paths.py) with a team view and a tab per robot."""
     import rerun as rr
 
     from framework.recording import Recorder, sinks
+    from framework.recording.blueprint import team_blueprint
     from sim.rerun_world import MujocoWorldLog
     from sim.rerun_world_agents import WorldAgentsLog
+    from sim.world_teams import team_colours
 
     rt = session.runtimes[0]
-    if len(session.runtimes) > 1:
-        print(f"jupp run: {len(session.runtimes)} controlled robots; the recording holds the "
-              f"agent hierarchy of the first, every robot appears in the 3D view", flush=True)
     rec = rr.RecordingStream("jupp", recording_id=f"{Path(args.composition).stem}-{rt.seed}")
-    world = MujocoWorldLog(session.sim.world.model, session.sim.world.data)
-    recorder = Recorder(rt, rec, detail=args.detail, world=world,
-                        live=bool(args.viewer or args.serve))
-    opened = sinks.open_recording(rec, recorder.blueprint, rrd=args.rrd, viewer=args.viewer,
-                                  serve=args.serve)
-    recorder.attach()
+    ws = session.sim.composition.section("world")
+    world = MujocoWorldLog(session.sim.world.model, session.sim.world.data,
+                           core_rgb=team_colours(ws.teams) if ws is not None else None)
+    live = bool(args.viewer or args.serve)
+    several = len(session.runtimes) > 1
+    recorders = []
+    for i, (r, b) in enumerate(zip(session.runtimes, session.controlled, strict=True)):
+        name = str(b.layout.instance) if several else None
+        # the first recorder drives the 3D world's samples; the others only their hierarchy
+        recorders.append(Recorder(r, rec, detail=args.detail, world=world if i == 0 else None,
+                                  live=live, robot=name,
+                                  focus=world.follow_paths.get(name) if several else None))
     world_log = None
     if session.world_runtime is not None:
-        world_log = WorldAgentsLog(session.world_runtime, rec).attach()
-        session.world_runtime.events.subscribe(recorder.on_event)
+        world_log = WorldAgentsLog(session.world_runtime, rec)
+    recorder = Recorders(recorders)
+    blueprint = recorders[0].blueprint
+    if several:
+        shared = [] if world_log is None else [
+            (p, p.removeprefix("world/agents/")) for p in world_log.entity_paths()
+            if p.endswith("/sensors")]
+        blueprint = team_blueprint([(r.agents, r.focus) for r in recorders], shared)
+    opened = sinks.open_recording(rec, blueprint, rrd=args.rrd, viewer=args.viewer,
+                                  serve=args.serve)
+    recorder.attach()
+    if world_log is not None:
+        world_log.attach()
+        # game events (goals, ball out, states) in the shared log, beside every robot's
+        session.world_runtime.events.subscribe(recorders[0].on_world_event)
     return recorder, rec, opened, world_log
+
+
+class Recorders:
+    """The recorders of every robot of a run, driven as one (attach, detach, summaries)."""
+
+    def __init__(self, recorders: list[Any]) -> None:
+        self.recorders = recorders
+        self.detail = recorders[0].detail
+
+    def attach(self) -> None:
+        for r in self.recorders:
+            r.attach()
+
+    def detach(self) -> None:
+        for r in self.recorders:
+            r.detach()
+
+    def rows_logged(self) -> int:
+        return sum(r.rows_logged() for r in self.recorders)
+
+    def log_text(self, t_s: float, level: str, source: str, text: str,
+                 robot: str | None = None) -> None:
+        """A line in ``robot``'s log (the first robot's if it has no recorder)."""
+        r = next((r for r in self.recorders if r.robot == robot), self.recorders[0])
+        r.log_text(t_s, level, source, text)
 
 
 def _log_ground_truth_falls(session: Any, recorder: Any) -> None:
@@ -314,7 +360,8 @@ def _log_ground_truth_falls(session: Any, recorder: Any) -> None:
     for st in session.stats:
         if st.fallen_at_s is not None:
             recorder.log_text(st.fallen_at_s, "warning", f"sim/{st.name}",
-                              "fell (ground truth: trunk tilt > 60 deg or base height halved)")
+                              "fell (ground truth: trunk tilt > 60 deg or base height halved)",
+                              robot=st.name)
 
 
 def _keep_serving(opened: Any, seconds: float | None) -> None:

@@ -147,3 +147,10 @@ def attack_side_problems(teams: dict[str, TeamSpec], instances: list[Any]
                                     f"{sname!r} has attacks: {side}, {inst.source.path})",
                                     team.attacks))
     return bad
+
+
+def team_colours(teams: dict[str, TeamSpec]) -> dict[str, tuple[int, int, int]]:
+    """Each team robot's team colour as 0-255 RGB (the recording's ``core_rgb``: the robot's
+    core body parts wear it, so the 3D view shows who plays for whom)."""
+    return {m.name: tuple(round(c * 255) for c in team.color[:3])  # type: ignore[misc]
+            for team in teams.values() for m in team.robots}

@@ -10,6 +10,12 @@ Built from the ``AgentInfo`` list, so any agent tree gets it without robot code.
                    target, error, velocity, duty), a series per joint
     <other leaves> the leaves outside batched groups (``imu · compass · camera``)
 
+A recording of several robots (a match, :func:`team_blueprint`) opens on a ``team view``: the
+whole field in 3D, the log of every robot and of the game, one plot per robot of its top agent's
+intention (the team layer's role and mode) and the game state; then one tab per robot, named
+like it, holding that robot's tabs as above (its 3D views follow it, its log and graph are its
+own). Tabs nest rather than repeat per robot (4 robots x 8 tabs would not fit a tab bar).
+
 Why this shape (it answers what a reader of the viewer saw, in headless Chromium):
 
 - One plot shows one quantity family (``families.py``): a plot of 25 series in bool, m, rad
@@ -30,7 +36,7 @@ import rerun.blueprint as rrb
 
 from framework.recording.families import title
 from framework.recording.layout import LAYER_NAMES, AgentInfo, layers
-from framework.recording.paths import COST, HIERARCHY, LOG, WORLD
+from framework.recording.paths import COST, HIERARCHY, LOG, WORLD, robot_path
 
 # Where the 3D eye sits relative to the ground under the followed robot (chosen: 1.6 m behind,
 # 1.3 m to the left, 1.1 m up: a 60 cm robot fills about a third of the view's height, with
@@ -57,8 +63,8 @@ def _world(focus: str | None, name: str = "3D world") -> rrb.Spatial3DView:
     return rrb.Spatial3DView(origin=focus, contents=f"/{WORLD}/**", name=name, eye_controls=eye)
 
 
-def _left(focus: str | None) -> rrb.Vertical:
-    return rrb.Vertical(_world(focus), rrb.TextLogView(origin=LOG, name="log"),
+def _left(focus: str | None, log: str = LOG) -> rrb.Vertical:
+    return rrb.Vertical(_world(focus), rrb.TextLogView(origin=log, name="log"),
                         row_shares=[3, 1], name="3D world and log")
 
 
@@ -96,8 +102,8 @@ def _grid(views: list[rrb.TimeSeriesView], name: str) -> rrb.Container:
 
 
 def _tab(name: str, right: rrb.Container, focus: str | None,
-         share: tuple[float, float] = (1, 2)) -> rrb.Horizontal:
-    return rrb.Horizontal(_left(focus), right, column_shares=list(share), name=name)
+         share: tuple[float, float] = (1, 2), log: str = LOG) -> rrb.Horizontal:
+    return rrb.Horizontal(_left(focus, log), right, column_shares=list(share), name=name)
 
 
 def _columns(agents: list[AgentInfo], per_child: bool, name: str) -> rrb.Container:
@@ -153,15 +159,45 @@ def tabs_of(agents: list[AgentInfo]) -> list[tuple[str, str, list[AgentInfo]]]:
     return out
 
 
-def overview_tab(focus: str | None = None) -> rrb.Horizontal:
+def overview_tab(focus: str | None = None, robot: str | None = None) -> rrb.Horizontal:
     right = rrb.Vertical(
-        rrb.GraphView(origin=HIERARCHY, name="agent hierarchy (active behaviors green; "
-                      "red -| marks an inhibition)"),
-        rrb.TimeSeriesView(origin=COST, name="tick cost per layer [wall ms]",
+        rrb.GraphView(origin=robot_path(HIERARCHY, robot), name="agent hierarchy (active "
+                      "behaviors green; red -| marks an inhibition)"),
+        rrb.TimeSeriesView(origin=robot_path(COST, robot), name="tick cost per layer [wall ms]",
                            plot_legend=_LEGEND),
         row_shares=[3, 1], name="hierarchy and cost",
     )
-    return _tab("overview", right, focus, share=(1, 1))
+    return _tab("overview", right, focus, share=(1, 1), log=robot_path(LOG, robot))
+
+
+def robot_tabs(agents: list[AgentInfo], focus: str | None = None) -> list[rrb.Container]:
+    """The overview, then the tabs of ``tabs_of``, of one robot's ``agents`` (its log, graph
+    and cost under ``/<robot>`` if the agents name one, ``AgentInfo.robot``)."""
+    robot = agents[0].robot if agents else None
+    log = robot_path(LOG, robot)
+    by_path = {a.path: a for a in agents}
+    tabs: list[rrb.Container] = [overview_tab(focus, robot)]
+    for name, what, members in tabs_of(agents):
+        if what == "group":
+            right: rrb.Container = _joint_columns(members, by_path)
+            tabs.append(_tab(name, right, focus, share=(1, 4), log=log))
+            continue
+        # a body part's per-child actuators are its children's own values when the children
+        # are body parts too (the trunk's leg commands are the legs' tab); joint targets are not
+        per_child = what != "kind" or not _children_in_layer(members, agents)
+        right = _columns(members, per_child, name)
+        tabs.append(_tab(name, right, focus, log=log))
+    return tabs
+
+
+def _blueprint(tabs: list[rrb.Container], active_tab: int | str) -> rrb.Blueprint:
+    return rrb.Blueprint(
+        rrb.Tabs(*tabs, active_tab=active_tab),
+        rrb.TimePanel(state="collapsed"),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        collapse_panels=False,
+    )
 
 
 def build_blueprint(
@@ -170,28 +206,37 @@ def build_blueprint(
     """The blueprint for a recording of ``agents``: the overview, then the tabs of ``tabs_of``.
 
     ``focus``: a frame under ``world`` that moves with the robot (the world logger's
-    ``focus_path``, ``world/follow/<robot>``); the 3D views use it as their origin. A
-    recording of several robots passes the one its tabs are about.
+    ``focus_path``, ``world/follow/<robot>``); the 3D views use it as their origin.
     """
-    by_path = {a.path: a for a in agents}
-    tabs = [overview_tab(focus)]
-    for name, what, members in tabs_of(agents):
-        if what == "group":
-            right: rrb.Container = _joint_columns(members, by_path)
-            tabs.append(_tab(name, right, focus, share=(1, 4)))
+    return _blueprint(robot_tabs(agents, focus), active_tab)
+
+
+def team_blueprint(robots: list[tuple[list[AgentInfo], str | None]],
+                   shared: list[tuple[str, str]] = ()) -> rrb.Blueprint:
+    """The blueprint of a recording of several robots: first the team view -- the whole field
+    in 3D (not following anyone), every robot's log and game events, one plot per robot of
+    its top agent's intention (its ``role`` where it has one, else all its top actuators) and
+    the ``shared`` plots (``(path, title)``: the game state and score) -- then one tab per
+    robot, named like it, holding that robot's own tabs (:func:`robot_tabs`, 3D following it).
+    """
+    plots = [_plot(path, name) for path, name in shared]
+    for agents, _ in robots:
+        top = next((a for a in agents if a.depth == 0), None)
+        if top is None:
             continue
-        # a body part's per-child actuators are its children's own values when the children
-        # are body parts too (the trunk's leg commands are the legs' tab); joint targets are not
-        per_child = what != "kind" or not _children_in_layer(members, agents)
-        right = _columns(members, per_child, name)
-        tabs.append(_tab(name, right, focus))
-    return rrb.Blueprint(
-        rrb.Tabs(*tabs, active_tab=active_tab),
-        rrb.TimePanel(state="collapsed"),
-        rrb.BlueprintPanel(state="collapsed"),
-        rrb.SelectionPanel(state="collapsed"),
-        collapse_panels=False,
-    )
+        ents = top.entities("actuators")
+        chosen = [e for e in ents if "role" in e.values] or ents
+        plots += [_plot(e.path, f"{top.robot} {top.name} {' · '.join(e.values)}")
+                  for e in chosen]
+    team = rrb.Horizontal(
+        rrb.Vertical(_world(None, "field"), rrb.TextLogView(origin=LOG, name="log (all)"),
+                     row_shares=[3, 1], name="field and log"),
+        _grid(plots, "roles and game"), column_shares=[1, 1], name="team view")
+    tabs: list[rrb.Container] = [team]
+    for agents, focus in robots:
+        if agents:
+            tabs.append(rrb.Tabs(*robot_tabs(agents, focus), name=str(agents[0].robot)))
+    return _blueprint(tabs, 0)
 
 
 def _children_in_layer(members: list[AgentInfo], agents: list[AgentInfo]) -> bool:

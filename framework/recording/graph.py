@@ -59,8 +59,9 @@ def inhibit_node_id(inhibitor: str, inhibited: str) -> str:
 class HierarchyGraph:
     """Static structure plus a buffer of node-state rows (one per change)."""
 
-    def __init__(self, agents: list[AgentInfo]) -> None:
+    def __init__(self, agents: list[AgentInfo], path: str = HIERARCHY) -> None:
         self.agents = agents
+        self.path = path  # one graph entity per robot when several share a recording
         self.ids: list[str] = []
         self.labels: list[str] = []
         self.positions: list[tuple[float, float]] = []
@@ -75,7 +76,7 @@ class HierarchyGraph:
         self._colors[marks] = _INHIBIT_RGBA
         self._active = np.zeros(n, dtype=bool)
         self.started = False
-        self._rows = EventColumns(HIERARCHY)
+        self._rows = EventColumns(path)
 
     def _layout(self) -> None:
         by_chain = {a.chain: a for a in self.agents}
@@ -159,7 +160,7 @@ class HierarchyGraph:
 
     def log_static(self, rec: rr.RecordingStream) -> None:
         """Edges once; node states are time-varying rows (the first one at t = 0)."""
-        rec.log(HIERARCHY, rr.GraphEdges(self.edges, graph_type="directed"), static=True)
+        rec.log(self.path, rr.GraphEdges(self.edges, graph_type="directed"), static=True)
 
     def update(self, t_ns: int, slots: np.ndarray, activation: np.ndarray) -> bool:
         """Record the activations of the behaviors at node ``slots``; True if a row was added."""
@@ -188,7 +189,7 @@ class HierarchyGraph:
         n = len(self.ids)
         m = len(rows)
         rec.send_columns(
-            HIERARCHY,
+            self.path,
             indexes=[time_column(t)],
             columns=rr.GraphNodes.columns(
                 node_ids=self.ids * m,

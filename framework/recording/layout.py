@@ -97,6 +97,9 @@ class AgentInfo:
     #: the kind of the batched group this agent is a member of (``joint``), else ``None``:
     #: a group's values are logged per quantity across the members under each parent
     group_kind: str | None = None
+    #: the robot this agent belongs to when several share one recording (its paths are then
+    #: under ``agents/<robot>``), else ``None``
+    robot: str | None = None
 
     @property
     def name(self) -> str:
@@ -112,11 +115,11 @@ class AgentInfo:
 
     @property
     def path(self) -> str:
-        return agent_path(self.chain)
+        return agent_path(self.chain, self.robot)
 
     @property
     def parent_path(self) -> str | None:
-        return agent_path(self.chain[:-1]) if len(self.chain) > 1 else None
+        return agent_path(self.chain[:-1], self.robot) if len(self.chain) > 1 else None
 
     @property
     def sensor_path(self) -> str:
@@ -242,17 +245,18 @@ def _specs(agent: Any, which: str) -> dict[str, Any]:
     return specs
 
 
-def describe(runtime: Any) -> list[AgentInfo]:
-    """The hierarchy as ``AgentInfo`` records, tree order (parents before children)."""
+def describe(runtime: Any, robot: str | None = None) -> list[AgentInfo]:
+    """The hierarchy as ``AgentInfo`` records, tree order (parents before children);
+    ``robot``: the robot's name when several share one recording (``AgentInfo.robot``)."""
     infos: dict[str, AgentInfo] = {}
     for ly in runtime.layers:
-        for info in unit_infos(ly):
+        for info in unit_infos(ly, robot):
             infos[info.path] = info
     order = {name: i for i, name in enumerate(runtime.agents)}  # depth-first YAML order
     return sorted(infos.values(), key=lambda a: tuple(order.get(n, 0) for n in a.chain))
 
 
-def unit_infos(ly: Any) -> list[AgentInfo]:
+def unit_infos(ly: Any, robot: str | None = None) -> list[AgentInfo]:
     """The agents one layer ticks: the agent itself, or every member of a batched group."""
     agent = ly.agent
     behaviors = [b.name for b in ly.behaviors]
@@ -270,7 +274,7 @@ def unit_infos(ly: Any) -> list[AgentInfo]:
             sensors = [_value(k, v[0], None, ss.get(k)) for k, v in stacked_s.items()]
             actuators = [_value(k, v[0], None, aspecs.get(k)) for k, v in stacked_a.items()]
             out.append(_info(m, sensors, actuators, behaviors, inhibits,
-                             group_kind=agent.kind_name))
+                             group_kind=agent.kind_name, robot=robot))
         return out
     ss, aspecs = _specs(agent, "sensor_specs"), _specs(agent, "actuator_specs")
     sensors = [_value(k, v, None, ss.get(k)) for k, v in agent.sensors.items()]
@@ -279,7 +283,7 @@ def unit_infos(ly: Any) -> list[AgentInfo]:
         pc = _per_child(agent, k)
         kids = list(agent.slots(k)) if pc else None  # rows: the children that read it
         actuators.append(_value(k, v, kids, aspecs.get(k), per_child=pc))
-    return [_info(agent, sensors, actuators, behaviors, inhibits)]
+    return [_info(agent, sensors, actuators, behaviors, inhibits, robot=robot)]
 
 
 def _value(name: str, value: Any, kids: list[str] | None, spec: Any,
@@ -290,7 +294,7 @@ def _value(name: str, value: Any, kids: list[str] | None, spec: Any,
 
 
 def _info(agent: Any, sensors, actuators, behaviors, inhibits,
-          group_kind: str | None = None) -> AgentInfo:
+          group_kind: str | None = None, robot: str | None = None) -> AgentInfo:
     chain = tuple(agent.path.split("/"))
     return AgentInfo(
         chain=chain,
@@ -302,4 +306,5 @@ def _info(agent: Any, sensors, actuators, behaviors, inhibits,
         inhibits=list(inhibits),
         has_children=bool(agent.children),
         group_kind=group_kind,
+        robot=robot,
     )

@@ -3,6 +3,9 @@
 One scheme, used by the recorder, the blueprint and the tests, so a path is spelled once:
 
     agents/<root>/<child>/...     one entity subtree per agent, nested like the hierarchy
+                                  (several robots: ``agents/<robot>/<root>/...``, and their
+                                  ``hierarchy``, ``log`` and ``cost`` get a ``/<robot>`` level
+                                  too, see :func:`robot_path`)
         .../sensors/<family>      the agent's sensor components of one quantity family
                                   (``angle``, ``distance``, ``flag``: families.py), one series each
         .../actuators/<family>    the agent's actuators after arbitration, likewise
@@ -61,9 +64,17 @@ def part(name: str) -> str:
     return rr.escape_entity_path_part(str(name))
 
 
-def agent_path(chain: Sequence[str]) -> str:
-    """Entity path of an agent from its names root-first, e.g. ``agents/robot/left_leg``."""
-    return "/".join([AGENTS, *(part(n) for n in chain)])
+def agent_path(chain: Sequence[str], robot: str | None = None) -> str:
+    """Entity path of an agent from its names root-first, e.g. ``agents/robot/left_leg``;
+    of a robot of several, under its name (``agents/jupp_b/team/jupp``)."""
+    return "/".join([AGENTS, *(part(n) for n in (chain if robot is None else (robot, *chain)))])
+
+
+def robot_path(base: str, robot: str | None) -> str:
+    """``log/jupp_b``: a per-robot part (hierarchy, log, cost) when several robots share one
+    recording, so that two robots with the same agent names never write one entity; ``base``
+    itself for a recording of one robot (the paths every single-robot tool knows)."""
+    return base if robot is None else f"{base}/{part(robot)}"
 
 
 def sensor_path(agent: str) -> str:
@@ -94,6 +105,6 @@ def activation_path(agent: str, *, raw: bool = False) -> str:
     return f"{agent}/activation_raw" if raw else f"{agent}/activation"
 
 
-def cost_path(layer: str) -> str:
+def cost_path(layer: str, robot: str | None = None) -> str:
     """``cost/body_part``: layer names with spaces become underscores (no escaping needed)."""
-    return f"{COST}/{part(layer.replace(' ', '_'))}"
+    return f"{robot_path(COST, robot)}/{part(layer.replace(' ', '_'))}"

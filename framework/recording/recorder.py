@@ -19,6 +19,11 @@ second); it is converted to integer nanoseconds with integer arithmetic (round h
 exactly ``paths.t_ns(Fraction(tick, units_per_s))``, so values in the file sit at the same
 simulated times as the framework's snapshots.
 
+Several robots on one stream (a match): one recorder per robot's runtime, each with
+``robot=<name>``, which puts its agents under ``agents/<robot>`` and its graph, log and cost
+under ``hierarchy/<robot>``, ``log/<robot>``, ``cost/<robot>`` (``paths.robot_path``); one of them
+drives the 3D world; ``focus`` is the frame its 3D views follow.
+
 Groups (batched agents): each member is logged under its own path in the tree with its row of
 the group's stacked values; the group's behaviors (one activation for all members) are logged
 under every member, since each member is an agent of that layer.
@@ -41,7 +46,7 @@ from framework.recording.buffers import EventColumns, ScalarBlock, time_column
 from framework.recording.detail import Detail, DetailPolicy, policy
 from framework.recording.graph import HierarchyGraph
 from framework.recording.layout import LAYER_NAMES, AgentInfo, describe, layer_of, unit_infos
-from framework.recording.paths import LOG, cost_path, t_ns
+from framework.recording.paths import HIERARCHY, LOG, cost_path, robot_path, t_ns
 
 _TEXT_LEVEL = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR"}
 # Flush sparse columns (text log, graph rows) once this many are pending, or at flush().
@@ -96,8 +101,11 @@ class Recorder:
         detail: Detail | str = Detail.DEFAULT,
         world: WorldLog | None = None,
         live: bool = False,
+        robot: str | None = None,
+        focus: str | None = None,
     ) -> None:
         self.runtime = runtime
+        self.robot = robot
         self.rec = rec
         self.detail = Detail(detail)
         self.policy: DetailPolicy = policy(detail)
@@ -105,10 +113,13 @@ class Recorder:
         if world is not None and hasattr(world, "drop_repeats"):
             world.drop_repeats = self.policy.drop_repeats  # type: ignore[attr-defined]
         self.live = live
-        self.agents = describe(runtime)
-        self.blueprint = build_blueprint(self.agents, focus=getattr(world, "focus_path", None))
-        self.graph = HierarchyGraph(self.agents)
-        self.text = EventColumns(LOG)
+        self.agents = describe(runtime, robot)
+        self.focus = focus if focus is not None else getattr(world, "focus_path", None)
+        self.blueprint = build_blueprint(self.agents, focus=self.focus)
+        self.graph = HierarchyGraph(self.agents, robot_path(HIERARCHY, robot))
+        self.text = EventColumns(robot_path(LOG, robot))
+        # events of the whole world (a game controller's) in the shared log above the robots'
+        self.world_text = self.text if robot is None else EventColumns(LOG)
         self._ups = int(runtime.scheduler.units_per_s)
         self._units: list[_Unit] = [self._make_unit(ly) for ly in runtime.layers]
         self._unit_of = {id(u.view): u for u in self._units}
@@ -121,8 +132,8 @@ class Recorder:
         nl = len(self._cost_layers)
         self._cost = ScalarBlock(1024)
         for name in self._cost_layers:
-            self._cost.add(cost_path(name), [f"{name} ms per tick"])
-        self._cost.add(cost_path("recording"), ["recording ms per instant"])
+            self._cost.add(cost_path(name, robot), [f"{name} ms per tick"])
+        self._cost.add(cost_path("recording", robot), ["recording ms per instant"])
         self._cost.finalize()
         self._cost_sum = np.zeros(nl + 1)
         self._cost_cnt = np.zeros(nl + 1)
@@ -151,7 +162,7 @@ class Recorder:
         live ``(n, width)`` storage.
         """
         agent = ly.agent
-        infos = unit_infos(ly)
+        infos = unit_infos(ly, self.robot)
         n = len(infos)
         period = Fraction(agent.period_s)
         stride = self.policy.agent_stride(period, layer_of(infos[0]))
@@ -324,17 +335,25 @@ class Recorder:
         if len(self.text) >= _EVENT_FLUSH_ROWS:
             self._flush_text()
 
+    def on_world_event(self, ev: Event) -> None:
+        """Event-log subscriber for a world runtime: its events go to the shared ``log``."""
+        self.world_text.append(t_ns(ev.t_s), level=_TEXT_LEVEL.get(ev.level, "INFO"),
+                               text=f"{ev.source}: {ev.text}")
+        if len(self.world_text) >= _EVENT_FLUSH_ROWS:
+            self._flush_text(self.world_text)
+
     def log_text(self, t_s: float, level: str, source: str, text: str) -> None:
         """A text log line from outside the runtime's event log (e.g. ground-truth falls)."""
         self.on_event(Event(float(t_s), level, source, text))
 
     # ------------------------------------------------------------------ flushing
-    def _flush_text(self) -> None:
-        if not len(self.text):
+    def _flush_text(self, columns: EventColumns | None = None) -> None:
+        columns = self.text if columns is None else columns
+        if not len(columns):
             return
-        t, rows = self.text.take()
+        t, rows = columns.take()
         self.rec.send_columns(
-            LOG,
+            columns.path,
             indexes=[time_column(t)],
             columns=rr.TextLog.columns(
                 text=[r["text"] for r in rows], level=[r["level"] for r in rows]
@@ -348,6 +367,7 @@ class Recorder:
         self._cost.flush(self.rec)
         self.graph.flush(self.rec)
         self._flush_text()
+        self._flush_text(self.world_text)
         if self.world is not None:
             self.world.flush()
 

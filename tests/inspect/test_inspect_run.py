@@ -142,7 +142,8 @@ def test_missing_demo_is_a_clear_error(tmp_path, capsys, monkeypatch):
 def test_directory_argument_is_reported_as_a_directory(capsys):
     assert run_main([str(ROOT / "demos")]) == 2
     err = capsys.readouterr().err
-    assert "is a directory, not a composition file" in err and "striker.yaml" in err
+    first = sorted(p.name for p in (ROOT / "demos").glob("*.yaml"))[0]  # it lists a few
+    assert "is a directory, not a composition file" in err and f"holds e.g. {first}" in err
 
 
 def test_viewer_without_display_says_so(monkeypatch, capsys):
