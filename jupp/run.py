@@ -4,10 +4,11 @@
 Wiring, in order: load and validate the composition and build the MuJoCo world and one backend
 per robot from its ``robot:``/``world:`` sections (``sim.session.Session``, which also gives each
 robot its agent hierarchy as a framework ``Runtime``); if any of ``--rrd``/``--viewer``/
-``--serve`` is given, attach a ``framework.recording.Recorder`` to the (first) runtime with the 3D
-world of ``sim.rerun_world``, and log the world-level agents (``world_agents:``, the session's
-``world_runtime``) under ``world/agents/`` (``sim.rerun_world_agents``) with their events in the
-same text log; run; print a summary and how to open the recording.
+``--serve`` is given, attach a ``framework.recording.Recorder`` to each robot's runtime (several
+robots: each under its own name, with a team view and a tab per robot), the first with the 3D
+world of ``sim.rerun_world`` in team colours, and log the world-level agents (``world_agents:``,
+the session's ``world_runtime``) under ``world/agents/`` (``sim.rerun_world_agents``) with their
+events in the shared text log; run; print a summary and how to open the recording.
 
 Checks come before any work: a missing composition file (with the repo-relative path suggested
 when the demo was named from another directory), a directory, a non-finite or non-positive
