@@ -21,6 +21,8 @@ runtime's event log (the same events the recording's text log holds) and a goal 
 - **A match** (a ``game_controller`` world agent): the score, every goal with its time and
   scorer and per robot its falls, get-ups, distance walked and time in each role
   (sim/world_match.py); with several robots every per-robot line starts with the robot's name.
+- **Role changes** (a robot with a team layer): how many and the latest few, with their times,
+  from the team layer's log lines (``jupp_b role striker -> goalkeeper``: they name the robot).
 - **World agents** (``world_agents:``, e.g. the referee) have their own runtime and event log:
   one line names them and what they logged (pushes), with their warnings and errors.
 - **Warnings and errors** are shown as the last few *distinct* messages with counts: messages
@@ -82,6 +84,21 @@ class GoalWatch:
             self.goals_scored.append((float(t), inside))
             self.runtime.events.add(t, "info", "sim/goal_watch", f"goal: ball in the {inside} goal")
         self._inside = inside
+
+
+#: role changes shown per robot (the latest; the count says how many there were)
+_ROLE_CHANGES_SHOWN = 4
+
+
+def role_changes(runtime: Any) -> list[tuple[float, str]] | None:
+    """(time s, ``striker -> goalkeeper``) of every role change the robot's team layer logged
+    (``assign_roles``; its lines name the robot), or None for a robot without one."""
+    sources = {f"{name}/{b.name}" for name, v in runtime.views.items() for b in v.behaviors
+               if b.type == "assign_roles"}
+    if not sources:
+        return None
+    return [(e.t_s, e.text.split(" role ", 1)[1]) for e in runtime.events
+            if e.level == "info" and e.source in sources and " role " in e.text]
 
 
 def falls_and_getups(runtime: Any) -> tuple[list[float], list[float]]:
@@ -165,6 +182,11 @@ def print_summary(session: Any, wall_s: float, duration_s: float, recorder: Any 
                                for b in v.behaviors):
             print(f"  {who}falls detected: {len(falls)}" + (f" ({_times(falls)})" if falls else "")
                   + f"; got up: {len(ups)}" + (f" ({_times(ups)})" if ups else ""), file=out)
+        roles = role_changes(rt)
+        if roles:
+            shown = ", ".join(f"{what} at {t:.2f} s" for t, what in roles[-_ROLE_CHANGES_SHOWN:])
+            print(f"  {who}role changes: {len(roles)} "
+                  f"({'last: ' if len(roles) > _ROLE_CHANGES_SHOWN else ''}{shown})", file=out)
         for ly in rt.layers:
             for b in ly.behaviors:
                 if isinstance(b, Sequence):

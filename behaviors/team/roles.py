@@ -179,7 +179,8 @@ class AssignRoles(Behavior):
             self._wanted, self._wanted_since = wanted, self.t
         role = wanted if self.t - self._wanted_since >= p.switch_s else self.role
         if role != self.role:
-            self.log("info", f"role {role_name(self.role)} -> {role_name(role)}")
+            # the robot named: every robot's team layer has the same agent and behavior names
+            self.log("info", f"{self.me} role {role_name(self.role)} -> {role_name(role)}")
             self.role = role
         bx, by = float(ball[TEAM_BALL.x_m]), float(ball[TEAM_BALL.y_m])
         state = int(s["game"][GAME.state])

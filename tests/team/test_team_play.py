@@ -9,11 +9,13 @@ network (it hears the teammate's messages and nothing else).
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import pytest
 
 from behaviors.team.layer import GOALKEEPER, STRIKER
+from jupp.run_summary import print_summary, role_changes
 from sim.session import Session
 
 HERE = Path(__file__).resolve().parent
@@ -49,6 +51,20 @@ def test_roles_change_hands_and_the_goal_is_never_left_for_long(seed):
     assert min(xs[0] for *_, xs in samples) < -0.5
     nets = [b.team_network for b in s.controlled]
     assert all(0.35 < n.lost / n.sent < 0.65 for n in nets), [(n.lost, n.sent) for n in nets]
+    # the role changes name the robot (both robots' team layers have the same agent names)
+    jupp_changes = [e.text for e in s.runtimes[0].events if e.source == "team/assign_roles"
+                    and " role " in e.text]
+    assert "jupp role striker -> goalkeeper" in jupp_changes, jupp_changes
+    out = io.StringIO()
+    print_summary(s, 1.0, s.world.time_s, out=out)
+    lines = [ln.strip() for ln in out.getvalue().splitlines()]
+    for name, rt in zip(("jupp", "sepp"), s.runtimes, strict=True):
+        changes = role_changes(rt)
+        assert changes and all(" -> " in what for _, what in changes)
+        line = next(ln for ln in lines if ln.startswith(f"{name}: role changes: "))
+        assert line.startswith(f"{name}: role changes: {len(changes)} (")
+        t, what = changes[-1]
+        assert line.endswith(f"{what} at {t:.2f} s)"), line
 
 
 def test_a_run_is_the_same_after_reset():
