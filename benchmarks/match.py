@@ -101,8 +101,9 @@ def tournament(matches: int, workers: int | None, half_s: float, seed0: int = 0)
 def speed(sim_s: float, seed: int = 0) -> dict:
     """Simulated s per CPU s: headless, with the default recording, bare mj_step (one run)."""
     import mujoco
+    import rerun as rr
 
-    from benchmarks.logging import _recorded
+    from sim.rerun_session import SessionRecording
     from sim.session import Session
 
     def timed(fn) -> float:
@@ -113,7 +114,7 @@ def speed(sim_s: float, seed: int = 0) -> dict:
     out: dict[str, Any] = {"sim_s": sim_s}
     s = Session(SCENARIO, seed=seed)
     out["headless_x"] = round(sim_s / timed(lambda: s.run(sim_s)), 2)
-    from framework.recording import close_recording
+    from framework.recording import close_recording, open_recording
 
     with tempfile.TemporaryDirectory() as tmp:
         s = Session(SCENARIO, seed=seed)
@@ -121,7 +122,10 @@ def speed(sim_s: float, seed: int = 0) -> dict:
             rt.timing = True
 
         def recorded() -> None:
-            recorder, rec = _recorded(s, "default", Path(tmp) / "match.rrd")
+            rec = rr.RecordingStream("jupp_bench_match")
+            recorder = SessionRecording(s, rec)  # every robot, as `jupp run --rrd` records
+            open_recording(rec, recorder.blueprint, rrd=Path(tmp) / "match.rrd")
+            recorder.attach()
             s.run(sim_s)
             recorder.detach()
             close_recording(rec)

@@ -4,11 +4,12 @@
 Wiring, in order: load and validate the composition and build the MuJoCo world and one backend
 per robot from its ``robot:``/``world:`` sections (``sim.session.Session``, which also gives each
 robot its agent hierarchy as a framework ``Runtime``); if any of ``--rrd``/``--viewer``/
-``--serve`` is given, attach a ``framework.recording.Recorder`` to each robot's runtime (several
-robots: each under its own name, with a team view and a tab per robot), the first with the 3D
-world of ``sim.rerun_world`` in team colours, and log the world-level agents (``world_agents:``,
-the session's ``world_runtime``) under ``world/agents/`` (``sim.rerun_world_agents``) with their
-events in the shared text log; run; print a summary and how to open the recording.
+``--serve`` is given, record with ``sim.rerun_session``: a ``framework.recording.Recorder`` per
+robot's runtime (several robots: each under its own name, with a team view and a tab per
+robot), the first with the 3D world of ``sim.rerun_world`` in team colours, and the world-level
+agents (``world_agents:``, the session's ``world_runtime``) under ``world/agents/``
+(``sim.rerun_world_agents``) with their events in the shared text log; run; print a summary
+and how to open the recording.
 
 Checks come before any work: a missing composition file (with the repo-relative path suggested
 when the demo was named from another directory), a directory, a non-finite or non-positive
@@ -190,24 +191,24 @@ def _main(argv: list[str] | None, stops: Stops) -> int:
         rt.timing = recording  # per-layer tick cost is part of the recording
     duration = session.sim.composition.run.duration_s if args.duration is None else args.duration
 
-    recorder = rec = opened = world_log = None
+    recorder = rec = opened = None
     try:
         if recording:
             try:
-                recorder, rec, opened, world_log = _start_recording(session, args)
+                recorder, rec, opened = _start_recording(session, args)
             except (sinks.NoDisplayError, sinks.ViewerError, sinks.SinkError) as exc:
                 return _fail(str(exc))
             for msg in opened.messages:
                 if not msg.startswith("recording saved"):
                     print(msg, flush=True)
-        return _run(session, args, stops, duration, recorder, rec, opened, world_log)
+        return _run(session, args, stops, duration, recorder, rec, opened)
     finally:
         if opened is not None:
             opened.close()  # the web server never outlives the run, however it ends
 
 
 def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
-         recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
+         recorder: Any, rec: Any, opened: Any) -> int:
     from framework.recording import sinks
     from framework.registry import exit_text
     from jupp.progress import Progress, SimTime
@@ -257,8 +258,6 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
                                        f"interrupted ({stops.name})")
     if recorder is not None:
         _log_ground_truth_falls(session, recorder)
-        if world_log is not None:
-            world_log.detach()
         recorder.detach()  # sends everything buffered, the text log with the failure included
         problem = sinks.close_recording(rec, opened)
         if problem:
@@ -285,75 +284,20 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
     return status
 
 
-def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any, Any]:
-    """One recorder per controlled robot on one stream: a single robot's paths as they always
-    were, several robots' each under their own name (``agents/<robot>/...``, see
-    framework/recording/paths.py) with a team view and a tab per robot."""
+def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any]:
     import rerun as rr
 
-    from framework.recording import Recorder, sinks
-    from framework.recording.blueprint import team_blueprint
-    from sim.rerun_world import MujocoWorldLog
-    from sim.rerun_world_agents import WorldAgentsLog
-    from sim.world_teams import team_colours
+    from framework.recording import sinks
+    from sim.rerun_session import SessionRecording
 
     rt = session.runtimes[0]
     rec = rr.RecordingStream("jupp", recording_id=f"{Path(args.composition).stem}-{rt.seed}")
-    ws = session.sim.composition.section("world")
-    world = MujocoWorldLog(session.sim.world.model, session.sim.world.data,
-                           core_rgb=team_colours(ws.teams) if ws is not None else None)
-    live = bool(args.viewer or args.serve)
-    several = len(session.runtimes) > 1
-    recorders = []
-    for i, (r, b) in enumerate(zip(session.runtimes, session.controlled, strict=True)):
-        name = str(b.layout.instance) if several else None
-        # the first recorder drives the 3D world's samples; the others only their hierarchy
-        recorders.append(Recorder(r, rec, detail=args.detail, world=world if i == 0 else None,
-                                  live=live, robot=name,
-                                  focus=world.follow_paths.get(name) if several else None))
-    world_log = None
-    if session.world_runtime is not None:
-        world_log = WorldAgentsLog(session.world_runtime, rec)
-    recorder = Recorders(recorders)
-    blueprint = recorders[0].blueprint
-    if several:
-        shared = [] if world_log is None else [
-            (p, p.removeprefix("world/agents/")) for p in world_log.entity_paths()
-            if p.endswith("/sensors")]
-        blueprint = team_blueprint([(r.agents, r.focus) for r in recorders], shared)
-    opened = sinks.open_recording(rec, blueprint, rrd=args.rrd, viewer=args.viewer,
+    recorder = SessionRecording(session, rec, detail=args.detail,
+                                live=bool(args.viewer or args.serve))
+    opened = sinks.open_recording(rec, recorder.blueprint, rrd=args.rrd, viewer=args.viewer,
                                   serve=args.serve)
     recorder.attach()
-    if world_log is not None:
-        world_log.attach()
-        # game events (goals, ball out, states) in the shared log, beside every robot's
-        session.world_runtime.events.subscribe(recorders[0].on_world_event)
-    return recorder, rec, opened, world_log
-
-
-class Recorders:
-    """The recorders of every robot of a run, driven as one (attach, detach, summaries)."""
-
-    def __init__(self, recorders: list[Any]) -> None:
-        self.recorders = recorders
-        self.detail = recorders[0].detail
-
-    def attach(self) -> None:
-        for r in self.recorders:
-            r.attach()
-
-    def detach(self) -> None:
-        for r in self.recorders:
-            r.detach()
-
-    def rows_logged(self) -> int:
-        return sum(r.rows_logged() for r in self.recorders)
-
-    def log_text(self, t_s: float, level: str, source: str, text: str,
-                 robot: str | None = None) -> None:
-        """A line in ``robot``'s log (the first robot's if it has no recorder)."""
-        r = next((r for r in self.recorders if r.robot == robot), self.recorders[0])
-        r.log_text(t_s, level, source, text)
+    return recorder, rec, opened
 
 
 def _log_ground_truth_falls(session: Any, recorder: Any) -> None:
