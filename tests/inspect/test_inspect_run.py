@@ -142,8 +142,9 @@ def test_missing_demo_is_a_clear_error(tmp_path, capsys, monkeypatch):
 def test_directory_argument_is_reported_as_a_directory(capsys):
     assert run_main([str(ROOT / "demos")]) == 2
     err = capsys.readouterr().err
-    first = sorted(p.name for p in (ROOT / "demos").glob("*.yaml"))[0]  # it lists a few
-    assert "is a directory, not a composition file" in err and f"holds e.g. {first}" in err
+    assert "is a directory, not a composition file" in err
+    named = err.split("it holds e.g. ")[1].strip().split(", ")
+    assert named and all((ROOT / "demos" / n).is_file() for n in named), named
 
 
 def test_viewer_without_display_says_so(monkeypatch, capsys):
