@@ -33,7 +33,9 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "run": ("jupp.run", "main", "run a composition (demo) in simulation, optionally recording"),
     "sim": ("sim.cli", "main", "step a robot file in MuJoCo headless (or --viewer) and summarise"),
     "plot": ("behaviors.body.gait_plot", "main",
-             "write figures: `jupp plot gait|walk|all` (the paper's Fig. 3-8)"),
+             "write figures: `jupp plot gait|walk|all` (the paper's Fig. 3-8), `jupp plot tune "
+             "STUDY`"),
+    "tune": ("benchmarks.tune", "main", "tune a robot file's gait with CMA-ES in simulation"),
 }
 
 BENCHES: dict[str, tuple[str, str]] = {
@@ -46,6 +48,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "push": ("benchmarks.push", "largest push survived per direction, open loop and with "
              "attitude feedback"),
     "match": ("benchmarks.match", "2 vs 2 matches: the team layer against a baseline team"),
+    "gaits": ("benchmarks.gaits", "the striker with the default and the tuned gait, same seeds"),
+    "rollouts": ("benchmarks.rollouts", "rollout runner: evaluations per hour, 1 and 2 workers"),
 }
 
 
