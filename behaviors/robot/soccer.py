@@ -355,17 +355,23 @@ class NearParams(WalkParams):
 
 
 class ApproachParams(NearParams):
-    #: m behind the ball (on the goal->ball line) the approach aims at; 0: at the ball itself
-    back_m: float = 0.0
-    side_m: float = 0.3  # m beside that point for a robot not yet behind the ball
-    side_hysteresis_m: float = 0.1  # m past the kick line before the side to pass changes
-    view_rad: float = 0.8  # the heading keeps the ball within this angle (camera 56 deg)
-    #: with back_m > 0 the approach stays active near the ball, down to around_min_m from it
-    #: (circling takes over closer), once the robot is more than around_on_rad around it
-    #: from straight behind, until it is within around_off_rad
-    around_on_rad: float = 1.0
-    around_off_rad: float = 0.6
-    around_min_m: float = 0.3
+    back_m: float = Field(0.0, description="distance behind the ball (on the goal->ball "
+                                           "line) the approach aims at; 0: at the ball itself")
+    side_m: float = Field(0.3, description="distance beside that point for a robot not yet "
+                                           "behind the ball")
+    side_hysteresis_m: float = Field(0.1, description="distance past the kick line before the "
+                                                      "side to pass the ball on changes")
+    view_rad: float = Field(0.8, description="the heading keeps the ball within this angle "
+                                             "(camera 56 deg)")
+    # with back_m > 0 the approach stays active near the ball, down to around_min_m from it
+    # (circling takes over closer), once the robot is more than around_on_rad around it from
+    # straight behind, until it is within around_off_rad
+    around_on_rad: float = Field(1.0, description="with back_m > 0: active near the ball once "
+                                                  "this far around it from straight behind")
+    around_off_rad: float = Field(0.6, description="with back_m > 0: active near the ball until "
+                                                   "within this angle of straight behind")
+    around_min_m: float = Field(0.3, description="with back_m > 0: active near the ball down to "
+                                                 "this distance (circling takes over closer)")
 
 
 @register_behavior("approach_ball")
