@@ -11,11 +11,11 @@ fair comparison of speed). The trials run through the rollout runner.
 
 from __future__ import annotations
 
-import argparse
 import json
 from typing import Any
 
 from benchmarks.soccer_trials import ROOT
+from framework import argtypes
 from framework.rollouts import Job, run_jobs
 
 DEMOS = (("default gait", "striker.yaml"), ("tuned gait", "striker_fast.yaml"))
@@ -31,13 +31,14 @@ def trial(demo: str, seed: int, limit_s: float) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench gaits", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp bench gaits", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--seeds", type=int, default=10, help="seeds per demo (default 10)")
     ap.add_argument("--workers", type=int, default=None,
                     help="worker processes (default one per core)")
     ap.add_argument("--ray", default=None, metavar="ADDRESS",
-                    help="run on a Ray cluster ('local': a local Ray runtime)")
+                    help="run on a Ray cluster ('local': a local Ray runtime; default: local "
+                         "worker processes)")
     args = ap.parse_args(argv)
     seeds = list(range(100, 100 + args.seeds))
     jobs = [Job(f"{demo} seed {s}", "benchmarks.gaits:trial",

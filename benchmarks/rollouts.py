@@ -15,13 +15,13 @@ cost is in their figures.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
+from framework import argtypes
 from framework.rollouts import Job, run_jobs
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -69,7 +69,7 @@ def measure(n: int, sim_s: float, ray: bool) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp bench rollouts", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp bench rollouts", __doc__)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--jobs", type=int, default=8, help="rollouts per batch (default 8)")
     ap.add_argument("--sim-s", type=float, default=10.0,

@@ -27,12 +27,12 @@ by using evolutionary ... techniques". This is that framework, kept small:
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from framework import argtypes
 from framework.rollouts import Job, run_jobs
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -166,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
         from benchmarks.tune_check import main as check_main
 
         return check_main(argv[1:])
-    ap = argparse.ArgumentParser(prog="jupp tune", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp tune", __doc__)
     ap.add_argument("what", choices=["gait", "check"],
                     help="gait: tune ROBOT's gait; check: what ROBOT sustains "
                          "(`jupp tune check --help`)")
@@ -182,7 +182,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=None,
                     help="local worker processes (default one per core)")
     ap.add_argument("--ray", default=None, metavar="ADDRESS",
-                    help="evaluate on a Ray cluster ('local': a local Ray runtime)")
+                    help="evaluate on a Ray cluster ('local': a local Ray runtime; default: local "
+                         "worker processes)")
     ap.add_argument("--run-s", type=float, default=None,
                     help="seconds per direction run (default the objective's 15)")
     ap.add_argument("--transition-s", type=float, default=None,
@@ -191,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="scale of the objective's target speeds, for a new study (default 1: "
                          "Jupp's targets)")
     ap.add_argument("--write", type=Path, default=None, metavar="OUT.yaml",
-                    help="write the best trial as an overlay robot file")
+                    help="write the best trial as an overlay robot file (default: none)")
     ap.add_argument("--verify-s", type=float, default=60.0,
                     help="with --write: seconds each raised limit must walk (default 60)")
     args = ap.parse_args(argv)

@@ -10,13 +10,13 @@ seeds from 1000 (benchmarks/tune.py ``TUNING_SEEDS``).
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
 from pathlib import Path
 from typing import Any
 
+from framework import argtypes
 from framework.rollouts import Job, run_jobs
 
 
@@ -35,7 +35,7 @@ def transitions_job(robot: str, seed: int, duration_s: float) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="jupp tune check", description=__doc__.splitlines()[0])
+    ap = argtypes.command_parser("jupp tune check", __doc__)
     ap.add_argument("robot", type=Path, help="robot file (e.g. robots/jupp_fast.yaml)")
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated seeds (default 0,1,2)")
     ap.add_argument("--limit-s", type=float, default=60.0,
