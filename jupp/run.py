@@ -4,10 +4,12 @@
 Wiring, in order: load and validate the composition and build the MuJoCo world and one backend
 per robot from its ``robot:``/``world:`` sections (``sim.session.Session``, which also gives each
 robot its agent hierarchy as a framework ``Runtime``); if any of ``--rrd``/``--viewer``/
-``--serve`` is given, attach a ``framework.recording.Recorder`` to the (first) runtime with the 3D
-world of ``sim.rerun_world``, and log the world-level agents (``world_agents:``, the session's
-``world_runtime``) under ``world/agents/`` (``sim.rerun_world_agents``) with their events in the
-same text log; run; print a summary and how to open the recording.
+``--serve`` is given, record with ``sim.rerun_session``: a ``framework.recording.Recorder`` per
+robot's runtime (several robots: each under its own name, with a team view and a tab per
+robot), the first with the 3D world of ``sim.rerun_world`` in team colours, and the world-level
+agents (``world_agents:``, the session's ``world_runtime``) under ``world/agents/``
+(``sim.rerun_world_agents``) with their events in the shared text log; run; print a summary
+and how to open the recording.
 
 Checks come before any work: a missing composition file (with the repo-relative path suggested
 when the demo was named from another directory), a directory, a non-finite or non-positive
@@ -189,24 +191,24 @@ def _main(argv: list[str] | None, stops: Stops) -> int:
         rt.timing = recording  # per-layer tick cost is part of the recording
     duration = session.sim.composition.run.duration_s if args.duration is None else args.duration
 
-    recorder = rec = opened = world_log = None
+    recorder = rec = opened = None
     try:
         if recording:
             try:
-                recorder, rec, opened, world_log = _start_recording(session, args)
+                recorder, rec, opened = _start_recording(session, args)
             except (sinks.NoDisplayError, sinks.ViewerError, sinks.SinkError) as exc:
                 return _fail(str(exc))
             for msg in opened.messages:
                 if not msg.startswith("recording saved"):
                     print(msg, flush=True)
-        return _run(session, args, stops, duration, recorder, rec, opened, world_log)
+        return _run(session, args, stops, duration, recorder, rec, opened)
     finally:
         if opened is not None:
             opened.close()  # the web server never outlives the run, however it ends
 
 
 def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
-         recorder: Any, rec: Any, opened: Any, world_log: Any) -> int:
+         recorder: Any, rec: Any, opened: Any) -> int:
     from framework.recording import sinks
     from framework.registry import exit_text
     from jupp.progress import Progress, SimTime
@@ -256,8 +258,6 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
                                        f"interrupted ({stops.name})")
     if recorder is not None:
         _log_ground_truth_falls(session, recorder)
-        if world_log is not None:
-            world_log.detach()
         recorder.detach()  # sends everything buffered, the text log with the failure included
         problem = sinks.close_recording(rec, opened)
         if problem:
@@ -284,29 +284,20 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
     return status
 
 
-def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any, Any]:
+def _start_recording(session: Any, args: argparse.Namespace) -> tuple[Any, Any, Any]:
     import rerun as rr
 
-    from framework.recording import Recorder, sinks
-    from sim.rerun_world import MujocoWorldLog
-    from sim.rerun_world_agents import WorldAgentsLog
+    from framework.recording import sinks
+    from sim.rerun_session import SessionRecording
 
     rt = session.runtimes[0]
-    if len(session.runtimes) > 1:
-        print(f"jupp run: {len(session.runtimes)} controlled robots; the recording holds the "
-              f"agent hierarchy of the first, every robot appears in the 3D view", flush=True)
     rec = rr.RecordingStream("jupp", recording_id=f"{Path(args.composition).stem}-{rt.seed}")
-    world = MujocoWorldLog(session.sim.world.model, session.sim.world.data)
-    recorder = Recorder(rt, rec, detail=args.detail, world=world,
-                        live=bool(args.viewer or args.serve))
+    recorder = SessionRecording(session, rec, detail=args.detail,
+                                live=bool(args.viewer or args.serve))
     opened = sinks.open_recording(rec, recorder.blueprint, rrd=args.rrd, viewer=args.viewer,
                                   serve=args.serve)
     recorder.attach()
-    world_log = None
-    if session.world_runtime is not None:
-        world_log = WorldAgentsLog(session.world_runtime, rec).attach()
-        session.world_runtime.events.subscribe(recorder.on_event)
-    return recorder, rec, opened, world_log
+    return recorder, rec, opened
 
 
 def _log_ground_truth_falls(session: Any, recorder: Any) -> None:
@@ -314,7 +305,8 @@ def _log_ground_truth_falls(session: Any, recorder: Any) -> None:
     for st in session.stats:
         if st.fallen_at_s is not None:
             recorder.log_text(st.fallen_at_s, "warning", f"sim/{st.name}",
-                              "fell (ground truth: trunk tilt > 60 deg or base height halved)")
+                              "fell (ground truth: trunk tilt > 60 deg or base height halved)",
+                              robot=st.name)
 
 
 def _keep_serving(opened: Any, seconds: float | None) -> None:
