@@ -233,7 +233,11 @@ class FieldParams(WalkParams):
         description="half the field width; default: world.field.width / 2")
     margin_m: float = Field(
         0.6,
-        description="urgency rises from 0 at this depth inside a line to 1 on the line")
+        description="urgency rises from 0 at this depth inside a side line to 1 on the line")
+    end_margin_m: float | None = Field(
+        None,
+        description="the same inside a goal line (a ball there is kicked from close to the "
+                    "line); None: margin_m")
 
 
 def field_half_size(p: FieldParams, composition: object | None) -> tuple[float, float]:
@@ -295,7 +299,8 @@ class StayInField(_Skill):
         pose = self.sensors["pose"]
         *self._cmd, u = field_return_command(
             (float(pose[_POSE_X]), float(pose[_POSE_Y]), float(pose[_POSE_HEADING])),
-            self._half[0], self._half[1], self.params.margin_m, self.lim)
+            self._half[0], self._half[1], self.params.margin_m, self.lim,
+            self.params.end_margin_m)
         return u
 
     def execute(self) -> None:

@@ -334,16 +334,23 @@ class Kick(_NearBall):
         lp[1] += k * (float(rate[1]) - lp[1])
         k = min(1.0, self.dt / p.sway_s)
         self._sway += k * (math.hypot(lp[0], lp[1]) - self._sway)
-        if not s["ball_seen"] or float(s["goal"][_GOAL_DISTANCE]) > p.max_goal_m:
+        if not s["ball_seen"]:
+            self._ema_fresh = True
             return 0.0
         ball = self._ball_xy()
         side = self._update_side(ball[1])
         # the ball's position low-passed over ~ a gait cycle: the trunk's sway moves the camera
-        # by +-4 cm sideways, as much as the kick box is wide
+        # by +-4 cm sideways, as much as the kick box is wide. It starts at the first sight of
+        # the ball (at t = 0 and after the ball was lost): a filter that started elsewhere
+        # sweeps through the kick box on its way to a ball 0.3 m away and starts a kick the
+        # check then aborts (5 s lost)
         bx, by = ball
-        k = min(1.0, self.dt / p.smooth_s)
+        k = 1.0 if self._ema_fresh else min(1.0, self.dt / p.smooth_s)
+        self._ema_fresh = False
         self._ema[0] += k * (bx - self._ema[0])
         self._ema[1] += k * (by - self._ema[1])
+        if float(s["goal"][_GOAL_DISTANCE]) > p.max_goal_m:
+            return 0.0
         if abs(self._heading_error(ball)) > p.align_tol_rad:
             return 0.0
         ok = in_kick_box(tuple(self._ema), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
@@ -355,6 +362,7 @@ class Kick(_NearBall):
         """Once before t = 0: the smoothed ball position."""
         super().setup()
         self._ema = [0.0, 0.0]
+        self._ema_fresh = True
         self._sway = 0.0
         self._rate_lp = [0.0, 0.0]
 

@@ -170,15 +170,18 @@ def field_return_command(
     half_width_m: float,
     margin_m: float,
     lim: WalkLimits,
+    end_margin_m: float | None = None,
 ) -> tuple[float, float, float, float]:
     """(v_forward, v_left, v_turn, urgency in [0, 1]) that walks back toward the field centre.
 
-    Urgency grows linearly from 0 at `margin_m` inside a side line to 1 on the line; the command
-    walks toward the centre spot in the egocentric frame, turning to face it.
+    Urgency grows linearly from 0 at `margin_m` inside a side line (`end_margin_m` inside a goal
+    line; None: `margin_m`) to 1 on the line; the command walks toward the centre spot in the
+    egocentric frame, turning to face it.
     """
     x, y, _ = pose
-    depth = min(half_length_m - abs(x), half_width_m - abs(y))
-    urgency = clip(1.0 - depth / margin_m, 0.0, 1.0)
+    end = margin_m if end_margin_m is None else end_margin_m
+    urgency = clip(max(1.0 - (half_width_m - abs(y)) / margin_m,
+                       1.0 - (half_length_m - abs(x)) / end), 0.0, 1.0)
     cx, cy = world_to_ego(pose, (0.0, 0.0))
     bearing = math.atan2(cy, cx)
     v = clip_walk((1.2 * cx * max(0.0, math.cos(bearing)), 0.6 * cy, 1.5 * bearing), lim)
