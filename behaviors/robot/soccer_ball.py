@@ -216,10 +216,12 @@ class CircleBall(_NearBall):
 
 
 class PositionParams(KickPoseParams):
-    #: forward speed (m/s) with the ball at the kick pose's distance, rising linearly to
-    #: forward_mps at ``slow_m`` from the ball: the foot reaches the ball slowly
-    contact_mps: float = 0.14
-    slow_m: float = 0.3
+    contact_mps: float = Field(
+        0.14, ge=0.0,
+        description="forward speed with the ball at the kick pose's distance, rising linearly "
+                    "to forward_mps at slow_m from the ball: the foot reaches the ball slowly")
+    slow_m: float = Field(0.3, gt=0.0,
+                          description="the forward speed is forward_mps this far from the ball")
 
 
 @register_behavior("position_for_kick")

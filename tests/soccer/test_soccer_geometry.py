@@ -133,3 +133,15 @@ def test_waypoint_command_keeps_the_ball_in_view():
     # waypoint ahead: full speed forward, no turn
     vx, vy, vt = g.waypoint_command((2.0, 0.0), (1.0, 0.0), 0.5, LIM)
     assert (vx, vy, vt) == pytest.approx((LIM.forward_mps, 0.0, 0.0))
+
+
+def test_field_return_goal_line_margin():
+    # a goal line of its own margin (0.2 m): half the urgency 0.1 m inside it, none 0.2 m
+    # inside it, where the side lines' 0.5 m would already push back
+    *_, u = g.field_return_command((2.9, 0.0, 0.0), 3.0, 2.0, 0.5, LIM, end_margin_m=0.2)
+    assert u == pytest.approx(0.5)
+    *_, u = g.field_return_command((-2.8, 0.0, 0.0), 3.0, 2.0, 0.5, LIM, end_margin_m=0.2)
+    assert u == pytest.approx(0.0)
+    # the side lines keep theirs
+    *_, u = g.field_return_command((0.0, 1.75, 0.0), 3.0, 2.0, 0.5, LIM, end_margin_m=0.2)
+    assert u == pytest.approx(0.5)
