@@ -236,8 +236,12 @@ class FieldParams(WalkParams):
         description="urgency rises from 0 at this depth inside a side line to 1 on the line")
     end_margin_m: float | None = Field(
         None,
-        description="the same inside a goal line (a ball there is kicked from close to the "
-                    "line); None: margin_m")
+        description="the same inside a goal line between the posts (a ball there is kicked "
+                    "from close to the line); None: margin_m")
+    goal_half_width_m: float | None = Field(
+        None,
+        description="where end_margin_m applies: this close to the field's long axis; default: "
+                    "the composition's world.goals.width / 2")
 
 
 def field_half_size(p: FieldParams, composition: object | None) -> tuple[float, float]:
@@ -292,7 +296,14 @@ class StayInField(_Skill):
     def setup(self) -> None:
         """Once before t = 0: the walking limits and the field's size."""
         super().setup()
-        self._half = field_half_size(self.params, self.agent.runtime.composition)
+        comp = self.agent.runtime.composition
+        self._half = field_half_size(self.params, comp)
+        w = self.params.goal_half_width_m
+        if w is None:
+            # read by attribute like field_half_size: no goals section, no goal mouth
+            goals = getattr(comp.section("world") if comp is not None else None, "goals", None)
+            w = 0.5 * float(goals.width) if goals is not None else 0.0
+        self._goal_half_w = w
 
     def desired(self) -> float:
         """Every robot tick: how close to a line the robot believes it is."""
@@ -300,7 +311,7 @@ class StayInField(_Skill):
         *self._cmd, u = field_return_command(
             (float(pose[_POSE_X]), float(pose[_POSE_Y]), float(pose[_POSE_HEADING])),
             self._half[0], self._half[1], self.params.margin_m, self.lim,
-            self.params.end_margin_m)
+            self.params.end_margin_m, self._goal_half_w)
         return u
 
     def execute(self) -> None:

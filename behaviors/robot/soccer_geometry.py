@@ -171,15 +171,16 @@ def field_return_command(
     margin_m: float,
     lim: WalkLimits,
     end_margin_m: float | None = None,
+    end_half_width_m: float = math.inf,
 ) -> tuple[float, float, float, float]:
     """(v_forward, v_left, v_turn, urgency in [0, 1]) that walks back toward the field centre.
 
-    Urgency grows linearly from 0 at `margin_m` inside a side line (`end_margin_m` inside a goal
-    line; None: `margin_m`) to 1 on the line; the command walks toward the centre spot in the
-    egocentric frame, turning to face it.
+    Urgency grows linearly from 0 at `margin_m` inside a line to 1 on the line; in front of a
+    goal (|y| < `end_half_width_m`) the goal line's margin is `end_margin_m` (None: `margin_m`).
+    The command walks toward the centre spot in the egocentric frame, turning to face it.
     """
     x, y, _ = pose
-    end = margin_m if end_margin_m is None else end_margin_m
+    end = margin_m if end_margin_m is None or abs(y) >= end_half_width_m else end_margin_m
     urgency = clip(max(1.0 - (half_width_m - abs(y)) / margin_m,
                        1.0 - (half_length_m - abs(x)) / end), 0.0, 1.0)
     cx, cy = world_to_ego(pose, (0.0, 0.0))

@@ -145,3 +145,10 @@ def test_field_return_goal_line_margin():
     # the side lines keep theirs
     *_, u = g.field_return_command((0.0, 1.75, 0.0), 3.0, 2.0, 0.5, LIM, end_margin_m=0.2)
     assert u == pytest.approx(0.5)
+    # beside the goal the goal line keeps the side lines' margin
+    *_, u = g.field_return_command((2.9, 1.0, 0.0), 3.0, 2.0, 0.5, LIM, end_margin_m=0.2,
+                                   end_half_width_m=0.75)
+    assert u == pytest.approx(0.8)
+    *_, u = g.field_return_command((2.9, 0.5, 0.0), 3.0, 2.0, 0.5, LIM, end_margin_m=0.2,
+                                   end_half_width_m=0.75)
+    assert u == pytest.approx(0.5)
