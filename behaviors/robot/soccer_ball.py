@@ -343,19 +343,24 @@ class Kick(_NearBall):
         side = self._update_side(ball[1])
         # the ball's position low-passed over ~ a gait cycle: the trunk's sway moves the camera
         # by +-4 cm sideways, as much as the kick box is wide. It starts at the first sight of
-        # the ball (at t = 0 and after the ball was lost): a filter that started elsewhere
-        # sweeps through the kick box on its way to a ball 0.3 m away and starts a kick the
-        # check then aborts (5 s lost)
+        # the ball (at t = 0 and after the ball was lost) and triggers only after smooth_s: a
+        # filter that started elsewhere swept through the kick box on its way to a ball 0.3 m
+        # away and started kicks the check then aborted (5 s lost each); one that triggered
+        # at once would decide on a single sample
         bx, by = ball
-        k = 1.0 if self._ema_fresh else min(1.0, self.dt / p.smooth_s)
-        self._ema_fresh = False
+        if self._ema_fresh:
+            self._ema[0], self._ema[1] = bx, by
+            self._ema_t0 = self.t
+            self._ema_fresh = False
+        k = min(1.0, self.dt / p.smooth_s)
         self._ema[0] += k * (bx - self._ema[0])
         self._ema[1] += k * (by - self._ema[1])
         if float(s["goal"][_GOAL_DISTANCE]) > p.max_goal_m:
             return 0.0
         if abs(self._heading_error(ball)) > p.align_tol_rad:
             return 0.0
-        ok = in_kick_box(tuple(self._ema), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
+        ok = self.t - self._ema_t0 >= p.smooth_s and in_kick_box(
+            tuple(self._ema), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
         # a robot that rocks while it walks would still rock when it stops on one step: it
         # goes on positioning until the sway is that of calm walking
         return 1.0 if ok and (self.running or self._sway <= p.max_start_sway_rad_s) else 0.0
@@ -365,6 +370,7 @@ class Kick(_NearBall):
         super().setup()
         self._ema = [0.0, 0.0]
         self._ema_fresh = True
+        self._ema_t0 = 0.0
         self._sway = 0.0
         self._rate_lp = [0.0, 0.0]
 
