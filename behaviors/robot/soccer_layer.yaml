@@ -74,17 +74,10 @@ agents:
       # are about 90 %, 90 % and 40 % of the gait's ramp_p, ramp_r, ramp_y at psi 1.573, so
       # the gait follows without lag; turning changes were the falls' common factor (0.3-0.6
       # rad/s within a second, jupp bench soccer), a reversal of +-0.4 rad/s now takes 3 s
-      # end_margin_m 0.2 m (margin_m 0.6 m elsewhere) at a goal line between the posts
-      # (goal_half_width_m: world.goals.width / 2): a ball that stops just before the goal
-      # line is kicked from its kick pose 0.1 m behind it; with the side lines' margin the
-      # return held the robot 0.3 m short of that pose until the time ran out (striker, seed
-      # 101: 70 s beside a ball 2 cm before the line). At 0.2 m it still walks back before its
-      # centre reaches the line (urgency 0.5 at 0.1 m); beside the goal (a ball there is out
-      # or nearly) the line keeps 0.6 m, so the robot does not follow the ball over the line
       stay_in_field:
         type: stay_in_field
         inhibits: [search_ball, approach_ball, circle_ball, position_for_kick, dribble]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], end_margin_m: 0.2}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25]}
       # turn_rps 0.8 rad/s: turning in place is the easy direction (bench walk sustains
       # 65 deg/s = 1.13 rad/s over 20 s); one turn in 7.9 s, so turn_s 9 s is a bit more
       search_ball:
