@@ -371,26 +371,23 @@ class NearParams(WalkParams):
 
 
 class ApproachParams(NearParams):
-    back_m: float = Field(
-        0.0, ge=0.0,
-        description="the approach aims this far behind the ball on the goal->ball line; 0: at "
-                    "the ball itself")
-    side_m: float = Field(
-        0.3, ge=0.0, description="that point lies this far beside the line for a robot not yet "
-                                 "behind the ball")
-    side_hysteresis_m: float = Field(
-        0.1, ge=0.0, description="how far past the kick line the robot goes before the side it "
-                                 "passes the ball on changes")
-    view_rad: float = Field(
-        0.8, gt=0.0, description="the heading keeps the ball within this angle (camera 56 deg)")
-    around_on_rad: float = Field(
-        1.0, ge=0.0, description="with back_m > 0 the approach stays active near the ball, "
-                                 "down to around_min_m, once the robot is this far around it "
-                                 "from straight behind")
-    around_off_rad: float = Field(
-        0.6, ge=0.0, description="... until it is within this angle of straight behind")
-    around_min_m: float = Field(
-        0.3, ge=0.0, description="circling takes over closer to the ball than this")
+    back_m: float = Field(0.0, description="distance behind the ball (on the goal->ball "
+                                           "line) the approach aims at; 0: at the ball itself")
+    side_m: float = Field(0.3, description="distance beside that point for a robot not yet "
+                                           "behind the ball")
+    side_hysteresis_m: float = Field(0.1, description="distance past the kick line before the "
+                                                      "side to pass the ball on changes")
+    view_rad: float = Field(0.8, description="the heading keeps the ball within this angle "
+                                             "(camera 56 deg)")
+    # with back_m > 0 the approach stays active near the ball, down to around_min_m from it
+    # (circling takes over closer), once the robot is more than around_on_rad around it from
+    # straight behind, until it is within around_off_rad
+    around_on_rad: float = Field(1.0, description="with back_m > 0: active near the ball once "
+                                                  "this far around it from straight behind")
+    around_off_rad: float = Field(0.6, description="with back_m > 0: active near the ball until "
+                                                   "within this angle of straight behind")
+    around_min_m: float = Field(0.3, description="with back_m > 0: active near the ball down to "
+                                                 "this distance (circling takes over closer)")
 
 
 @register_behavior("approach_ball")

@@ -216,12 +216,10 @@ class CircleBall(_NearBall):
 
 
 class PositionParams(KickPoseParams):
-    contact_mps: float = Field(
-        0.14, ge=0.0,
-        description="forward speed with the ball at the kick pose's distance, rising linearly "
-                    "to forward_mps at slow_m from the ball: the foot reaches the ball slowly")
-    slow_m: float = Field(0.3, gt=0.0,
-                          description="the forward speed is forward_mps this far from the ball")
+    contact_mps: float = Field(0.14, description="forward speed with the ball at the kick "
+                               "pose's distance (the foot reaches the ball slowly)")
+    slow_m: float = Field(0.3, description="from this distance to the ball the forward speed "
+                          "falls linearly to contact_mps")
 
 
 @register_behavior("position_for_kick")
