@@ -162,7 +162,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.viewer:
         _run_viewer(session, duration)
     else:
-        session.run(duration)
+        from jupp.progress import Progress
+
+        # in 1 s pieces, so the bar moves also without agents (no runtime to observe); the
+        # scheduler's exact time makes pieces and one run the same run
+        with Progress(duration, "simulating", unit="sim s", step=1.0) as bar:
+            end = session.world.time_s + duration
+            while session.world.time_s < end - 1e-9:
+                session.run(min(1.0, end - session.world.time_s))
+                bar.to(duration - (end - session.world.time_s))
     s = summary(session, time.perf_counter() - t0, duration)
     if args.json:
         print(json.dumps(s, indent=2))
