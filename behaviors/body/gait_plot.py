@@ -180,17 +180,26 @@ def main(argv: list[str] | None = None) -> int:
         c, source = constants_from_robot_file(args.robot)
         root, robot = DEFAULT_ROBOT.parent.parent, args.robot.resolve()
         shown = str(robot.relative_to(root)) if robot.is_relative_to(root) else source
-        try:
-            if args.what in ("gait", "all"):
-                for name, title, a in CASES:
-                    print(plot_case(name, title, a, c, shown, args.out), flush=True)
-            if args.what in ("walk", "all"):
-                from behaviors.body.gait_frames import WALKS, render_walk
+        from behaviors.body.gait_frames import WALKS
+        from jupp.progress import Progress
 
-                for stem, title, a, az, el in WALKS:
-                    for p in render_walk(stem, title, a, az, el, args.robot, args.out,
-                                         seed=args.seed):
-                        print(p, flush=True)
+        todo = ((len(CASES) if args.what in ("gait", "all") else 0)
+                + (len(WALKS) if args.what in ("walk", "all") else 0))
+        try:
+            # the paths on stdout, the bar (one step per figure or walk) on stderr
+            with Progress(todo, f"jupp plot {args.what}", unit="figures") as bar:
+                if args.what in ("gait", "all"):
+                    for name, title, a in CASES:
+                        print(plot_case(name, title, a, c, shown, args.out), flush=True)
+                        bar.update(1, name)
+                if args.what in ("walk", "all"):
+                    from behaviors.body.gait_frames import render_walk
+
+                    for stem, title, a, az, el in WALKS:
+                        for p in render_walk(stem, title, a, az, el, args.robot, args.out,
+                                             seed=args.seed):
+                            print(p, flush=True)
+                        bar.update(1, stem)
         except OSError as exc:
             raise PlotError(f"cannot write the figures to {args.out}: "
                             f"{exc.strerror or exc}") from None
