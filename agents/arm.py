@@ -34,13 +34,13 @@ _ROLL, _PITCH, _EXT = ARM_COMMAND.arm_roll_rad, ARM_COMMAND.arm_pitch_rad, ARM_C
 
 class ArmParams(AgentParams):
     eta_min: float = Field(
-        0.5, **unit("1"),
+        0.5, ge=0.0, le=1.0, **unit("1"),
         description="arm length fraction at gamma = -1 (chosen: bends the elbow by 120 deg)")
     elbow_flex_sign: float = Field(
-        1.0, **unit("1"),
+        1.0, ge=-1.0, le=1.0, **unit("1"),
         description="+1 or -1: the sign of the elbow joint that flexes the forearm forward")
     elbow_max_rad: float = Field(
-        2.6,
+        2.6, ge=0.0, le=math.pi,
         description="the elbow's joint limit, which bounds arm_extension below -1")
 
 

@@ -95,36 +95,36 @@ class JointParams(AgentParams):
 
     joint: str = Field(description="the backend joint this agent drives, e.g. left_knee")
     min_rad: float | None = Field(
-        None,
+        None, ge=-math.pi, le=math.pi,
         description="lower position limit; default: the robot file's joint range")
     max_rad: float | None = Field(
-        None,
+        None, ge=-math.pi, le=math.pi,
         description="upper position limit; default: the robot file's joint range")
     max_speed_rad_s: float | None = Field(
-        None, **unit("rad/s"),
+        None, gt=0.0, le=100.0, **unit("rad/s"),
         description="speed limit of the interpolated target; default: the servo's no-load speed")
     max_error_rad: float = Field(
-        0.25,
+        0.25, gt=0.0, le=math.pi,
         description="a tracking error beyond this is logged as a fault (chosen)")
     saturation_duty: float = Field(
-        0.95, **unit("1"),
+        0.95, gt=0.0, le=1.0, **unit("1"),
         description="|duty| at or above this counts as saturated (chosen)")
     monitor_time_s: float = Field(
-        0.25,
+        0.25, gt=0.0, le=60.0,
         description="how long a tracking or saturation fault must last before it is logged")
     # measurement checks (agents/health.py), chosen for the 180 Hz boards: a sample older than
     # max_age_s (6 ms latency + a 5.6 ms period + margin) is stale; position and duty
     # bit-identical for frozen_s (18 samples; the duty estimate is noisy) is frozen; a position
     # step above max_step_rad per sample (walking: 0.04 rad) is implausible
     max_age_s: float = Field(
-        0.03,
+        0.03, gt=0.0, le=10.0,
         description="a measurement older than this is stale (6 ms latency + a 5.6 ms period + "
                     "margin)")
     frozen_s: float = Field(
-        0.1,
+        0.1, gt=0.0, le=60.0,
         description="position and duty bit-identical this long is a frozen sensor (18 samples)")
     max_step_rad: float = Field(
-        0.15,
+        0.15, gt=0.0, le=2 * math.pi,
         description="a position step above this per sample is implausible (walking: 0.04 rad)")
 
 

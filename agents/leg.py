@@ -20,6 +20,7 @@ trunk layer's data (the gait's ``legs`` param).
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 import numpy as np
@@ -33,10 +34,10 @@ from framework.params import unit
 
 class LegParams(AgentParams):
     eta_min: float = Field(
-        ETA_MIN, **unit("1"),
+        ETA_MIN, ge=0.0, le=1.0, **unit("1"),
         description="leg length fraction at gamma = -1, eqs (1)-(2) (paper, section V-A)")
     knee_min_rad: float = Field(
-        -2.4,
+        -2.4, ge=-math.pi, le=0.0,
         description="the knee joint's limit, which bounds leg_extension below -1")
 
 

@@ -7,8 +7,12 @@ sensors.py, functions.py), so that a param is described the same way wherever it
 * **unit**: ``Field(..., json_schema_extra=unit("rad"))``, or, when the name ends in one of
   :data:`UNIT_SUFFIXES` (``fade_s``, ``speed_mps``), the unit the name already states, so a
   name and its declared unit can never disagree; ``"1"`` for a dimensionless number;
-* **range**: the pydantic bounds (``ge``, ``le``, ...: enforced at load time), an enum or a
-  boolean; a number without bounds is any finite value (NaN and inf are refused by the base).
+* **range**: the pydantic bounds (``ge``, ``le``, ...: enforced at load time, a bad value is a
+  ``file:line`` error), an enum or a boolean; the items of a tuple or list are bounded one by
+  one (:func:`bounded`); a name is ``text`` (checked against what the composition has where it
+  is used); a number whose range is another value's (a threshold on whichever sensor a step
+  names) says so (:func:`range_of`). A number without bounds is any finite value (NaN and inf
+  are refused by the base): no registered param is left so (a test holds every one to it).
 
 Units on values: a param with a unit takes a number in that unit (SI, as the code uses it) or a
 string with any unit of the same dimension, as robot files are written (``psi: 1.4 steps/s``,
@@ -21,9 +25,9 @@ the unit in each param's description and accepts both spellings (:func:`params_s
 from __future__ import annotations
 
 import typing
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic.fields import FieldInfo
 
 from framework.errors import invalid
@@ -31,7 +35,8 @@ from framework.units import UnitError, dimension_of, in_unit
 
 #: name suffix -> the unit it states (longest suffix first when matching)
 UNIT_SUFFIXES: dict[str, str] = {
-    "_mps2": "m/s2", "_rad_s": "rad/s", "_mps": "m/s", "_rps": "rad/s", "_hz": "Hz",
+    "_per_s": "1/s", "_mps2": "m/s2", "_rad_s": "rad/s", "_mps": "m/s", "_rps": "rad/s",
+    "_hz": "Hz",
     "_rad": "rad", "_deg": "deg", "_ms": "ms", "_m": "m", "_s": "s", "_n": "N", "_kg": "kg",
 }
 #: the unit of a param that is not a physical quantity (names, flags, lists of names)
@@ -41,6 +46,17 @@ NO_UNIT = ""
 def unit(symbol: str) -> dict[str, dict[str, str]]:
     """``Field(..., **unit("rad"))``: declare a param's unit where its name does not say it."""
     return {"json_schema_extra": {"unit": symbol}}
+
+
+def range_of(words: str) -> dict[str, dict[str, str]]:
+    """``Field(..., **range_of("the sensor's"))``: a number whose range is set by another value."""
+    return {"json_schema_extra": {"range": words}}
+
+
+def bounded(lo: float, hi: float, *, open_lo: bool = False) -> Any:
+    """A float item type within ``[lo, hi]`` (``(lo, hi]``: ``open_lo``), for the items of a
+    tuple or list param: ``tuple[bounded(0, 1), bounded(0, 1)]``."""
+    return Annotated[float, Field(gt=lo, le=hi) if open_lo else Field(ge=lo, le=hi)]
 
 
 def _numeric(annotation: Any) -> bool:
@@ -106,13 +122,19 @@ def _type_name(annotation: Any) -> str:
     return getattr(annotation, "__name__", str(annotation))
 
 
-def _range(prop: dict[str, Any]) -> str:
-    """The range a property's JSON Schema states (bounds, enum, boolean), else what it is."""
-    for alt in prop.get("anyOf", []):
-        if alt.get("type") != "null":
-            inner = _range(alt)
-            if inner:
-                return inner
+def _range(prop: dict[str, Any], defs: dict[str, Any] | None = None) -> str:
+    """The range a property's JSON Schema states (bounds, enum, boolean, the items' ranges),
+    else what it is."""
+    defs = defs or {}
+    if "range" in prop:
+        return str(prop["range"])
+    if "$ref" in prop:
+        model = defs.get(prop["$ref"].rsplit("/", 1)[-1], {})
+        return "object: " + ", ".join(model.get("properties", {})) if model else "object"
+    alts = [a for a in prop.get("anyOf", []) if a.get("type") != "null"]
+    if alts:
+        inner = [_range(a, defs) for a in alts]
+        return " | ".join(dict.fromkeys(r for r in inner if r))
     lo = (f"[{prop['minimum']:g}" if "minimum" in prop
           else f"({prop['exclusiveMinimum']:g}" if "exclusiveMinimum" in prop else "")
     hi = (f"{prop['maximum']:g}]" if "maximum" in prop
@@ -121,11 +143,18 @@ def _range(prop: dict[str, Any]) -> str:
         return f"{lo or '(-inf'}, {hi or 'inf)'}"
     if "enum" in prop:
         return "{" + ", ".join(str(v) for v in prop["enum"]) + "}"
+    if "const" in prop:
+        return str(prop["const"])
+    if "prefixItems" in prop:
+        parts = [_range(p, defs) for p in prop["prefixItems"]]
+        return "(" + ", ".join(parts) + ")"
     items = prop.get("items")
-    if isinstance(items, dict) and "enum" in items:
-        return "subset of {" + ", ".join(str(v) for v in items["enum"]) + "}"
+    if isinstance(items, dict):
+        return f"list of {_range(items, defs)}"
     if prop.get("type") == "boolean":
         return "true | false"
+    if prop.get("type") == "string":
+        return "text"
     if prop.get("type") in ("number", "integer"):
         return "any finite"
     return ""
@@ -133,7 +162,8 @@ def _range(prop: dict[str, Any]) -> str:
 
 def param_rows(model: type[BaseModel]) -> list[dict[str, Any]]:
     """Every param of ``model``: name, type, unit, range, default, description."""
-    props = model.model_json_schema().get("properties", {})
+    schema = model.model_json_schema()
+    props, defs = schema.get("properties", {}), schema.get("$defs", {})
     rows = []
     for name, info in model.model_fields.items():
         prop = props.get(name, {})
@@ -147,7 +177,7 @@ def param_rows(model: type[BaseModel]) -> list[dict[str, Any]]:
             "name": name,
             "type": _type_name(info.annotation),
             "unit": symbol if symbol is not None else (None if numeric else NO_UNIT),
-            "range": _range(prop) or ("any" if not numeric else ""),
+            "range": _range(prop, defs) or ("any" if not numeric else ""),
             "default": None if info.is_required() else default,
             "required": info.is_required(),
             "description": info.description or "",

@@ -30,6 +30,9 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
+_SENSORS = {"json_schema_extra": {"range": "the sensor's", "unit": "the sensor's"}}
+
+
 class Condition(_Strict):
     """One condition of ``until``: a sensor predicate (``sensor``, ``field``, one of ``above`` /
     ``below`` / ``equals``, optionally ``change`` and ``wrap``) or a completion
@@ -37,9 +40,13 @@ class Condition(_Strict):
 
     sensor: str | None = Field(default=None, description="a sensor of the sequence's layer")
     field: str | None = Field(default=None, description="component of a vector sensor")
-    above: float | None = Field(default=None, description="holds when the value is > this")
-    below: float | None = Field(default=None, description="holds when the value is < this")
-    equals: float | bool | None = Field(default=None, description="holds when equal")
+    # a threshold is in the unit and range of the sensor it is compared with
+    above: float | None = Field(default=None, **_SENSORS,
+                                description="holds when the value is > this")
+    below: float | None = Field(default=None, **_SENSORS,
+                                description="holds when the value is < this")
+    equals: float | bool | None = Field(default=None, **_SENSORS,
+                                        description="holds when equal")
     change: bool = Field(default=False, description="compare the change since the step began")
     wrap: bool = Field(default=False, description="an angle: the change wrapped to [-pi, pi)")
     completed: str | None = Field(default=None,

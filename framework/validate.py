@@ -124,11 +124,11 @@ def _bools_in(annotation: Any, value: Any, sub: tuple) -> list[tuple[tuple, bool
     """Booleans inside ``value`` where ``annotation`` expects a number, at any depth: the
     elements of ``list[float]``, ``tuple[float, ...]``, ``dict[str, float]``, nested models and
     unions of these (a push row ``[true, 40, 0, 0, 0.15]`` must not start at t = 1 s)."""
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if origin is typing.Annotated:  # a bounded item (framework.params.bounded) is its type
+        return _bools_in(args[0], value, sub)
     if isinstance(value, bool):
         return [(sub, value)] if _numeric(annotation) else []
-    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
-    if origin is typing.Annotated:
-        return _bools_in(args[0], value, sub)
     if origin in (typing.Union, types.UnionType):
         for a in args:  # the first container reading of the value
             if a is not type(None) and (found := _bools_in(a, value, sub)):

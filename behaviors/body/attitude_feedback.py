@@ -56,6 +56,7 @@ import numpy as np
 from pydantic import Field
 
 from framework import BehaviorParams
+from framework.params import unit
 
 
 class AttitudeFeedbackParams(BehaviorParams):
@@ -63,48 +64,56 @@ class AttitudeFeedbackParams(BehaviorParams):
 
     enabled: bool = Field(default=False, description="True: respond to the trunk's attitude; "
                           "False: the open-loop gait, bit for bit")
-    ref_bins: int = Field(default=32, ge=1, le=512,
+    ref_bins: int = Field(default=32, ge=1, le=512, **unit("1"),
                           description="1, phase bins of the learned reference over one cycle")
-    ref_weight: float = Field(default=0.1, gt=0.0, le=1.0,
+    ref_weight: float = Field(default=0.1, gt=0.0, le=1.0, **unit("1"),
                               description="1, weight of one visit in a bin's average")
     deadband_rad: float = Field(default=0.02, ge=0.0, le=0.5,
                                 description="rad of tilt error that is the gait's own scatter")
     deadband_rad_s: float = Field(default=0.2, ge=0.0, le=5.0,
                                   description="rad/s of rate error that is the gait's own "
                                   "scatter")
-    hip_p: float = Field(default=0.0, ge=0.0, le=5.0,
+    hip_p: float = Field(default=0.0, ge=0.0, le=5.0, **unit("rad/rad"),
                          description="rad of trunk counter-rotation per rad of pitch error")
-    hip_p_d: float = Field(default=0.0, ge=0.0, le=2.0, description="rad per rad/s of pitch rate")
-    ankle_p: float = Field(default=0.0, ge=0.0, le=5.0,
+    hip_p_d: float = Field(default=0.0, ge=0.0, le=2.0, **unit("rad/(rad/s)"),
+                           description="rad per rad/s of pitch rate")
+    ankle_p: float = Field(default=0.0, ge=0.0, le=5.0, **unit("rad/rad"),
                            description="rad of foot pitch per rad of pitch error")
-    ankle_p_d: float = Field(default=0.0, ge=0.0, le=2.0, description="rad per rad/s")
-    hip_r: float = Field(default=0.0, ge=0.0, le=5.0,
+    ankle_p_d: float = Field(default=0.0, ge=0.0, le=2.0, **unit("rad/(rad/s)"),
+                             description="rad per rad/s")
+    hip_r: float = Field(default=0.0, ge=0.0, le=5.0, **unit("rad/rad"),
                          description="rad of trunk counter-rotation per rad of roll error")
-    hip_r_d: float = Field(default=0.0, ge=0.0, le=2.0, description="rad per rad/s of roll rate")
-    ankle_r: float = Field(default=0.0, ge=0.0, le=5.0,
+    hip_r_d: float = Field(default=0.0, ge=0.0, le=2.0, **unit("rad/(rad/s)"),
+                           description="rad per rad/s of roll rate")
+    ankle_r: float = Field(default=0.0, ge=0.0, le=5.0, **unit("rad/rad"),
                            description="rad of foot roll per rad of roll error")
-    ankle_r_d: float = Field(default=0.0, ge=0.0, le=2.0, description="rad per rad/s")
+    ankle_r_d: float = Field(default=0.0, ge=0.0, le=2.0, **unit("rad/(rad/s)"),
+                             description="rad per rad/s")
     max_posture_rad: float = Field(default=0.3, ge=0.0, le=1.0,
                                    description="rad, limit of each posture term")
-    step_p: float = Field(default=0.0, ge=0.0, le=10.0,
+    step_p: float = Field(default=0.0, ge=0.0, le=10.0, **unit("rad/rad"),
                           description="rad of a_p per rad of pitch error (forward fall -> "
                           "forward step)")
-    step_p_d: float = Field(default=0.0, ge=0.0, le=5.0, description="rad of a_p per rad/s")
-    step_r: float = Field(default=0.0, ge=0.0, le=10.0,
+    step_p_d: float = Field(default=0.0, ge=0.0, le=5.0, **unit("rad/(rad/s)"),
+                            description="rad of a_p per rad/s")
+    step_r: float = Field(default=0.0, ge=0.0, le=10.0, **unit("rad/rad"),
                           description="rad of a_r per rad of roll error (fall to the right -> "
                           "step right)")
-    step_r_d: float = Field(default=0.0, ge=0.0, le=5.0, description="rad of a_r per rad/s")
-    max_step_p: float = Field(default=0.2, ge=0.0, le=1.0, description="rad, limit of the "
+    step_r_d: float = Field(default=0.0, ge=0.0, le=5.0, **unit("rad/(rad/s)"),
+                            description="rad of a_r per rad/s")
+    max_step_p: float = Field(default=0.2, ge=0.0, le=1.0, **unit("rad"),
+                              description="rad, limit of the "
                               "swing leg's pitch offset")
-    max_step_r: float = Field(default=0.1, ge=0.0, le=1.0, description="rad, limit of the "
+    max_step_r: float = Field(default=0.1, ge=0.0, le=1.0, **unit("rad"),
+                              description="rad, limit of the "
                               "swing leg's roll offset")
-    swing_gamma: float = Field(default=0.25, gt=0.0, le=1.0, description="1, the leg "
+    swing_gamma: float = Field(default=0.25, gt=0.0, le=1.0, **unit("1"), description="1, the leg "
                                "shortening at which a leg counts as fully swinging")
     lunge_tau_s: float = Field(default=0.05, gt=0.0, le=1.0, description="s, how fast the "
                                "swing leg follows the step offset")
     lunge_decay_s: float = Field(default=0.5, gt=0.0, le=5.0, description="s, fade of a landed "
                                  "leg's offset")
-    widen: float = Field(default=0.0, ge=0.0, le=5.0,
+    widen: float = Field(default=0.0, ge=0.0, le=5.0, **unit("rad/rad"),
                          description="rad of outward leg roll (both legs) per rad of |roll "
                          "error|")
     slow_tilt_rad: float = Field(default=0.15, gt=0.0, le=1.0,
@@ -113,10 +122,11 @@ class AttitudeFeedbackParams(BehaviorParams):
                                    description="rad/s of mean |rate| at which slowing starts")
     osc_tau_s: float = Field(default=0.5, gt=0.0, le=10.0,
                              description="s, low-pass of |rate| (the oscillation measure)")
-    slow_gain: float = Field(default=0.0, ge=0.0, le=10.0,
+    slow_gain: float = Field(default=0.0, ge=0.0, le=10.0, **unit("1"),
                              description="1 of speed factor lost per unit of instability "
                              "above 1")
-    slow_min: float = Field(default=0.3, ge=0.0, le=1.0, description="1, the lowest speed "
+    slow_min: float = Field(default=0.3, ge=0.0, le=1.0, **unit("1"),
+                            description="1, the lowest speed "
                             "factor")
     slow_recover_per_s: float = Field(default=0.5, gt=0.0, le=10.0,
                                       description="1/s, how fast the speed factor returns to 1")

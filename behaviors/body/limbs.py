@@ -18,7 +18,7 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from framework import register_check, registry
 from framework.errors import ConfigError, Issue, KeyPath, closest
@@ -35,15 +35,15 @@ class _SideNames(BaseModel):
 class LegNames(_SideNames):
     """The trunk's children that are the left and the right leg."""
 
-    left: str = "left_leg"
-    right: str = "right_leg"
+    left: str = Field("left_leg", description="the trunk's child agent that is the left leg")
+    right: str = Field("right_leg", description="the trunk's child agent that is the right leg")
 
 
 class ArmNames(_SideNames):
     """The trunk's children that are the left and the right arm."""
 
-    left: str = "left_arm"
-    right: str = "right_arm"
+    left: str = Field("left_arm", description="the trunk's child agent that is the left arm")
+    right: str = Field("right_arm", description="the trunk's child agent that is the right arm")
 
 
 class WritesLimbs:

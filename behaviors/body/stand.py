@@ -36,16 +36,20 @@ from agents.attitude import ATTITUDE, ATTITUDE_RATE
 from behaviors.body.attitude_feedback import AttitudeFeedback, AttitudeFeedbackParams
 from behaviors.body.limbs import LegNames, WritesLimbs, side_rows
 from framework import Behavior, BehaviorParams, Read, register_behavior
-from framework.params import unit
+from framework.params import bounded, unit
+
+_ANGLE = bounded(-math.pi, math.pi)
 
 
 class StandParams(BehaviorParams):
-    leg: list[float] = Field(default_factory=lambda: [0.0] * 6, min_length=6, max_length=6,
-                             description="leg roll, pitch, yaw, foot roll, pitch (rad), gamma")
-    arm: list[float] = Field(default_factory=lambda: [0.15, 0.0, -0.3], min_length=3,
-                             max_length=3, description="arm roll, pitch (rad), extension")
+    # the leg and arm interface values are angles, and extensions in [-1, 0] (within the same
+    # bound)
+    leg: list[_ANGLE] = Field(default_factory=lambda: [0.0] * 6, min_length=6, max_length=6,
+                              description="leg roll, pitch, yaw, foot roll, pitch (rad), gamma")
+    arm: list[_ANGLE] = Field(default_factory=lambda: [0.15, 0.0, -0.3], min_length=3,
+                              max_length=3, description="arm roll, pitch (rad), extension")
     trunk_pitch: float = Field(
-        0.0, **unit("rad"),
+        0.0, ge=-math.pi / 2, le=math.pi / 2, **unit("rad"),
         description="trunk joint pitch of the standing pose")
     fade_s: float = Field(default=0.5, ge=0.0, description="s, blend into the pose")
     always: bool = Field(

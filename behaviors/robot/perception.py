@@ -109,17 +109,19 @@ class BallFilterAggregator(_Clocked):
     output = BALL_SPEC
 
     class Params(_P):
-        gain: float = Field(0.5, **unit("1"), description="weight of a new sighting (camera "
-                            "noise ~5 %, 25 fps)")
+        gain: float = Field(
+            0.5, ge=0.0, le=1.0, **unit("1"),
+            description="weight of a new sighting (camera "
+                        "noise ~5 %, 25 fps)")
         seen_timeout_s: float = Field(
-            1.0,
+            1.0, gt=0.0, le=60.0,
             description="seen holds this long after the last sighting")
         forget_s: float = Field(
-            4.0,
+            4.0, gt=0.0, le=600.0,
             description="after this long the estimate is replaced by the next "
                         "sighting")
         gate_m: float = Field(
-            0.6,
+            0.6, gt=0.0, le=20.0,
             description="sightings farther than gate + 0.3 d from the estimate are "
                         "outliers")
 
@@ -159,17 +161,23 @@ class SelfLocalizationAggregator(_Clocked):
 
     class Params(_P):
         # yellow goal centre at (+goal_x, 0), blue at (-goal_x, 0); None: world.field.length / 2
-        goal_x_m: float | None = Field(None, description="goal centres at (+-goal_x, 0); "
-                                       "default: world.field.length / 2")
+        goal_x_m: float | None = Field(
+            None, gt=0.0, le=100.0,
+            description="goal centres at (+-goal_x, 0); "
+                        "default: world.field.length / 2")
         compass_offset_rad: float = Field(
-            0.0,
+            0.0, ge=-math.pi, le=math.pi,
             description="compass reading when facing the field's +x")
-        gain: float = Field(0.3, **unit("1"), description="weight of one goal fix (goal "
-                            "distance noise ~10 % at 3 m)")
+        gain: float = Field(
+            0.3, ge=0.0, le=1.0, **unit("1"),
+            description="weight of one goal fix (goal "
+                        "distance noise ~10 % at 3 m)")
         initial_x_m: float = Field(
-            0.0,
+            0.0, ge=-100.0, le=100.0,
             description="where the robot starts on the field, x (kick-off position)")
-        initial_y_m: float = Field(0.0, description="where the robot starts on the field, y")
+        initial_y_m: float = Field(
+            0.0, ge=-100.0, le=100.0,
+            description="where the robot starts on the field, y")
 
     @classmethod
     def bind(cls, params: Any, spec: ValueSpec, composition: Any) -> Any:
@@ -247,14 +255,14 @@ class FallStateAggregator(_Clocked):
 
     class Params(_P):
         enter_rad: float = Field(
-            1.0,
+            1.0, gt=0.0, le=math.pi,
             description="fallen when the tilt exceeds this for hold_s (57 deg: the gait cannot "
                         "recover)")
         exit_rad: float = Field(
-            0.35,
+            0.35, ge=0.0, le=math.pi,
             description="upright again below this tilt (20 deg; hysteresis)")
         hold_s: float = Field(
-            0.25,
+            0.25, ge=0.0, le=10.0,
             description="the tilt must persist this long (a kick swings the trunk briefly)")
 
     def reset(self) -> None:
@@ -295,9 +303,13 @@ class FallStateAggregator(_Clocked):
 
 
 class GoalParams(_P):
-    goal_x_m: float | None = Field(None, description="the target goal's centre, x in the field "
-                                   "frame; default: world.field.length / 2")
-    goal_y_m: float = Field(0.0, description="the target goal's centre, y in the field frame")
+    goal_x_m: float | None = Field(
+        None, gt=0.0, le=100.0,
+        description="the target goal's centre, x in the field "
+                    "frame; default: world.field.length / 2")
+    goal_y_m: float = Field(
+        0.0, ge=-100.0, le=100.0,
+        description="the target goal's centre, y in the field frame")
     attacks: Literal["yellow", "blue"] = Field(
         "yellow", description="the goal the robot scores in: blue puts the default goal_x_m at "
         "-length / 2 (the same robot file plays for either side of a match, world.teams)")

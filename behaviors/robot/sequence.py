@@ -22,6 +22,7 @@ time, and the same mechanism ends a delegated step by its skill's completion.
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 import numpy as np
@@ -29,13 +30,16 @@ from pydantic import Field, model_validator
 
 from framework import register_behavior
 from framework.errors import invalid
+from framework.params import bounded
 from framework.sequence import Sequence, SequenceParams, Step
+
+_V = bounded(-1.0, 1.0)  # a walking speed (m/s): a kid-size robot walks well below 1 m/s
 
 
 class RobotStep(Step):
     """A step of the robot layer: walk itself, or release skills."""
 
-    walk: tuple[float, float, float] | None = Field(
+    walk: tuple[_V, _V, bounded(-math.pi, math.pi)] | None = Field(
         default=None, description="walking command (forward m/s, left m/s, ccw rad/s)")
 
     @model_validator(mode="after")

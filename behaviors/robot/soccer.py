@@ -60,6 +60,7 @@ from behaviors.robot.soccer_geometry import (
 )
 from framework import Behavior, BehaviorParams, ValueSpec, register_behavior, register_check
 from framework.errors import Issue
+from framework.params import bounded
 
 # the scalar percepts as the skills read them (soccer_layer.yaml: ``field``s of ``ball``)
 SEEN = ValueSpec(dtype="bool")
@@ -74,24 +75,34 @@ _POSE_X, _POSE_Y, _POSE_HEADING = POSE.x_m, POSE.y_m, POSE.heading_rad
 NEAR_READS: dict[str, ValueSpec] = {"ball_seen": SEEN, "ball_distance_m": DISTANCE}
 
 
+# the most a skill's command may change per second (m/s^2, rad/s^2): a fall-safe bound, ten
+# times the gait's own acceleration
+_Ramp = bounded(0.0, 10.0)
+# a walk_script row: from t (s), forward and left (m/s), ccw (rad/s)
+_ScriptRow = tuple[bounded(0.0, 1e6), bounded(-1.0, 1.0), bounded(-1.0, 1.0),
+                   bounded(-math.pi, math.pi)]
+
+
 class WalkParams(BehaviorParams):
     forward_mps: float = Field(
-        0.14,
+        0.14, ge=0.0, le=1.0,
         description="largest forward walking speed a skill commands (paper: 14.4 cm/s at a_p = "
                     "0.25)")
-    backward_mps: float = Field(0.06, description="largest backward walking speed a skill commands")
+    backward_mps: float = Field(
+        0.06, ge=0.0, le=1.0,
+        description="largest backward walking speed a skill commands")
     sideways_mps: float = Field(
-        0.04,
+        0.04, ge=0.0, le=1.0,
         description="largest sideways walking speed a skill commands (paper: 3.8 cm/s at a_r = "
                     "0.0625)")
     turn_rps: float = Field(
-        0.40,
+        0.40, ge=0.0, le=math.pi,
         description="largest turning rate a skill commands (paper: 23.6 deg/s at a_y = 0.25)")
     blend_s: float = Field(
         0.0, ge=0.0,
         description="time for the activation to go from 0 to 1 (or back): hand-overs blend over "
                     "it instead of switching the walking command in one tick; 0 switches at once")
-    ramp: tuple[float, float, float] = Field(
+    ramp: tuple[_Ramp, _Ramp, _Ramp] = Field(
         (0.0, 0.0, 0.0),
         description="the most the written command changes per second (forward m/s^2, left "
                     "m/s^2, ccw rad/s^2), from the value the layer arbitrated at the last tick; "
@@ -166,10 +177,10 @@ class _Skill(Behavior):
 # ----------------------------------------------------------------------------- safety
 class GetUpParams(BehaviorParams):
     request_s: float = Field(
-        0.1,
+        0.1, gt=0.0, le=10.0,
         description="how long the get-up request pulse lasts (longer than one trunk period)")
     settle_s: float = Field(
-        0.8,
+        0.8, ge=0.0, le=10.0,
         description="after the motion, how long before the fall state counts again")
 
 
@@ -226,20 +237,20 @@ class GetUp(Behavior):
 
 class FieldParams(WalkParams):
     half_length_m: float | None = Field(
-        None,
+        None, gt=0.0, le=100.0,
         description="half the field length; default: the composition's world.field.length / 2")
     half_width_m: float | None = Field(
-        None,
+        None, gt=0.0, le=100.0,
         description="half the field width; default: world.field.width / 2")
     margin_m: float = Field(
-        0.6,
+        0.6, ge=0.0, le=10.0,
         description="urgency rises from 0 at this depth inside a side line to 1 on the line")
     end_margin_m: float | None = Field(
-        None,
+        None, ge=0.0, le=10.0,
         description="the same inside a goal line between the posts (a ball there is kicked "
                     "from close to the line); None: margin_m")
     goal_half_width_m: float | None = Field(
-        None,
+        None, gt=0.0, le=50.0,
         description="where end_margin_m applies: this close to the field's long axis; default: "
                     "the composition's world.goals.width / 2")
 
@@ -322,10 +333,10 @@ class StayInField(_Skill):
 # ----------------------------------------------------------------------------- ball skills
 class SearchParams(WalkParams):
     turn_s: float = Field(
-        12.0,
+        12.0, ge=0.0, le=600.0,
         description="turning in place this long (a bit more than one full turn at 0.4 rad/s)")
     walk_s: float = Field(
-        5.0,
+        5.0, ge=0.0, le=600.0,
         description="then walking toward the field centre this long before turning again")
 
 
@@ -366,28 +377,46 @@ class SearchBall(_Skill):
 
 
 class NearParams(WalkParams):
-    near_m: float = Field(0.5, description="the ball counts as near inside this distance")
-    blend_m: float = Field(0.2, description="approaching fades into positioning over this distance")
+    near_m: float = Field(
+        0.5, ge=0.0, le=20.0,
+        description="the ball counts as near inside this distance")
+    blend_m: float = Field(
+        0.2, ge=0.0, le=20.0,
+        description="approaching fades into positioning over this distance")
 
 
 class ApproachParams(NearParams):
-    back_m: float = Field(0.0, description="distance behind the ball (on the goal->ball "
-                                           "line) the approach aims at; 0: at the ball itself")
-    side_m: float = Field(0.3, description="distance beside that point for a robot not yet "
-                                           "behind the ball")
-    side_hysteresis_m: float = Field(0.1, description="distance past the kick line before the "
-                                                      "side to pass the ball on changes")
-    view_rad: float = Field(0.8, description="the heading keeps the ball within this angle "
-                                             "(camera 56 deg)")
+    back_m: float = Field(
+        0.0, ge=0.0, le=5.0,
+        description="distance behind the ball (on the goal->ball "
+                    "line) the approach aims at; 0: at the ball itself")
+    side_m: float = Field(
+        0.3, ge=0.0, le=5.0,
+        description="distance beside that point for a robot not yet "
+                    "behind the ball")
+    side_hysteresis_m: float = Field(
+        0.1, ge=0.0, le=5.0,
+        description="distance past the kick line before the "
+                    "side to pass the ball on changes")
+    view_rad: float = Field(
+        0.8, ge=0.0, le=math.pi,
+        description="the heading keeps the ball within this angle "
+                    "(camera 56 deg)")
     # with back_m > 0 the approach stays active near the ball, down to around_min_m from it
     # (circling takes over closer), once the robot is more than around_on_rad around it from
     # straight behind, until it is within around_off_rad
-    around_on_rad: float = Field(1.0, description="with back_m > 0: active near the ball once "
-                                                  "this far around it from straight behind")
-    around_off_rad: float = Field(0.6, description="with back_m > 0: active near the ball until "
-                                                   "within this angle of straight behind")
-    around_min_m: float = Field(0.3, description="with back_m > 0: active near the ball down to "
-                                                 "this distance (circling takes over closer)")
+    around_on_rad: float = Field(
+        1.0, ge=0.0, le=math.pi,
+        description="with back_m > 0: active near the ball once "
+                    "this far around it from straight behind")
+    around_off_rad: float = Field(
+        0.6, ge=0.0, le=math.pi,
+        description="with back_m > 0: active near the ball until "
+                    "within this angle of straight behind")
+    around_min_m: float = Field(
+        0.3, ge=0.0, le=5.0,
+        description="with back_m > 0: active near the ball down to "
+                    "this distance (circling takes over closer)")
 
 
 @register_behavior("approach_ball")
@@ -454,12 +483,14 @@ def _near(b: Behavior) -> float:
 
 class DribbleParams(NearParams):
     align_tol_rad: float = Field(
-        0.35,
+        0.35, ge=0.0, le=math.pi,
         description="dribble while the goal lies this close to the line through the ball")
     min_goal_m: float = Field(
-        0.0,
+        0.0, ge=0.0, le=100.0,
         description="dribble only farther than this from the goal (kick when nearer)")
-    speed_mps: float = Field(0.10, description="forward walking speed while dribbling")
+    speed_mps: float = Field(
+        0.10, ge=0.0, le=1.0,
+        description="forward walking speed while dribbling")
 
 
 @register_behavior("dribble")
@@ -495,7 +526,7 @@ class Dribble(_Skill):
 class ScriptParams(BehaviorParams):
     #: [t_s, forward m/s, left m/s, turn ccw rad/s]: from t_s on, write that ``walk`` command
     #: (the actuator's own order and signs)
-    script: list[tuple[float, float, float, float]] = Field(
+    script: list[_ScriptRow] = Field(
         min_length=1, description="rows [t s, forward m/s, left m/s, ccw rad/s]: from t on, "
         "write that walk command (REP-103, the actuator's order)")
 

@@ -39,29 +39,29 @@ from behaviors.robot.soccer_geometry import (
     pose_command,
 )
 from framework import ValueSpec, register_behavior
-from framework.params import unit
+from framework.params import bounded, unit
 
 
 class KickPoseParams(NearParams):
     behind_m: float = Field(
-        0.10,
+        0.10, ge=0.0, le=5.0,
         description="ball centre ahead of the camera at the kick (motion design)")
     foot_offset_m: float = Field(
-        0.07,
+        0.07, ge=0.0, le=0.5,
         description="ball centre beside the robot's centre line at the kick (hip spacing / 2)")
     side_hysteresis_m: float = Field(
-        0.02,
+        0.02, ge=0.0, le=5.0,
         description="the kicking foot changes only past this much sideways offset")
     # where the ball goes, ccw from the heading at the kick (sim, penalty demo, 11 kicks: left
     # 0-7 deg outward, right 1-11 deg outward)
     kick_dir_left_rad: float = Field(
-        0.09,
+        0.09, ge=-math.pi, le=math.pi,
         description="where a left-foot kick sends the ball, ccw from the heading (measured)")
     kick_dir_right_rad: float = Field(
-        -0.09,
+        -0.09, ge=-math.pi, le=math.pi,
         description="where a right-foot kick sends the ball, ccw from the heading (measured)")
     near_turn_rps: float = Field(
-        0.3,
+        0.3, ge=0.0, le=math.pi,
         description="turning limit close to the ball (sideways and turning together are hard)")
 
 
@@ -141,16 +141,20 @@ class _NearBall(_Skill):
 
 
 class CircleParams(KickPoseParams):
-    radius_m: float = Field(0.3, description="radius of the circle walked around the ball")
-    align_on_rad: float = Field(0.8, description="full activation beyond this angle about the ball")
+    radius_m: float = Field(
+        0.3, gt=0.0, le=5.0,
+        description="radius of the circle walked around the ball")
+    align_on_rad: float = Field(
+        0.8, ge=0.0, le=math.pi,
+        description="full activation beyond this angle about the ball")
     align_off_rad: float = Field(
-        0.4,
+        0.4, ge=0.0, le=math.pi,
         description="no activation below this angle (positioning takes over)")
     flip_rad: float = Field(
         0.0, ge=0.0,
         description="how far past the line the robot goes before the way round reverses")
     direction: float = Field(
-        0.0, **unit("1"),
+        0.0, ge=-1.0, le=1.0, **unit("1"),
         description="0: circle the way toward the kick pose; +1 always left, -1 always right")
 
 
@@ -216,10 +220,14 @@ class CircleBall(_NearBall):
 
 
 class PositionParams(KickPoseParams):
-    contact_mps: float = Field(0.14, description="forward speed with the ball at the kick "
-                               "pose's distance (the foot reaches the ball slowly)")
-    slow_m: float = Field(0.3, description="from this distance to the ball the forward speed "
-                          "falls linearly to contact_mps")
+    contact_mps: float = Field(
+        0.14, ge=0.0, le=1.0,
+        description="forward speed with the ball at the kick "
+                    "pose's distance (the foot reaches the ball slowly)")
+    slow_m: float = Field(
+        0.3, ge=0.0, le=5.0,
+        description="from this distance to the ball the forward speed "
+                    "falls linearly to contact_mps")
 
 
 @register_behavior("position_for_kick")
@@ -256,39 +264,41 @@ class PositionForKick(_NearBall):
 
 
 class KickParams(KickPoseParams):
-    x_range_m: tuple[float, float] = Field(
+    x_range_m: tuple[bounded(0.0, 1.0), bounded(0.0, 1.0)] = Field(
         (0.06, 0.14),
         description="kick only while the ball is this far ahead of the camera (min, max)")
     y_tolerance_m: float = Field(
-        0.02,
+        0.02, ge=0.0, le=1.0,
         description="kick only while the ball is this close sideways to the kick pose")
     check_y_tolerance_m: float | None = Field(
-        None,
+        None, ge=0.0, le=1.0,
         description="how far the ball may lie beside the foot at the check before the kick "
                     "(after the stop); None: y_tolerance_m")
     align_tol_rad: float = Field(
-        0.2,
+        0.2, ge=0.0, le=math.pi,
         description="kick only if the kick line points this close at the aim point")
     max_goal_m: float = Field(
-        10.0,
+        10.0, ge=0.0, le=100.0,
         description="kick only this close to the goal (dribble farther away)")
     step_in_place_s: float = Field(
-        1.0,
+        1.0, ge=0.0, le=60.0,
         description="stepping in place first, so that the feet come side by side")
     prepare_s: float = Field(
-        1.6,
+        1.6, ge=0.0, le=60.0,
         description="standing still before the kick (the stop's sway decays)")
     average_s: float = Field(
-        1.0,
+        1.0, gt=0.0, le=60.0,
         description="the ball position is averaged this long before the final check (about one "
                     "sway)")
     smooth_s: float = Field(
-        0.6,
+        0.6, ge=0.0, le=60.0,
         description="time constant of the smoothed ball position that triggers the kick")
     request_s: float = Field(
-        0.1,
+        0.1, gt=0.0, le=10.0,
         description="how long the kick request pulse lasts (longer than one trunk period)")
-    settle_s: float = Field(0.8, description="standing still after the kick before walking on")
+    settle_s: float = Field(
+        0.8, ge=0.0, le=10.0,
+        description="standing still after the kick before walking on")
     sway_s: float = Field(
         0.3, gt=0.0, description="time constant of the trunk's sway (attitude rate magnitude)")
     max_sway_rad_s: float = Field(

@@ -40,7 +40,7 @@ from pydantic import BeforeValidator, Field
 
 from framework import Agent, AgentParams, Sensor, register_agent_kind
 from framework.errors import describe, invalid
-from framework.params import unit
+from framework.params import bounded, unit
 
 
 def _push_row(v: Any) -> Any:
@@ -55,23 +55,28 @@ def _push_row(v: Any) -> Any:
                   "as a sixth item", describe(v))
 
 
-_Push5 = tuple[float, float, float, float, float]
-Push = Annotated[tuple[float, float, float, float, float, str | None],
+# a push: t (s), force x, y, z (N: a few hundred fell any kid-size robot), duration (s)
+_T, _F, _D = bounded(0.0, 1e6), bounded(-1000.0, 1000.0), bounded(0.0, 10.0, open_lo=True)
+_Push5 = tuple[_T, _F, _F, _F, _D]
+Push = Annotated[tuple[_T, _F, _F, _F, _D, str | None],
                  BeforeValidator(_push_row, json_schema_input_type=_Push5 | tuple[
-                     float, float, float, float, float, str])]
+                     _T, _F, _F, _F, _D, str])]
+
+
+_XY = bounded(-100.0, 100.0)  # a field coordinate (m): larger than any field
 
 
 class ScenarioParams(AgentParams):
-    ball_box: tuple[tuple[float, float], tuple[float, float]] | None = Field(
+    ball_box: tuple[tuple[_XY, _XY], tuple[_XY, _XY]] | None = Field(
         None, **unit("m"), description="[[x_min, y_min], [x_max, y_max]] (field frame): the ball "
         "at a seeded uniform point of the box at t = 0; default: world.ball.pos")
     pushes: list[Push] = Field(default_factory=list, description="rows [t s, f_x N, f_y N, f_z N, "
                                "duration s, robot]: world-frame forces on a robot's pelvis")
     push_random_yaw: float = Field(
-        0.0, **unit("rad"),
+        0.0, ge=0.0, le=math.pi, **unit("rad"),
         description="rotate each push by a seeded random angle in [-v, v]")
     seed_offset: int = Field(
-        0, **unit("1"),
+        0, ge=0, le=2**31 - 1, **unit("1"),
         description="added to the run's seed for this agent's random draws")
 
 

@@ -90,7 +90,9 @@ class MotionParams(BehaviorParams):
                                 description="the legs' knee_min_rad (bounds the leg extension)")
     arm_eta_min: float = Field(default=0.5, gt=0.0, lt=1.0, description="the arms' eta_min",
                                **unit("1"))
-    elbow_flex_sign: float = Field(default=1.0, description="the arms' elbow_flex_sign (+1 or -1)",
+    elbow_flex_sign: float = Field(
+        ge=-1.0, le=1.0,
+        default=1.0, description="the arms' elbow_flex_sign (+1 or -1)",
                                    **unit("1"))
 
 
