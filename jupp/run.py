@@ -259,6 +259,9 @@ def _run(session: Any, args: argparse.Namespace, stops: Stops, duration: float,
     if recorder is not None:
         _log_ground_truth_falls(session, recorder)
         recorder.detach()  # sends everything buffered, the text log with the failure included
+        # the layout again, now with every plot's y range from the data: each legend gets a
+        # band of its own above the lines (framework/recording/axes.py)
+        rec.send_blueprint(recorder.final_blueprint(), make_active=True)
         problem = sinks.close_recording(rec, opened)
         if problem:
             print(f"jupp run: {problem}", file=sys.stderr)

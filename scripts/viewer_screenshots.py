@@ -126,10 +126,12 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def start_run(composition: str, duration: float, seed: int) -> tuple[subprocess.Popen, str, str]:
-    """``jupp run --serve``; returns (process, web viewer URL, gRPC URL) once the run is over."""
+def start_run(composition: str, duration: float, seed: int,
+              rrd: Path) -> tuple[subprocess.Popen, str, str]:
+    """``jupp run --serve --rrd``; returns (process, web viewer URL, gRPC URL) once the run is
+    over (the file is then complete)."""
     cmd = [sys.executable, "-m", "jupp", "run", composition, "--serve", "--serve-seconds", "900",
-           "--duration", f"{duration:g}", "--seed", str(seed)]
+           "--duration", f"{duration:g}", "--seed", str(seed), "--rrd", str(rrd)]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True,
                             env=dict(os.environ, PYTHONHASHSEED="0"))
@@ -145,8 +147,34 @@ def start_run(composition: str, duration: float, seed: int) -> tuple[subprocess.
     raise ScreenshotError(f"jupp run ended before serving (status {proc.wait()}): {err.strip()}")
 
 
-def blueprints(composition: str, seed: int) -> list:
-    """The blueprint ``jupp run`` sends, once per tab with that tab active."""
+def ranges_from_rrd(path: Path) -> dict[str, tuple[float, float]]:
+    """Entity path -> (min, max) of its scalars in the recording: what ``Recorder.ranges``
+    gave ``jupp run`` for the blueprint it sent at the end, read back from the file."""
+    import pyarrow as pa
+    from rerun.chunk import RrdReader
+
+    lo: dict[str, float] = {}
+    hi: dict[str, float] = {}
+    for chunk in RrdReader(path).stream():
+        rb = chunk.to_record_batch()
+        if "Scalars:scalars" not in rb.schema.names:
+            continue
+        col = rb.column("Scalars:scalars")
+        flat = col.flatten() if pa.types.is_list(col.type) else col
+        v = np.asarray(flat.to_numpy(zero_copy_only=False), dtype=np.float64)
+        v = v[np.isfinite(v)]
+        if not v.size:
+            continue
+        ent = chunk.entity_path.lstrip("/")
+        lo[ent] = min(lo.get(ent, np.inf), float(v.min()))
+        hi[ent] = max(hi.get(ent, -np.inf), float(v.max()))
+    return {e: (lo[e], hi[e]) for e in lo}
+
+
+def blueprints(composition: str, seed: int,
+               ranges: dict[str, tuple[float, float]] | None = None) -> list:
+    """The blueprint ``jupp run`` sends at the end of its run (``ranges``: the recorded data's,
+    for the plots' y axes), once per tab with that tab active."""
     from framework.recording.blueprint import build_blueprint, tab_names
     from framework.recording.layout import describe
     from sim.rerun_world import MujocoWorldLog
@@ -156,7 +184,7 @@ def blueprints(composition: str, seed: int) -> list:
     agents = describe(session.runtimes[0])
     world = MujocoWorldLog(session.sim.world.model, session.sim.world.data)
     names = tab_names(agents)
-    return [(n, build_blueprint(agents, focus=world.focus_path, active_tab=i))
+    return [(n, build_blueprint(agents, focus=world.focus_path, active_tab=i, ranges=ranges))
             for i, n in enumerate(names)]
 
 
@@ -207,9 +235,10 @@ def take(out: Path, composition: str, duration: float, seed: int, width: int, he
     import rerun as rr
 
     chromium = ensure_chromium()
-    tabs = blueprints(composition, seed)
-    run, web_url, grpc_url = start_run(composition, duration, seed)
     profile = tempfile.mkdtemp(prefix="jupp_chromium_")
+    rrd = Path(profile) / "run.rrd"
+    run, web_url, grpc_url = start_run(composition, duration, seed, rrd)
+    tabs = blueprints(composition, seed, ranges_from_rrd(rrd))
     port = _free_port()
     browser = subprocess.Popen(
         [chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
@@ -230,12 +259,20 @@ def take(out: Path, composition: str, duration: float, seed: int, width: int, he
         rec = rr.RecordingStream("jupp", recording_id=f"{Path(composition).stem}-{seed}")
         rec.connect_grpc(grpc_url)
         out.mkdir(parents=True, exist_ok=True)
-        seen = {0: _grey(first)}  # the overview, as the recording opens
+        # the overview as the run's last blueprint shows it (the y ranges of its data): until
+        # the viewer has applied that one, it may replace a tab sent before it; a tab that
+        # still looks like this picture was not switched to and is sent again
+        rec.send_blueprint(tabs[0][1], make_active=True)
+        rec.flush()
+        overview = _wait_loaded(page, timeout_s, settle_s=STEADY_S)
+        seen = {0: _grey(overview)}
+        if float(np.abs(_grey(first) - seen[0]).mean()) >= MIN_TAB_DIFF:
+            seen[-1] = _grey(first)  # the layout before the data's ranges: not a tab either
         # the overview (shown first) last: by then the viewer has ingested the whole run, which
         # on a loaded machine takes longer than the first picture does
         for i in [*range(1, len(tabs)), 0]:
             name, bp = tabs[i]
-            others = [g for j, g in seen.items() if j != i]
+            others = [g for j, g in seen.items() if j not in (i, -1) or (i != 0 and j == -1)]
             for attempt in (1, 2):  # a viewer still ingesting may drop a blueprint: send again
                 rec.send_blueprint(bp, make_active=True)
                 rec.flush()

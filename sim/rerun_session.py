@@ -49,13 +49,23 @@ class SessionRecording:
         self.world_log = (WorldAgentsLog(session.world_runtime, rec)
                           if session.world_runtime is not None else None)
         self.detail = self.recorders[0].detail
-        self.blueprint: rrb.Blueprint = self.recorders[0].blueprint
-        if several:
-            shared = [] if self.world_log is None else [
-                (p, p.removeprefix(f"{WORLD_AGENTS}/")) for p in self.world_log.entity_paths()
-                if p.endswith("/sensors")]
-            self.blueprint = team_blueprint([(r.agents, r.focus) for r in self.recorders],
-                                            shared)
+        self.blueprint: rrb.Blueprint = self.final_blueprint(ranges=False)
+
+    def final_blueprint(self, *, ranges: bool = True) -> rrb.Blueprint:
+        """The session's blueprint; ``ranges``: with every plot's y range from the data
+        recorded so far (``Recorder.ranges``), as ``jupp run`` sends it again at the end."""
+        if len(self.recorders) == 1:
+            r = self.recorders[0]
+            return r.final_blueprint() if ranges else r.blueprint
+        shared = [] if self.world_log is None else [
+            (p, p.removeprefix(f"{WORLD_AGENTS}/"), n) for p, n in self.world_log.entity_widths()
+            if p.endswith("/sensors")]
+        data: dict[str, tuple[float, float]] | None = None
+        if ranges:
+            data = {}
+            for r in self.recorders:
+                data.update(r.ranges())
+        return team_blueprint([(r.agents, r.focus) for r in self.recorders], shared, data)
 
     def attach(self) -> SessionRecording:
         for r in self.recorders:

@@ -79,6 +79,10 @@ class WorldAgentsLog:
     def entity_paths(self) -> list[str]:
         return [s.path for block, *_ in self._units.values() for s in block.series]
 
+    def entity_widths(self) -> list[tuple[str, int]]:
+        """(path, number of series) of every entity."""
+        return [(s.path, s.width) for block, *_ in self._units.values() for s in block.series]
+
     def attach(self) -> WorldAgentsLog:
         """Log the series names and start observing the world runtime."""
         for block, *_ in self._units.values():

@@ -87,6 +87,10 @@ class ScalarBlock:
         self.rows_sent = 0
         self.drop_repeats = bool(drop_repeats)
         self.values_sent = 0  # scalars actually sent (after dropping repeats): benchmark figure
+        # every column's minimum and maximum so far (NaN: none yet), updated once per flush:
+        # the blueprint's y ranges at the end of a run (axes.py)
+        self.lo = np.empty(0)
+        self.hi = np.empty(0)
 
     def add(self, path: str, names: Sequence[str], *, share: Series | None = None) -> Series:
         """Declare an entity with ``len(names)`` series; returns its column slice.
@@ -141,6 +145,8 @@ class ScalarBlock:
             if self.n:
                 raise RuntimeError("ScalarBlock.finalize after rows were written")
             self.values = np.zeros((self.capacity, self._width))
+            self.lo = np.full(self._width, np.nan)
+            self.hi = np.full(self._width, np.nan)
         return self.values
 
     @property
@@ -178,6 +184,9 @@ class ScalarBlock:
             return
         t = self.t_ns[:n]
         times = [time_column(t)]
+        # fmin/fmax skip NaN (a gap), so a column's range is that of its finite values
+        np.fmin(self.lo, np.fmin.reduce(self.values[:n], axis=0), out=self.lo)
+        np.fmax(self.hi, np.fmax.reduce(self.values[:n], axis=0), out=self.hi)
         for s in self.series:
             values = (self.values[:n, s.start : s.stop] if s.cols is None
                       else self.values[:n, s.cols])
@@ -191,6 +200,18 @@ class ScalarBlock:
             self.values_sent += values.size
         self.rows_sent += n
         self.n = 0
+
+
+def series_ranges(block: ScalarBlock) -> dict[str, tuple[float, float]]:
+    """Entity path -> (min, max) of everything ``block`` has sent (flush first); entities with
+    no finite value are left out."""
+    out = {}
+    for s in block.series:
+        cols = list(s.cols) if s.cols is not None else slice(s.start, s.stop)
+        lo, hi = np.fmin.reduce(block.lo[cols]), np.fmax.reduce(block.hi[cols])
+        if np.isfinite(lo) and np.isfinite(hi):
+            out[s.path] = (float(lo), float(hi))
+    return out
 
 
 def changed_rows(values: np.ndarray) -> np.ndarray:

@@ -14,8 +14,11 @@ Where the unit comes from, first match wins:
 3. the name's unit suffix, the project's naming convention (``pos_rad``, ``vel_rad_s``,
    ``accel_mps2``, ``age_s``).
 
-Components with none of these (a dimensionless ``duty``, a phase ``phi_trunk``) form the family
-``value``. Why the unit and not the value: the viewer scales a plot to everything in it, and
+A phase (a name starting with ``phi``, the paper's symbol: the trunk's central clock
+``phi_trunk``) is an angle of its own kind, the family ``phase``: it sweeps -pi..pi every step,
+so beside the trunk's attitude (a few hundredths of a radian) it would flatten it to a line.
+Components with none of these (a dimensionless ``duty``) form the family ``value``. Why the
+unit and not the value: the viewer scales a plot to everything in it, and
 values of one unit have comparable ranges; one plot per value would triple the plots.
 """
 
@@ -45,7 +48,7 @@ _SUFFIX = (
     ("_rad_s", "rad/s"), ("_rps", "rad/s"), ("_mps2", "m/s2"), ("_mps", "m/s"),
     ("_rad", "rad"), ("_m", "m"), ("_s", "s"), ("_hz", "Hz"), ("_n", "N"),
 )
-FLAG, STATE, VALUE = "flag", "state", "value"
+FLAG, STATE, VALUE, PHASE = "flag", "state", "value", "phase"
 
 
 def unit_from_name(name: str) -> str:
@@ -71,6 +74,8 @@ def family(name: str, spec: Any, field_unit: str | None = None) -> str:
         return STATE
     if not unit or unit == "1":
         return VALUE
+    if unit == "rad" and name.lower().startswith("phi"):
+        return PHASE
     return QUANTITY.get(unit, unit.replace("/", "_per_").replace(" ", "_"))
 
 
@@ -89,6 +94,8 @@ def title(fam: str) -> str:
     units = {q: u for u, q in QUANTITY.items()}
     if fam == FLAG:
         return "flags"
+    if fam == PHASE:
+        return "phase [rad]"
     if fam in units:
         return f"{fam.replace('_', ' ')} [{units[fam]}]"
     return fam.replace("_", " ")

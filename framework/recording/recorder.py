@@ -42,7 +42,7 @@ import rerun as rr
 from framework.agent import AgentGroup
 from framework.events import Event
 from framework.recording.blueprint import build_blueprint
-from framework.recording.buffers import EventColumns, ScalarBlock, time_column
+from framework.recording.buffers import EventColumns, ScalarBlock, series_ranges, time_column
 from framework.recording.detail import Detail, DetailPolicy, policy
 from framework.recording.graph import HierarchyGraph
 from framework.recording.layout import LAYER_NAMES, AgentInfo, describe, layer_of, unit_infos
@@ -370,6 +370,20 @@ class Recorder:
         self._flush_text(self.world_text)
         if self.world is not None:
             self.world.flush()
+
+    def ranges(self) -> dict[str, tuple[float, float]]:
+        """Entity path -> (min, max) of the values sent so far (``flush`` first): the y axes
+        of :meth:`final_blueprint`."""
+        out: dict[str, tuple[float, float]] = {}
+        for u in self._units:
+            out.update(series_ranges(u.block))
+        out.update(series_ranges(self._cost))
+        return out
+
+    def final_blueprint(self, active_tab: int | str = 0) -> Any:
+        """The blueprint with every plot's y range from the recorded data (at the run's end)."""
+        return build_blueprint(self.agents, focus=self.focus, active_tab=active_tab,
+                               ranges=self.ranges())
 
     # ------------------------------------------------------------------ summaries
     def rows_logged(self) -> int:

@@ -30,3 +30,11 @@ def test_titles_carry_the_unit():
     assert title("angular_velocity") == "angular velocity [rad/s]"
     assert title("flag") == "flags"
     assert title("value") == "value"
+
+
+def test_a_phase_is_not_plotted_with_the_attitude():
+    # the trunk's clock sweeps -pi..pi each step; the attitude beside it would be a flat line
+    assert family("phi_trunk", ValueSpec(unit="rad")) == "phase"
+    assert family("attitude_rad", ValueSpec(shape=(2,), unit="rad")) == "angle"
+    assert family("trunk_pitch", ValueSpec(unit="rad")) == "angle"  # a trunk angle, commanded
+    assert title("phase") == "phase [rad]"

@@ -50,7 +50,8 @@ def test_every_tab_is_captured(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     shots = sorted(tmp_path.glob("*.png"))
     assert [p.name.split("_", 1)[0] for p in shots] == [str(i) for i in range(len(shots))]
-    assert len(shots) == 7  # overview, robot, trunk, legs, arms, joints, the other leaves
+    # overview, robot sensors, robot behaviors, trunk, legs, arms, joints, compass · camera, imu
+    assert len(shots) == 9
     for p in shots:
         ok, stats = judge(p.read_bytes())
         assert ok, (p.name, stats)
