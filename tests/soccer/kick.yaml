@@ -8,7 +8,7 @@ agents:
       circle_ball: {enabled: false}
       position_for_kick: {enabled: false}
       stay_in_field: {enabled: false}
-      kick: {params: {align_tol_rad: 3.2}}
+      kick: {params: {align_tol_rad: 180 deg}}   # any heading: the goal may lie anywhere
 world:
   ball:
     pos: 0.15 0.07 m
