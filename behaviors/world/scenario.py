@@ -55,8 +55,10 @@ def _push_row(v: Any) -> Any:
                   "as a sixth item", describe(v))
 
 
-# a push: t (s), force x, y, z (N: a few hundred fell any kid-size robot), duration (s)
-_T, _F, _D = bounded(0.0, 1e6), bounded(-1000.0, 1000.0), bounded(0.0, 10.0, open_lo=True)
+# a push: t (s), force x, y, z (N), duration (s). A few hundred newtons fell any kid-size
+# robot, but a push is also the tests' tool to make the physics diverge on purpose (1e7 N):
+# the force's bound only catches a mistyped exponent
+_T, _F, _D = bounded(0.0, 1e6), bounded(-1e8, 1e8), bounded(0.0, 10.0, open_lo=True)
 _Push5 = tuple[_T, _F, _F, _F, _D]
 Push = Annotated[tuple[_T, _F, _F, _F, _D, str | None],
                  BeforeValidator(_push_row, json_schema_input_type=_Push5 | tuple[
