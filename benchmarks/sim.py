@@ -12,7 +12,7 @@ seconds from the same initial state:
    the one of the other rows); what MuJoCo alone costs for this model.
 2. ``servos``: plus the servo bank (:mod:`sim.servo`): the 300 Hz controller of all 19 servos as
    numpy, ``mj_step(nstep=3)`` between controller ticks.
-3. ``servos_sensors``: :class:`sim.backend.MujocoWorld` with every sensor model (joints,
+3. ``servos_sensors``: :class:`sim.physics.MujocoWorld` with every sensor model (joints,
    accelerometer, gyros, compass, camera) sampled on its own period, plus ``backend.read()`` at
    180 Hz, which is how the control hierarchy drives it.
 4. ``full_hierarchy``: the robot file's whole agent hierarchy (framework Runtime, joint agents,

@@ -5,7 +5,7 @@ the schemas of the sections this package owns, ``robot``, ``world`` and ``run.ph
 the cross-section check :func:`sim.check.check_composition` (no MuJoCo) and the full build
 :func:`sim.loader.full_build`, which ``jupp check`` runs once the checks pass, so that it
 accepts only what ``jupp run`` builds. The simulator itself is imported
-on first use: :func:`sim.loader.load_sim` builds a :class:`sim.backend.MujocoWorld` and one
+on first use: :func:`sim.loader.load_sim` builds a :class:`sim.physics.MujocoWorld` and one
 :class:`sim.backend.MujocoBackend` per robot from a composition file.
 """
 
@@ -42,10 +42,14 @@ __all__ = ["MujocoBackend", "MujocoWorld", "load_sim"]
 
 
 def __getattr__(name: str) -> Any:  # lazy: keep `import sim` free of mujoco
-    if name in ("MujocoBackend", "MujocoWorld"):
-        from sim import backend
+    if name == "MujocoBackend":
+        from sim.backend import MujocoBackend
 
-        return getattr(backend, name)
+        return MujocoBackend
+    if name == "MujocoWorld":
+        from sim.physics import MujocoWorld
+
+        return MujocoWorld
     if name == "load_sim":
         from sim.loader import load_sim
 

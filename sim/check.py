@@ -45,7 +45,7 @@ from sim.world_schema import PhysicsSection, RobotInstance, WorldSection
 from sim.world_teams import attack_side_problems
 
 #: the longest cycle of servo and sensor periods (physics steps) the MuJoCo world tabulates
-#: (sim.backend.MujocoWorld refuses a longer one)
+#: (sim.physics.MujocoWorld refuses a longer one)
 MAX_EVENT_CYCLE = 1 << 16
 
 

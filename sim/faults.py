@@ -154,7 +154,7 @@ def _apply_camera(fl: Fault, f: SensorFrame) -> None:
 class FaultSchedule:
     """Every fault of a world: onsets and ends, servo faults, the per-robot sensor fault lists.
 
-    ``world`` is the :class:`sim.backend.MujocoWorld`; :meth:`reset` re-arms every fault (a reset
+    ``world`` is the :class:`sim.physics.MujocoWorld`; :meth:`reset` re-arms every fault (a reset
     run repeats a fresh one). ``events[r]`` is robot r's event log (None: not logged)."""
 
     def __init__(self, world, faults: dict[str, FaultSpec]):

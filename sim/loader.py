@@ -14,9 +14,10 @@ from pathlib import Path
 from framework.build import run_checks
 from framework.composition import Composition, load_composition
 from framework.errors import ConfigError, Issue
-from sim.backend import MujocoBackend, MujocoWorld
+from sim.backend import MujocoBackend
 from sim.check import instances
 from sim.model import BuiltWorld, ModelError, build_world
+from sim.physics import MujocoWorld
 from sim.schema import RobotSection
 from sim.team_network import GameChannel, attach_team_networks
 from sim.world_schema import PhysicsSection, RobotInstance, WorldSection

@@ -1,7 +1,7 @@
 """All sampled sensors of one simulated robot: buffers, noise generators, the camera.
 
 :class:`RobotSensors` applies the sensor models of :mod:`sim.sensors` to one robot of a
-:class:`sim.backend.MujocoWorld`: :meth:`RobotSensors.sample` runs at every physics step at which
+:class:`sim.physics.MujocoWorld`: :meth:`RobotSensors.sample` runs at every physics step at which
 one of the robot's sensors is due (the world's event table knows which) and fills the delayed
 buffers that :meth:`sim.backend.MujocoBackend.read` delivers from. Noise is drawn into
 preallocated buffers from one generator per sensor, in a fixed order, so a run repeats bit for bit

@@ -8,7 +8,7 @@ agents cannot command a robot's servos, and a robot's hierarchy no longer carrie
 
 Capabilities (what world-level kinds list in ``requires_capabilities``):
 
-- ``world``: ``self.world``, the shared :class:`sim.backend.MujocoWorld` (``set_ball``);
+- ``world``: ``self.world``, the shared :class:`sim.physics.MujocoWorld` (``set_ball``);
 - ``push``: :meth:`push` names the robot it pushes (default: the first robot of the world);
 - ``game_controller``: ``self.game``, the broadcast to the team robots
   (:class:`sim.team_network.GameChannel`), :meth:`ball_xyz` and :meth:`robot_xy`, what a referee
@@ -29,7 +29,8 @@ from typing import ClassVar
 import numpy as np
 
 from framework.backend import Backend, SensorFrame
-from sim.backend import MujocoBackend, MujocoWorld
+from sim.backend import MujocoBackend
+from sim.physics import MujocoWorld
 from sim.team_network import GameChannel
 
 
