@@ -119,6 +119,60 @@ class SignalHealth:
             self._judge(t_s, reason)
         return self.valid
 
+    def update_xy(self, t_s: float, stamp_s: float, x: float, y: float,
+                  content: bool = True) -> bool:
+        """:meth:`update` of a two-component sample given as two Python floats (the imu's x
+        and y axes, the compass's unit vector): the same tests in the same order, without the
+        list building and ``map`` calls of the general form. The imu judges two samples per
+        180 Hz tick; on the striker demo its sense took 12.9 us per tick with :meth:`update`, 9.7
+        with this form (CPU time, measured in one run)."""
+        age = t_s - stamp_s if stamp_s == stamp_s else 0.0
+        self.age_s = age
+        finite = isfinite(x) and isfinite(y)
+        reason = "non-finite" if not finite else "stale" if age > self.max_age_s else ""
+        if finite and (stamp_s != self.prev_stamp or stamp_s != stamp_s):  # a new sample
+            prev = self.prev
+            if prev is None:
+                self.prev = [x, y]
+            else:
+                px, py = prev
+                if not content or x != px or y != py:
+                    if (not self._no_step and content and self.prev_content
+                            and t_s >= SETTLE_S and self.prev_stamp == self.prev_stamp):
+                        steps = self._steps
+                        if steps is None:  # the bound per component (a scalar broadcasts)
+                            steps = self._steps = np.broadcast_to(
+                                np.asarray(self.max_step, float), (2,)).tolist()
+                        if abs(x - px) > steps[0] or abs(y - py) > steps[1]:
+                            self.step_t = t_s
+                    self.changed_t = t_s
+                if self._rough_on:  # _roughness, inlined
+                    dx, dy = x - px, y - py
+                    d1 = self._d1
+                    if d1 is None:
+                        self._d1 = [dx, dy]
+                    else:
+                        r = max(abs(dx - d1[0]), abs(dy - d1[1]))
+                        i = self._rough_i
+                        bound = self.max_roughness
+                        self._rough_over += (r > bound) - (self._rough[i] > bound)
+                        self._rough[i] = r
+                        self._rough_i = i + 1 if i + 1 < ROUGH_N else 0
+                        self._d1 = [dx, dy]
+                        if t_s >= SETTLE_S and self._rough_over > ROUGH_N // 2:
+                            self.step_t = t_s
+                self.prev = [x, y]
+            self.prev_content = content
+            self.prev_stamp = stamp_s
+        if not reason:
+            if self.changed_t == self.changed_t and t_s - self.changed_t > self.frozen_s:
+                reason = "frozen"
+            elif t_s - self.step_t < self.step_hold_s:
+                reason = "implausible step" if not self._rough_on else "noisy"
+        if reason or not self.valid:
+            self._judge(t_s, reason)
+        return self.valid
+
     def _roughness(self, t_s: float, d1: list[float]) -> None:
         """Noise-burst test: the median |second difference| of the last ROUGH_N samples.
 

@@ -37,6 +37,7 @@ reading is still held, as before; the flags make the holding explicit.
 from __future__ import annotations
 
 import math
+from math import isfinite
 from typing import ClassVar
 
 import numpy as np
@@ -133,34 +134,40 @@ class Imu(Agent):
                                         max_roughness=p.accel_rough_mps2)
         self._gyro_health = SignalHealth(self, "gyro_rps", p.max_age_s, p.frozen_s, math.inf,
                                          max_roughness=p.gyro_rough_rps)
+        s = self.sensors  # the arrays stay for the run (scalars are rebound per tick)
+        self._arrays = (s["accel_mps2"], s["gyro_rps"], s["attitude_rad"],
+                        s["attitude_rate_rad_s"])
 
     def sense(self) -> None:
         """Sense phase of every tick: copy the readings, update the attitude filter."""
         # Python floats (tolist) instead of numpy scalar indexing: the same IEEE operations,
         # at a fraction of the per-call cost (this runs at 180 Hz)
         f, s = self.frame, self.sensors
-        acc, gyro, att, rate = (s["accel_mps2"], s["gyro_rps"], s["attitude_rad"],
-                                s["attitude_rate_rad_s"])
+        acc, gyro, att, rate = self._arrays
         fa = av = f.accel_mps2.tolist()
-        if math.isfinite(av[0]) and math.isfinite(av[1]) and math.isfinite(av[2]):
-            acc[...] = f.accel_mps2
+        ax, ay, az = av
+        if isfinite(ax) and isfinite(ay) and isfinite(az):
+            acc[0], acc[1], acc[2] = ax, ay, az
         else:  # a non-finite reading holds the previous one
             av = acc.tolist()
+            ax, ay = av[0], av[1]
         fg = gv = f.gyro_rps.tolist()
-        if math.isfinite(gv[0]) and math.isfinite(gv[1]) and math.isfinite(gv[2]):
-            gyro[...] = f.gyro_rps
+        gx, gy, gz = gv
+        if isfinite(gx) and isfinite(gy) and isfinite(gz):
+            gyro[0], gyro[1], gyro[2] = gx, gy, gz
         else:
             gv = gyro.tolist()
-        rate[0], rate[1] = gv[0], gv[1]
+            gx, gy = gv[0], gv[1]
+        rate[0], rate[1] = gx, gy
         t = self.t
         # the checks see the axes Jupp has (x, y) as delivered; a clipped reading repeats
         # legitimately
         ah, gh = self._acc_health, self._gyro_health
-        ax, ay = av[0], av[1]
-        s["accel_valid"] = ah.update(t, f.accel_t_s, fa[:2],
-                                     content=abs(ax) < self._acc_lim and abs(ay) < self._acc_lim)
-        s["gyro_valid"] = gh.update(t, f.gyro_t_s, fg[:2],
-                                    content=abs(gv[0]) < self._sat_x and abs(gv[1]) < self._sat_y)
+        lim = self._acc_lim
+        s["accel_valid"] = ah.update_xy(t, f.accel_t_s, fa[0], fa[1],
+                                        abs(ax) < lim and abs(ay) < lim)
+        s["gyro_valid"] = gh.update_xy(t, f.gyro_t_s, fg[0], fg[1],
+                                       abs(gx) < self._sat_x and abs(gy) < self._sat_y)
         acc_ok, gyro_ok = ah.reason in _SOFT, gh.reason in _SOFT  # usable by the filter
         s["valid"] = acc_ok or gyro_ok
         s["age_s"] = max(self._acc_health.age_s, self._gyro_health.age_s)
@@ -170,6 +177,7 @@ class Imu(Agent):
             self._started = True
             return
         a = self._alpha
+        gv = (gx, gy)
         if not (acc_ok and gyro_ok):
             # degraded: integrate the gyros alone, or follow the accelerometer alone; with
             # neither, the attitude is held (``valid`` False tells the fall detector)
@@ -219,7 +227,6 @@ class Compass(Agent):
         """Once before t = 0: the fault checks (on the heading's unit vector: no wrap)."""
         p = self.params
         self._health = SignalHealth(self, "heading_rad", p.max_age_s, p.frozen_s, p.max_step)
-        self._cs = np.zeros(2)
 
     def sense(self) -> None:
         """Sense phase: the latest delivered compass reading (non-finite readings are held)."""
@@ -227,8 +234,7 @@ class Compass(Agent):
         h = f.compass_rad
         if math.isfinite(h):
             s["heading_rad"] = float(h)
-        self._cs[0], self._cs[1] = math.cos(h), math.sin(h)
-        s["valid"] = self._health.update(self.t, f.compass_t_s, self._cs)
+        s["valid"] = self._health.update_xy(self.t, f.compass_t_s, math.cos(h), math.sin(h))
         s["age_s"] = self._health.age_s
 
 
