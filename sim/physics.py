@@ -34,6 +34,7 @@ class SimulationError(RuntimeError):
 
 _BAD_NAMES = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADCTRL")
 _BAD = tuple(int(getattr(mujoco.mjtWarning, n)) for n in _BAD_NAMES)
+_NO_SENSORS = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
 
 class MujocoWorld:
@@ -44,6 +45,7 @@ class MujocoWorld:
         self.model = built.model
         self.data = mujoco.MjData(self.model)
         self._warn_number = self.data.warning.number  # live view of the warning counters
+        self._opt = self.model.opt  # one wrapper object (each ``model.opt`` builds one)
         self.dt = float(self.model.opt.timestep)
         self.rate = built.physics.rate
         self.servos = ServoBank(built)
@@ -139,41 +141,68 @@ class MujocoWorld:
         self._next = nxt.tolist()
         self._servo_due = servo.tolist()
         self._sense_due = sense.tolist()
+        # steps at which some robot samples MuJoCo's sensordata (accelerometer or gyros)
+        reads = np.zeros(cycle, dtype=bool)
+        for s in self.sensors:
+            reads[::s.acc.period] = True
+            reads[::s.gyro.period] = True
+        self._reads_sensors = reads.tolist()
 
     def advance_to(self, t_s: float) -> None:
-        """Step physics to the step nearest ``t_s`` (never backwards)."""
+        """Step physics to the step nearest ``t_s`` (never backwards).
+
+        MuJoCo's sensors (the accelerometer and gyros; the accelerometer needs the expensive
+        post-constraint pass) are computed only in the physics step that ends at a step where
+        they are sampled: with ``mjDSBL_SENSOR`` set for the others. No dynamics reads them, so
+        the trajectory is bit for bit the one with sensors every step, and every sample reads
+        what it read before (the values of the forward pass of the step before it). On the
+        striker demo this took the stepping from 26.5 to 25.7 ms per simulated second.
+        """
         target = round(t_s * self.rate)
         step = self.step
         if step < target:
             m, d, dt, north = self.model, self.data, self.dt, self._north
-            cycle, nxt_tab, servo_due, sense_due = (
-                self._cycle, self._next, self._servo_due, self._sense_due)
+            cycle, nxt_tab, servo_due, sense_due, reads = (
+                self._cycle, self._next, self._servo_due, self._sense_due, self._reads_sensors)
             samplers, servo_update, mj_step = self._sample_args, self.servos.update, mujoco.mj_step
-            while step < target:
-                if self._pushes:  # a push ends at its own step (not an event of the table)
-                    nxt = min(step + nxt_tab[step % cycle],
-                              min(end for end, _, _ in self._pushes))
-                    n = min(nxt, target) - step
-                    mj_step(m, d, nstep=n)
-                    step += n
+            opt = self._opt
+            on = opt.disableflags  # as the model has them (restored below)
+            off = on | _NO_SENSORS
+            flags = on
+            try:
+                while step < target:
+                    ev = step + nxt_tab[step % cycle]  # the next event step
+                    end = ev if ev < target else target
+                    pushes = self._pushes
+                    if pushes:  # a push ends at its own step (not an event of the table)
+                        end = min(end, min(e for e, _, _ in pushes))
+                    n = end - step
+                    if reads[end % cycle]:  # a sample at ``end`` reads this step's sensors
+                        if n > 1:
+                            if flags != off:
+                                opt.disableflags = flags = off
+                            mj_step(m, d, nstep=n - 1)
+                        if flags != on:
+                            opt.disableflags = flags = on
+                        mj_step(m, d, nstep=1)
+                    else:
+                        if flags != off:
+                            opt.disableflags = flags = off
+                        mj_step(m, d, nstep=n)
+                    step = end
                     self.step = step
-                    self._expire_pushes()
-                else:
-                    nxt = step + nxt_tab[step % cycle]
-                    if nxt > target:  # the stretch ends before the next event step
-                        mj_step(m, d, nstep=target - step)
-                        step = target
-                        break
-                    mj_step(m, d, nstep=nxt - step)
-                    step = nxt
-                self.step = step
-                r = step % cycle
-                if sense_due[r]:  # = self._sample(step), inlined
-                    for sample, duty, objects in samplers:
-                        sample(step, d, duty, dt, north, objects)
-                if servo_due[r]:
-                    servo_update(d, step)
-            self.step = step
+                    if pushes:
+                        self._expire_pushes()
+                    if end == ev:
+                        r = step % cycle
+                        if sense_due[r]:  # = self._sample(step), inlined
+                            for sample, duty, objects in samplers:
+                                sample(step, d, duty, dt, north, objects)
+                        if servo_due[r]:
+                            servo_update(d, step)
+            finally:
+                if flags != on:
+                    opt.disableflags = on
         faults = self.faults
         if faults is not None and step >= faults.next_step:
             faults.update(step)
