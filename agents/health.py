@@ -255,6 +255,7 @@ class RowsHealth:
         self._prev_flat = self._prev.reshape(-1)  # type: ignore[union-attr]
         self._diff = np.zeros(k * self.n)
         self._diff_rows = self._diff.reshape(k, self.n)
+        self._diff_row_list = list(self._diff_rows)  # row views, indexed without a new view
         self._ones_kn = np.ones(k * self.n)
 
     def update(self, t_s: float, stamp_s: float, values: np.ndarray) -> bool:
@@ -287,12 +288,18 @@ class RowsHealth:
     def _update_fast(self, t_s: float, stamp_s: float, age: float) -> bool:
         """A new sample, it and the previous one finite: the general path's first branch and
         verdict gate, on |values - previous| (``_diff``, computed by :meth:`update`)."""
-        rows, changed, n = self._diff_rows, self._changed, self.n
-        if len(rows) == 2:
-            np.logical_or(rows[0], rows[1], changed)  # |diff| != 0: the value changed
+        rows, changed, n = self._diff_row_list, self._changed, self.n
+        # |diff| != 0: the value changed. A quantity that changed in every row (the joints'
+        # noisy duty) says that every row changed without the or over the quantities (one
+        # count instead of an or and a count: 1.2 us of the joint group's 180 Hz tick)
+        if count_nonzero(rows[-1]) == n:
+            n_changed = n
         else:
-            np.logical_or.reduce(rows, axis=0, out=changed)
-        n_changed = count_nonzero(changed)
+            if len(rows) == 2:
+                np.logical_or(rows[0], rows[1], changed)
+            else:
+                np.logical_or.reduce(self._diff_rows, axis=0, out=changed)
+            n_changed = count_nonzero(changed)
         if n_changed == n:
             self._changed_t.fill(t_s)
             self._oldest = t_s

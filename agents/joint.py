@@ -278,6 +278,9 @@ class Joints(AgentGroup):
         self._hv_flat = self._hv.reshape(-1)
         self._scatter = np.argsort(self.idx) if perm and self._bus_view is None else None
         self._sched = self.runtime.scheduler  # tick: the exact instant (a reset builds anew)
+        # (positions, duties) row views of the raw measurement's rows, made once
+        rows = self._frame_rows if self._frame_rows is not None else self._hv
+        self._meas_rows = (rows[0], rows[1])
 
     # -- sense: monitoring ---------------------------------------------------------------------
     def sense(self) -> None:
@@ -290,7 +293,7 @@ class Joints(AgentGroup):
             else:
                 self.frame.joint_pos_rad.take(self.idx, out=hv[0])
                 self.frame.joint_duty.take(self.idx, out=hv[1])
-        meas = hv[0]
+        meas, duty = self._meas_rows
         pos, vel = self._pos, self._vel
         # the health check judges the rows (valid, age_s in place) and says whether all are
         # finite
@@ -318,7 +321,7 @@ class Joints(AgentGroup):
                 self._first = False
             np.subtract(pos, prev, vel)
         np.divide(vel, self._dt_n, vel)
-        self._duty[...] = hv[1]
+        self._duty[...] = duty
         np.subtract(self._target_s, pos, self._error)
         self._monitor(self.sensors)
 
