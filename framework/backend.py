@@ -59,9 +59,12 @@ class SensorFrame:
     # (2, n): the rows are joint_pos_rad and joint_duty (views), so a backend fills both and a
     # joint agent reads both with one array operation; fill in place, never rebind
     joint_rows: np.ndarray = field(init=False)
-    accel_mps2: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    accel_mps2: np.ndarray = field(init=False)
     accel_available: np.ndarray = field(default_factory=lambda: np.ones(3, dtype=bool))
-    gyro_rps: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    gyro_rps: np.ndarray = field(init=False)
+    # (2 n + 6,): joint_rows, accel_mps2 and gyro_rps as one array (they are its views), so a
+    # backend whose joint and inertial samples share a capture step delivers them with one copy
+    measurement_block: np.ndarray = field(init=False)
     compass_rad: float = 0.0
     detections: list[Detection] = field(default_factory=list)
     # capture time (s) of each delivered sample; NaN: the backend does not stamp its samples.
@@ -79,8 +82,12 @@ class SensorFrame:
     truth: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        self.joint_rows = np.zeros((2, self.n_joints))
+        n2 = 2 * self.n_joints
+        self.measurement_block = np.zeros(n2 + 6)
+        self.joint_rows = self.measurement_block[:n2].reshape(2, self.n_joints)
         self.joint_pos_rad, self.joint_duty = self.joint_rows
+        self.accel_mps2 = self.measurement_block[n2:n2 + 3]
+        self.gyro_rps = self.measurement_block[n2 + 3:]
 
 
 class Backend(ABC):

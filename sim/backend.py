@@ -44,6 +44,7 @@ class MujocoBackend(Backend):
         n = len(self.joint_names)
         self.frame = SensorFrame(n)
         self._joint_flat = self.frame.joint_rows.reshape(-1)  # a view, in the ring's row layout
+        self._block = self.frame.measurement_block  # joints, accel, gyro: a fused ring's row
         self._off = world.servos.offsets[robot]
         self._sl = slice(self._off, self._off + n)
         self._target_view = world.servos.target[self._sl]
@@ -90,6 +91,46 @@ class MujocoBackend(Backend):
                 if k < 4:
                     last[k] = -1
         dt = w.dt
+        fused = s.fused_rows if faults is None else None
+        if fused is not None:  # joints and IMU in one ring (sim/robot_sensors.py): one copy
+            sig = s.joints
+            k = step - sig.latency
+            if k >= 0:
+                i = (k // sig.period) % sig.size
+                taken = sig.step[i]
+                if taken >= 0 and taken != last[0]:
+                    self._block[...] = fused[i]
+                    f.joints_t_s = f.accel_t_s = f.gyro_t_s = taken * dt
+                    last[0] = last[1] = last[2] = taken
+        else:
+            self._read_separate(s, step, last)
+        sig = s.compass
+        k = step - sig.latency
+        if k >= 0:
+            i = (k // sig.period) % sig.size
+            taken = sig.step[i]
+            if taken >= 0 and taken != last[3]:
+                f.compass_rad = sig.rows[i].item(0)
+                f.compass_t_s = taken * dt
+                last[3] = taken
+        cam = s.camera
+        dets = cam.deliver(step)
+        if f.detections is not dets:
+            f.detections = dets
+        if cam.delivered_step >= 0:
+            f.camera_t_s = cam.delivered_step * dt
+            f.horizon_rad[...] = cam.delivered_horizon
+        if faults is not None and faults.active:
+            f.camera_blank = False
+            faults.apply(f)
+        elif f.camera_blank:
+            f.camera_blank = False
+        return f
+
+    def _read_separate(self, s, step: int, last: list[int]) -> None:
+        """The joints, accelerometer and gyros of :meth:`read` from rings of their own (or
+        while a fault may change one signal's latency or value)."""
+        f, dt = self.frame, self.world.dt
         sig = s.joints
         k = step - sig.latency
         if k >= 0:
@@ -117,28 +158,6 @@ class MujocoBackend(Backend):
                 f.gyro_rps[...] = sig.rows[i]
                 f.gyro_t_s = taken * dt
                 last[2] = taken
-        sig = s.compass
-        k = step - sig.latency
-        if k >= 0:
-            i = (k // sig.period) % sig.size
-            taken = sig.step[i]
-            if taken >= 0 and taken != last[3]:
-                f.compass_rad = sig.rows[i].item(0)
-                f.compass_t_s = taken * dt
-                last[3] = taken
-        cam = s.camera
-        dets = cam.deliver(step)
-        if f.detections is not dets:
-            f.detections = dets
-        if cam.delivered_step >= 0:
-            f.camera_t_s = cam.delivered_step * dt
-            f.horizon_rad[...] = cam.delivered_horizon
-        if faults is not None and faults.active:
-            f.camera_blank = False
-            faults.apply(f)
-        elif f.camera_blank:
-            f.camera_blank = False
-        return f
 
     def _clear_frame(self) -> None:
         """The frame as a fresh backend has it, at the first read after a world reset.

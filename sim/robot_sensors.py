@@ -18,7 +18,14 @@ import numpy as np
 
 from framework.ufuncs import clip_ufunc
 from sim.model import RobotLayout
-from sim.sensors import Camera, NoiseBlock, PairedNoise, SampledSignal, steps_for, wrap_angle
+from sim.sensors import (
+    Camera,
+    NoiseBlock,
+    SampledSignal,
+    StackedNoise,
+    steps_for,
+    wrap_angle,
+)
 
 
 class RobotSensors:
@@ -92,9 +99,36 @@ class RobotSensors:
             self.acc.buf, self.gyro.buf = imu[:, :3], imu[:, 3:]
             self.acc.rows, self.gyro.rows = list(self.acc.buf), list(self.gyro.buf)
             self._imu_rows = list(imu)
-            self._imu_noise = PairedNoise(self._acc_noise, self._gyro_noise)
+            self._imu_noise = StackedNoise([self._acc_noise, self._gyro_noise])
             self._imu_lo = np.concatenate([self.acc_lo, self.neg_gyro_range])
             self._imu_hi = np.concatenate([self.acc_hi, self.gyro_range])
+        # Joints, accelerometer and gyros of one rate, latency and ring size, paired IMU, and
+        # noise on the duties if on the joints at all (Jupp's board cycle): one ring of rows
+        # (positions, duties, acc, gyro), the layout of SensorFrame.measurement_block, so a
+        # sample is one noise add and one clip over the whole row, and read() delivers it with
+        # one copy. Each stream keeps its own generator and block: the same values.
+        self.fused_rows: list[np.ndarray] | None = None
+        jn = self._joint_noise
+        if (self._imu_rows is not None and self.joints.period == self.acc.period
+                and self.joints.latency == self.acc.latency
+                and self.joints.size == self.acc.size and (jn is None or hi_i == 2 * n)):
+            buf = np.zeros((self.acc.size, 2 * n + 6))
+            self.joints.buf, imu = buf[:, :2 * n], buf[:, 2 * n:]
+            self.acc.buf, self.gyro.buf = imu[:, :3], imu[:, 3:]
+            for sig in (self.joints, self.acc, self.gyro):
+                sig.rows = list(sig.buf)
+            self._imu_rows = list(imu)
+            lo_f = lo_i if jn is not None else 2 * n
+            self.fused_rows = list(buf)
+            self._fused_noised = [r[lo_f:] for r in self.fused_rows]
+            self._joint_pos = [r[:n] for r in self.fused_rows]
+            self._joint_duty = [r[n:2 * n] for r in self.fused_rows]
+            self._joint_noised = [r[lo_i:hi_i] for r in self.fused_rows]  # (the separate path)
+            streams = [jn, self._acc_noise, self._gyro_noise] if jn is not None else [
+                self._acc_noise, self._gyro_noise]
+            self._fused_noise = StackedNoise(streams)
+            self._fused_lo = np.concatenate([self.joint_lo, self._imu_lo])
+            self._fused_hi = np.concatenate([self.joint_hi, self._imu_hi])
         self._res = np.full(n, js.resolution) if js.resolution > 0 else None
         self._d: mujoco.MjData | None = None
 
@@ -126,6 +160,44 @@ class RobotSensors:
         if d is not self._d:
             self._bind(d)
         s, spec = self, self.spec
+        if s.fused_rows is not None:
+            if step % s._joint_period == 0:  # joints and IMU at once (see __init__)
+                joints, acc, gyro = s.joints, s.acc, s.gyro
+                i = (step // joints.period) % joints.size
+                joints.step[i] = acc.step[i] = gyro.step[i] = step
+                joints.count += 1
+                acc.count += 1
+                gyro.count += 1
+                row = s.fused_rows[i]
+                pos = s._joint_pos[i]
+                s._qpos.take(s._qpos_adr, out=pos)
+                s._joint_duty[i][...] = duty
+                s._imu_rows[i][...] = s._imu_src
+                noised = s._fused_noised[i]
+                np.add(noised, s._fused_noise.next(), noised)
+                res = s._res
+                if res is not None:
+                    np.divide(pos, res, pos)
+                    np.rint(pos, pos)
+                    np.multiply(pos, res, pos)
+                clip_ufunc(row, s._fused_lo, s._fused_hi, row)
+        else:
+            s._sample_separate(step, duty)
+        if step % s._compass_period == 0:
+            row = s.compass.slot(step)
+            R = s._compass_R
+            heading = math.atan2(R[3], R[0])  # forward axis (column x) in the plane
+            row[0] = wrap_angle(heading - north
+                                + spec.compass.noise * float(s.rng_comp.standard_normal()))
+        if step % s._cam_period == 0:
+            R = s._root_R
+            heading = math.atan2(R[3], R[0])
+            s.camera.capture(step, dt, s._cam_pos, s._cam_mat, heading, objects)
+
+    def _sample_separate(self, step: int, duty: np.ndarray) -> None:
+        """The joints and inertial sensors of :meth:`sample` when they have rings of their own
+        (rates, latencies or ring sizes differ)."""
+        s = self
         if step % s._joint_period == 0:
             sig = s.joints  # SampledSignal.slot_index inlined (this runs at the board rate)
             i = (step // sig.period) % sig.size
@@ -170,14 +242,3 @@ class RobotSensors:
             row = sig.rows[i]
             np.add(s._gyro_src, s._gyro_noise.next(), out=row)
             clip_ufunc(row, s.neg_gyro_range, s.gyro_range, row)
-        if step % s._compass_period == 0:
-            row = s.compass.slot(step)
-            R = s._compass_R
-            heading = math.atan2(R[3], R[0])  # forward axis (column x) in the plane
-            row[0] = wrap_angle(heading - north
-                                + spec.compass.noise * float(s.rng_comp.standard_normal()))
-        if step % s._cam_period == 0:
-            R = s._root_R
-            heading = math.atan2(R[3], R[0])
-            s.camera.capture(step, dt, s._cam_pos, s._cam_mat, heading, objects)
-

@@ -30,6 +30,7 @@ part of the configured latency, not added to it.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -103,28 +104,32 @@ class NoiseBlock:
         return self.rows[i]
 
 
-class PairedNoise:
-    """Two :class:`NoiseBlock` streams side by side, for two sensors always sampled together
-    (the accelerometer and the gyros): one row holds both vectors, so one ufunc call adds
-    both. Each stream is drawn from its own generator in blocks as before, so every value is
-    the one the separate blocks give."""
+class StackedNoise:
+    """:class:`NoiseBlock` streams side by side, for sensors always sampled together (the
+    accelerometer and the gyros; with them the joints when they share the board cycle): one
+    row holds all vectors, so one ufunc call adds them. Each stream is drawn from its own
+    generator in blocks as before, so every value is the one the separate blocks give."""
 
-    def __init__(self, a: NoiseBlock, b: NoiseBlock):
-        self.a, self.b = a, b
-        self._na = a.block.shape[1]
-        self.block = np.zeros((len(a.rows), self._na + b.block.shape[1]))
+    def __init__(self, streams: list[NoiseBlock]):
+        self.streams = streams
+        rows = len(streams[0].rows)
+        if any(len(nb.rows) != rows for nb in streams):
+            raise ValueError("stacked noise streams need blocks of the same number of rows")
+        widths = [nb.block.shape[1] for nb in streams]
+        self.block = np.zeros((rows, sum(widths)))
+        edges = np.cumsum([0, *widths]).tolist()
+        self._parts = [self.block[:, a:b] for a, b in itertools.pairwise(edges)]
         self.rows = list(self.block)
-        self.i = len(self.rows)
+        self.i = rows
 
     def next(self) -> np.ndarray:
-        """The next pair of noise vectors as one row (valid until the block is refilled)."""
+        """The next row of all streams' noise vectors (valid until the block is refilled)."""
         i = self.i
         if i == len(self.rows):
-            for nb in (self.a, self.b):
+            for nb, part in zip(self.streams, self._parts, strict=True):
                 nb.rng.standard_normal(out=nb.block)
                 nb.block *= nb.scale
-            self.block[:, :self._na] = self.a.block
-            self.block[:, self._na:] = self.b.block
+                part[...] = nb.block
             i = 0
         self.i = i + 1
         return self.rows[i]

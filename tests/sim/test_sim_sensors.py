@@ -203,13 +203,14 @@ def test_joint_readings_saturate_at_the_potentiometer_range():
 
 def test_paired_imu_sampling_gives_the_values_of_separate_sampling():
     # Jupp's accelerometer and gyros share rate, latency and adjacent MuJoCo sensors, so they
-    # are sampled as one (acc, gyro) row; the same sensors sampled one by one (from the same
+    # are sampled as one (acc, gyro) row, and with the joints (the same board cycle) as one
+    # (positions, duties, acc, gyro) row; the same sensors sampled one by one (from the same
     # seed, along the same physics) must read the same bits, noise and saturation included
     world, (b,) = make_world()
     lay = world.built.robots[0]
     paired, single = (RobotSensors(lay, world.rate, np.random.SeedSequence(7)) for _ in "ps")
-    assert paired._imu_rows is not None
-    single._imu_rows = None  # the per-sensor path, chosen before any sample
+    assert paired._imu_rows is not None and paired.fused_rows is not None
+    single._imu_rows = single.fused_rows = None  # the per-sensor path, before any sample
     _, duty, objects = world._sample_args[0]
     b.advance_to(0.3)
     b.push(np.array([0.0, 400.0, 0.0]), 0.02, segment="trunk")  # saturates the roll gyro
@@ -220,7 +221,7 @@ def test_paired_imu_sampling_gives_the_values_of_separate_sampling():
         for rs in (paired, single):
             rs.sample(step, world.data, duty, world.dt, world.built.world.magnetic_north,
                       objects)
-        for name in ("acc", "gyro"):
+        for name in ("joints", "acc", "gyro"):
             ps, ss = getattr(paired, name), getattr(single, name)
             assert ps.step == ss.step
             assert np.array_equal(ps.buf, ss.buf), (k, name)
@@ -228,6 +229,35 @@ def test_paired_imu_sampling_gives_the_values_of_separate_sampling():
     gyro = np.concatenate(gyro)
     assert len({g.tobytes() for g in gyro}) > 50  # the readings changed along the way
     assert np.abs(gyro[:, 0]).max() == robot_section().sensors.gyro.range[0]
+
+
+def test_fused_joint_and_imu_ring_delivers_what_separate_rings_deliver(monkeypatch):
+    # the fused ring (joints and IMU in one row, one copy into the frame) against the same
+    # world sampling and reading each signal on its own: every delivered value bit for bit
+    import sim.physics
+
+    def separate(*args, **kw) -> RobotSensors:
+        rs = RobotSensors(*args, **kw)
+        rs.fused_rows = rs._imu_rows = None  # before the first sample (at reset)
+        return rs
+
+    frames = []
+    for fused in (True, False):
+        world, (b,) = make_world()
+        assert world.sensors[0].fused_rows is not None
+        if not fused:
+            monkeypatch.setattr(sim.physics, "RobotSensors", separate)
+            b.reset(0)
+            assert world.sensors[0].fused_rows is None
+        out = []
+        for k in range(1, 200):
+            b.advance_to(k / 180)
+            f = b.read()
+            out.append((f.measurement_block.copy(), f.joints_t_s, f.accel_t_s, f.gyro_t_s))
+        frames.append(out)
+    for (a, *ta), (c, *tc) in zip(*frames, strict=True):
+        assert np.array_equal(a, c) and ta == tc
+    assert len({a.tobytes() for a, *_ in frames[0]}) > 100  # noisy samples kept arriving
 
 
 def test_imu_sensors_of_different_rates_are_sampled_separately():
