@@ -79,10 +79,11 @@ class MujocoBackend(Backend):
         step = w.step
         f.t_s = step * w.dt
         # SampledSignal.latest inlined, and a sample already copied at an earlier read is not
-        # copied again (``last``: capture step of the sample in the frame, per signal)
+        # copied again (``last``: capture step of the sample in the frame, per signal: joints,
+        # accelerometer, gyros, compass, camera horizon)
         cache = self._read_cache
         if not cache or cache[0] is not s:  # a world reset builds new RobotSensors
-            cache = self._read_cache = (s, [-1, -1, -1, -1])
+            cache = self._read_cache = (s, [-1, -1, -1, -1, -1])
             self._clear_frame()
         last = cache[1]
         faults = w.faults.robots[self.index] if w.faults is not None else None
@@ -117,9 +118,12 @@ class MujocoBackend(Backend):
         dets = cam.deliver(step)
         if f.detections is not dets:
             f.detections = dets
-        if cam.delivered_step >= 0:
-            f.camera_t_s = cam.delivered_step * dt
-            f.horizon_rad[...] = cam.delivered_horizon
+        taken = cam.delivered_step
+        if taken >= 0:
+            f.camera_t_s = taken * dt
+            if taken != last[4] or faults is not None:  # (a fault may have changed it)
+                f.horizon_rad[...] = cam.delivered_horizon
+                last[4] = taken
         if faults is not None and faults.active:
             f.camera_blank = False
             faults.apply(f)

@@ -165,6 +165,7 @@ class MujocoWorld:
             cycle, nxt_tab, servo_due, sense_due, reads = (
                 self._cycle, self._next, self._servo_due, self._sense_due, self._reads_sensors)
             samplers, servo_update, mj_step = self._sample_args, self.servos.update, mujoco.mj_step
+            fast = self.servos.fast_update(d)  # (relax changes between calls, not within)
             opt = self._opt
             on = opt.disableflags  # as the model has them (restored below)
             off = on | _NO_SENSORS
@@ -199,7 +200,10 @@ class MujocoWorld:
                             for sample, duty, objects in samplers:
                                 sample(step, d, duty, dt, north, objects)
                         if servo_due[r]:
-                            servo_update(d, step)
+                            if fast is not None:
+                                fast()
+                            else:
+                                servo_update(d, step)
             finally:
                 if flags != on:
                     opt.disableflags = on

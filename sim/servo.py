@@ -33,6 +33,7 @@ Servo types with different control rates form groups, each updated on its own pe
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -116,7 +117,6 @@ class ServoBank:
         self.stuck_pos = np.zeros(self.n)
         self.duty = np.zeros(self.n)
         self.motor_pos = np.zeros(self.n)  # controller-side position (differs by the play)
-        self.updates = 0
         self._q = np.zeros(self.n)
         self._tmp = np.zeros(self.n)
         self._one = np.ones(self.n)
@@ -187,7 +187,6 @@ class ServoBank:
         data.qpos.take(self.qpos_adr, out=self.motor_pos)
         self.model.dof_damping[self.dof_adr] = self.back_emf
         self.any_relaxed = False
-        self.updates = 0
 
     def apply_relaxed(self) -> None:
         """Propagate ``relaxed`` to the model: no back-EMF braking on an open H-bridge."""
@@ -198,13 +197,20 @@ class ServoBank:
         """The first physics step >= ``step`` at which some servo group runs its controller."""
         return min(-(-step // g.period_steps) * g.period_steps for g in self.groups)
 
+    def fast_update(self, data: mujoco.MjData) -> Callable[[], None] | None:
+        """:meth:`update` as a call without arguments, valid while no servo's relaxed state
+        changes (the stepping loop of one ``advance_to``), or None where only the general
+        :meth:`update` applies (a servo relaxed, several control rates)."""
+        if data is not self._data:
+            self._bind(data)
+        return self._fast if not self.any_relaxed else None
+
     def update(self, data: mujoco.MjData, step: int) -> None:
         """Run the controllers due at physics step ``step`` and write the held torques."""
         if data is not self._data:
             self._bind(data)
         if self._fast is not None and not self.any_relaxed:
             self._fast()
-            self.updates += 1
             return
         e, tmp = self._ev_e, self._tmp
         self._qvel.take(self.dof_adr, out=self._ev_v)
@@ -243,4 +249,3 @@ class ServoBank:
         else:
             np.multiply(duty, self.stall, tmp)
             self._ctrl[self.act_id] = tmp
-        self.updates += 1
