@@ -175,6 +175,8 @@ class Camera:
         self.horizon_half_v = self.half_v - math.radians(5.0)
         self._d = np.zeros(3)
         self._ds = np.zeros(3)
+        self._mat: np.ndarray | None = None
+        self._RT = np.eye(3)
 
     def capture(self, step: int, dt: float, cam_pos: np.ndarray, cam_mat: np.ndarray,
                 heading: float, objects: list[tuple[str, np.ndarray]]) -> None:
@@ -182,21 +184,29 @@ class Camera:
         sp = self.spec
         dets: list[Detection] = []
         t = step * dt
-        RT = cam_mat.reshape(3, 3).T
-        d, ds, axis, up = self._d, self._ds, self.axis, self.up
+        if cam_mat is not self._mat:  # the transposed view, made once per bound MjData
+            self._mat, self._RT = cam_mat, cam_mat.reshape(3, 3).T
+        RT = self._RT
+        d, ds, axis_dot, up_dot = self._d, self._ds, self.axis.dot, self.up.dot
         max_dist, half_h, half_v = sp.max_distance, self.half_h, self.half_v
+        cx, cy, cz = cam_pos.tolist()
+        # Python floats (the same IEEE differences as np.subtract, without its call), and
+        # ndarray.dot for the 3-vector products (the same BLAS dot as ``@``, half its cost): a
+        # capture of Jupp's three field objects took 42 us before, 31 us with both (CPU, back to
+        # back on one machine)
         for kind, pos in objects:
-            np.subtract(pos, cam_pos, d)
-            dx, dy, _ = d.tolist()  # Python floats: the same values, cheaper than np scalars
+            px, py, pz = pos.tolist()
+            dx, dy = px - cx, py - cy
             ground = math.hypot(dx, dy)
             if ground > max_dist:
                 continue
+            d[0], d[1], d[2] = dx, dy, pz - cz
             np.dot(RT, d, out=ds)
-            fwd = float(axis @ ds)
+            fwd = float(axis_dot(ds))
             if fwd <= 0.0:
                 continue
             h = math.atan2(ds.item(1), fwd)
-            v = math.atan2(float(up @ ds), fwd)
+            v = math.atan2(float(up_dot(ds)), fwd)
             if abs(h) > half_h or abs(v) > half_v:
                 continue
             # draw noise for every visible object in a fixed order (determinism)
@@ -216,11 +226,12 @@ class Camera:
         is outside the image (the optical axis too steep: the camera looks at the floor or the
         ceiling). Vision finds the horizon from the field's border and the walls."""
         up = cam_mat[6:9]  # world z in the segment frame: the third row of R
-        elev = math.asin(max(-1.0, min(1.0, float(self.axis @ up))))
+        elev = math.asin(max(-1.0, min(1.0, float(self.axis.dot(up)))))
         if abs(elev) > self.horizon_half_v:
             return _NO_HORIZON
         n = self.spec.angle_noise
-        nr, npitch = self.rng_horizon.standard_normal(2).tolist()
+        rng = self.rng_horizon  # two scalar draws: the values of standard_normal(2), cheaper
+        nr, npitch = rng.standard_normal(), rng.standard_normal()
         return np.array([math.asin(max(-1.0, min(1.0, float(up[1])))) + n * nr,
                          math.asin(max(-1.0, min(1.0, -float(up[0])))) + n * npitch])
 
