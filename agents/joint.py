@@ -211,6 +211,7 @@ class Joints(AgentGroup):
         self._out = np.zeros(n)
         self._goal = np.zeros(n)
         self._tmp = np.zeros(n)
+        self._alpha_n = np.zeros(n)
         self._k = np.zeros(n, np.int64)
         self._relax = np.zeros(n, dtype=bool)
         self._bus = _bus(self)
@@ -364,14 +365,20 @@ class Joints(AgentGroup):
     # -- act: interpolation, limits, relax, write ---------------------------------------------
     def actuate(self) -> None:
         """Act phase of every 180 Hz tick: interpolate the 12 ms targets, limit, write."""
+        # The parent's target is read where it lies (no copy) unless a non-finite entry has to
+        # be replaced; alpha multiplies as an array operand (a Python-float operand costs a
+        # conversion per call). On the striker demo the act took 8.9 us per tick before, 8.6
+        # after (CPU, one run)
         t = self.t
         goal = self._goal
-        goal[...] = self.config[JOINT_TARGET]
-        if not math.isfinite(goal.dot(self._ones)):
+        tgt = self.config[JOINT_TARGET]
+        if not math.isfinite(tgt.dot(self._ones)):
+            goal[...] = tgt
             bad = ~np.isfinite(goal)
             self.log("warning", "non-finite joint target ignored: "
                      f"{[self.member_names[i] for i in np.flatnonzero(bad)]}")
             goal[bad] = self._out[bad]
+            tgt = goal
         P = self._single_period
         if P is not None:
             k = self._sched.tick // self._single_units  # the parent's latest tick, exact
@@ -381,10 +388,12 @@ class Joints(AgentGroup):
             # alpha = min(1, (t - t_k + dt) / P); out_des = start + alpha (goal - start)
             alpha = min(1.0, (t - self._seg_t0 + self.dt) / P)
             if alpha < 1.0:
-                start = self._start
-                np.subtract(goal, start, goal)
-                np.multiply(goal, alpha, goal)
+                start, alpha_n = self._start, self._alpha_n
+                np.subtract(tgt, start, goal)
+                alpha_n.fill(alpha)
+                np.multiply(goal, alpha_n, goal)
                 np.add(goal, start, goal)
+                tgt = goal
         else:  # members with parents of different rates: the same per member, as arrays
             k_arr = self._k
             np.floor_divide(self.tick_units, self.member_parent_period_units, k_arr)
@@ -397,13 +406,14 @@ class Joints(AgentGroup):
             np.subtract(t + self.dt, self._seg_t, alpha_arr)
             alpha_arr /= self._parent_period
             np.minimum(alpha_arr, 1.0, alpha_arr)
-            np.subtract(goal, self._start, goal)
+            np.subtract(tgt, self._start, goal)
             goal *= alpha_arr
             goal += self._start
+            tgt = goal
         # speed limit per tick, then range: the only clip of the range on the way to the
         # servo (the backend takes targets as they are; the MuJoCo joint stop is physics)
         out = self._out
-        np.subtract(goal, out, goal)
+        np.subtract(tgt, out, goal)
         clip_ufunc(goal, self._neg_step_max, self.step_max, goal)
         np.add(out, goal, out)
         clip_ufunc(out, self.q_min, self.q_max, out)
