@@ -156,7 +156,9 @@ class MujocoWorld:
         they are sampled: with ``mjDSBL_SENSOR`` set for the others. No dynamics reads them, so
         the trajectory is bit for bit the one with sensors every step, and every sample reads
         what it read before (the values of the forward pass of the step before it). On the
-        striker demo this took the stepping from 26.5 to 25.7 ms per simulated second.
+        striker demo's world (servos, sensor models and a read at 180 Hz) the stepping took
+        28.7 ms of CPU per simulated second with sensors in every step, 27.9 with this (one
+        run, interleaved).
         """
         target = round(t_s * self.rate)
         step = self.step
