@@ -124,8 +124,8 @@ class SignalHealth:
         """:meth:`update` of a two-component sample given as two Python floats (the imu's x
         and y axes, the compass's unit vector): the same tests in the same order, without the
         list building and ``map`` calls of the general form. The imu judges two samples per
-        180 Hz tick; on the striker demo its sense took 12.9 us per tick with :meth:`update`, 9.7
-        with this form (CPU time, measured in one run)."""
+        180 Hz tick; on the striker demo its sense took 12.6 us of CPU per tick with
+        :meth:`update`, 9.4 with this form and its sensor arrays bound once (one run)."""
         age = t_s - stamp_s if stamp_s == stamp_s else 0.0
         self.age_s = age
         finite = isfinite(x) and isfinite(y)
