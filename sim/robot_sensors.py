@@ -106,7 +106,9 @@ class RobotSensors:
         # noise on the duties if on the joints at all (Jupp's board cycle): one ring of rows
         # (positions, duties, acc, gyro), the layout of SensorFrame.measurement_block, so a
         # sample is one noise add and one clip over the whole row, and read() delivers it with
-        # one copy. Each stream keeps its own generator and block: the same values.
+        # one copy. Each stream keeps its own generator and block: the same values. (Striker
+        # demo, physics with servos, sensor models and a read at 180 Hz: 28.1 ms of CPU per
+        # simulated second with separate rings, 27.5 fused; one run, interleaved.)
         self.fused_rows: list[np.ndarray] | None = None
         jn = self._joint_noise
         if (self._imu_rows is not None and self.joints.period == self.acc.period
