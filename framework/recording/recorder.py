@@ -31,6 +31,7 @@ under every member, since each member is an agent of that layer.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -69,7 +70,7 @@ class WorldLog(Protocol):
     def flush(self) -> None: ...
 
 
-@dataclass
+@dataclass(eq=False)
 class _Unit:
     """One ticking layer (an agent or a group) and how its row is filled."""
 
@@ -80,14 +81,17 @@ class _Unit:
     block: ScalarBlock
     arrays: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
     scalars: list[tuple[dict[str, Any], str, int]] = field(default_factory=list)
+    # the layer's behaviors themselves (``Behavior.a``, ``activation_raw``), not their views:
+    # a view's property per read would double the cost of the per-tick graph check
     behaviors: tuple[Any, ...] = ()
     raw_start: int = 0
     act_start: int = 0
     graph_slots: np.ndarray | None = None
-    active: np.ndarray | None = None
-    acts: np.ndarray | None = None
+    active: list[bool] | None = None  # which behaviors were active at the previous tick
     cost_index: int = 0
     ticks: int = 0
+    cost_s: float = 0.0  # summed tick cost since the last cost row
+    cost_ticks: int = 0  # ``ticks`` at the last cost row
 
 
 class Recorder:
@@ -135,17 +139,20 @@ class Recorder:
             self._cost.add(cost_path(name, robot), [f"{name} ms per tick"])
         self._cost.add(cost_path("recording", robot), ["recording ms per instant"])
         self._cost.finalize()
-        self._cost_sum = np.zeros(nl + 1)
+        self._cost_row = np.zeros(nl + 1)
         self._cost_cnt = np.zeros(nl + 1)
         cw = self.policy.cost_window()
-        self._cost_units = None if cw is None else max(1, int(cw * self._ups))
+        self._cost_units = 0 if cw is None else max(1, int(cw * self._ups))
         self._next_cost = 0
-        self._rec_cost_s = 0.0
-        self._world_units: int | None = None
+        self._rec_cost_s = 0.0  # the recorder's own wall time since the last cost row
+        self._rec_cost_instants = 0
         wp = self.policy.world_period()
-        if wp is not None:
-            self._world_units = max(1, int(wp * self._ups))
-        self._next_world = 0
+        self._world_units = 0 if wp is None else max(1, int(wp * self._ups))
+        # the next instant (scheduler units) that samples the 3D world; never without one
+        self._next_world: float = 0 if world is not None else math.inf
+        # the units that tick at an instant, by the runtime's tuple of views of that instant
+        # (a fixed set of patterns, one per phase of the scheduler's cycle)
+        self._plans: dict[Any, tuple[_Unit, ...]] = {}
         self._last_live_flush = time.perf_counter()
         self._instants = 0
         self.attached = False
@@ -189,7 +196,7 @@ class Recorder:
             sections.append((store, vinfos, base, width))
         if ly.behaviors:
             names = [b.name for b in ly.behaviors]
-            u.behaviors = tuple(ly.view.behaviors)
+            u.behaviors = tuple(ly.behaviors)
             first = block.add(infos[0].activation_path(raw=True), names)
             u.raw_start = first.start
             for i in infos[1:]:
@@ -199,8 +206,6 @@ class Recorder:
             for i in infos[1:]:
                 block.add(i.activation_path(), names, share=first)
             u.graph_slots = np.concatenate([self.graph.behavior_slots(i) for i in infos])
-            u.active = np.zeros(len(names), dtype=bool)
-            u.acts = np.zeros(len(names))
         values = block.finalize()
         cap = block.capacity
         for store, vinfos, base, width in sections:
@@ -209,8 +214,12 @@ class Recorder:
             for v in vinfos:
                 live = store[v.name]
                 if isinstance(live, np.ndarray):
-                    # arrays are never rebound (framework.values), so these views stay live
-                    u.arrays.append((section[:, :, off : off + v.width], live.reshape(n, v.width)))
+                    # arrays are never rebound (framework.values), so these views stay live;
+                    # a single agent's as (capacity, width) rows, a third cheaper to fill
+                    # than the (capacity, 1, width) of a group's shape
+                    target = section[:, :, off : off + v.width]
+                    u.arrays.append((target, live.reshape(n, v.width)) if group else
+                                    (target[:, 0], live.reshape(v.width)))
                 elif group:
                     raise TypeError(f"group value {v.name!r} is not an array")
                 else:
@@ -248,85 +257,102 @@ class Recorder:
         w0 = time.perf_counter()
         units = inst.tick
         tn = (units * 2_000_000_000 + self._ups) // (2 * self._ups)
-        cost_sum, cost_cnt = self._cost_sum, self._cost_cnt
-        unit_of = self._unit_of
-        for view in inst.layers:
-            u = unit_of.get(id(view))
-            if u is None:
-                raise RuntimeError(
-                    "Recorder: the runtime was rebuilt (Runtime.reset) after the recorder was "
-                    "made; a recorder describes one build, make a new one after a reset"
-                )
-            if u.behaviors:
-                self._check_graph(u, tn)
-            if u.ticks % u.stride == 0:
-                # ScalarBlock.row() inlined: this is the hottest loop of the recorder
-                block = u.block
-                k = block.n
-                block.t_ns[k] = tn
-                row = block.values[k]
-                block.n = k + 1
-                for target, live in u.arrays:
-                    target[k] = live
-                for store, key, a in u.scalars:
-                    row[a] = store[key]
-                if u.behaviors:
-                    ra = u.raw_start
-                    for j, bv in enumerate(u.behaviors):
-                        row[ra + j] = bv.activation_raw
-                    row[u.act_start : u.act_start + len(u.behaviors)] = u.acts
-                if k + 1 == block.capacity:
-                    block.flush(self.rec)
-            u.ticks += 1
-            cost_sum[u.cost_index] += view.cost_s
-            cost_cnt[u.cost_index] += 1
-        if self.world is not None and (self._world_units is None or units >= self._next_world):
-            self.world.record(tn)
-            if self._world_units is not None:
-                while self._next_world <= units:
-                    self._next_world += self._world_units
-        cost_sum[-1] += self._rec_cost_s
-        cost_cnt[-1] += 1
-        if self._cost_units is None or units >= self._next_cost:
+        layers = inst.layers
+        try:
+            plan = self._plans[layers]
+        except (KeyError, TypeError):
+            plan = self._plan(layers)
+        for u in plan:
+            behaviors = u.behaviors
+            if behaviors:
+                # every tick, not only sampled ones: no activation edge is lost to decimation
+                active = [b.a > 0.0 for b in behaviors]
+                if active != u.active:
+                    u.active = active
+                    self._graph_row(u, tn)
+            k = u.ticks
+            u.ticks = k + 1
+            u.cost_s += u.layer.cost_s
+            if k % u.stride == 0:
+                self._sample(u, tn)
+        if units >= self._next_world:
+            self.world.record(tn)  # type: ignore[union-attr]
+            self._next_world = _next_on_grid(self._next_world, units, self._world_units)
+        if units >= self._next_cost:
             self._emit_cost(tn)
-            if self._cost_units is not None:
-                while self._next_cost <= units:
-                    self._next_cost += self._cost_units
+            self._next_cost = _next_on_grid(self._next_cost, units, self._cost_units)
         self._instants += 1
         if self.live and self._instants % 64 == 0:
             now = time.perf_counter()
             if now - self._last_live_flush > _LIVE_FLUSH_S:
                 self.flush()
                 self._last_live_flush = now
-        self._rec_cost_s = time.perf_counter() - w0
+        self._rec_cost_s += time.perf_counter() - w0
+        self._rec_cost_instants += 1
+
+    def _plan(self, layers: Any) -> tuple[_Unit, ...]:
+        """The units of an instant's views (built once per pattern of the scheduler's cycle)."""
+        plan = []
+        for view in layers:
+            u = self._unit_of.get(id(view))
+            if u is None:
+                self.flush()  # what was recorded up to the rebuild is kept
+                raise RuntimeError(
+                    "Recorder: the runtime was rebuilt (Runtime.reset) after the recorder was "
+                    "made; a recorder describes one build, make a new one after a reset"
+                )
+            plan.append(u)
+        out = self._plans[tuple(layers)] = tuple(plan)
+        return out
+
+    def _sample(self, u: _Unit, tn: int) -> None:
+        """One row of the unit's block from the layer's live storage (ScalarBlock.row inlined:
+        this is the recorder's hottest code after the loop itself)."""
+        block = u.block
+        k = block.n
+        block.t_ns[k] = tn
+        block.n = k + 1
+        for target, live in u.arrays:
+            target[k] = live
+        if u.scalars or u.behaviors:
+            row = block.values[k]
+            for store, key, a in u.scalars:
+                row[a] = store[key]
+            # one item at a time: a few behaviors per layer, where building a list for a
+            # slice assignment costs two to four times as much
+            j, f = u.raw_start, u.act_start
+            for b in u.behaviors:
+                row[j] = b.activation_raw
+                row[f] = b.a
+                j += 1
+                f += 1
+        if k + 1 == block.capacity:
+            block.flush(self.rec)
 
     def _emit_cost(self, tn: int) -> None:
-        row = self._cost.row(tn)
-        cnt = self._cost_cnt
-        # ms per tick; a layer that did not tick in the window has no value (a gap, not 0)
-        np.divide(self._cost_sum, np.where(cnt > 0, cnt, 1.0), out=row)
-        row *= 1e3
-        row[cnt == 0] = np.nan
-        self._cost_sum[:] = 0.0
+        """One cost row: mean wall ms per tick of each layer since the previous row (a layer
+        that did not tick has no value: a gap, not 0), then the recorder's ms per instant."""
+        row, cnt = self._cost_row, self._cost_cnt
+        row[:] = 0.0
         cnt[:] = 0.0
+        for u in self._units:
+            row[u.cost_index] += u.cost_s
+            cnt[u.cost_index] += u.ticks - u.cost_ticks
+            u.cost_s, u.cost_ticks = 0.0, u.ticks
+        row[-1], cnt[-1] = self._rec_cost_s, self._rec_cost_instants
+        self._rec_cost_s, self._rec_cost_instants = 0.0, 0
+        out = self._cost.row(tn)
+        np.divide(row, np.where(cnt > 0, cnt, 1.0), out=out)
+        out *= 1e3
+        out[cnt == 0] = np.nan
         if self._cost.full:
             self._cost.flush(self.rec)
 
-    def _check_graph(self, u: _Unit, tn: int) -> None:
-        acts, active = u.acts, u.active
-        changed = False
-        for j, bv in enumerate(u.behaviors):
-            a = bv.activation
-            acts[j] = a
-            on = a > 0.0
-            if on != active[j]:
-                active[j] = on
-                changed = True
-        if changed or not self.graph.started:
-            reps = len(u.infos)
-            self.graph.update(tn, u.graph_slots, np.tile(acts, reps))
-            if len(self.graph.pending) >= _EVENT_FLUSH_ROWS:
-                self.graph.flush(self.rec)
+    def _graph_row(self, u: _Unit, tn: int) -> None:
+        acts = np.array([b.a for b in u.behaviors])
+        self.graph.update(tn, u.graph_slots, np.tile(acts, len(u.infos)))
+        if len(self.graph.pending) >= _EVENT_FLUSH_ROWS:
+            self.graph.flush(self.rec)
 
     def on_event(self, ev: Event) -> None:
         """Event-log subscriber: every event becomes a text log line at its simulated time."""
@@ -380,6 +406,12 @@ class Recorder:
         """Every time-series entity the recorder writes (tests)."""
         out = [s.path for u in self._units for s in u.block.series]
         return out + [s.path for s in self._cost.series]
+
+
+def _next_on_grid(due: float, units: int, step: int) -> float:
+    """The first point of the grid ``due + i * step`` after the instant ``units`` (samples on
+    a fixed grid keep their rate whatever the instants between; ``step`` 0: every instant)."""
+    return due + ((units - due) // step + 1) * step if step else due
 
 
 def _family_views(block: ScalarBlock, info: AgentInfo, vinfos: list, which: str,
