@@ -2,16 +2,20 @@
 
 What Rerun logging costs: the same simulated run (MuJoCo physics, servo and sensor models, the
 whole agent hierarchy of the composition: by default the quick-start demo demos/striker.yaml,
-the robot file robots/jupp.yaml if the demo is missing) is
-timed with no recording, with the ``default`` detail level and with ``full`` detail, each
-written to an .rrd file as ``jupp run --rrd`` does (the recorder, per-layer timing, the 3D world,
-the file sink: everything on the measured path).
+the robot file robots/jupp.yaml if the demo is missing; ``--composition
+benchmarks/scenarios/match_vs_baseline.yaml`` measures a 4-robot match) is timed with no
+recording, with the ``default`` detail level and with ``full`` detail, each written to an .rrd
+file as ``jupp run --rrd`` does (every robot through ``sim.rerun_session.SessionRecording``,
+per-layer timing, the 3D world, the file sink: everything on the measured path).
 
 Figures:
 
-- simulated seconds per wall second for each mode (best of ``--repeat`` runs, modes interleaved
-  so that load from other processes hits all of them alike), and the slowdown of each logging
-  mode against no logging (the budget: full logging may slow a run by at most 2x);
+- simulated seconds per CPU second for each mode (``time.process_time``: the machine is
+  shared, so CPU time, not wall time; it includes the CPU of Rerun's own threads, which encode
+  and write the chunks), best of ``--repeat`` runs, modes interleaved so that load from other
+  processes hits all of them alike; the slowdown of each logging mode against no logging (the
+  budget: full logging may slow a run by at most 2x) and what recording adds in CPU ms per
+  simulated second, of it on Rerun's threads (process minus main-thread CPU);
 - file size per simulated minute for default and full: (size after the run - size of the same
   recording with nothing run) / simulated minutes, i.e. the growth rate without the fixed part
   (blueprint, shapes, series names), which is reported separately.
@@ -48,33 +52,33 @@ def _session(composition: str, seed: int, timing: bool) -> Any:
 def _recorded(session: Any, detail: str, path: Path) -> tuple[Any, Any]:
     import rerun as rr
 
-    from framework.recording import Recorder, open_recording
-    from sim.rerun_world import MujocoWorldLog
+    from framework.recording import open_recording
+    from sim.rerun_session import SessionRecording
 
     rec = rr.RecordingStream("jupp_bench_logging")
-    world = MujocoWorldLog(session.sim.world.model, session.sim.world.data)
-    recorder = Recorder(session.runtimes[0], rec, detail=detail, world=world)
+    recorder = SessionRecording(session, rec, detail=detail)
     open_recording(rec, recorder.blueprint, rrd=path)
     recorder.attach()
     return recorder, rec
 
 
 def run_once(composition: str, mode: str, duration_s: float, seed: int, out: Path) -> dict:
-    """One timed run; for logging modes also the file size."""
+    """One timed run (CPU s of the process and of this thread); for logging modes also the
+    file size."""
     from framework.recording import close_recording
 
     session = _session(composition, seed, timing=mode != "none")
     recorder = rec = None
     path = out / f"{mode}.rrd"
-    t0 = time.perf_counter()
+    c0, m0 = time.process_time(), time.thread_time()
     if mode != "none":
         recorder, rec = _recorded(session, mode, path)
     session.run(duration_s)
     if recorder is not None:
         recorder.detach()
         close_recording(rec)
-    wall = time.perf_counter() - t0
-    res: dict[str, Any] = {"wall_s": wall, "sim_per_wall": duration_s / wall}
+    cpu, main = time.process_time() - c0, time.thread_time() - m0
+    res: dict[str, Any] = {"cpu_s": cpu, "main_cpu_s": main, "sim_per_cpu": duration_s / cpu}
     if mode != "none":
         res["bytes"] = path.stat().st_size
         res["rows"] = recorder.rows_logged()
@@ -100,16 +104,23 @@ def measure(composition: str, duration_s: float, repeat: int, seed: int) -> dict
         for _ in track(range(repeat), "jupp bench logging", unit="rounds"):
             for mode in MODES:
                 r = run_once(composition, mode, duration_s, seed, out)
-                if mode not in best or r["wall_s"] < best[mode]["wall_s"]:
+                if mode not in best or r["cpu_s"] < best[mode]["cpu_s"]:
                     best[mode] = r
         fixed = {m: static_bytes(composition, m, seed, out) for m in MODES[1:]}
-    base = best["none"]["sim_per_wall"]
+    base = best["none"]
     res: dict[str, Any] = {
         "composition": composition,
         "duration_s": duration_s,
         "repeat": repeat,
-        "sim_s_per_wall_s": {m: round(best[m]["sim_per_wall"], 2) for m in MODES},
-        "slowdown_vs_none": {m: round(base / best[m]["sim_per_wall"], 3) for m in MODES[1:]},
+        "sim_s_per_cpu_s": {m: round(best[m]["sim_per_cpu"], 2) for m in MODES},
+        "slowdown_vs_none": {m: round(best[m]["cpu_s"] / base["cpu_s"], 3) for m in MODES[1:]},
+        # what recording adds, per simulated second, and the part of it on Rerun's threads
+        "recording_cpu_ms_per_sim_s": {
+            m: round(1e3 * (best[m]["cpu_s"] - base["cpu_s"]) / duration_s, 2)
+            for m in MODES[1:]},
+        "rerun_threads_cpu_ms_per_sim_s": {
+            m: round(1e3 * (best[m]["cpu_s"] - best[m]["main_cpu_s"]) / duration_s, 2)
+            for m in MODES[1:]},
         "file_mb_per_sim_minute": {},
         "file_fixed_mb": {m: round(fixed[m] / 1e6, 3) for m in fixed},
         "file_mb": {m: round(best[m]["bytes"] / 1e6, 3) for m in MODES[1:]},
@@ -147,11 +158,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
-    sp, sl = res["sim_s_per_wall_s"], res["slowdown_vs_none"]
-    print(f"jupp bench logging: {comp}, {args.duration:g} s simulated, best of {res['repeat']}")
-    print(f"  no logging      {sp['none']:7.2f} sim s / wall s")
+    sp, sl = res["sim_s_per_cpu_s"], res["slowdown_vs_none"]
+    add, thr = res["recording_cpu_ms_per_sim_s"], res["rerun_threads_cpu_ms_per_sim_s"]
+    print(f"jupp bench logging: {comp}, {args.duration:g} s simulated, best of {res['repeat']} "
+          "(CPU time)")
+    print(f"  no logging      {sp['none']:7.2f} sim s / CPU s")
     for m in MODES[1:]:
-        print(f"  {m:<8} detail {sp[m]:7.2f} sim s / wall s  ({sl[m]:.2f}x slower), "
+        print(f"  {m:<8} detail {sp[m]:7.2f} sim s / CPU s  ({sl[m]:.2f}x the CPU; recording "
+              f"adds {add[m]:.1f} ms per sim s, {thr[m]:.1f} of it on Rerun's threads), "
               f"{res['file_mb_per_sim_minute'][m]:.2f} MB per simulated minute "
               f"(+{res['file_fixed_mb'][m]:.2f} MB fixed), "
               f"{res['agent_rows_per_sim_s'][m]:.0f} agent rows / sim s")

@@ -57,9 +57,12 @@ class DetailPolicy:
     max_rate_hz: dict[str, float | None] = field(default_factory=dict)  # by layer name
     world_rate_hz: float | None = None
     cost_window_s: float | None = None
-    # Rows buffered per agent block before a flush, in simulated seconds (chosen: every flush
-    # makes one chunk per entity, about 1-2 kB of schema and index each, so long blocks keep
-    # the file small; live viewers are flushed on a wall-clock interval instead).
+    # Rows buffered per agent block before a flush, in simulated seconds. Every flush makes one
+    # chunk per entity, and a chunk costs about 0.1 ms of CPU (the send_columns call and the
+    # sink's encoding, whatever its rows: measured, see the module docstring) and 1-2 kB of
+    # schema and index, so long blocks keep both the cost and the file small; the viewer's
+    # store keeps chunks of up to 4096 rows whole, which bounds them from above. Live viewers
+    # are flushed on a wall-clock interval instead.
     block_s: float = 20.0
     # Leave out rows equal to both neighbours (lossless for the viewer, see buffers.py).
     drop_repeats: bool = False
@@ -95,6 +98,8 @@ POLICIES: dict[Detail, DetailPolicy] = {
         world_rate_hz=20.0,
         cost_window_s=0.1,
         drop_repeats=True,
+        # at most 30 Hz per agent: 1800 rows per chunk (full detail: 180 Hz joints, 3600)
+        block_s=60.0,
     ),
     Detail.FULL: DetailPolicy(),
 }
