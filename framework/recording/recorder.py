@@ -7,12 +7,25 @@ static parts (series names, graph edges, the 3D world's shapes), then ``attach()
 Per instant (``on_instant``, called by the runtime after the act phase), for each layer that
 ticked: if the detail level samples this tick (every k-th own tick, see ``detail.py``) one row of
 the layer's ``ScalarBlock`` is filled from the layer's live storage — sensors, actuators, then
-the behaviors' activations before and after inhibition — by a precomputed plan: array values are
-copied with one numpy slice assignment (a whole group of 19 joints in one copy), scalars with one
-dict read. Independently of sampling, the active set of the layer's behaviors is compared with
-the previous tick and a hierarchy-graph row is buffered on a change, so no activation edge is
-lost to decimation. The 3D world is sampled on its own rate. Nothing calls Rerun on this path;
-blocks send themselves (``send_columns``) when full, and ``flush`` sends everything.
+the behaviors' activations before and after inhibition — by a precomputed plan
+(``unit.Unit.sample``). Independently of sampling, the active set of the layer's behaviors is
+compared with the previous tick and a hierarchy-graph row is buffered on a change, so no
+activation edge is lost to decimation. The 3D world and the tick-cost rows are sampled on
+fixed grids of their own rates. Nothing calls Rerun on this path; blocks send themselves
+(``send_columns``, one call per entity for a whole block) when full, and ``flush`` sends
+everything.
+
+Why the loop is shaped as it is (it runs at every instant of every robot, about 1100 times per
+simulated second in a 4-robot match): the units of an instant are looked up once per pattern
+of ticking layers (the scheduler's cycle repeats a few patterns; ``_plan``) instead of once per
+layer and instant; tick costs are summed in plain floats per unit and divided only when a cost
+row is made; activations are read from the behaviors, not through their views. What it costs,
+before and after, is in docs/results.md ("Rerun logging", ``jupp bench logging``).
+
+Nothing recorded is lost when a run ends early: ``detach`` (called in the caller's ``finally``
+or after its ``except``, as ``jupp run`` does) sends the tail of every block, and a runtime
+rebuilt under the recorder (``Runtime.reset``) is refused only after what was recorded before
+the reset has been sent.
 
 Time: the scheduler's instant is exact integer units (``Instant.tick``, ``units_per_s`` per
 second); it is converted to integer nanoseconds with integer arithmetic (round half up), which is
@@ -33,7 +46,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Protocol
 
@@ -48,6 +60,7 @@ from framework.recording.detail import Detail, DetailPolicy, policy
 from framework.recording.graph import HierarchyGraph
 from framework.recording.layout import LAYER_NAMES, AgentInfo, describe, layer_of, unit_infos
 from framework.recording.paths import HIERARCHY, LOG, cost_path, robot_path, t_ns
+from framework.recording.unit import Unit, next_on_grid
 
 _TEXT_LEVEL = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR"}
 # Flush sparse columns (text log, graph rows) once this many are pending, or at flush().
@@ -68,30 +81,6 @@ class WorldLog(Protocol):
     def log_static(self, rec: rr.RecordingStream) -> None: ...
     def record(self, t_ns: int) -> None: ...
     def flush(self) -> None: ...
-
-
-@dataclass(eq=False)
-class _Unit:
-    """One ticking layer (an agent or a group) and how its row is filled."""
-
-    layer: Any
-    view: Any
-    infos: list[AgentInfo]
-    stride: int
-    block: ScalarBlock
-    arrays: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
-    scalars: list[tuple[dict[str, Any], str, int]] = field(default_factory=list)
-    # the layer's behaviors themselves (``Behavior.a``, ``activation_raw``), not their views:
-    # a view's property per read would double the cost of the per-tick graph check
-    behaviors: tuple[Any, ...] = ()
-    raw_start: int = 0
-    act_start: int = 0
-    graph_slots: np.ndarray | None = None
-    active: list[bool] | None = None  # which behaviors were active at the previous tick
-    cost_index: int = 0
-    ticks: int = 0
-    cost_s: float = 0.0  # summed tick cost since the last cost row
-    cost_ticks: int = 0  # ``ticks`` at the last cost row
 
 
 class Recorder:
@@ -125,7 +114,7 @@ class Recorder:
         # events of the whole world (a game controller's) in the shared log above the robots'
         self.world_text = self.text if robot is None else EventColumns(LOG)
         self._ups = int(runtime.scheduler.units_per_s)
-        self._units: list[_Unit] = [self._make_unit(ly) for ly in runtime.layers]
+        self._units: list[Unit] = [self._make_unit(ly) for ly in runtime.layers]
         self._unit_of = {id(u.view): u for u in self._units}
         self._cost_layers = sorted({layer_of(a) for a in self.agents}, key=LAYER_NAMES.index)
         for u in self._units:
@@ -152,13 +141,13 @@ class Recorder:
         self._next_world: float = 0 if world is not None else math.inf
         # the units that tick at an instant, by the runtime's tuple of views of that instant
         # (a fixed set of patterns, one per phase of the scheduler's cycle)
-        self._plans: dict[Any, tuple[_Unit, ...]] = {}
+        self._plans: dict[Any, tuple[Unit, ...]] = {}
         self._last_live_flush = time.perf_counter()
         self._instants = 0
         self.attached = False
 
     # ------------------------------------------------------------------ build
-    def _make_unit(self, ly: Any) -> _Unit:
+    def _make_unit(self, ly: Any) -> Unit:
         """Lay out the layer's block and precompute how a tick fills a row.
 
         Columns, for ``n`` agents (1, or a group's members): the sensors entity of every agent
@@ -175,7 +164,7 @@ class Recorder:
         stride = self.policy.agent_stride(period, layer_of(infos[0]))
         block = ScalarBlock(self.policy.block_rows(period, stride),
                             drop_repeats=self.policy.drop_repeats)
-        u = _Unit(layer=ly, view=ly.view, infos=infos, stride=stride, block=block)
+        u = Unit(layer=ly, view=ly.view, infos=infos, stride=stride, block=block)
         group = isinstance(agent, AgentGroup)
         sections = []
         first = infos[0]
@@ -274,13 +263,13 @@ class Recorder:
             u.ticks = k + 1
             u.cost_s += u.layer.cost_s
             if k % u.stride == 0:
-                self._sample(u, tn)
+                u.sample(tn, self.rec)
         if units >= self._next_world:
             self.world.record(tn)  # type: ignore[union-attr]
-            self._next_world = _next_on_grid(self._next_world, units, self._world_units)
+            self._next_world = next_on_grid(self._next_world, units, self._world_units)
         if units >= self._next_cost:
             self._emit_cost(tn)
-            self._next_cost = _next_on_grid(self._next_cost, units, self._cost_units)
+            self._next_cost = next_on_grid(self._next_cost, units, self._cost_units)
         self._instants += 1
         if self.live and self._instants % 64 == 0:
             now = time.perf_counter()
@@ -290,7 +279,7 @@ class Recorder:
         self._rec_cost_s += time.perf_counter() - w0
         self._rec_cost_instants += 1
 
-    def _plan(self, layers: Any) -> tuple[_Unit, ...]:
+    def _plan(self, layers: Any) -> tuple[Unit, ...]:
         """The units of an instant's views (built once per pattern of the scheduler's cycle)."""
         plan = []
         for view in layers:
@@ -304,30 +293,6 @@ class Recorder:
             plan.append(u)
         out = self._plans[tuple(layers)] = tuple(plan)
         return out
-
-    def _sample(self, u: _Unit, tn: int) -> None:
-        """One row of the unit's block from the layer's live storage (ScalarBlock.row inlined:
-        this is the recorder's hottest code after the loop itself)."""
-        block = u.block
-        k = block.n
-        block.t_ns[k] = tn
-        block.n = k + 1
-        for target, live in u.arrays:
-            target[k] = live
-        if u.scalars or u.behaviors:
-            row = block.values[k]
-            for store, key, a in u.scalars:
-                row[a] = store[key]
-            # one item at a time: a few behaviors per layer, where building a list for a
-            # slice assignment costs two to four times as much
-            j, f = u.raw_start, u.act_start
-            for b in u.behaviors:
-                row[j] = b.activation_raw
-                row[f] = b.a
-                j += 1
-                f += 1
-        if k + 1 == block.capacity:
-            block.flush(self.rec)
 
     def _emit_cost(self, tn: int) -> None:
         """One cost row: mean wall ms per tick of each layer since the previous row (a layer
@@ -348,7 +313,7 @@ class Recorder:
         if self._cost.full:
             self._cost.flush(self.rec)
 
-    def _graph_row(self, u: _Unit, tn: int) -> None:
+    def _graph_row(self, u: Unit, tn: int) -> None:
         acts = np.array([b.a for b in u.behaviors])
         self.graph.update(tn, u.graph_slots, np.tile(acts, len(u.infos)))
         if len(self.graph.pending) >= _EVENT_FLUSH_ROWS:
@@ -408,12 +373,6 @@ class Recorder:
         return out + [s.path for s in self._cost.series]
 
 
-def _next_on_grid(due: float, units: int, step: int) -> float:
-    """The first point of the grid ``due + i * step`` after the instant ``units`` (samples on
-    a fixed grid keep their rate whatever the instants between; ``step`` 0: every instant)."""
-    return due + ((units - due) // step + 1) * step if step else due
-
-
 def _family_views(block: ScalarBlock, info: AgentInfo, vinfos: list, which: str,
                   base: int) -> None:
     """The section's entities (``AgentInfo.entities``), its row laid out from column ``base``.
@@ -457,10 +416,6 @@ def _group_views(block: ScalarBlock, infos: list[AgentInfo], vinfos: list, base:
                     cols.append(base + m * width + off + c)
             block.add_view(infos[members[0]].group_value_path(v.name), names, cols)
         off += v.width
-
-
-def _layer_rank(name: str) -> int:
-    return LAYER_NAMES.index(name)
 
 
 def record_runtime(
