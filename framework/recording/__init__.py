@@ -13,6 +13,7 @@ for MuJoCo). Modules, one concept each:
 - ``graph``     the hierarchy graph with active behaviors
 - ``blueprint`` the default viewer layout (overview, robot, one tab per body-part kind, joints,
   the other leaves; the 3D world beside every tab)
+- ``unit``      one ticking layer's block and how a tick fills its row
 - ``recorder``  the runtime observer that fills the blocks
 - ``sinks``     .rrd file, native viewer, localhost web viewer
 
