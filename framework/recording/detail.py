@@ -28,7 +28,15 @@ Rows equal to both neighbours are left out at the default level (``drop_repeats`
 ``buffers.py``): activations, flags and idle limbs are constant most of the time. Measured with
 ``jupp bench logging --duration 30`` on the quick-start demo: 3.65 MB per simulated minute
 (+0.94 MB fixed), against 5.25 MB with the previous rules (robot every tick, body parts up to
-50 Hz, 3D at 25 Hz, repeats kept); full detail is 33 MB per simulated minute.
+50 Hz, 3D at 25 Hz, repeats kept); full detail is 33 MB per simulated minute. (Today, with more
+values per robot, 4.10 MB and 36 MB per simulated minute, +1.42 MB fixed; a 4-robot match
+16 MB, +5.4 MB fixed.)
+
+What it costs (``jupp bench logging --duration 40``, CPU time, Rerun's threads included):
+the default detail adds 8.1 ms of CPU per simulated second to the quick-start demo (1.14x
+the CPU of no recording) and 26.7 ms to a 4-robot match (1.10x), full detail 21 and 92 ms.
+Per flush every entity costs about 0.1 ms of CPU whatever its rows (the ``send_columns`` call
+and the sink's encoding of one chunk), hence the long blocks (``block_s``).
 
 Why decimate by whole ticks (every k-th own tick, k = ceil(rate / max rate)) and not by time: a
 sample is then always a real tick of the agent, on the agent's exact tick grid, so a sampled value
@@ -58,11 +66,10 @@ class DetailPolicy:
     world_rate_hz: float | None = None
     cost_window_s: float | None = None
     # Rows buffered per agent block before a flush, in simulated seconds. Every flush makes one
-    # chunk per entity, and a chunk costs about 0.1 ms of CPU (the send_columns call and the
-    # sink's encoding, whatever its rows: measured, see the module docstring) and 1-2 kB of
-    # schema and index, so long blocks keep both the cost and the file small; the viewer's
-    # store keeps chunks of up to 4096 rows whole, which bounds them from above. Live viewers
-    # are flushed on a wall-clock interval instead.
+    # chunk per entity, and a chunk costs about 0.1 ms of CPU whatever its rows (module
+    # docstring) and 1-2 kB of schema and index, so long blocks keep both the cost and the file
+    # small; the viewer's store keeps chunks of up to 4096 rows whole, which bounds them from
+    # above. Live viewers are flushed on a wall-clock interval instead.
     block_s: float = 20.0
     # Leave out rows equal to both neighbours (lossless for the viewer, see buffers.py).
     drop_repeats: bool = False

@@ -12,9 +12,10 @@ Why the behaviors themselves and not their ``BehaviorView``: the recorder reads 
 at every tick of a layer with behaviors (the hierarchy graph must see every activation edge,
 also between samples), and a view's property per read doubles the cost of that check.
 
-Cost (measured with ``jupp bench logging``, figures in docs/results.md): per robot of a match
-the recorder's per-instant work is under 1 ms of CPU per simulated second (replayed instants,
-warm caches), against 2.2 ms before sampling moved to per-pattern plans and direct reads.
+Cost: with these plans the recorder's per-instant work for one robot of a match is 0.8 ms of
+CPU per simulated second, against 2.2 ms when each layer's unit was looked up per instant and
+activations were read through the views (the robot's instants replayed through the recorder
+alone); the whole recording, Rerun included, in docs/results.md ("Rerun logging").
 """
 
 from __future__ import annotations
