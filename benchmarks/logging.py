@@ -21,6 +21,11 @@ Figures:
   (blueprint, shapes, series names), which is reported separately.
 
 Each run builds a fresh session (not timed), so every mode simulates exactly the same thing.
+
+Measured 2026-12-15 (``--duration 40 --repeat 3``, loaded machine): the default detail adds
+8.1 ms of CPU per simulated second to the quick-start demo (1.14x) and 26.7 ms to a 4-robot
+match (1.10x; 74.7 ms, 1.31x, before the recorder's per-instant plans and 60 s blocks); the
+table is in docs/results.md ("Rerun logging").
 """
 
 from __future__ import annotations
