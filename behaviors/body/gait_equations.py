@@ -44,12 +44,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 LEFT, RIGHT = 0, 1
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
+_HALF_PI = math.pi / 2
 #: The departures that can be undone, by name: ``GaitConstants.printed`` (the gait param
 #: ``printed``) lists those to compute as printed, for the evidence runs of
 #: ``jupp bench walk --evidence`` and the tests. Empty in normal use.
@@ -135,6 +137,9 @@ class GaitConstants:
             raise ValueError(f"unknown printed variant(s) {unknown}; "
                              f"known: {sorted(PRINTED_VARIANTS)}")
         object.__setattr__(self, "printed", frozenset(self.printed))
+        # what the tick would otherwise recompute from the constants: one tuple, unpacked into
+        # locals by the equations (an attribute read per constant costs more than the unpack)
+        object.__setattr__(self, "derived", _derive(self))
 
 
 def pi_cut(x: np.ndarray | float) -> np.ndarray:
@@ -170,10 +175,14 @@ def swing_amplitudes_of(v_x: float, v_y: float, v_theta: float, c: GaitConstants
     """:func:`swing_amplitudes` on plain floats, the form the gait's tick calls: Python floats
     do the same IEEE operations as numpy scalars without their per-operation cost."""
     scale = c.psi * c.leg_length_m
-    return limit_amplitudes_of(
-        math.asin(min(max(v_x / scale, -math.sin(c.a_r_max)), math.sin(c.a_r_max))),
-        math.asin(min(max(v_y / scale, math.sin(c.a_p_min)), math.sin(c.a_p_max))),
-        v_theta / c.psi, c)
+    d = c.derived
+    x, y = v_x / scale, v_y / scale
+    # clip(x, lo, hi) as two comparisons, the result of min(max(x, lo), hi) bit for bit
+    x = d.sin_r_min if x < d.sin_r_min else x
+    y = d.sin_p_min if y < d.sin_p_min else y
+    return limit_amplitudes_of(math.asin(d.sin_r_max if x > d.sin_r_max else x),
+                               math.asin(d.sin_p_max if y > d.sin_p_max else y),
+                               v_theta / c.psi, c)
 
 
 def velocity_of(a: np.ndarray, c: GaitConstants) -> np.ndarray:
@@ -198,32 +207,66 @@ def limit_amplitudes(a: np.ndarray, c: GaitConstants, out: np.ndarray | None = N
 
 def limit_amplitudes_of(a0: float, a1: float, a2: float, c: GaitConstants
                         ) -> tuple[float, float, float]:
-    """:func:`limit_amplitudes` on plain floats (a_r, a_p, a_y)."""
+    """:func:`limit_amplitudes` on plain floats (a_r, a_p, a_y).
+
+    The bounds as conditional expressions, not ``min(max(x, lo), hi)``: the same result bit for
+    bit (NaN cannot reach them), at a fraction of the builtins' call cost: 0.88 us -> 0.32 us
+    per call (CPU time, one process, before / after), twice per gait tick."""
     if not math.isfinite(a0 + a1 + a2):
         raise ValueError(f"gait command a_Robot is not finite: {np.array([a0, a1, a2])!r}")
-    a_r = min(max(a0, -c.a_r_max), c.a_r_max)
-    a_p = min(max(a1, c.a_p_min), c.a_p_max)
-    a_y = min(max(a2, -c.a_y_max), c.a_y_max)
-    p_lim = c.a_p_max if a_p >= 0.0 else -c.a_p_min
-    norm = abs(a_r) / c.a_r_max + abs(a_p) / p_lim + abs(a_y) / c.a_y_max
-    k = 1.0 / norm if norm > 1.0 else 1.0
-    return a_r * k, a_p * k, a_y * k
+    r_max, p_min, p_max, y_max = c.a_r_max, c.a_p_min, c.a_p_max, c.a_y_max
+    a_r = -r_max if a0 < -r_max else a0
+    a_r = r_max if a_r > r_max else a_r
+    a_p = p_min if a1 < p_min else a1
+    a_p = p_max if a_p > p_max else a_p
+    a_y = -y_max if a2 < -y_max else a2
+    a_y = y_max if a_y > y_max else a_y
+    p_lim = p_max if a_p >= 0.0 else -p_min
+    norm = abs(a_r) / r_max + abs(a_p) / p_lim + abs(a_y) / y_max
+    if norm > 1.0:
+        k = 1.0 / norm
+        return a_r * k, a_p * k, a_y * k
+    return a_r, a_p, a_y  # * 1.0 changes no float
 
 
-def _wrap_scalar(x: float, lo: float) -> float:
-    """Map a phase to [lo, lo + 2 pi): eqs (8) and (12) read phi_Leg on the cycle that starts
-    where their window opens, so the windows are periodic in phi_Leg for any constants (with the
-    printed constants this equals the printed, unwrapped formula wherever the window is open)."""
-    return (x - lo) % _TWO_PI + lo
+class Derived(NamedTuple):
+    """What :func:`leg_row` needs of the constants, computed once per :class:`GaitConstants`
+    (``c.derived``) instead of per tick: the printed-variant switches as numbers and flags, the
+    phase windows and eq (13)'s slope, and the constants themselves in one tuple."""
+
+    shift_sign: float   # eq (5): +1 as printed, -1 corrected (item 7)
+    c_fs: float         # theta_FootShort coefficient (item 6)
+    load_printed: bool  # eq (11) without a_Load (item 4)
+    swing_printed: bool  # eq (13) printed branch (item 3)
+    foot_swing_printed: bool  # eqs (17)/(18) printed leg sign (item 5)
+    leg_bal_printed: bool  # eq (22) printed a_y (item 8)
+    lo_short: float     # eq (8) window start, -pi / v_short
+    pi_v_short: float   # pi / v_short (eq (9))
+    lo_swing: float     # eq (12) window start, -pi / (2 v_swing)
+    b_swing: float      # eq (13) slope, -2 / (2 pi v_swing - pi)
+    sin_r_min: float    # eq (3) limits of the asin argument: sin(-a_r_max) .. sin(a_r_max),
+    sin_r_max: float    # sin(a_p_min) .. sin(a_p_max)
+    sin_p_min: float
+    sin_p_max: float
+
+
+def _derive(c: GaitConstants) -> Derived:
+    p = c.printed
+    return Derived(1.0 if "shift" in p else -1.0, -1.25 if "foot_short" in p else c.c_foot_short,
+                   "load" in p, "swing" in p, "foot_swing" in p, "leg_bal" in p,
+                   -_PI / c.v_short, _PI / c.v_short, -_PI / (2 * c.v_swing),
+                   -2.0 / (2.0 * _PI * c.v_swing - _PI),
+                   -math.sin(c.a_r_max), math.sin(c.a_r_max), math.sin(c.a_p_min),
+                   math.sin(c.a_p_max))
 
 
 def _swing(phi: float, b: float) -> float:
     """Eq (13) on one phase with b = -2 / (2 pi v_Swing - pi), the +1 fix included (item 3)."""
-    if phi >= _PI / 2:
-        return b * (phi - _PI / 2) + 1.0  # printed: ... - 1
-    if phi >= -_PI / 2:
+    if phi >= _HALF_PI:
+        return b * (phi - _HALF_PI) + 1.0  # printed: ... - 1
+    if phi >= -_HALF_PI:
         return math.sin(phi)
-    return b * (phi + _PI / 2) - 1.0
+    return b * (phi + _HALF_PI) - 1.0
 
 
 def swing(phi_swing: np.ndarray | float, v_swing: float) -> np.ndarray | float:
@@ -231,7 +274,7 @@ def swing(phi_swing: np.ndarray | float, v_swing: float) -> np.ndarray | float:
 
     b = -2 / (2 pi v_Swing - pi) makes the linear return cover -2 over the remaining
     2 pi v_Swing - pi of swing phase, so the curve is continuous at +-pi/2 and over the cycle.
-    Elementwise on arrays (plots, tests); the gait itself calls the scalar form.
+    Elementwise on arrays (plots, tests); the gait itself evaluates the same branches inline.
     """
     b = -2.0 / (2.0 * _PI * v_swing - _PI)
     if np.ndim(phi_swing) == 0:
@@ -239,8 +282,22 @@ def swing(phi_swing: np.ndarray | float, v_swing: float) -> np.ndarray | float:
     return np.vectorize(_swing, otypes=[float])(phi_swing, b)
 
 
+def _amplitude_terms(a_r: float, a_p: float, a_y: float, c: GaitConstants) -> tuple:
+    """The factors of eqs (5)-(22) that depend on a_Robot only, the same for both legs."""
+    d = c.derived
+    speed = math.hypot(a_r, a_p)
+    abs_r = abs(a_r)
+    a_shift = c.a_shift_0 + c.a_shift_speed * speed + c.a_shift_lateral * abs_r
+    a_load = 1.0 if d.load_printed else c.a_load_0 + c.a_load_speed * (1.0 - math.cos(abs(a_p)))
+    turn = a_y if d.leg_bal_printed else abs(a_y)
+    return (d.shift_sign * a_shift, -(c.a_short_0 + c.a_short_speed * speed), -a_load * 0.5,
+            a_p * d.c_fs * 2.0, c.foot_swing_r * a_r, c.foot_swing_p * a_p,
+            c.foot_bal_p_speed * a_p, c.foot_bal_p_osc * a_p,
+            c.leg_bal_r_turn * turn, abs_r)
+
+
 def leg_row(phi: float, ls: float, a_r: float, a_p: float, a_y: float, c: GaitConstants,
-            row: np.ndarray) -> float:
+            row: np.ndarray, terms: tuple | None = None) -> float:
     """Eqs (5)-(28) for one leg at phase ``phi`` (= phi_Leg) with leg sign ``ls``.
 
     Fills ``row[0:6]`` = (leg roll, pitch, yaw, foot roll, pitch, gamma) and returns the leg's
@@ -248,42 +305,53 @@ def leg_row(phi: float, ls: float, a_r: float, a_p: float, a_y: float, c: GaitCo
     This is the only implementation of the equations: the gait calls it twice per tick on plain
     floats (numpy's per-call overhead on two legs would cost ten times as much, see
     :func:`body_targets`), and :func:`leg_trajectories` loops it over arrays for plots and tests.
+    ``terms``: :func:`_amplitude_terms` of (a_r, a_p, a_y), when the caller evaluates both legs.
+
+    Every expression keeps the operands and the order of the printed one (so the results are
+    the same bit for bit); what depends only on the constants (``c.derived``) or only on a_Robot
+    (``terms``, shared by both legs) is computed once: :func:`body_targets` 4.4 us -> 3.6 us
+    per tick (CPU time, one process, before / after).
     """
-    printed = c.printed
-    speed = math.hypot(a_r, a_p)
+    d = c.derived
+    (shift_k, neg_short, neg_half_load, short_p, fsw_r_k, fsw_p_k, bal_p, bal_p_osc, bal_turn,
+     abs_r) = _amplitude_terms(a_r, a_p, a_y, c) if terms is None else terms
+    h = phi + _HALF_PI
     # Shifting, eqs (5)-(7); the sign departs from the print (item 7).
-    a_shift = c.a_shift_0 + c.a_shift_speed * speed + c.a_shift_lateral * abs(a_r)
-    shift = (1.0 if "shift" in printed else -1.0) * a_shift * math.sin(phi)
+    shift = shift_k * math.sin(phi)
     # Shortening, eq (8) and gamma_Short, in the window -pi <= phi_Short < pi; theta_FootShort
     # lifts the toe during the forward swing (item 6).
-    a_short = c.a_short_0 + c.a_short_speed * speed
-    c_fs = -1.25 if "foot_short" in printed else c.c_foot_short
-    ps = c.v_short * _wrap_scalar(phi + _PI / 2 + c.o_short, -_PI / c.v_short)
+    lo = d.lo_short
+    ps = c.v_short * ((h + c.o_short - lo) % _TWO_PI + lo)
     bump = 0.5 * (math.cos(ps) + 1.0) if -_PI <= ps < _PI else 0.0
     # Loading, eqs (9)-(11), a_Load included (item 4).
-    a_load = 1.0 if "load" in printed else c.a_load_0 + c.a_load_speed * (1.0 - math.cos(abs(a_p)))
-    pl = c.v_load * ((phi + _PI / 2 - _PI / c.v_short + c.o_short + _PI) % _TWO_PI - _PI) - _PI
-    load = -a_load * 0.5 * (math.cos(pl) + 1.0) if -_PI <= pl < _PI else 0.0
-    # Swinging, eqs (12)-(18); ls on the foot roll, not on the foot pitch (item 5).
-    pw = c.v_swing * _wrap_scalar(phi + _PI / 2 + c.o_swing, -_PI / (2 * c.v_swing))
-    th0 = th = _swing(pw, -2.0 / (2.0 * _PI * c.v_swing - _PI))
-    if "swing" in printed and pw >= _PI / 2:
-        th -= 2.0
-    if "foot_swing" in printed:
-        fsw_r, fsw_p = c.foot_swing_r * a_r * th, ls * c.foot_swing_p * a_p * th
+    pl = c.v_load * ((h - d.pi_v_short + c.o_short + _PI) % _TWO_PI - _PI) - _PI
+    load = neg_half_load * (math.cos(pl) + 1.0) if -_PI <= pl < _PI else 0.0
+    # Swinging, eqs (12)-(18), eq (13) with the +1 fix (item 3); ls on the foot roll, not on
+    # the foot pitch (item 5).
+    lo = d.lo_swing
+    pw = c.v_swing * ((h + c.o_swing - lo) % _TWO_PI + lo)
+    if pw >= _HALF_PI:
+        th0 = th = d.b_swing * (pw - _HALF_PI) + 1.0  # printed: ... - 1
+        if d.swing_printed:
+            th -= 2.0
+    elif pw >= -_HALF_PI:
+        th0 = th = math.sin(pw)
     else:
-        fsw_r, fsw_p = ls * c.foot_swing_r * a_r * th, c.foot_swing_p * a_p * th
+        th0 = th = d.b_swing * (pw + _HALF_PI) - 1.0
+    ls_r = ls * a_r
+    if d.foot_swing_printed:
+        fsw_r, fsw_p = fsw_r_k * th, ls * c.foot_swing_p * a_p * th
+    else:
+        fsw_r, fsw_p = ls * c.foot_swing_r * a_r * th, fsw_p_k * th
     # Balance, eqs (19)-(22); |a_y| in (22) (item 8). Output, eqs (23)-(28).
-    turn = a_y if "leg_bal" in printed else abs(a_y)
-    row[0] = (ls * a_r * th + shift + c.leg_bal_r_0
-              + c.leg_bal_r_lateral * (ls * a_r + abs(a_r)) + c.leg_bal_r_turn * turn)
+    row[0] = ls_r * th + shift + c.leg_bal_r_0 + c.leg_bal_r_lateral * (ls_r + abs_r) + bal_turn
     row[1] = a_p * th
     row[2] = ls * a_y * th
     row[3] = fsw_r + c.foot_shift * shift + c.foot_bal_r * ls * a_r * math.cos(
         phi + c.foot_bal_r_phase)
-    row[4] = (fsw_p + a_p * c_fs * 2.0 * bump + c.foot_bal_p_0 + c.foot_bal_p_speed * a_p
-              - c.foot_bal_p_osc * a_p * math.cos(2.0 * phi + c.foot_bal_p_phase))
-    row[5] = -a_short * bump + load
+    row[4] = (fsw_p + short_p * bump + c.foot_bal_p_0 + bal_p
+              - bal_p_osc * math.cos(2.0 * phi + c.foot_bal_p_phase))
+    row[5] = neg_short * bump + load
     return th0
 
 
@@ -306,12 +374,13 @@ def body_targets(phi_trunk: float, a: np.ndarray | tuple[float, float, float], c
     against 60 us for the same equations as numpy expressions on shape-(2,) arrays.
     """
     a_r, a_p, a_y = float(a[0]), float(a[1]), float(a[2])
-    th = [0.0, 0.0]
-    for i in (LEFT, RIGHT):
-        phi = (phi_trunk + _LEG_OFFSET[i] + _PI) % _TWO_PI - _PI  # leg_phases, on one float
-        th[i] = leg_row(phi, _LEG_SIGN[i], a_r, a_p, a_y, c, legs[i])
-    _arm_row(th[RIGHT], a_p, c, arms[LEFT])
-    _arm_row(th[LEFT], a_p, c, arms[RIGHT])
+    terms = _amplitude_terms(a_r, a_p, a_y, c)
+    phi = (phi_trunk + _LEG_OFFSET[LEFT] + _PI) % _TWO_PI - _PI  # leg_phases, on one float
+    th_left = leg_row(phi, _LEG_SIGN[LEFT], a_r, a_p, a_y, c, legs[LEFT], terms)
+    phi = (phi_trunk + _LEG_OFFSET[RIGHT] + _PI) % _TWO_PI - _PI
+    th_right = leg_row(phi, _LEG_SIGN[RIGHT], a_r, a_p, a_y, c, legs[RIGHT], terms)
+    _arm_row(th_right, a_p, c, arms[LEFT])
+    _arm_row(th_left, a_p, c, arms[RIGHT])
 
 
 def leg_trajectories(
