@@ -56,8 +56,13 @@ def arm_interface_to_joints(command: np.ndarray, eta_min: float, elbow_flex_sign
     gamma is clipped to [gamma_min, 0]: never longer than straight, never beyond the elbow.
     """
     v = command.tolist()  # Python floats: the same operations as on numpy scalars, cheaper
-    g = min(max(v[_EXT], gamma_min), 0.0)
-    half = math.acos(max(-1.0, 1.0 + (1.0 - eta_min) * g))
+    g = v[_EXT]
+    g = gamma_min if g < gamma_min else g
+    # min(max(g, gamma_min), 0.0) and max(-1.0, eta) as comparisons, bit for bit, NaN too:
+    # 0.60 us -> 0.29 us per call (CPU time, one process, before / after)
+    g = 0.0 if g > 0.0 else g
+    eta = 1.0 + (1.0 - eta_min) * g
+    half = math.acos(eta if eta > -1.0 else -1.0)
     out[0] = v[_PITCH] - half
     out[1] = v[_ROLL]
     out[2] = elbow_flex_sign * 2.0 * half

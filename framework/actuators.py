@@ -16,8 +16,9 @@ arbitration, so an actuator nobody else wrote keeps its previous value and one b
 cannot poison what the layers below receive. The behavior logs it (one warning per behavior and
 actuator until it writes finite values again, :meth:`framework.behavior.Behavior.write`). The
 check is one sum over the written value (NaN or inf anywhere makes it non-finite; a finite sum
-that overflows to inf, |values| ~ 1e308, counts as non-finite too); for a vector actuator
-the sum is a dot product with ones, which costs half of ``np.add.reduce`` on a few elements.
+that overflows to inf, |values| ~ 1e308, counts as non-finite too); for an array actuator
+the sum is a dot product with ones over a flat view of the staging buffer (a stacked actuator
+the same as a vector), which costs half of ``np.add.reduce`` on a few elements.
 Integer and boolean actuators need no check.
 
 Exactness: a single write is stored as written (no ``a * v / a`` rounding), so a layer with one
@@ -86,37 +87,39 @@ class WeightedScalarPort:
 class WeightedArrayPort:
     """Activation-weighted mean of array writes (preallocated buffers)."""
 
-    __slots__ = ("a0", "acc", "first", "label", "n", "ones", "row", "sw", "target", "tmp")
+    __slots__ = ("a0", "acc", "first", "first_flat", "label", "n", "ones", "row", "sw", "target",
+                 "tmp", "tmp_flat")
 
     def __init__(self, target: np.ndarray, label: str = "?", row: tuple[int, ...] | None = None):
         self.target, self.label, self.row = target, label, row
-        self.first = np.zeros_like(target)
+        # C order whatever the target's layout, so that the flat views below are views
+        self.first = np.zeros(target.shape, target.dtype)
         self.acc = np.zeros_like(target)
-        self.tmp = np.zeros_like(target)
+        self.tmp = np.zeros(target.shape, target.dtype)
         self.n, self.sw, self.a0 = 0, 0.0, 0.0
-        self.ones = np.ones(target.size) if target.ndim == 1 else None  # see _finite
+        # flat views of the staging buffers, so that a stacked (per-child) actuator's check is
+        # the same dot product as a vector's: 0.64 us -> 0.29 us for a (2, 6) leg_command
+        # (CPU time, one process, np.add.reduce against the dot product); a leg_command
+        # write and its resolve 1.15 us -> 0.81 us
+        self.first_flat, self.tmp_flat = self.first.reshape(-1), self.tmp.reshape(-1)
+        self.ones = np.ones(target.size)
 
     def _finite(self, buf: np.ndarray) -> bool:
-        ones = self.ones
         # a Python float / math.isfinite: inf - inf warns nothing
-        total = buf.dot(ones) if ones is not None else float(_sum(buf, None))
-        return math.isfinite(total)
+        return math.isfinite(buf.dot(self.ones))
 
     def write(self, value: Any, a: float, priority: int) -> bool:
         _check_shape(self, value)
         if self.n == 0:  # the tick's first write: `first` holds nothing yet, no staging copy
-            first = self.first
-            first[...] = value
-            ones = self.ones
-            if not math.isfinite(first.dot(ones) if ones is not None
-                                 else float(_sum(first, None))):
+            self.first[...] = value
+            if not math.isfinite(self.first_flat.dot(self.ones)):
                 return False
             self.a0 = self.sw = a
             self.n = 1
             return True
         tmp = self.tmp
         tmp[...] = value  # into the buffer first: a rejected write must leave `first` intact
-        if not self._finite(tmp):
+        if not self._finite(self.tmp_flat):
             return False
         if self.n == 1:
             np.multiply(self.first, self.a0, out=self.acc)

@@ -62,7 +62,12 @@ class FunctionSensor:
     def bind_update(self) -> Callable[[], None]:
         v, name, fn, inputs, params = self.values, self.name, self.fn, self.inputs, self.params
         cur = v[name]
-        if params is not None:
+        if params is not None and len(inputs) == 1:
+            (i0,) = inputs  # `field` and the like: no argument list to build
+
+            def compute() -> Any:
+                return fn(v[i0], params=params)
+        elif params is not None:
 
             def compute() -> Any:
                 return fn(*[v[i] for i in inputs], params=params)
