@@ -32,8 +32,6 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-import numpy as np
-
 from agents.arm import ARM_COMMAND
 from agents.leg_interface import LEG_COMMAND
 from agents.limb import JOINT_TARGET, match_children
@@ -73,7 +71,8 @@ class Trunk(Agent):
     def sense(self) -> None:
         """Sense phase: expose the gait state of the last act phase as sensors."""
         self.sensors["phi_trunk"] = self.actuators["phi_trunk"]
-        np.copyto(self.sensors["gait_velocity"], self.actuators["gait_velocity"])
+        # [...] = rather than np.copyto, whose Python-level dispatch costs twice the copy
+        self.sensors["gait_velocity"][...] = self.actuators["gait_velocity"]
 
     def actuate(self) -> None:
         """Act phase, after arbitration: the trunk joint's target."""

@@ -261,7 +261,8 @@ class FallStateAggregator(_Clocked):
         super().reset()
         p = self.params
         self.fd = FallDetector(enter_rad=p.enter_rad, exit_rad=p.exit_rad, hold_s=p.hold_s)
-        self._att = np.zeros(2)
+        # the latest roll, pitch as plain floats (they only enter the detector's arithmetic)
+        self._roll = self._pitch = 0.0
         self._fresh = False
         self._last_pitch = 0.0  # the horizon's latest pitch (fallback: which side)
 
@@ -272,24 +273,24 @@ class FallStateAggregator(_Clocked):
                 self._fallback(horizon, bool(horizon_seen), bool(cam_valid))
                 return
             sample = att
-        if math.isfinite(sample[0]) and math.isfinite(sample[1]):
-            self._att[:] = sample[:2]
+        roll, pitch = sample.item(0), sample.item(1)
+        if math.isfinite(roll) and math.isfinite(pitch):
+            self._roll, self._pitch = roll, pitch
             self._fresh = True
 
     def _fallback(self, horizon: np.ndarray, seen: bool, cam_valid: bool) -> None:
         if not cam_valid:
             return
         if seen:
-            self._att[:] = horizon
-            self._last_pitch = float(horizon[1])
+            self._roll, self._pitch = horizon.item(0), horizon.item(1)
+            self._last_pitch = self._pitch
         else:  # the horizon left the image: lying on the side it left by
-            self._att[0] = 0.0
-            self._att[1] = math.copysign(math.pi / 2, self._last_pitch)
+            self._roll, self._pitch = 0.0, math.copysign(math.pi / 2, self._last_pitch)
         self._fresh = True
 
     def value(self, t_s: float) -> int:
         if self._fresh:
-            self.fd.update(t_s, float(self._att[0]), float(self._att[1]))
+            self.fd.update(t_s, self._roll, self._pitch)
             self._fresh = False
         return self.fd.state
 
