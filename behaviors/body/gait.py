@@ -326,8 +326,7 @@ class _Follow(Behavior):
         """Every limb tick while active: fade from the start pose into the trunk's row.
 
         The row and the fade looked up once in ``setup``: 1.28 us -> 1.17 us per limb tick with
-        the write's resolve (CPU
-        time, one process, before / after)."""
+        the write's resolve (CPU time, one process, before / after)."""
         target = self._target
         self._t += self.dt
         fade_s = self._fade_s
