@@ -42,8 +42,9 @@ def _check_shape(port: WeightedArrayPort | PriorityArrayPort, value: Any) -> Non
     """Refuse a write whose shape is not the actuator's: numpy would broadcast a scalar (or a
     (1,) array) into every element, a silent walk command [v, v, v] from a behavior that meant
     one number. Stacked storage (a per-child actuator, an agent group's member rows) also takes
-    one row, meant for every child or member (``row``). One attribute read and a tuple compare
-    for the usual ndarray write."""
+    one row, meant for every child or member (``row``). The ports call it only for a value
+    whose ``shape`` is not the actuator's (a row, a list, a wrong shape): the usual ndarray
+    write costs one attribute read and a tuple compare in the port itself, no call."""
     shape = port.target.shape
     got = getattr(value, "shape", None)
     if got is None:
@@ -87,11 +88,12 @@ class WeightedScalarPort:
 class WeightedArrayPort:
     """Activation-weighted mean of array writes (preallocated buffers)."""
 
-    __slots__ = ("a0", "acc", "first", "first_flat", "label", "n", "ones", "row", "sw", "target",
-                 "tmp", "tmp_flat")
+    __slots__ = ("a0", "acc", "first", "first_flat", "label", "n", "ones", "row", "shape", "sw",
+                 "target", "tmp", "tmp_flat")
 
     def __init__(self, target: np.ndarray, label: str = "?", row: tuple[int, ...] | None = None):
         self.target, self.label, self.row = target, label, row
+        self.shape = target.shape  # ndarray.shape builds a new tuple at every read
         # C order whatever the target's layout, so that the flat views below are views
         self.first = np.zeros(target.shape, target.dtype)
         self.acc = np.zeros_like(target)
@@ -99,8 +101,9 @@ class WeightedArrayPort:
         self.n, self.sw, self.a0 = 0, 0.0, 0.0
         # flat views of the staging buffers, so that a stacked (per-child) actuator's check is
         # the same dot product as a vector's: 0.64 us -> 0.29 us for a (2, 6) leg_command
-        # (CPU time, one process, np.add.reduce against the dot product); a leg_command
-        # write and its resolve 1.15 us -> 0.81 us
+        # (CPU time, one process, np.add.reduce against the dot product); with the shape
+        # check inline, a leg_command write and its resolve 1.23 us -> 0.77 us, a walk
+        # command's 0.78 us -> 0.70 us (CPU time, one process, before / after)
         self.first_flat, self.tmp_flat = self.first.reshape(-1), self.tmp.reshape(-1)
         self.ones = np.ones(target.size)
 
@@ -109,7 +112,8 @@ class WeightedArrayPort:
         return math.isfinite(buf.dot(self.ones))
 
     def write(self, value: Any, a: float, priority: int) -> bool:
-        _check_shape(self, value)
+        if getattr(value, "shape", None) != self.shape:
+            _check_shape(self, value)
         if self.n == 0:  # the tick's first write: `first` holds nothing yet, no staging copy
             self.first[...] = value
             if not math.isfinite(self.first_flat.dot(self.ones)):
@@ -168,16 +172,18 @@ class PriorityScalarPort:
 class PriorityArrayPort:
     """Priority arbitration for array actuators (the winning write is copied)."""
 
-    __slots__ = ("best", "best_a", "best_p", "check", "label", "n", "row", "target")
+    __slots__ = ("best", "best_a", "best_p", "check", "label", "n", "row", "shape", "target")
 
     def __init__(self, target: np.ndarray, label: str = "?", row: tuple[int, ...] | None = None):
         self.target, self.label, self.row = target, label, row
+        self.shape = target.shape
         self.best = np.zeros_like(target)
         self.check = target.dtype.kind == "f"
         self.n, self.best_a, self.best_p = 0, -1.0, 0
 
     def write(self, value: Any, a: float, priority: int) -> bool:
-        _check_shape(self, value)
+        if getattr(value, "shape", None) != self.shape:
+            _check_shape(self, value)
         if self.check:
             total = float(_sum(value, None))
             if total - total != 0.0:
