@@ -137,8 +137,7 @@ class GaitConstants:
             raise ValueError(f"unknown printed variant(s) {unknown}; "
                              f"known: {sorted(PRINTED_VARIANTS)}")
         object.__setattr__(self, "printed", frozenset(self.printed))
-        # what the tick would otherwise recompute from the constants: one tuple, unpacked into
-        # locals by the equations (an attribute read per constant costs more than the unpack)
+        # what the tick would otherwise recompute from the constants (see Derived)
         object.__setattr__(self, "derived", _derive(self))
 
 
@@ -229,25 +228,16 @@ def limit_amplitudes_of(a0: float, a1: float, a2: float, c: GaitConstants
     return a_r, a_p, a_y  # * 1.0 changes no float
 
 
-class Derived(NamedTuple):
-    """What :func:`leg_row` needs of the constants, computed once per :class:`GaitConstants`
-    (``c.derived``) instead of per tick: the printed-variant switches as numbers and flags, the
-    phase windows and eq (13)'s slope, and the constants themselves in one tuple."""
-
-    shift_sign: float   # eq (5): +1 as printed, -1 corrected (item 7)
-    c_fs: float         # theta_FootShort coefficient (item 6)
-    load_printed: bool  # eq (11) without a_Load (item 4)
-    swing_printed: bool  # eq (13) printed branch (item 3)
-    foot_swing_printed: bool  # eqs (17)/(18) printed leg sign (item 5)
-    leg_bal_printed: bool  # eq (22) printed a_y (item 8)
-    lo_short: float     # eq (8) window start, -pi / v_short
-    pi_v_short: float   # pi / v_short (eq (9))
-    lo_swing: float     # eq (12) window start, -pi / (2 v_swing)
-    b_swing: float      # eq (13) slope, -2 / (2 pi v_swing - pi)
-    sin_r_min: float    # eq (3) limits of the asin argument: sin(-a_r_max) .. sin(a_r_max),
-    sin_r_max: float    # sin(a_p_min) .. sin(a_p_max)
-    sin_p_min: float
-    sin_p_max: float
+#: What the tick needs of the constants beyond their values, computed once per
+#: :class:`GaitConstants` (``c.derived``): the sign of eq (5) (+1 printed, item 7), the
+#: theta_FootShort coefficient (item 6), the printed-variant flags of eqs (11), (13), (17)/(18)
+#: and (22), the phase windows of eqs (8), (9), (12) (-pi / v_short, pi / v_short,
+#: -pi / (2 v_swing)), eq (13)'s slope and eq (3)'s limits of the asin argument.
+_FLAGS = ("load_printed", "swing_printed", "foot_swing_printed", "leg_bal_printed")
+_BOUNDS = ("lo_short", "pi_v_short", "lo_swing", "b_swing", "sin_r_min", "sin_r_max",
+           "sin_p_min", "sin_p_max")
+Derived = NamedTuple("Derived", [("shift_sign", float), ("c_fs", float)]
+                     + [(n, bool) for n in _FLAGS] + [(n, float) for n in _BOUNDS])
 
 
 def _derive(c: GaitConstants) -> Derived:
@@ -274,7 +264,7 @@ def swing(phi_swing: np.ndarray | float, v_swing: float) -> np.ndarray | float:
 
     b = -2 / (2 pi v_Swing - pi) makes the linear return cover -2 over the remaining
     2 pi v_Swing - pi of swing phase, so the curve is continuous at +-pi/2 and over the cycle.
-    Elementwise on arrays (plots, tests); the gait itself evaluates the same branches inline.
+    Elementwise on arrays (plots, tests); the gait itself calls the scalar form.
     """
     b = -2.0 / (2.0 * _PI * v_swing - _PI)
     if np.ndim(phi_swing) == 0:
@@ -326,18 +316,12 @@ def leg_row(phi: float, ls: float, a_r: float, a_p: float, a_y: float, c: GaitCo
     # Loading, eqs (9)-(11), a_Load included (item 4).
     pl = c.v_load * ((h - d.pi_v_short + c.o_short + _PI) % _TWO_PI - _PI) - _PI
     load = neg_half_load * (math.cos(pl) + 1.0) if -_PI <= pl < _PI else 0.0
-    # Swinging, eqs (12)-(18), eq (13) with the +1 fix (item 3); ls on the foot roll, not on
-    # the foot pitch (item 5).
+    # Swinging, eqs (12)-(18); ls on the foot roll, not on the foot pitch (item 5).
     lo = d.lo_swing
     pw = c.v_swing * ((h + c.o_swing - lo) % _TWO_PI + lo)
-    if pw >= _HALF_PI:
-        th0 = th = d.b_swing * (pw - _HALF_PI) + 1.0  # printed: ... - 1
-        if d.swing_printed:
-            th -= 2.0
-    elif pw >= -_HALF_PI:
-        th0 = th = math.sin(pw)
-    else:
-        th0 = th = d.b_swing * (pw + _HALF_PI) - 1.0
+    th0 = th = _swing(pw, d.b_swing)
+    if d.swing_printed and pw >= _HALF_PI:
+        th -= 2.0
     ls_r = ls * a_r
     if d.foot_swing_printed:
         fsw_r, fsw_p = fsw_r_k * th, ls * c.foot_swing_p * a_p * th
