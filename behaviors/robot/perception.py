@@ -192,7 +192,7 @@ class SelfLocalizationAggregator(_Clocked):
                                  compass_offset_rad=p.compass_offset_rad, gain=p.gain,
                                  x_m=p.initial_x_m, y_m=p.initial_y_m)
         self.loc.fixes = 1  # the kick-off position counts as a first fix: sightings are filtered
-        self._last = {"goal_yellow": -math.inf, "goal_blue": -math.inf}
+        self._last_yellow = self._last_blue = -math.inf  # image times of the last fixes
         self._out = np.zeros(len(POSE))
 
     def add(self, sample: Any, t_s: float) -> None:
@@ -201,11 +201,14 @@ class SelfLocalizationAggregator(_Clocked):
         fwd, left, _ = vel.tolist()
         self.loc.predict(fwd * dt, left * dt)
         self.loc.set_heading(float(heading))
-        goals = (("goal_yellow", ys, ya, yd, yt), ("goal_blue", bs, ba, bd, bt))
-        for kind, seen, a, d, ti in goals:
-            if seen and ti != self._last[kind]:
-                self._last[kind] = ti
-                self.loc.observe_goal(kind, float(a), float(d))
+        # yellow, then blue, without a per-tick tuple of both: a push 1.5 us -> 1.3 us (CPU
+        # time, one process, before / after)
+        if ys and yt != self._last_yellow:
+            self._last_yellow = yt
+            self.loc.observe_goal("goal_yellow", float(ya), float(yd))
+        if bs and bt != self._last_blue:
+            self._last_blue = bt
+            self.loc.observe_goal("goal_blue", float(ba), float(bd))
 
     def value(self, t_s: float) -> np.ndarray:
         o = self._out
@@ -269,7 +272,9 @@ class FallStateAggregator(_Clocked):
         super().reset()
         p = self.params
         self.fd = FallDetector(enter_rad=p.enter_rad, exit_rad=p.exit_rad, hold_s=p.hold_s)
-        self._att = np.zeros(2)
+        # the latest roll, pitch as plain floats (they only enter the detector's arithmetic):
+        # a push 0.93 us -> 0.65 us (CPU time, one process, before / after)
+        self._roll = self._pitch = 0.0
         self._fresh = False
         self._last_pitch = 0.0  # the horizon's latest pitch (fallback: which side)
 
@@ -280,24 +285,24 @@ class FallStateAggregator(_Clocked):
                 self._fallback(horizon, bool(horizon_seen), bool(cam_valid))
                 return
             sample = att
-        if math.isfinite(sample[0]) and math.isfinite(sample[1]):
-            self._att[:] = sample[:2]
+        roll, pitch = sample.item(0), sample.item(1)
+        if math.isfinite(roll) and math.isfinite(pitch):
+            self._roll, self._pitch = roll, pitch
             self._fresh = True
 
     def _fallback(self, horizon: np.ndarray, seen: bool, cam_valid: bool) -> None:
         if not cam_valid:
             return
         if seen:
-            self._att[:] = horizon
-            self._last_pitch = float(horizon[1])
+            self._roll, self._pitch = horizon.item(0), horizon.item(1)
+            self._last_pitch = self._pitch
         else:  # the horizon left the image: lying on the side it left by
-            self._att[0] = 0.0
-            self._att[1] = math.copysign(math.pi / 2, self._last_pitch)
+            self._roll, self._pitch = 0.0, math.copysign(math.pi / 2, self._last_pitch)
         self._fresh = True
 
     def value(self, t_s: float) -> int:
         if self._fresh:
-            self.fd.update(t_s, float(self._att[0]), float(self._att[1]))
+            self.fd.update(t_s, self._roll, self._pitch)
             self._fresh = False
         return self.fd.state
 
