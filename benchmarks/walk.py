@@ -22,6 +22,8 @@ steps/s). Sections, in order:
    falls and speeds beside ours (docs/paper-notes.md).
 
 ``--quick`` shortens every run (smoke test of the benchmark itself, not the figures).
+``--only SECTION`` (repeatable) runs just those sections, e.g. ``--only transitions --seed 7``
+for the 30 minutes of transitions on another seed.
 ``--feedback on|off`` switches the gait's attitude feedback (behaviors/body/attitude_feedback.py)
 for every run; default: as the robot file says.
 
@@ -189,6 +191,8 @@ def envelope(robot: Path, duration_s: float, seed: int, iters: int, log,
     return out
 
 
+#: the bench's sections, in the order they run (``--only``)
+SECTIONS = ("rows", "limits", "envelope", "transitions", "second_robot", "evidence")
 #: what the transition test draws next, with its probability: a command inside the envelope,
 #: one beyond it (the gait must clamp it), the reversal of the current one, a stop
 TRANSITION_KINDS = (("inside", 0.55), ("beyond", 0.2), ("reverse", 0.15), ("stop", 0.1))
@@ -312,27 +316,28 @@ def print_report(r: dict[str, Any]) -> None:
     print("speeds REP-103 (forward, left, ccw); commands a_Robot in the paper's signs "
           "(a_r > 0 right, a_y > 0 clockwise)")
     print()
-    # two header lines and the paper check on a line of its own: the table fits 100 columns
-    print(f"{'paper rows: |measured| / paper, within +-20 %':<81}{'RMS deg':>11}")
-    head = (f"{'row':<11} {'a_Robot (r, p, y)':<20} {'fwd cm/s':>8} {'/step':>5} "
-            f"{'left cm/s':>9} {'/step':>5} {'ccw deg/s':>9} {'/step':>6} {'roll':>5} "
-            f"{'pitch':>5} {'falls':>5}")
-    print(head)
-    print("-" * len(head))
-    for d in r["rows"]:
-        a = "(" + ", ".join(f"{x:g}" for x in d["a"]) + ")"
-        print(f"{d['row']:<11} {a:<20} {_fmt(d['forward_cm_s']):>8} "
-              f"{_fmt(d['forward_cm_step']):>5} "
-              f"{_fmt(d['left_cm_s']):>9} {_fmt(d['left_cm_step']):>5} "
-              f"{_fmt(d['turn_ccw_deg_s']):>9} {_fmt(d['turn_ccw_deg_step']):>6} "
-              f"{_fmt(d['roll_rms_deg'], 2):>5} {_fmt(d['pitch_rms_deg'], 2):>5} "
-              f"{d['falls']:>5}")
-        if "paper" in d:
-            print(f"{'':<12}|measured| / paper ({d['paper']}): speed x{d['speed_ratio']:.2f}, "
-                  f"step x{d['step_ratio']:.2f}, within 20 %: "
-                  f"{'ok' if d['within_20pct'] else 'FAIL'}")
-    print("paper (compared by magnitude): forward 14.4 cm/s, 9.14 cm/step; sideways (right) "
-          "3.8 cm/s, 2.41 cm/step; turning (clockwise) 23.6 deg/s, 15 deg/step")
+    if r.get("rows"):
+        # two header lines and the paper check on a line of its own: the table fits 100 columns
+        print(f"{'paper rows: |measured| / paper, within +-20 %':<81}{'RMS deg':>11}")
+        head = (f"{'row':<11} {'a_Robot (r, p, y)':<20} {'fwd cm/s':>8} {'/step':>5} "
+                f"{'left cm/s':>9} {'/step':>5} {'ccw deg/s':>9} {'/step':>6} {'roll':>5} "
+                f"{'pitch':>5} {'falls':>5}")
+        print(head)
+        print("-" * len(head))
+        for d in r["rows"]:
+            a = "(" + ", ".join(f"{x:g}" for x in d["a"]) + ")"
+            print(f"{d['row']:<11} {a:<20} {_fmt(d['forward_cm_s']):>8} "
+                  f"{_fmt(d['forward_cm_step']):>5} "
+                  f"{_fmt(d['left_cm_s']):>9} {_fmt(d['left_cm_step']):>5} "
+                  f"{_fmt(d['turn_ccw_deg_s']):>9} {_fmt(d['turn_ccw_deg_step']):>6} "
+                  f"{_fmt(d['roll_rms_deg'], 2):>5} {_fmt(d['pitch_rms_deg'], 2):>5} "
+                  f"{d['falls']:>5}")
+            if "paper" in d:
+                print(f"{'':<12}|measured| / paper ({d['paper']}): speed x{d['speed_ratio']:.2f}, "
+                      f"step x{d['step_ratio']:.2f}, within 20 %: "
+                      f"{'ok' if d['within_20pct'] else 'FAIL'}")
+        print("paper (compared by magnitude): forward 14.4 cm/s, 9.14 cm/step; sideways (right) "
+              "3.8 cm/s, 2.41 cm/step; turning (clockwise) 23.6 deg/s, 15 deg/step")
     if r.get("limits"):
         print()
         print(f"at the robot file's own limits, each alone for {r['row_duration_s']:.0f} s:")
@@ -394,6 +399,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0,
                     help="seed of every run (transitions: the schedule)")
     ap.add_argument("--robot", type=Path, default=JUPP, help="robot file to walk")
+    ap.add_argument("--only", action="append", choices=SECTIONS, default=None,
+                    help="run only this section (repeatable; default: every section, evidence "
+                         "with --evidence)")
     ap.add_argument("--feedback", choices=("robot", "on", "off"), default="robot",
                     help="the gait's attitude feedback in every run (default: as the robot "
                     "file says)")
@@ -401,6 +409,10 @@ def main(argv: list[str] | None = None) -> int:
     over = None if args.feedback == "robot" else {
         "feedback": {"enabled": args.feedback == "on"}}
     quick = args.quick
+    only = set(args.only or SECTIONS)
+    if args.only is None and not args.evidence:
+        only.discard("evidence")
+    second = "second_robot" in only and MAX.exists()
     row_s = 12.0 if quick else 60.0
     env_s, env_iters = (8.0, 2) if quick else (20.0, 5)
     trans_s = 30.0 if quick else 1800.0
@@ -408,9 +420,10 @@ def main(argv: list[str] | None = None) -> int:
 
     # one bar over the simulated seconds of every phase (a run that falls ends early, so the
     # ETA errs long); the phase lines are its notes; the rows and the 6 limits are row_s each
-    sim_s = ((len(ROWS) + 6) * row_s + len(ENVELOPE_DIRS) * env_iters * env_s + trans_s
-             + (row_s if MAX.exists() else 0.0)
-             + (len(EVIDENCE_CMDS) * (1 + len(EVIDENCE)) * ev_s if args.evidence else 0.0))
+    sim_s = (len(ROWS) * row_s * ("rows" in only) + 6 * row_s * ("limits" in only)
+             + len(ENVELOPE_DIRS) * env_iters * env_s * ("envelope" in only)
+             + trans_s * ("transitions" in only) + row_s * second
+             + len(EVIDENCE_CMDS) * (1 + len(EVIDENCE)) * ev_s * ("evidence" in only))
     bar = Progress(sim_s, "jupp bench walk", unit="sim s", step=1.0)
 
     def log(msg: str) -> None:
@@ -426,33 +439,38 @@ def main(argv: list[str] | None = None) -> int:
         "feedback": args.feedback,
         "conventions": CONVENTIONS,
     }
-    log("walk bench: rows")
-    report["rows"] = rows(rig, row_s, args.seed, log, bar)
-    log("walk bench: limits")
-    report["limits"] = limits(rig, row_s, args.seed, log, bar)
-    log("walk bench: envelope")
-    report["envelope_duration_s"] = env_s
-    report["envelope_steps"] = env_iters
-    report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log, bar, over)
-    log("walk bench: transitions")
-    report["transitions"] = transitions(rig, trans_s, args.seed, log, bar)
-    if MAX.exists():
+    report["sections"] = [k for k in SECTIONS if k in only]
+    if "rows" in only:
+        log("walk bench: rows")
+        report["rows"] = rows(rig, row_s, args.seed, log, bar)
+    if "limits" in only:
+        log("walk bench: limits")
+        report["limits"] = limits(rig, row_s, args.seed, log, bar)
+    if "envelope" in only:
+        log("walk bench: envelope")
+        report["envelope_duration_s"] = env_s
+        report["envelope_steps"] = env_iters
+        report["envelope"] = envelope(args.robot, env_s, args.seed, env_iters, log, bar, over)
+    if "transitions" in only:
+        log("walk bench: transitions")
+        report["transitions"] = transitions(rig, trans_s, args.seed, log, bar)
+    if second:
         log("walk bench: second robot")
         report["second_robot"] = second_robot(row_s, args.seed, bar)
-    if args.evidence:
+    if "evidence" in only:
         log("walk bench: evidence")
         report["evidence_duration_s"] = ev_s
         report["evidence"] = evidence(ev_s, args.seed, log, bar)
     bar.finish()  # runs that fell ended early: the bench is done all the same
     bar.close()
     report["wall_s"] = time.perf_counter() - t0
-    paper_rows = [d for d in report["rows"] if "paper" in d]
+    paper_rows = [d for d in report.get("rows", []) if "paper" in d]
     report["summary"] = {
         "paper_rows_within_20pct": sum(d["within_20pct"] for d in paper_rows),
         "paper_rows": len(paper_rows),
-        "row_falls": sum(d["falls"] for d in report["rows"]),
-        "limit_falls": sum(d["falls"] for d in report["limits"]),
-        "transition_falls": report["transitions"]["falls"],
+        "row_falls": sum(d["falls"] for d in report.get("rows", [])),
+        "limit_falls": sum(d["falls"] for d in report.get("limits", [])),
+        "transition_falls": report["transitions"]["falls"] if "transitions" in report else None,
     }
     if args.json:
         print(json.dumps(report, indent=2, default=float))

@@ -100,3 +100,23 @@ def test_transition_commands_are_abrupt_and_go_beyond_the_envelope():
     bound = BEYOND[1] * max(c.a_p_max, -c.a_p_min) / min(c.a_p_max, -c.a_p_min)
     assert sum(n > 1.05 for n in norms) > 20 and max(norms) <= bound + 1e-9
     assert transition_schedule(3, 600.0, rig) == sched  # seeded
+
+
+def test_a_report_of_some_sections_prints_only_those(capsys):
+    r = _report()
+    for k in ("rows", "envelope", "second_robot"):
+        del r[k]
+    print_report(r)
+    out = capsys.readouterr().out
+    assert "paper rows" not in out and "sustained envelope" not in out
+    assert "16 abrupt random commands" in out and "(seed 0): 0 falls" in out
+
+
+def test_only_transitions_runs_that_section_on_the_seed_given(capsys):
+    from benchmarks.walk import main
+
+    assert main(["--quick", "--only", "transitions", "--seed", "7", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["sections"] == ["transitions"] and "rows" not in r and "limits" not in r
+    assert r["transitions"]["seed"] == 7 and r["transitions"]["duration_s"] == 30.0
+    assert r["summary"]["row_falls"] == 0 and r["summary"]["transition_falls"] is not None
