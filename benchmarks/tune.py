@@ -20,8 +20,10 @@ by using evolutionary ... techniques". This is that framework, kept small:
   Running the same command again resumes: pycma is deterministic for its seed, so replaying the
   stored generations (ask, then tell the stored points and values) rebuilds the optimiser's state
   exactly, and the run continues with the generation an interruption cut short (bit for bit the
-  same study as an uninterrupted one). The first trial is the robot file's own values, the
-  baseline every result is compared with.
+  same study as an uninterrupted one). The first trial is the robot file's own values (or
+  ``--start FILE``'s, to refine an earlier result under a changed objective), the baseline every
+  result is compared with. What the replay depends on is stored with the study when it is
+  created (start, ``--sigma``, the objective's options), so a resumed run cannot drift from it.
 - ``--write OUT.yaml`` writes the best trial as an overlay robot file (benchmarks/tune_write.py).
 """
 
@@ -65,9 +67,12 @@ def start_values(robot: Path) -> dict[str, float]:
     return {k: min(max(float(getattr(c, k)), lo), hi) for k, (lo, hi) in SPACE.items()}
 
 
-def open_study(path: Path, robot: Path, target_scale: float = 1.0):
+def open_study(path: Path, robot: Path, target_scale: float = 1.0, start: Path | None = None,
+               sigma: float = SIGMA0, objective: dict[str, float] | None = None):
     """The study in the journal file ``path`` (created, or loaded to resume: then its own
-    ``target_scale`` holds)."""
+    ``target_scale``, start values, ``sigma`` and ``objective`` options hold). ``start``: a
+    robot file whose values of the free params the study starts from (default ``robot``'s);
+    ``objective``: keyword options of benchmarks/tune_objective.py ``evaluate``."""
     import optuna
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
@@ -80,8 +85,11 @@ def open_study(path: Path, robot: Path, target_scale: float = 1.0):
     if "robot" not in study.user_attrs:
         study.set_user_attr("robot", _shown(robot))
         study.set_user_attr("space", {k: list(v) for k, v in SPACE.items()})
-        study.set_user_attr("start", start_values(robot))
+        study.set_user_attr("start", start_values(start or robot))
+        study.set_user_attr("start_file", _shown(start or robot))
         study.set_user_attr("target_scale", target_scale)
+        study.set_user_attr("sigma0", sigma)
+        study.set_user_attr("objective", dict(objective or {}))
     return study
 
 
@@ -106,11 +114,13 @@ def run_study(study, robot: Path, evaluations: int, seeds: int, *, popsize: int 
     from optuna.distributions import FloatDistribution
 
     extra = {k: v for k, v in (("run_s", run_s), ("transition_s", transition_s)) if v is not None}
+    extra.update(study.user_attrs.get("objective", {}))  # the study's own options win
     extra["target_scale"] = study.user_attrs.get("target_scale", 1.0)
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     dists = {k: FloatDistribution(lo, hi) for k, (lo, hi) in SPACE.items()}
     x0 = [float(x) for x in study.user_attrs["start"].values()]
-    es = cma.CMAEvolutionStrategy(_unit(dict(zip(SPACE, x0, strict=True))), SIGMA0, {
+    sigma0 = study.user_attrs.get("sigma0", SIGMA0)
+    es = cma.CMAEvolutionStrategy(_unit(dict(zip(SPACE, x0, strict=True))), sigma0, {
         "bounds": [0.0, 1.0], "popsize": popsize, "seed": seed + 1,  # cma: seed 0 = random
         "verbose": -9})
     stored: dict[int, dict[int, Any]] = {}
@@ -188,6 +198,14 @@ def main(argv: list[str] | None = None) -> int:
                     help="seconds per direction run (default the objective's 15)")
     ap.add_argument("--transition-s", type=float, default=None,
                     help="seconds of random commands (default the objective's 30)")
+    ap.add_argument("--combined-s", type=float, default=0.0,
+                    help="seconds of each combined run on the envelope's surface, for a new "
+                         "study (default 0: none)")
+    ap.add_argument("--start", type=Path, default=None, metavar="FILE",
+                    help="robot file whose gait values a new study starts from (default ROBOT)")
+    ap.add_argument("--sigma", type=float, default=SIGMA0,
+                    help=f"initial CMA-ES step of a new study, fraction of each bound's width "
+                         f"(default {SIGMA0})")
     ap.add_argument("--target-scale", type=float, default=1.0,
                     help="scale of the objective's target speeds, for a new study (default 1: "
                          "Jupp's targets)")
@@ -201,7 +219,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"jupp tune: no robot file {args.robot}", file=sys.stderr)
         return 2
     study_path = args.study or ROOT / "out" / "tune" / f"{robot.stem}.journal"
-    study = open_study(study_path, robot, args.target_scale)
+    objective = {k: v for k, v in (("run_s", args.run_s), ("transition_s", args.transition_s),
+                                   ("combined_s", args.combined_s)) if v}
+    study = open_study(study_path, robot, args.target_scale,
+                       start=args.start.resolve() if args.start else None, sigma=args.sigma,
+                       objective=objective)
     run_study(study, robot, args.evaluations, args.seeds, popsize=args.popsize, seed=args.seed,
               workers=args.workers, ray_address=args.ray, run_s=args.run_s,
               transition_s=args.transition_s)

@@ -14,8 +14,12 @@ the limits the study writes are those the winner was measured at. Per seed:
   (clockwise / counter-clockwise alike) at the envelope's edge, and backward at ``a_p_min``;
   each ``RUN_S`` long, measured over whole gait cycles after the start-up
   (benchmarks/walk_sim.py);
-- **transitions**: ``TRANSITION_S`` of abrupt random commands inside the envelope's diamond,
-  each held 1-3 s (the same generator as ``jupp bench walk``).
+- **combinations** (with ``combined_s`` > 0): forward + turning and forward + sideways on the
+  surface of the envelope's diamond (``COMBINED``, signs by seed as above), each ``combined_s``
+  long: the limits are measured one direction at a time, but the gait clamps any command onto
+  this surface, and a gait tuned for single directions alone fell there within 4-14 s;
+- **transitions**: ``TRANSITION_S`` of abrupt random commands (the generator of ``jupp bench
+  walk``: held 0.3-3 s, inside the diamond, beyond it, reversals, stops).
 
 Cost (lower is better; the weights in ``WEIGHTS``): a fall costs ``fall`` plus the share of its
 run still ahead (an early fall is worse than a late one); a direction that walks slower than its
@@ -41,6 +45,9 @@ RUN_S = 15.0
 TRANSITION_S = 30.0
 T_MEASURE_S = 4.0
 WEIGHTS = {"fall": 2.0, "speed": 2.0, "sway": 0.5, "duty": 0.3}
+# name -> a_Robot as fractions of (a_r_max, a_p_max, a_y_max), |sum| = 1: points of the diamond's
+# surface near where robots/jupp_fast.yaml's first tuning fell (0.35 of turn, 0.3 of sideways)
+COMBINED = {"forward+turn": (0.0, 0.6, 0.4), "forward+side": (0.3, 0.7, 0.0)}
 
 
 def envelope_for(psi: float, leg_length_m: float, target_scale: float = 1.0
@@ -59,9 +66,11 @@ def envelope_for(psi: float, leg_length_m: float, target_scale: float = 1.0
 
 
 def evaluate(robot: str, params: dict[str, float], seed: int, run_s: float = RUN_S,
-             transition_s: float = TRANSITION_S, target_scale: float = 1.0) -> dict[str, Any]:
+             transition_s: float = TRANSITION_S, target_scale: float = 1.0,
+             combined_s: float = 0.0) -> dict[str, Any]:
     """One candidate on one seed: the cost and what it is made of (JSON-able).
-    ``target_scale`` scales every target speed (a robot much less able than Jupp aims lower)."""
+    ``target_scale`` scales every target speed (a robot much less able than Jupp aims lower);
+    ``combined_s`` > 0 adds the ``COMBINED`` runs (falls and sway only, no speed target)."""
     from benchmarks.walk import transition_schedule
     from benchmarks.walk_sim import WalkRig
 
@@ -94,6 +103,14 @@ def evaluate(robot: str, params: dict[str, float], seed: int, run_s: float = RUN
         if not math.isnan(m.roll_rms_rad):
             sway.append(m.roll_rms_rad + m.pitch_rms_rad)
         parts[name] = {"speed": round(speed, 4), "fell": m.fell, "t_fall_s": m.t_fall_s}
+    if combined_s > 0:
+        for name, (fr, fp, fy) in COMBINED.items():
+            a = (side * fr * c.a_r_max, fp * c.a_p_max, side * fy * c.a_y_max)
+            m = rig.run(a, combined_s, seed=seed, t_measure_s=T_MEASURE_S, control=sample)
+            cost += w["fall"] * _fall_cost(m, combined_s)
+            if not math.isnan(m.roll_rms_rad):
+                sway.append(m.roll_rms_rad + m.pitch_rms_rad)
+            parts[name] = {"fell": m.fell, "t_fall_s": m.t_fall_s}
     sched = transition_schedule(seed, transition_s, rig)
     times = np.array([t for t, _ in sched])
 

@@ -25,6 +25,8 @@ from typing import Any
 
 from framework.rollouts import Job, run_jobs
 
+ROOT = Path(__file__).resolve().parent.parent
+
 VERIFY_SEEDS = (2000,)
 SHRINK = 0.93
 GROW = 1.12
@@ -118,7 +120,8 @@ def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: flo
         raise ValueError(f"{robot}: no behavior of type 'gait' in agents:")
     out = out.resolve()
     study_shown = _rel(study_path.resolve(), out.parent)
-    record = (f"objective {best.value:.4f} (the robot file's own values: {base.value:.4f}), "
+    start = study.user_attrs.get("start_file", _rel(robot, ROOT))
+    record = (f"objective {best.value:.4f} (the start values, {start}'s: {base.value:.4f}), "
               f"study {study.study_name} in {study_shown}, trial {best.number}")
     short = f"study {study.study_name} trial {best.number}: objective {best.value:.4f}"
     lines = [

@@ -91,3 +91,18 @@ def test_check_reports_limits_and_transitions(uninterrupted, tmp_path, capsys):
     assert [d["row"] for d in r["limits"]] == ["forward", "backward", "right", "left",
                                                 "turn cw", "turn ccw"]
     assert r["transitions"][0]["seed"] == 5 and r["transition_total_s"] == 2.0
+
+
+def test_a_study_keeps_its_start_step_and_objective_options(tmp_path):
+    fast = ROOT / "robots" / "jupp_fast.yaml"
+    path = tmp_path / "refine.journal"
+    tune.open_study(path, JUPP, start=fast, sigma=0.05, objective={"combined_s": 1.0, **SHORT})
+    study = tune.open_study(path, JUPP)  # resumed: the stored options hold, not the defaults
+    assert study.user_attrs["sigma0"] == 0.05 and study.user_attrs["start_file"].endswith(
+        "jupp_fast.yaml")
+    tune.run_study(study, JUPP, 1, 1, popsize=2, workers=1, log=lambda m: None)
+    base = study.trials[0]
+    assert base.params == pytest.approx(tune.start_values(fast))
+    runs = base.user_attrs["seeds"][0]["runs"]
+    assert {"forward+turn", "forward+side"} <= set(runs)
+    assert runs["transitions"]["commands"] >= 1
