@@ -63,8 +63,31 @@ def test_ray_local_gives_the_same_results():
         ray.shutdown()
 
 
+@pytest.mark.ray
+def test_ray_retries_a_job_whose_worker_died(tmp_path):
+    pytest.importorskip("ray")
+    import ray
+
+    try:
+        jobs = _jobs(3)
+        jobs.insert(1, Job("killer", FN + "die_first_time",
+                           {"seed": 7, "marker": str(tmp_path / "m")}))
+        out = run_jobs(jobs, workers=2, ray_address="local", retries=1)
+        assert (tmp_path / "m").exists()  # it did die once
+        assert out == run_jobs(jobs, workers=1)
+        with pytest.raises(JobError, match="doomed"):
+            run_jobs([*_jobs(2), Job("doomed", FN + "always_die", {})], workers=2,
+                     ray_address="local", retries=1)
+        assert len(run_jobs(_jobs(4), workers=2, ray_address="local")) == 4  # and goes on
+    finally:
+        ray.shutdown()
+
+
 def test_bench_rollouts_measures_both_worker_counts():
     from benchmarks.rollouts import measure
 
     row = measure(2, 0.3, ray=False)
     assert row["same_results"] and row["per_hour_1"] > 0 and row["per_hour_2"] > 0
+    assert row["job_cpu_s_1"] > 0 and row["job_cpu_s_2"] > 0
+    # two worker processes start and import MuJoCo and the robot code: the runner's CPU time
+    assert row["runner_split_s_2"]["workers"] > 0 and row["runner_split_s_2"]["runtime"] == 0
