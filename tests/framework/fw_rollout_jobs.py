@@ -29,8 +29,3 @@ def always_die() -> None:
 
 def fail(seed: int) -> None:
     raise ValueError(f"bad seed {seed}")
-
-
-def pid(seed: int) -> int:
-    """The worker process that ran the job."""
-    return os.getpid()
