@@ -95,7 +95,11 @@ def evaluate(robot: str, params: dict[str, float], seed: int, run_s: float = RUN
     cost, sway = 0.0, []
     for name, (a, axis) in runs.items():
         m = rig.run(a, run_s, seed=seed, t_measure_s=T_MEASURE_S, control=sample)
-        speed = abs((m.forward_mps, m.left_mps, m.ccw_rps)[axis])
+        # along the command: walking sideways or turning the other way is no speed at all
+        # (REP-103 measures; the paper's a_r > 0 steps right, a_y > 0 turns clockwise)
+        measured = (m.forward_mps, m.left_mps, m.ccw_rps)[axis]
+        paper_axis, sense = ((1, 1.0), (0, -1.0), (2, -1.0))[axis]
+        speed = max(0.0, sense * math.copysign(1.0, a[paper_axis]) * measured)
         speed = 0.0 if math.isnan(speed) else speed
         fall = _fall_cost(m, run_s)
         short = max(0.0, 1.0 - speed / target[name])

@@ -50,6 +50,13 @@ def sustain(robot: str, params: dict[str, float], a: list[float], seed: int,
             "left_mps": m.left_mps, "ccw_rps": m.ccw_rps}
 
 
+def along(r: dict[str, Any], axis: int, a: float) -> float:
+    """The measured speed (SI, REP-103) in the direction of the paper's command ``a`` on
+    ``axis`` of a_Robot: a_r > 0 steps right (negative left), a_y > 0 turns clockwise."""
+    measured = (r["left_mps"], r["forward_mps"], r["ccw_rps"])[axis]
+    return math.copysign(1.0, a) * (measured if axis == 1 else -measured)
+
+
 def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, float],
                      targets: dict[str, float], verify_s: float, workers: int | None = None,
                      ray_address: str | None = None) -> dict[str, dict[str, Any]]:
@@ -57,7 +64,8 @@ def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, fl
     at its target speed (``targets``: |m/s| or |rad/s| per limit): a limit whose run fell is
     lowered by ``SHRINK`` and not raised again; one that walks slower than its target is raised
     in proportion (at most ``GROW``). Per limit: its value and the slowest |speed| measured
-    there (SI), or ``None`` when even the lowest value tried (``tried``) fell."""
+    there (SI), or ``None`` when even the lowest value tried (``tried``) fell or walked the
+    other way (the speed is taken along the command)."""
     good: dict[str, dict[str, Any]] = {}
     fell: dict[str, float] = {}  # the last value that fell, per limit
     capped: set[str] = set()
@@ -74,20 +82,21 @@ def sustained_limits(robot: Path, params: dict[str, float], limits: dict[str, fl
                     jobs.append(Job(f"{lim} {name} seed {seed}", "benchmarks.tune_write:sustain",
                                     {"robot": str(robot), "params": {**params, **limits},
                                      "a": a, "seed": seed, "duration_s": verify_s}))
-                    index.append((lim, axis))
+                    index.append((lim, axis, a[axis]))
         results = run_jobs(jobs, workers=workers, ray_address=ray_address,
                            progress="tune: verify limits")
         nxt = {}
         for lim, value in todo.items():
-            rows = [(r, axis) for r, (li, axis) in zip(results, index, strict=True) if li == lim]
-            if any(r["fell"] for r, _ in rows):
+            rows = [(r, axis, ak) for r, (li, axis, ak) in zip(results, index, strict=True)
+                    if li == lim]
+            # speed along the command (a gait that walks the other way has walked nothing)
+            speed = min(along(r, axis, ak) for r, axis, ak in rows)
+            if any(r["fell"] for r, _, _ in rows) or speed <= 0.0:
                 capped.add(lim)
                 fell[lim] = value
                 if lim not in good:  # nothing walked yet: lower it
                     nxt[lim] = round(value * SHRINK, 4)
                 continue
-            speed = min(abs((r["left_mps"], r["forward_mps"], r["ccw_rps"])[axis])
-                        for r, axis in rows)
             good[lim] = {"value": value, "speed": speed}
             if lim not in capped and speed < targets[lim]:
                 nxt[lim] = round(value * min(GROW, targets[lim] / speed), 4)
@@ -147,9 +156,9 @@ def write_overlay(study, study_path: Path, robot: Path, out: Path, verify_s: flo
         lines.append(f"{pad}{k}: {v:g}  # tuned, was {getattr(own, k):g}; {short}")
     for lim, r in limits.items():
         if r["value"] is None:
-            lines.append(f"{pad}# {lim}: not verified: the tuned gait fell at every value "
-                         f"tried, down to {r['tried']:g}; the robot file's {getattr(own, lim):g} "
-                         "is inherited")
+            lines.append(f"{pad}# {lim}: not verified: the tuned gait fell or walked the other "
+                         f"way at every value tried, down to {r['tried']:g}; the robot file's "
+                         f"{getattr(own, lim):g} is inherited")
             continue
         unit = "deg/s" if lim == "a_y_max" else "cm/s"
         speed = math.degrees(r["speed"]) if lim == "a_y_max" else 100 * r["speed"]

@@ -28,5 +28,7 @@ agents:
               # each on seed 2000: 0.24 walked (14.0 cm/s), 0.22 fell at 34.7 s, 0.2 walked
               a_p_max: 0.2  # was 0.28; walks 11.8 cm/s for 60 s without a fall; study gait-max trial 28: objective 1.7390
               a_p_min: -0.1806  # was -0.34; walks 10.6 cm/s for 60 s without a fall; study gait-max trial 28: objective 1.7390
-              a_r_max: 0.0993  # was 0.09; walks 4.8 cm/s for 60 s without a fall; study gait-max trial 28: objective 1.7390
+              # a_r_max: not verified: the tuned gait walks sideways the other way (commanded right
+              # at 0.0993 it walked 4.8 cm/s left for 60 s, commanded left 4.8 cm/s right), like
+              # robots/max.yaml itself (2.1 cm/s left at a_r 0.0625 right); 0.09 is inherited
               a_y_max: 0.4101  # was 0.6; walks 17.2 deg/s for 60 s without a fall; study gait-max trial 28: objective 1.7390

@@ -106,3 +106,13 @@ def test_a_study_keeps_its_start_step_and_objective_options(tmp_path):
     runs = base.user_attrs["seeds"][0]["runs"]
     assert {"forward+turn", "forward+side"} <= set(runs)
     assert runs["transitions"]["commands"] >= 1
+
+
+def test_limits_count_speed_only_along_the_command():
+    from benchmarks.tune_write import along
+
+    r = {"left_mps": 0.05, "forward_mps": -0.2, "ccw_rps": 0.3}
+    assert along(r, 0, 0.1) == -0.05   # commanded right (a_r > 0), walked left: the wrong way
+    assert along(r, 0, -0.1) == 0.05   # commanded left
+    assert along(r, 1, -0.3) == 0.2    # backward (a_p < 0), walked backward
+    assert along(r, 2, -0.5) == 0.3    # ccw (a_y < 0), turned ccw
