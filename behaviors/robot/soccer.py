@@ -137,17 +137,19 @@ class _Skill(Behavior):
         self._a = a
         return a
 
-    def _walk(self, v: tuple[float, float, float]) -> None:
+    def _walk(self, v: tuple[float, float, float], gait: bool = True) -> None:
         """Write ``v``, moved from the last arbitrated command by at most ``ramp`` per second:
         every skill limits its change from the same blended command, so the blend changes
-        within the limits too, across hand-overs as well as within one skill."""
+        within the limits too, across hand-overs as well as within one skill. ``gait``: the
+        ``gait_enable`` written with it (a behavior's second write of an actuator in one tick
+        does not replace its first: the port keeps the earlier of equal writers)."""
         prev, out, r = self.actuators["walk"], self._v, self._ramp
         for i in (0, 1, 2):
             p = float(prev[i])
             out[i] = clip(v[i], p - r[i], p + r[i])
         self.write("walk", out)
         # a skill that walks wants the gait (a kick leaves gait_enable False behind it)
-        self.write("gait_enable", True)
+        self.write("gait_enable", gait)
 
     def _ball_xy(self) -> tuple[float, float]:
         """The ball, egocentric (m); the skill reads ``ball``."""

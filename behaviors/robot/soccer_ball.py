@@ -32,6 +32,7 @@ from behaviors.robot.soccer import (
 )
 from behaviors.robot.soccer_geometry import (
     WalkLimits,
+    ball_after,
     circle_command,
     clip,
     in_kick_box,
@@ -266,6 +267,11 @@ class KickParams(KickPoseParams):
         None,
         description="how far the ball may lie beside the foot at the check before the kick "
                     "(after the stop); None: y_tolerance_m")
+    predict_s: float = Field(
+        0.0, ge=0.0,
+        description="the kick is decided only if the ball also lies in the kick box this far "
+                    "ahead at the current walking command (the smoothed ball's lag and the "
+                    "stop); 0: off")
     align_tol_rad: float = Field(
         0.2,
         description="kick only if the kick line points this close at the aim point")
@@ -359,6 +365,13 @@ class Kick(_NearBall):
             return 0.0
         ok = self.t - self._ema_t0 >= p.smooth_s and in_kick_box(
             tuple(self._ema), side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
+        # the robot still moves while it stops (and the smoothed ball lags behind): a kick
+        # decided while walking across the box found the ball beside the foot after the stop
+        if ok and p.predict_s > 0.0 and not self.running:
+            w = self.actuators["walk"]
+            ok = in_kick_box(ball_after(tuple(self._ema), (float(w[0]), float(w[1]),
+                                                           float(w[2])), p.predict_s),
+                             side, p.foot_offset_m, p.x_range_m, p.y_tolerance_m)
         # a robot that rocks while it walks would still rock when it stops on one step: it
         # goes on positioning until the sway is that of calm walking
         return 1.0 if ok and (self.running or self._sway <= p.max_start_sway_rad_s) else 0.0
@@ -388,7 +401,8 @@ class Kick(_NearBall):
         still standing while the robot settles."""
         p = self.params
         dt = self.t - self._t0
-        self._walk((0.0, 0.0, 0.0))
+        # the gait steps in place first (the feet come side by side), then the stand holds
+        self._walk((0.0, 0.0, 0.0), gait=dt < p.step_in_place_s or self._aborted)
         check_at = p.step_in_place_s + p.prepare_s
         if not self._checked and dt >= check_at - p.average_s:
             # standing still: average the ball's position (the single estimate jitters by a
@@ -419,7 +433,6 @@ class Kick(_NearBall):
             else:
                 self.log("info", f"kick: the ball at ({mean[0]:.3f}, {mean[1]:.3f}) m, sway "
                                  f"{self._sway:.2f} rad/s")
-        self.write("gait_enable", dt < p.step_in_place_s or self._aborted)
         kicking = self._checked and not self._aborted and dt < self._t_kick + p.request_s
         self.write("motion", self._id if kicking else 0)
 

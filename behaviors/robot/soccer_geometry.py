@@ -202,6 +202,19 @@ def in_kick_box(
     return x_range_m[0] <= bx <= x_range_m[1] and abs(by - foot_y) <= y_tolerance_m
 
 
+def ball_after(
+    ball_xy: tuple[float, float],
+    walk: tuple[float, float, float],
+    horizon_s: float,
+) -> tuple[float, float]:
+    """Where an egocentric ball at rest lies ``horizon_s`` from now while the robot walks
+    ``walk`` (forward m/s, left m/s, ccw rad/s), to first order: the ball moves against the
+    translation and, about the robot's centre, against the turn."""
+    bx, by = ball_xy
+    vx, vy, w = walk
+    return bx + (w * by - vx) * horizon_s, by - (vy + w * bx) * horizon_s
+
+
 def behind_ball_waypoint(
     ball_xy: tuple[float, float],
     goal_xy: tuple[float, float],

@@ -57,11 +57,16 @@ agents:
       # the ball; the kick triggers within y_tolerance_m (0.02 m) while walking and, after the
       # stop, still kicks a ball up to 3 cm beside the foot's centre (the foot is 10 cm wide)
       # instead of walking away and positioning again (5 s)
+      # predict_s 1.2 s: a kick decided as the smoothed ball entered the kick box while the
+      # robot still walked across it found the ball 3-8 cm beside the foot after the stop (half
+      # the kicks; each abort costs 3-5 s); the ball must also lie in the box after the
+      # smoothed ball's lag (smooth_s 0.6 s) and the stop's ramp-down (~0.6 s) at the current
+      # command (a tighter box, 0.012 m, aborted less but positioned 10 s longer)
       kick:
         type: kick
         priority: 5
         params: {max_sway_rad_s: 0.18, sway_wait_s: 1.5, sway_s: 0.3, prepare_s: 1.0,
-                 check_y_tolerance_m: 0.03, max_start_sway_rad_s: 0.45}
+                 check_y_tolerance_m: 0.03, max_start_sway_rad_s: 0.45, predict_s: 1.2}
         inhibits: [stay_in_field, search_ball, approach_ball, circle_ball, position_for_kick,
                    dribble]
       # blend_s (s, every walking skill): an activation moves from 0 to 1 in at least this
@@ -74,10 +79,14 @@ agents:
       # are about 90 %, 90 % and 40 % of the gait's ramp_p, ramp_r, ramp_y at psi 1.573, so
       # the gait follows without lag; turning changes were the falls' common factor (0.3-0.6
       # rad/s within a second, jupp bench soccer), a reversal of +-0.4 rad/s now takes 3 s
+      # end_margin_m 0.25 m in front of the goal: a ball within 0.3 m of the goal line between
+      # the posts is kicked (or pushed) from 0.1 m behind it, where the 0.6 m side margin
+      # turned the robot back to the centre again and again (the robot's centre leaves the
+      # field only beyond the line)
       stay_in_field:
         type: stay_in_field
         inhibits: [search_ball, approach_ball, circle_ball, position_for_kick, dribble]
-        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25]}
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25], end_margin_m: 0.25}
       # turn_rps 0.8 rad/s: turning in place is the easy direction (bench walk sustains
       # 65 deg/s = 1.13 rad/s over 20 s); one turn in 7.9 s, so turn_s 9 s is a bit more
       search_ball:

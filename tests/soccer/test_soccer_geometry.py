@@ -152,3 +152,14 @@ def test_field_return_goal_line_margin():
     *_, u = g.field_return_command((2.9, 0.5, 0.0), 3.0, 2.0, 0.5, LIM, end_margin_m=0.2,
                                    end_half_width_m=0.75)
     assert u == pytest.approx(0.5)
+
+
+def test_ball_after_moves_against_the_walk():
+    assert g.ball_after((0.1, 0.07), (0.0, 0.0, 0.0), 1.2) == (0.1, 0.07)
+    # walking left 0.04 m/s for 1 s: the ball 4 cm further right
+    assert g.ball_after((0.1, 0.07), (0.0, 0.04, 0.0), 1.0) == pytest.approx((0.1, 0.03))
+    # turning left: a ball ahead moves to the right, one on the left moves forward
+    bx, by = g.ball_after((0.1, 0.0), (0.0, 0.0, 0.5), 0.2)
+    assert by == pytest.approx(-0.01) and bx == pytest.approx(0.1)
+    bx, by = g.ball_after((0.0, 0.1), (0.0, 0.0, 0.5), 0.2)
+    assert bx == pytest.approx(0.01)
