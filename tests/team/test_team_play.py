@@ -33,14 +33,12 @@ def _roles(seed: int, seconds: float = 40.0):
     return s, samples
 
 
-# Seed 2 shows a known defect of the role rule (behaviors/team/roles.py): with the ball unseen by
-# both robots, each compares its own time to the ball as last sent with the teammate's older one,
-# whose age cost is smaller, so both guard the goal for 5.4 s (nobody attacks). Strict: the day
-# the rule projects sent times to the same instant, this passes and the mark must go.
-@pytest.mark.parametrize("seed", [
-    pytest.param(2, marks=pytest.mark.xfail(strict=True, reason="both guard while the ball is "
-                                            "unseen: sent times compared at different ages")),
-    9])
+# The role rule (behaviors/team/roles.py) has a known defect: with the ball unseen by both
+# robots, each compares its own time to the ball as last sent with the teammate's older one,
+# whose age cost is smaller, so both can guard the goal (nobody attacks). Seed 2 showed it (both
+# guarded for 5.4 s) until the kick stood still before its motion, which changed the play; the
+# rule itself is unchanged, so another seed may show it again.
+@pytest.mark.parametrize("seed", [2, 9])
 def test_roles_change_hands_and_the_goal_is_never_left_for_long(seed):
     s, samples = _roles(seed)
     # sepp, nearer the ball, took over as striker, and jupp went to the goal
