@@ -46,13 +46,17 @@ from framework import (
     register_agent_kind,
     register_sensor_function,
 )
-from framework.params import Params, unit
+from framework.params import Params
 
-#: one message: the sender's intention (the role it plays), its fallen state, its own pose and
-#: its ball estimate in the field frame (age in s at sending; 1000 = never seen), and its
-#: estimated time to reach the ball (s). The network (sim/team_network.py) carries it as it is.
-MSG = Fields(role="1", fallen="1", x_m="m", y_m="m", heading_rad="rad", ball_x_m="m",
-             ball_y_m="m", ball_age_s="s", time_to_ball_s="s")
+#: one message: the sender's number in its team (its place in ``world.teams``, the role rule's
+#: tie-break), its intention (the role it plays), its fallen state, its own pose and its ball
+#: estimate in the field frame (age in s at sending; 1000 = never seen), its estimated time to
+#: walk to the team's ball (s) and that estimate's age at sending (``estimate_age_s``: the role
+#: rule ages it by the message's age, so that every robot compares times of one instant). The
+#: network (sim/team_network.py) carries it as it is.
+MSG = Fields(number="1", role="1", fallen="1", x_m="m", y_m="m", heading_rad="rad",
+             ball_x_m="m", ball_y_m="m", ball_age_s="s", time_to_ball_s="s",
+             estimate_age_s="s")
 
 STRIKER, DEFENDER, GOALKEEPER = 0, 1, 2
 ROLE_NAMES = ("striker", "defender", "goalkeeper")
@@ -73,11 +77,12 @@ MODE_SPEC = ValueSpec(dtype="int", doc="0 stand, 1 walk to target, 2 play the ro
 GAME_SPEC = GAME.spec(doc="the game controller's newest broadcast")
 SENT_SPEC = MSG.spec(frame="field", doc="the message this robot sent last (what its teammates "
                      "know of it)")
+SENT_AGE_SPEC = ValueSpec(unit="s", doc="age of the message this robot sent last")
 TARGET_SPEC = TARGET.spec(frame="field", doc="where the robot layer should stand (field frame)")
 MATES_SPEC = MATE.spec(shape=(MAX_MATES, len(MATE)), frame="field",
                        doc="each teammate's newest message and its age; absent: age 1000 s")
 TEAM_BALL_SPEC = TEAM_BALL.spec(frame="field", doc="the team's ball estimate, field frame")
-TIME_SPEC = ValueSpec(unit="s", doc="this robot's time to reach the ball")
+TIME_SPEC = ValueSpec(unit="s", doc="this robot's time to walk to the team's ball")
 
 _B_SEEN, _B_AGE, _B_X, _B_Y = BALL.seen, BALL.age_s, BALL.x_m, BALL.y_m
 _P_X, _P_Y, _P_H = POSE.x_m, POSE.y_m, POSE.heading_rad
@@ -100,6 +105,8 @@ class Team(Agent):
         "mates": MATES_SPEC,
         "game": GAME_SPEC,
         "sent": SENT_SPEC,
+        "sent_age_s": Sensor(unit="s", initial=NEVER_S, doc="age of the message this robot "
+                             "sent last"),
         "mates_heard": Sensor(dtype="int", doc="teammates with a message younger than 1000 s"),
     }
     actuators_spec: ClassVar[dict] = {
@@ -119,7 +126,10 @@ class Team(Agent):
         self.sensors["game"][GAME.state] = PLAYING  # no game controller: play
         self.sensors["sent"][:] = 0.0
         self.sensors["sent"][MSG.time_to_ball_s] = NEVER_S
+        self.sensors["sent"][MSG.number] = self.net.index
         self._msg = np.zeros(len(MSG))
+        self._msg[MSG.number] = self.net.index
+        self._sent_t = -NEVER_S
         self.sensors["mates"][:] = 0.0
         self.sensors["mates"][:, _M["age_s"]] = NEVER_S
 
@@ -135,6 +145,7 @@ class Team(Agent):
         rows[heard:] = 0.0
         rows[heard:, _M["age_s"]] = NEVER_S
         self.sensors["mates_heard"] = heard
+        self.sensors["sent_age_s"] = min(self.t - self._sent_t, NEVER_S)
         game = self.gc.published(self.t)
         if game is not None:
             self.sensors["game"][:] = game
@@ -153,8 +164,11 @@ class Team(Agent):
         m[MSG.ball_x_m], m[MSG.ball_y_m] = ball[_T["x_m"]], ball[_T["y_m"]]
         m[MSG.ball_age_s] = ball[_T["age_s"]] if own else NEVER_S
         m[MSG.time_to_ball_s] = s["time_to_ball_s"]
+        m[MSG.estimate_age_s] = ball[_T["age_s"]]
         self.net.send(self.t, m)
         s["sent"][:] = m
+        self._sent_t = self.t
+        s["sent_age_s"] = 0.0
 
 
 # ----------------------------------------------------------------------- sensor functions
@@ -190,23 +204,19 @@ class TimeToBallParams(Params):
         default=8.0, ge=0, le=60.0,
         description="time added while the robot lies (chosen: a get-up motion and settling, "
                     "measured ~6 s)")
-    age_cost: float = Field(
-        default=0.5, ge=0, le=10.0, **unit("1"),
-        description="seconds added per second of the ball estimate's age (chosen: an old "
-                    "ball is searched for first)")
 
 
 @register_sensor_function("time_to_ball", params=TimeToBallParams, output=TIME_SPEC)
 def time_to_ball(pose: np.ndarray, ball: np.ndarray, fallen: int,
                  params: TimeToBallParams) -> float:
-    """Seconds this robot needs to reach the team's ball: the walk there, the turn toward it,
-    a get-up if it lies, and a cost for an old estimate."""
+    """Seconds this robot needs to reach the team's ball: the walk there, the turn toward it
+    and a get-up if it lies. How old the estimate is, the role rule weighs (at the instant it
+    decides, behaviors/team/roles.py), not this function (at the instant it was computed)."""
     dx = float(ball[_T["x_m"]] - pose[_P_X])
     dy = float(ball[_T["y_m"]] - pose[_P_Y])
     turn = abs(wrap_angle(math.atan2(dy, dx) - float(pose[_P_H])))
     t = math.hypot(dx, dy) / params.walk_mps + turn / params.turn_rps
-    t += params.getup_s if fallen else 0.0
-    return t + params.age_cost * min(float(ball[_T["age_s"]]), 60.0)
+    return t + (params.getup_s if fallen else 0.0)
 
 
 def role_name(role: Any) -> str:

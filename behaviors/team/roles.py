@@ -5,14 +5,21 @@ teammates' last messages); no robot commands another. The rule, applied by each 
 
 1. A teammate counts when its message is younger than ``stale_s`` (a fallen one too: its time
    to the ball includes getting up, and as a guard it is where it lies).
-2. Striker: the robot (this one or a counting teammate) with the least time to the ball, where
-   the current striker's time counts ``hysteresis_s`` less (a robot keeps attacking unless the
-   other is clearly closer). Each robot compares the times *as sent*: its own from its last
-   message (sensor ``sent``), the teammates' from theirs, so two robots that have each other's
-   last message decide alike. With a late or lost message two robots may both think they are
-   the striker (or both guard) for a moment, until the next message arrives.
-3. The others guard the goal: the one nearest to its own goal is the goalkeeper, the rest are
-   defenders.
+2. Striker: the robot (this one or a counting teammate) with the least cost, where the cost
+   is the time to walk to the ball plus ``age_cost`` per second of the ball estimate's age (an
+   old ball is searched for first), and the current striker's counts ``hysteresis_s`` less (a
+   robot keeps attacking unless the other is clearly closer). Each robot compares what the
+   team knows: its own numbers from its last message (sensor ``sent``), the teammates' from
+   theirs, every estimate aged to the present instant (its age at sending plus the message's
+   age), and equal costs go to the lower robot number. So two robots that have each other's
+   last message decide alike, however differently old those messages are. With a late or lost
+   message two robots may both think they are the striker (or both guard) for a moment, until
+   the next message arrives.
+3. The others guard the goal: the one nearest to its own goal (ties: the lower number) is
+   the goalkeeper, the rest are defenders. A goalkeeper's ball cost counts ``keeper_leave_s``
+   more per metre the ball lies outside its goal area (``area_depth_m`` deep), so the keeper
+   takes over as striker only for balls near its goal, and a striker far up the field does
+   not give up its place to send the keeper out of its goal.
 4. With no counting teammate (its messages lost), a robot plays the role it
    started in (``world.teams``): the starting goalkeeper goes back to its goal however long the
    silence lasts, so both robots never leave the goal for longer than ``stale_s`` plus ``switch_s``.
@@ -36,6 +43,7 @@ import math
 from dataclasses import dataclass
 from typing import Annotated, ClassVar
 
+import numpy as np
 from pydantic import Field
 
 from behaviors.team.layer import (
@@ -45,8 +53,10 @@ from behaviors.team.layer import (
     MATE,
     MATES_SPEC,
     MSG,
+    NEVER_S,
     PLAY,
     POSITION,
+    SENT_AGE_SPEC,
     SENT_SPEC,
     STAND,
     STRIKER,
@@ -57,7 +67,7 @@ from behaviors.team.layer import (
     role_name,
 )
 from behaviors.world.game_controller import GAME, PLAYING, READY
-from framework import Behavior, BehaviorParams, ValueSpec, register_behavior
+from framework import Behavior, BehaviorParams, Fields, ValueSpec, register_behavior
 from framework.params import unit
 
 # (m back from the centre line, m left): in the own half, within a 6 m x 4 m field's half
@@ -70,9 +80,9 @@ ROLE_OF = {"striker": STRIKER, "defender": DEFENDER, "goalkeeper": GOALKEEPER}
 class Player:
     """What a robot knows about one player (itself or a teammate) for the role rule."""
 
-    name: str
-    time_to_ball_s: float
-    role: int  # the role it plays now (a teammate: as its last message said)
+    number: int  # its place in its team (world.teams): the tie-break every robot applies alike
+    cost_s: float  # its time to the ball with the estimate's age cost, aged to one instant
+    role: int  # the role it plays (as its last message said)
     goal_distance_m: float
 
 
@@ -82,15 +92,15 @@ def decide_role(me: Player, mates: list[Player], start_role: int, hysteresis_s: 
         return start_role
     players = [me, *mates]
 
-    def cost(p: Player) -> tuple[float, str]:
+    def cost(p: Player) -> tuple[float, int]:
         bonus = hysteresis_s if p.role == STRIKER else 0.0
-        return (p.time_to_ball_s - bonus, p.name)
+        return (p.cost_s - bonus, p.number)
 
     striker = min(players, key=cost)
     if striker is me:
         return STRIKER
     guards = sorted((p for p in players if p is not striker),
-                    key=lambda p: (p.goal_distance_m, p.name))
+                    key=lambda p: (p.goal_distance_m, p.number))
     return GOALKEEPER if guards[0] is me else DEFENDER
 
 
@@ -103,6 +113,23 @@ class AssignRolesParams(BehaviorParams):
         default=3.0, ge=0, le=60.0,
         description="the current striker's time to the ball counts this much less (chosen: a "
                     "robot walks ~0.4 m in 3 s)")
+    age_cost: float = Field(
+        default=0.5, ge=0, le=10.0, **unit("1"),
+        description="seconds of cost per second of the ball estimate's age (chosen: an old "
+                    "ball is searched for first)")
+    max_age_s: float = Field(
+        default=60.0, gt=0, le=NEVER_S,
+        description="the age cost stops growing at this age (chosen: a ball unseen for a "
+                    "minute is as lost as one never seen)")
+    keeper_leave_s: float = Field(
+        default=4.0, ge=0, le=1000.0, **unit("s/m"),
+        description="a goalkeeper's cost grows this much per metre the ball lies outside its "
+                    "goal area (chosen: a ball 1 m out is left to the striker unless the "
+                    "striker needs ~4 s more, ~0.5 m of walking)")
+    area_depth_m: float = Field(
+        default=0.6, ge=0, le=3.0,
+        description="depth of the goal area the goalkeeper guards, from the goal line "
+                    "(rules 2009: the KidSize goal area is 0.6 m deep, as recalled)")
     switch_s: float = Field(
         default=1.0, ge=0, le=60.0,
         description="a new role is taken once the rule has given it this long without a break "
@@ -142,8 +169,8 @@ class AssignRoles(Behavior):
     Params = AssignRolesParams
     writes: ClassVar[tuple[str, ...]] = ("role", "target", "mode")
     sensor_reads: ClassVar[dict[str, ValueSpec]] = {
-        "mates": MATES_SPEC, "game": GAME_SPEC, "sent": SENT_SPEC, "team_ball": TEAM_BALL_SPEC,
-        "time_to_ball_s": TIME_SPEC}
+        "mates": MATES_SPEC, "game": GAME_SPEC, "sent": SENT_SPEC, "sent_age_s": SENT_AGE_SPEC,
+        "team_ball": TEAM_BALL_SPEC, "time_to_ball_s": TIME_SPEC}
 
     def setup(self) -> None:
         """Once before t = 0: the match facts from the network endpoint, the starting role."""
@@ -165,14 +192,10 @@ class AssignRoles(Behavior):
         s, p = self.sensors, self.params
         ball = s["team_ball"]
         gx = -self.sign * self.half_l  # own goal line
-        sent = s["sent"]
         # this robot as its teammates know it (its last message), not as it is now: when the
         # messages are through, every robot compares the same numbers and decides alike
-        me = Player(self.me, float(sent[MSG.time_to_ball_s]), self.role,
-                    math.hypot(float(sent[MSG.x_m]) - gx, float(sent[MSG.y_m])))
-        mates = [Player(f"mate{i}", float(r[MATE.time_to_ball_s]), int(r[MATE.role]),
-                        math.hypot(float(r[MATE.x_m]) - gx, float(r[MATE.y_m])))
-                 for i, r in enumerate(s["mates"])
+        me = self._player(s["sent"], float(s["sent_age_s"]), MSG, gx)
+        mates = [self._player(r, float(r[MATE.age_s]), MATE, gx) for r in s["mates"]
                  if r[MATE.age_s] < p.stale_s]
         wanted = decide_role(me, mates, self.start_role, p.hysteresis_s)
         if wanted != self._wanted:
@@ -210,6 +233,19 @@ class AssignRoles(Behavior):
         self.write("role", role)
         self.write("target", t)
         self.write("mode", PLAY)
+
+    def _player(self, msg: np.ndarray, msg_age_s: float, f: Fields, gx: float) -> Player:
+        """A message (``f``: its layout, MSG or MATE) as the role rule weighs it now: the
+        estimate aged by the message's age, and a goalkeeper's cost for leaving its area."""
+        p = self.params
+        age = min(float(msg[f.estimate_age_s]) + msg_age_s, p.max_age_s)
+        cost = float(msg[f.time_to_ball_s]) + p.age_cost * age
+        role = int(msg[f.role])
+        if role == GOALKEEPER:  # the ball as the keeper sent it: every robot weighs it alike
+            out = self.sign * (float(msg[f.ball_x_m]) - gx) - p.area_depth_m
+            cost += p.keeper_leave_s * max(out, 0.0)
+        return Player(int(msg[f.number]), cost, role,
+                      math.hypot(float(msg[f.x_m]) - gx, float(msg[f.y_m])))
 
     def _kickoff(self, role: int, kicking: bool, gx: float) -> None:
         """The legal kick-off position of the role, facing the opponent goal."""

@@ -20,7 +20,7 @@ agents:
   jupp:
     behaviors:
       get_up:
-        inhibits: [kick, stay_in_field, search_ball, approach_ball, circle_ball,
+        inhibits: [kick, stay_in_field, avoid_robots, search_ball, approach_ball, circle_ball,
                    position_for_kick, dribble, play_position]
       # a goalkeeper or defender leaves the ball to the striker: it inhibits every striker skill
       play_position:

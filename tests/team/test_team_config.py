@@ -136,3 +136,21 @@ def test_sepp_is_jupps_twin_in_yaml_only():
     assert {k: getattr(rs, k) for k in same} == {k: getattr(rj, k) for k in same}
     assert sepp.data["agents"] == jupp.data["agents"]
     assert [r.name for r in sepp.section("world").robots] == ["sepp"]
+
+
+def test_two_robots_of_one_name_are_one_clean_issue(tmp_path, capsys):
+    # a team names its robots by name: two robots of the world with one name would make its
+    # membership (and the team network's endpoints) ambiguous
+    p = tmp_path / "match.yaml"
+    p.write_text(f"extends: {JUPP}\nworld:\n  robots:\n    - {{name: jupp, pos: -1 0 m}}\n"
+                 f"    - {{name: jupp, file: {SEPP}, pos: 1 0 m}}\n"
+                 "  teams:\n    red: {color: [1, 0, 0, 1], attacks: yellow, "
+                 "robots: [{name: jupp}]}\n")
+    with pytest.raises(ConfigError) as info:
+        load_sim(p)
+    (issue,) = info.value.issues
+    text = str(issue)
+    assert ": world.robots[1].name: expected a robot name no other robot has" in text, text
+    assert "world.robots[0] is already 'jupp'" in text and issue.line == 5, text
+    assert jupp_check.main([str(p)]) == 1
+    assert "1 error(s)" in capsys.readouterr().out

@@ -65,7 +65,7 @@ def test_out_of_range_network_is_refused():
 
 
 def P(name, t, role, goal=1.0):
-    return Player(name, t, role, goal)
+    return Player("abc".index(name), t, role, goal)
 
 
 def test_the_closest_robot_attacks_and_the_other_keeps_goal():
@@ -89,3 +89,10 @@ def test_hysteresis_keeps_the_striker_until_the_other_is_clearly_closer():
         a, b = P("a", 10.0, STRIKER, goal=3.0), P("b", t_b, GOALKEEPER, goal=0.5)
         roles = {decide_role(a, [b], STRIKER, 3.0), decide_role(b, [a], GOALKEEPER, 3.0)}
         assert roles == {STRIKER, GOALKEEPER}, t_b
+
+
+def test_equal_costs_go_to_the_lower_number_in_every_robot():
+    # the same two numbers seen from either robot: one striker, one goalkeeper, never both
+    a, b = P("a", 10.0, GOALKEEPER, goal=1.0), P("b", 10.0, GOALKEEPER, goal=1.0)
+    assert decide_role(a, [b], GOALKEEPER, 3.0) == STRIKER
+    assert decide_role(b, [a], GOALKEEPER, 3.0) == GOALKEEPER
