@@ -20,6 +20,17 @@ agents:
       ball_angle_rad: {function: field, unit: rad, inputs: [ball], params: {name: angle_rad}}
       ball_distance_m: {function: field, unit: m, inputs: [ball], params: {name: distance_m}}
       ball_age_s: {function: field, unit: s, inputs: [ball], params: {name: age_s}}
+      # obstacle: the nearest robot seen, the ball filter's fields, egocentric, held with
+      # odometry. gain 1: the newest sighting as it is (the nearest robot may be another one
+      # from one image to the next, which no filter should average); gate_m 10 m: no sighting
+      # is an outlier for that reason; seen for seen_timeout_s 8 s after the last sighting:
+      # the robot being walked around leaves the 112 deg image as the avoidance turns it to
+      # the side, and odometry carries the estimate past it (a pass takes 5-8 s); forget_s 10 s
+      obstacle:
+        aggregate: ball_filter
+        source: [camera.robot_seen, camera.robot_angle_rad, camera.robot_distance_m,
+                 camera.robot_t_s, trunk.gait_velocity]
+        params: {gain: 1.0, gate_m: 10.0, seen_timeout_s: 8.0, forget_s: 10.0}
       # pose: (x_m, y_m, heading_rad, fixes) in the field frame (x toward the yellow goal)
       pose:
         aggregate: self_localization
@@ -43,7 +54,7 @@ agents:
       get_up:
         type: get_up
         priority: 10
-        inhibits: [kick, stay_in_field, search_ball, approach_ball, circle_ball,
+        inhibits: [kick, stay_in_field, avoid_robots, search_ball, approach_ball, circle_ball,
                    position_for_kick, dribble]
       # max_sway_rad_s 0.18 rad/s: the kick stands on one leg for a second, which a trunk still
       # rocking from the stop tips over; the low-passed attitude rate (sway_s 0.3 s, about half
@@ -62,8 +73,8 @@ agents:
         priority: 5
         params: {max_sway_rad_s: 0.18, sway_wait_s: 1.5, sway_s: 0.3, prepare_s: 1.0,
                  check_y_tolerance_m: 0.03, max_start_sway_rad_s: 0.45}
-        inhibits: [stay_in_field, search_ball, approach_ball, circle_ball, position_for_kick,
-                   dribble]
+        inhibits: [stay_in_field, avoid_robots, search_ball, approach_ball, circle_ball,
+                   position_for_kick, dribble]
       # blend_s (s, every walking skill): an activation moves from 0 to 1 in at least this
       # time, so a hand-over blends the walking commands over about one gait cycle (1.3 s at
       # psi = 1.573 steps/s is two steps) instead of switching them in one tick; the gait's
@@ -76,6 +87,15 @@ agents:
       # rad/s within a second, jupp bench soccer), a reversal of +-0.4 rad/s now takes 3 s
       stay_in_field:
         type: stay_in_field
+        inhibits: [search_ball, approach_ball, circle_ball, position_for_kick, dribble]
+        params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25]}
+      # walking around a robot in the way (behaviors/robot/avoidance.py; its distances, pelvis
+      # to pelvis, and bearings are its params' defaults, chosen there): it takes the walk from
+      # the skills that walk to the ball, and hands it back once the robot is passed. Not
+      # inhibited by stay_in_field but blended with it (the team layer's play_position, which
+      # it inhibits, inhibits stay_in_field: the other way round would be a cycle)
+      avoid_robots:
+        type: avoid_robots
         inhibits: [search_ball, approach_ball, circle_ball, position_for_kick, dribble]
         params: {blend_s: 0.5, ramp: [0.1, 0.04, 0.25]}
       # turn_rps 0.8 rad/s: turning in place is the easy direction (bench walk sustains
