@@ -1,4 +1,4 @@
-"""``jupp bench match [--json] [--matches N] [--workers N]``: the team layer in 2 vs 2 matches.
+"""``jupp bench match [--json] [--matches N] [--first-seed S] [--workers N]``: 2 vs 2 matches.
 
 Plays N seeded matches of benchmarks/scenarios/match_vs_baseline.yaml: the team layer (red:
 Jupp and Sepp with behaviors/team/ above their robot agents, attacking the yellow goal) against a
@@ -186,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--matches", type=argtypes.int_at_least(1), default=20,
                     help="seeded matches to play (default 20)")
+    ap.add_argument("--first-seed", type=argtypes.int_at_least(0), default=0,
+                    help="seed of the first match; the others follow (default 0)")
     ap.add_argument("--workers", type=int, default=None,
                     help="worker processes (default: one per core)")
     ap.add_argument("--half-s", type=argtypes.seconds, default=180.0,
@@ -199,7 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--soak", type=argtypes.seconds_or_zero, default=0.0, metavar="S",
                     help="also play S simulated seconds in one session, with RSS (default 0)")
     args = ap.parse_args(argv)
-    out = tournament(args.matches, args.workers, args.half_s)
+    out = tournament(args.matches, args.workers, args.half_s, args.first_seed)
     if args.speed:
         out["speed"] = speed(args.speed_s)
     if args.scaling:
