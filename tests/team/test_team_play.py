@@ -92,11 +92,20 @@ def test_the_goal_is_guarded_and_the_keeper_stays_in_its_area(scenario, seed):
     """50 % of the messages lost and 300 ms latency: some robot guards the goal but for a role
     switch and a few messages, and the goalkeeper, once in its area, does not leave it for
     long while it keeps goal."""
-    _s, samples = _roles_cached(seed, scenario)
+    s, samples = _roles_cached(seed, scenario)
+    # a keeper that falls (and gets up, 6 s) may lie or stand outside its area through no
+    # decision of the role rule: from its fall on, it counts as not yet arrived again
+    falls = [sorted(e.t_s for e in rt.events if e.source.endswith("get_up") and "fallen" in e.text)
+             for rt in s.runtimes]
     no_guard = longest_no_guard = 0.0
     outside = longest_outside = 0.0
     arrived = [False, False]
-    for _t, roles, _xs, xys in samples:
+    t_prev = 0.0
+    for t, roles, _xs, xys in samples:
+        for i, ts in enumerate(falls):
+            if any(t_prev < tf <= t for tf in ts):
+                arrived[i] = False
+        t_prev = t
         guard = any(r in (GOALKEEPER, DEFENDER) for r in roles)
         no_guard = 0.0 if guard else no_guard + DT
         longest_no_guard = max(longest_no_guard, no_guard)
@@ -112,7 +121,7 @@ def test_the_goal_is_guarded_and_the_keeper_stays_in_its_area(scenario, seed):
         outside = outside + DT if out_now else 0.0
         longest_outside = max(longest_outside, outside)
     assert longest_no_guard <= 1.0 + 1.0, longest_no_guard  # switch_s and messages
-    assert longest_outside <= 2.0, longest_outside  # a push or a stumble at most
+    assert longest_outside <= 2.0, longest_outside  # a push or a stumble at most (falls above)
     # and the goalkeeper did take its area at some point
     assert any(r == GOALKEEPER and xy[0] < AREA_X for _t, roles, _xs, xys in samples
                for r, xy in zip(roles, xys, strict=True)), samples[::20]
