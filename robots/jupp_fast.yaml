@@ -33,3 +33,11 @@ agents:
               # edge; with 0.15 and 0.25 rad/s the same commands walk
               ramp_p: 0.15
               ramp_y: 0.25
+              # chosen (not tuned): combinations drawn in by the exponent 0.6 (robots/jupp.yaml's
+              # diamond is 1). The limits above are each measured alone; on the diamond's surface
+              # forward + turning (e.g. a_p 0.38 with a_y 0.2) fell within 4-8 s from standing,
+              # and still at 0.8 of it, and the transitions' clamp puts every command beyond the
+              # envelope there: 2 falls in seed 0's 1800 s. With 0.6 (forward + turning then meet
+              # at about 0.54 of the diamond's surface): 0 falls in 1800 s on seeds 0, 1, 4 and 5.
+              # Each axis alone keeps its limit.
+              envelope_q: 0.6

@@ -70,6 +70,7 @@ _BOUNDS: dict[str, dict[str, float]] = {
     "foot_bal_r_phase": {"ge": -_PI, "le": _PI}, "foot_bal_p_phase": {"ge": -_PI, "le": _PI},
     "a_r_max": {"gt": 0.0, "le": 1.2}, "a_p_max": {"gt": 0.0, "le": 1.2},
     "a_p_min": {"ge": -1.2, "lt": 0.0}, "a_y_max": {"gt": 0.0, "le": 1.2},
+    "envelope_q": {"ge": 0.3, "le": 1.0},
     "arm_swing": {"ge": 0.0, "le": 2.0},
     "ramp_r": {"gt": 0.0, "le": 10.0}, "ramp_p": {"gt": 0.0, "le": 10.0},
     "ramp_y": {"gt": 0.0, "le": 10.0}, "fade_s": {"ge": 0.0, "le": 10.0},
@@ -121,6 +122,8 @@ _DOCS: dict[str, tuple[str, str]] = {
     "a_p_max": ("rad", "envelope: largest forward swing amplitude a_p"),
     "a_p_min": ("rad", "envelope: most negative (backward) swing amplitude a_p"),
     "a_y_max": ("rad", "envelope: largest turning amplitude |a_y|"),
+    "envelope_q": ("1", "envelope: exponent q of the combined limit sum |a_i/a_i_max|^q <= 1 "
+                   "(1: the diamond; < 1: combinations drawn further in)"),
     "arm_swing": ("rad/rad", "arm pitch per unit of the contralateral leg's pitch swing "
                   "(section V-C)"),
     "arm_roll_0": ("rad", "arm roll outward while walking (clears the swaying hips)"),

@@ -123,6 +123,9 @@ class GaitConstants:
     a_p_max: float = 0.35
     a_p_min: float = -0.25
     a_y_max: float = 0.4
+    # exponent q of the combined limit sum |a_i / a_i_max|^q <= 1: 1 is the diamond, q < 1
+    # draws combinations further in while each axis alone keeps its bound
+    envelope_q: float = 1.0
     # Arms (section V-C: "an arm moves synchronously with its contralateral leg")
     arm_swing: float = 1.0        # arm pitch per unit of the contralateral leg's pitch swing
     arm_roll_0: float = 0.15      # rad outward, keeps the arms clear of the swaying hips
@@ -194,7 +197,9 @@ def limit_amplitudes(a: np.ndarray, c: GaitConstants, out: np.ndarray | None = N
     """Limit a_Robot to the envelope: each axis to its bound, then the normalised sum to 1.
 
     The combined limit |a_r/a_r_max| + |a_p/a_p_lim| + |a_y/a_y_max| <= 1 (a diamond) reflects
-    that combinations are harder than single directions (forward + sideways above all).
+    that combinations are harder than single directions (forward + sideways above all); with
+    ``envelope_q`` < 1 the sum is of the q-th powers, a star that draws combinations further
+    in (a gait tuned for speed along each axis falls on the diamond's surface).
     Non-finite input raises: a NaN command is a bug upstream, not something to walk with.
     """
     if out is None:
@@ -221,11 +226,18 @@ def limit_amplitudes_of(a0: float, a1: float, a2: float, c: GaitConstants
     a_y = -y_max if a2 < -y_max else a2
     a_y = y_max if a_y > y_max else a_y
     p_lim = p_max if a_p >= 0.0 else -p_min
-    norm = abs(a_r) / r_max + abs(a_p) / p_lim + abs(a_y) / y_max
+    q = c.envelope_q
+    if q == 1.0:
+        norm = abs(a_r) / r_max + abs(a_p) / p_lim + abs(a_y) / y_max
+        if norm > 1.0:
+            k = 1.0 / norm
+            return a_r * k, a_p * k, a_y * k
+        return a_r, a_p, a_y  # * 1.0 changes no float
+    norm = (abs(a_r) / r_max) ** q + (abs(a_p) / p_lim) ** q + (abs(a_y) / y_max) ** q
     if norm > 1.0:
-        k = 1.0 / norm
+        k = norm ** (-1.0 / q)  # sum |k a_i / a_i_max|^q = 1: on the surface, same direction
         return a_r * k, a_p * k, a_y * k
-    return a_r, a_p, a_y  # * 1.0 changes no float
+    return a_r, a_p, a_y
 
 
 #: What the tick needs of the constants beyond their values, computed once per

@@ -7,6 +7,7 @@ a = (a_r, a_p, a_y) is the right leg walking with (-a_r, a_p, -a_y), half a cycl
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -187,3 +188,20 @@ def test_item9_commands_are_limited_never_nan():
 def test_paper_commands_lie_inside_the_envelope():
     for a in [(0.0625, 0, 0), (0, 0.25, 0), (0, 0, 0.25), (0, -0.25, 0)]:
         np.testing.assert_allclose(limit_amplitudes(np.array(a), C), a)
+
+
+def test_envelope_exponent_draws_combinations_in_and_keeps_each_axis():
+    star = dataclasses.replace(C, envelope_q=0.6)
+    # each axis alone keeps its bound, as with the diamond
+    for a in [(star.a_r_max, 0, 0), (0, star.a_p_max, 0), (0, star.a_p_min, 0),
+              (0, 0, -star.a_y_max)]:
+        np.testing.assert_allclose(limit_amplitudes(np.array(a), star), a)
+    # a combination on the diamond's surface is scaled, in its direction, onto the star's
+    a = np.array([0.0, 0.5 * C.a_p_max, 0.5 * C.a_y_max])
+    np.testing.assert_allclose(limit_amplitudes(a, C), a)
+    b = limit_amplitudes(a, star)
+    assert b[1] / b[2] == pytest.approx(a[1] / a[2])
+    assert (b[1] / star.a_p_max) ** 0.6 + (b[2] / star.a_y_max) ** 0.6 == pytest.approx(1.0)
+    assert b[1] == pytest.approx(0.5 ** (1 / 0.6) * C.a_p_max)
+    # inside the star nothing changes
+    np.testing.assert_allclose(limit_amplitudes(0.2 * a, star), 0.2 * a)
