@@ -47,9 +47,10 @@ _BEHAVIOR_DY = 50.0  # first row of behaviors below their agent; the second is t
 # Behaviors that inhibit each other sit on a ring below their agent: the inhibition edges are
 # then chords, which bend away from every other behavior's label (on a flat bowl a chord over
 # two neighbours ran through the label between them). Neighbours on the ring are this far
-# apart along it (a label's width and a margin); the ring leaves a gap of _RING_GAP rad at its
-# top, where the edges from the agent enter.
-_RING_SPACING = 200.0
+# apart along it (a label's width, a margin, and room for the red marks of the chords from a
+# neighbour: 200 put two marks on circle_ball once the striker had nine behaviors); the ring
+# leaves a gap of _RING_GAP rad at its top, where the edges from the agent enter.
+_RING_SPACING = 240.0
 _RING_GAP = 1.2
 # The ring is an ellipse this much wider and lower than a circle (the overview's graph view is
 # wider than tall, and labels are wide: side by side they need more room than stacked).
