@@ -110,14 +110,7 @@ class SignalHealth:
                 self.prev = v
             self.prev_content = content
             self.prev_stamp = stamp_s
-        if not reason:
-            if self.changed_t == self.changed_t and t_s - self.changed_t > self.frozen_s:
-                reason = "frozen"
-            elif t_s - self.step_t < self.step_hold_s:
-                reason = "implausible step" if not self._rough_on else "noisy"
-        if reason or not self.valid:
-            self._judge(t_s, reason)
-        return self.valid
+        return self._verdict(t_s, reason)
 
     def update_xy(self, t_s: float, stamp_s: float, x: float, y: float,
                   content: bool = True) -> bool:
@@ -164,14 +157,7 @@ class SignalHealth:
                 self.prev = [x, y]
             self.prev_content = content
             self.prev_stamp = stamp_s
-        if not reason:
-            if self.changed_t == self.changed_t and t_s - self.changed_t > self.frozen_s:
-                reason = "frozen"
-            elif t_s - self.step_t < self.step_hold_s:
-                reason = "implausible step" if not self._rough_on else "noisy"
-        if reason or not self.valid:
-            self._judge(t_s, reason)
-        return self.valid
+        return self._verdict(t_s, reason)
 
     def _roughness(self, t_s: float, d1: list[float]) -> None:
         """Noise-burst test: the median |second difference| of the last ROUGH_N samples.
@@ -190,6 +176,18 @@ class SignalHealth:
         self._d1 = d1
         if t_s >= SETTLE_S and self._rough_over > ROUGH_N // 2:
             self.step_t = t_s
+
+    def _verdict(self, t_s: float, reason: str) -> bool:
+        """After a sample (``update``, ``update_xy``): a frozen signal or one within the hold
+        after an implausible step is a fault too; judge, and say whether the signal is valid."""
+        if not reason:
+            if self.changed_t == self.changed_t and t_s - self.changed_t > self.frozen_s:
+                reason = "frozen"
+            elif t_s - self.step_t < self.step_hold_s:
+                reason = "implausible step" if not self._rough_on else "noisy"
+        if reason or not self.valid:
+            self._judge(t_s, reason)
+        return self.valid
 
     def _judge(self, t_s: float, reason: str) -> None:
         if reason:
