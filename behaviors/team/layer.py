@@ -39,7 +39,6 @@ from behaviors.world.game_controller import GAME, PLAYING
 from framework import (
     Actuator,
     Agent,
-    AgentParams,
     Fields,
     Sensor,
     ValueSpec,
@@ -90,15 +89,10 @@ _M = {n: getattr(MATE, n) for n in MATE.names}
 _T = {n: getattr(TEAM_BALL, n) for n in TEAM_BALL.names}
 
 
-class TeamParams(AgentParams):
-    pass
-
-
 @register_agent_kind("team")
 class Team(Agent):
     """One robot's team layer: reads its teammates' messages, sends its own (module docstring)."""
 
-    Params = TeamParams
     # backend.team_network, backend.game_channel
     requires_capabilities: ClassVar[tuple] = ("team_network", "game_state")
     sensors_spec: ClassVar[dict] = {
